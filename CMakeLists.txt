@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(safeset VERSION 0.1.0 LANGUAGES CXX)
+
+# Safe sets with safety-preserving controllers for linear sampled-data systems.
+# Layers (lower never includes higher): core < opt < sets < reach < synthesis < control
+# < filter < traffic; io sits above the numerical layers; apps/ holds the CLI.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(SAFESET_WERROR "Treat warnings as errors" OFF)
+option(SAFESET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SAFESET_BUILD_TESTS "Build unit tests" ON)
+option(SAFESET_BUILD_BENCH "Build Google Benchmark targets" ON)
+
+find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt REQUIRED)
+
+set(SAFESET_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference)
+if(SAFESET_WERROR)
+  list(APPEND SAFESET_WARNINGS -Werror)
+endif()
+
+if(SAFESET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One static library per layer, linked only downwards, so a higher layer cannot be used
+# by a lower one (the link would fail). `safeset` bundles them for consumers.
+function(safeset_layer name)
+  cmake_parse_arguments(L "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB_RECURSE _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${name}/*.cpp)
+  add_library(safeset_${name} STATIC ${_src})
+  add_library(safeset::${name} ALIAS safeset_${name})
+  target_include_directories(safeset_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(safeset_${name} PUBLIC Eigen3::Eigen ${L_DEPS} PRIVATE ${L_PRIVATE_DEPS})
+  target_compile_options(safeset_${name} PRIVATE ${SAFESET_WARNINGS})
+  set_target_properties(safeset_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+include(GNUInstallDirs)
+safeset_layer(core)
+safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT)
+safeset_layer(sets DEPS safeset_opt)
+safeset_layer(reach DEPS safeset_sets)
+safeset_layer(io DEPS safeset_reach PRIVATE_DEPS PkgConfig::YAMLCPP nlohmann_json::nlohmann_json fmt::fmt)
+
+add_library(safeset INTERFACE)
+add_library(safeset::safeset ALIAS safeset)
+target_link_libraries(safeset INTERFACE safeset_io)
+
+add_executable(safeset_cli apps/main.cpp)
+set_target_properties(safeset_cli PROPERTIES OUTPUT_NAME safeset)
+target_link_libraries(safeset_cli PRIVATE safeset CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(safeset_cli PRIVATE ${SAFESET_WARNINGS})
+
+if(SAFESET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SAFESET_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_io safeset_cli EXPORT safesetTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

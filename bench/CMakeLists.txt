@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(b ${_bench})
+  get_filename_component(_name ${b} NAME_WE)
+  add_executable(${_name} ${b})
+  target_link_libraries(${_name} PRIVATE safeset benchmark::benchmark)
+endforeach()

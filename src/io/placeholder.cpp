@@ -1,0 +1,1 @@
+// The io layer (spec and result formats) is built here; see include/safeset/io/.

@@ -1,0 +1,31 @@
+# One GoogleTest executable per layer (tests/<layer>/*.cpp mirror src/<layer>/), so a layer's
+# tests link only that layer and what lies below it.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(safeset_layer_tests layer)
+  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(NOT _src)
+    return()
+  endif()
+  add_executable(test_${layer} ${_src})
+  target_link_libraries(test_${layer} PRIVATE safeset_${layer} ${ARGN} GTest::gtest_main)
+  target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(test_${layer} PRIVATE ${SAFESET_WARNINGS})
+  gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;SAFESET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+safeset_layer_tests(core)
+safeset_layer_tests(opt)
+safeset_layer_tests(sets)
+safeset_layer_tests(reach)
+safeset_layer_tests(io nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
+
+# End-to-end tests of the CLI binary (tests/apps/*.sh), run through CTest.
+file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.sh)
+foreach(t ${_cli_tests})
+  get_filename_component(_name ${t} NAME_WE)
+  add_test(NAME cli.${_name} COMMAND bash ${t} $<TARGET_FILE:safeset_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli.${_name} PROPERTIES LABELS cli ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endforeach()
