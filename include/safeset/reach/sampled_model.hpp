@@ -1,0 +1,48 @@
+#pragma once
+/// The sampled-data model of Section 2.3 (NOTES §1): augmented system (2.21), its matrix
+/// exponential (2.26), the DT matrices (2.27), the augmented reachable disturbance set W~ and
+/// the correction interval matrix F used by (2.22). Computed once per (plant, W, dt) and shared
+/// read-only by reachability, synthesis, MPC and the safety filter.
+#include "safeset/reach/linear_system.hpp"
+#include "safeset/sets/interval_matrix.hpp"
+#include "safeset/sets/zonotope.hpp"
+
+namespace safeset {
+
+struct DiscretizationOptions {
+  /// Taylor order η; 0 chooses the smallest η whose remainder bound ||Φ||_∞ is below
+  /// `remainder_tolerance` (NOTES §1), capped at `max_taylor_order`.
+  int taylor_order = 0;
+  double remainder_tolerance = 1e-12;
+  int max_taylor_order = 40;
+  /// Generators of W~ whose ∞-norm is below this (relative to the largest) are merged into a
+  /// box (sound: it only enlarges W~; NOTES §3 "Conditioning").
+  double negligible_generator_ratio = 1e-9;
+};
+
+struct SampledModel {
+  LinearSystem system;
+  Zonotope disturbance;        ///< W ⊂ R^{n_w}, must contain 0 for CT models (Section 2.3)
+  Matrix A_aug;                ///< Ã (2.21), n~ × n~, n~ = n_x + n_u
+  Matrix exp_A_aug;            ///< e^{Ã dt} = [[A_D, B_D], [0, I]] (2.26)
+  Matrix A_D;                  ///< (2.27a)
+  Matrix B_D;                  ///< (2.27b)
+  Zonotope W_aug;              ///< W~ ⊂ R^{n~} (NOTES §1); for DT models [E W; 0]
+  IntervalMatrix F;            ///< correction matrix for [0, dt] (NOTES §1); zero for DT
+  int taylor_order = 0;        ///< η actually used
+  double remainder_norm = 0.0; ///< ||Φ||_∞ of the truncated series at η
+
+  [[nodiscard]] Index nx() const { return system.nx(); }
+  [[nodiscard]] Index nu() const { return system.nu(); }
+  [[nodiscard]] Index naug() const { return system.nx() + system.nu(); }
+  [[nodiscard]] bool continuous() const { return system.time == TimeDomain::Continuous; }
+  /// W_D = Π_x W~ (2.28).
+  [[nodiscard]] Zonotope W_D() const { return W_aug.project(0, nx()); }
+};
+
+/// Builds the sampled-data model. Throws InvalidInput on shape mismatches, NaN/Inf, dt <= 0,
+/// or a CT disturbance set that does not contain the origin.
+SampledModel discretize(const LinearSystem& system, const Zonotope& disturbance,
+                        const DiscretizationOptions& options = {});
+
+}  // namespace safeset
