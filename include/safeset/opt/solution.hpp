@@ -26,6 +26,11 @@ struct SolveInfo {
   int iterations = 0;
   double objective = 0.0;           ///< in the sense the caller posed (min or max)
   double max_primal_residual = 0.0; ///< max violation of rows and bounds at x
+  /// Max violation of dual feasibility (multiplier of the wrong sign on an infinite bound),
+  /// recomputed like the primal residual; 0 if the back-end gives no multipliers.
+  double max_dual_residual = 0.0;
+  /// |primal - dual objective| / (1 + |primal objective|); 0 if not available.
+  double relative_gap = 0.0;
   double build_seconds = 0.0;       ///< time to assemble the back-end's data
   double solve_seconds = 0.0;       ///< time inside the back-end
   Index num_variables = 0;

@@ -1,0 +1,81 @@
+#pragma once
+/// Solving a LinearProgram with COIN-OR Clp (NOTES §5).
+///
+/// Every call builds its own ClpSimplex from the program's column-major arrays; there is no
+/// shared state, so separate calls may run in parallel threads. Clp's log is silenced.
+///
+/// The answer is never trusted blindly (NOTES §6: Clp may report "optimal" at an infeasible
+/// point; measured here, its barrier also reports "optimal" for unbounded programs): the row
+/// activity A x, the bound violations, the dual feasibility of Clp's row duals and the duality
+/// gap are recomputed on the unscaled data. If Clp says optimal but the certificate fails the
+/// acceptance tolerances (see LpOptions), the solve is retried once from Clp's final point with
+/// a simplex method (primal after dual simplex, dual otherwise) and scaling off; if the answer
+/// is still not accepted the status is NumericalFailure.
+#include <limits>
+
+#include "safeset/opt/linear_program.hpp"
+#include "safeset/opt/solution.hpp"
+
+namespace safeset {
+
+enum class LpAlgorithm {
+  Automatic,      ///< DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier
+  DualSimplex,
+  PrimalSimplex,
+  Barrier,        ///< Clp's interior point method (ClpInterior), crossover per LpOptions
+};
+
+struct LpOptions {
+  LpAlgorithm algorithm = LpAlgorithm::Automatic;
+  /// Barrier only: follow the interior point by a crossover to a vertex (basic) solution.
+  /// Without crossover the answer is an interior (possibly non-vertex) optimum and slightly
+  /// less accurate, but much faster on large programs (NOTES §5).
+  bool crossover = true;
+  /// Let Clp presolve the program (recommended; the answer is always mapped back).
+  bool presolve = true;
+  /// Maximise c^T x + c0 instead of minimising it.
+  bool maximize = false;
+  /// Clp's limit on its own (CPU) time, seconds. kInf = none.
+  double time_limit_seconds = kInf;
+  /// Limit on simplex iterations (barrier iterations are capped by Clp separately).
+  int max_iterations = std::numeric_limits<int>::max();
+  /// Clp's primal feasibility tolerance (on its scaled model).
+  double primal_tolerance = 1e-7;
+  /// Acceptance tolerance of the recomputed residual: a row or bound l <= v <= u counts as
+  /// satisfied if its violation is <= residual_tolerance * (1 + scale), where scale is
+  /// max(|violated bound|, sum_j |a_ij x_j|) for rows and |violated bound| for bounds (the
+  /// floating-point error of a row activity grows with that sum).
+  double residual_tolerance = 1e-7;
+  /// Acceptance of the dual certificate: a multiplier of the wrong sign on an infinite bound
+  /// (dual infeasibility) must be <= dual_tolerance * (1 + |c_j| + sum_i |a_ij y_i|) ...
+  double dual_tolerance = 1e-6;
+  /// ... and |primal - dual objective| <= gap_tolerance * (1 + |primal objective|).
+  double gap_tolerance = 1e-6;
+  /// Automatic: programs with more nonzeros than this use Barrier, smaller ones DualSimplex
+  /// (measured in bench/bench_opt.cpp, see bench/README.md).
+  Index barrier_min_nonzeros = 20000;
+};
+
+struct LpSolution {
+  SolveInfo info;            ///< status, objective (in the caller's sense), residual, timings
+  /// Primal point (numVariables). Empty for Infeasible/Unbounded; for the limit and failure
+  /// statuses it is Clp's last point, which may violate the rows (see info.max_primal_residual).
+  Vector x;
+  Vector row_activity;       ///< A x recomputed by safeset (numRows); empty when x is
+  /// Row duals y and reduced costs d with c = A^T y + d at optimality, for the minimisation
+  /// (or, with maximize, the maximisation) as posed. Empty if Clp provided none.
+  Vector row_duals;
+  Vector reduced_costs;
+};
+
+/// Solves `lp`. Returns a solution whose info.status says what was found; throws only on
+/// invalid options (InvalidInput). Optimal means: Clp reported optimality AND the recomputed
+/// residual passed the acceptance test above.
+[[nodiscard]] LpSolution solveLp(const LinearProgram& lp, const LpOptions& options = {});
+
+/// Max violation of rows and bounds of `lp` at `x` (absolute, unscaled data); also returns
+/// the row activity A x through `row_activity` if it is non-null.
+[[nodiscard]] double maxPrimalResidual(const LinearProgram& lp, const Eigen::Ref<const Vector>& x,
+                                       Vector* row_activity = nullptr);
+
+}  // namespace safeset

@@ -1,0 +1,331 @@
+// LP back-end: COIN-OR Clp 1.17 (NOTES §5). One ClpSimplex per call, no shared state.
+#include <ClpSimplex.hpp>
+#include <ClpSolve.hpp>
+#include <CoinFinite.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/opt/lp_solver.hpp"
+
+namespace safeset {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Clp marks infinite bounds with +-COIN_DBL_MAX.
+std::vector<double> toClpBounds(const std::vector<double>& bounds) {
+  std::vector<double> out(bounds);
+  for (double& b : out) {
+    if (b == kInf) b = COIN_DBL_MAX;
+    if (b == -kInf) b = -COIN_DBL_MAX;
+  }
+  return out;
+}
+
+// Violation of lower <= v <= upper (0 if satisfied), and the bound it violates.
+struct Violation {
+  double amount = 0.0;
+  double bound = 0.0;
+};
+
+Violation violation(double v, double lower, double upper) {
+  if (std::isnan(v)) return {kInf, 0.0};
+  if (v < lower) return {lower - v, lower};
+  if (v > upper) return {v - upper, upper};
+  return {};
+}
+
+struct ResidualCheck {
+  double max_abs = 0.0;   // absolute max violation of rows and bounds
+  bool accepted = true;   // every violation within the scaled tolerance (LpOptions)
+};
+
+ResidualCheck checkResidual(const LinearProgram& lp, const SparseMatrix& a, const Vector& x,
+                            double tolerance, Vector& activity) {
+  ResidualCheck check;
+  const Index n = lp.numVariables();
+  const Index m = lp.numRows();
+  activity.setZero(m);
+  Vector abs_activity = Vector::Zero(m);
+  for (Index j = 0; j < n; ++j) {
+    const double xj = x[j];
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      activity[it.row()] += it.value() * xj;
+      abs_activity[it.row()] += std::abs(it.value() * xj);
+    }
+  }
+  auto record = [&](const Violation& v, double scale) {
+    check.max_abs = std::max(check.max_abs, v.amount);
+    if (!(v.amount <= tolerance * (1.0 + scale))) check.accepted = false;
+  };
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const Violation v = violation(x[j], lp.colLower()[k], lp.colUpper()[k]);
+    record(v, std::abs(v.bound));
+  }
+  for (Index i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Violation v = violation(activity[i], lp.rowLower()[k], lp.rowUpper()[k]);
+    record(v, std::max(std::abs(v.bound), abs_activity[i]));
+  }
+  return check;
+}
+
+struct DualCheck {
+  double max_abs = 0.0;       // worst multiplier of the wrong sign on an infinite bound
+  double relative_gap = 0.0;  // |primal - dual objective| / (1 + |primal objective|)
+  bool accepted = true;
+  Vector reduced_costs;       // d = c - A^T y in the caller's sense
+};
+
+// Dual certificate of the minimisation of sigma * (c^T x + c0) (sigma = -1 for maximise):
+// multipliers y' = sigma y, d' = sigma c - A^T y'. A positive multiplier belongs to a lower
+// bound, a negative one to an upper bound; one on an infinite bound means the dual point is
+// infeasible (this catches Clp's barrier declaring an unbounded LP optimal). The dual
+// objective sums the multipliers times their bounds.
+DualCheck checkDual(const LinearProgram& lp, const SparseMatrix& a, const Vector& x,
+                    const Vector& y, double sigma, const LpOptions& options) {
+  DualCheck check;
+  const Index n = lp.numVariables();
+  const Index m = lp.numRows();
+  const Vector ys = sigma * y;
+  const Eigen::Map<const Vector> c(lp.cost().data(), n);
+  Vector ds = sigma * c;
+  Vector scale = c.cwiseAbs();
+  for (Index j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      ds[j] -= it.value() * ys[it.row()];
+      scale[j] += std::abs(it.value() * ys[it.row()]);
+    }
+  }
+  double dual_objective = sigma * lp.objectiveOffset();
+  auto account = [&](double multiplier, double lower, double upper, double term_scale) {
+    double wrong_sign = 0.0;
+    if (multiplier > 0.0) {
+      if (lower == -kInf) wrong_sign = multiplier;
+      else dual_objective += multiplier * lower;
+    } else if (multiplier < 0.0) {
+      if (upper == kInf) wrong_sign = -multiplier;
+      else dual_objective += multiplier * upper;
+    }
+    check.max_abs = std::max(check.max_abs, wrong_sign);
+    if (!(wrong_sign <= options.dual_tolerance * (1.0 + term_scale))) check.accepted = false;
+  };
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    account(ds[j], lp.colLower()[k], lp.colUpper()[k], scale[j]);
+  }
+  for (Index i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    account(ys[i], lp.rowLower()[k], lp.rowUpper()[k], 0.0);
+  }
+  const double primal_objective = sigma * (c.dot(x) + lp.objectiveOffset());
+  check.relative_gap =
+      std::abs(primal_objective - dual_objective) / (1.0 + std::abs(primal_objective));
+  if (!(check.relative_gap <= options.gap_tolerance)) check.accepted = false;
+  check.reduced_costs = sigma * ds;
+  return check;
+}
+
+SolveStatus mapClpStatus(int status, int secondary) {
+  switch (status) {
+    case 0: return SolveStatus::Optimal;
+    case 1: return SolveStatus::Infeasible;
+    case 2: return SolveStatus::Unbounded;
+    case 3: return secondary == 9 ? SolveStatus::TimeLimit : SolveStatus::IterationLimit;
+    default: return SolveStatus::NumericalFailure;
+  }
+}
+
+const char* algorithmName(LpAlgorithm algorithm, bool crossover) {
+  switch (algorithm) {
+    case LpAlgorithm::DualSimplex: return "clp-dual";
+    case LpAlgorithm::PrimalSimplex: return "clp-primal";
+    case LpAlgorithm::Barrier: return crossover ? "clp-barrier" : "clp-barrier-nocross";
+    case LpAlgorithm::Automatic: break;
+  }
+  return "clp";
+}
+
+void validateOptions(const LpOptions& o) {
+  require(o.time_limit_seconds > 0.0, "LpOptions::time_limit_seconds must be > 0");
+  require(o.max_iterations > 0, "LpOptions::max_iterations must be > 0");
+  require(std::isfinite(o.primal_tolerance) && o.primal_tolerance > 0.0,
+          "LpOptions::primal_tolerance must be finite and > 0");
+  require(std::isfinite(o.residual_tolerance) && o.residual_tolerance > 0.0,
+          "LpOptions::residual_tolerance must be finite and > 0");
+  require(std::isfinite(o.dual_tolerance) && o.dual_tolerance > 0.0,
+          "LpOptions::dual_tolerance must be finite and > 0");
+  require(std::isfinite(o.gap_tolerance) && o.gap_tolerance > 0.0,
+          "LpOptions::gap_tolerance must be finite and > 0");
+  require(o.barrier_min_nonzeros >= 0, "LpOptions::barrier_min_nonzeros must be >= 0");
+}
+
+// A program without variables: feasible iff every (empty) row admits 0.
+LpSolution solveEmpty(const LinearProgram& lp) {
+  LpSolution sol;
+  sol.info.solver = "trivial";
+  sol.info.num_constraints = lp.numRows();
+  sol.row_activity = Vector::Zero(lp.numRows());
+  bool feasible = true;
+  for (Index i = 0; i < lp.numRows(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    feasible = feasible && lp.rowLower()[k] <= 0.0 && lp.rowUpper()[k] >= 0.0;
+  }
+  sol.info.status = feasible ? SolveStatus::Optimal : SolveStatus::Infeasible;
+  sol.info.message = "program has no variables";
+  sol.info.objective = lp.objectiveOffset();
+  if (feasible) {
+    sol.row_duals = Vector::Zero(lp.numRows());
+    sol.reduced_costs = Vector::Zero(0);
+  }
+  return sol;
+}
+
+}  // namespace
+
+double maxPrimalResidual(const LinearProgram& lp, const Eigen::Ref<const Vector>& x,
+                         Vector* row_activity) {
+  require(x.size() == lp.numVariables(), "maxPrimalResidual: x has " + std::to_string(x.size()) +
+                                             " entries, the program " +
+                                             std::to_string(lp.numVariables()) + " variables");
+  Vector activity;
+  const ResidualCheck check = checkResidual(lp, lp.constraintMatrix(), x, 1.0, activity);
+  if (row_activity != nullptr) *row_activity = std::move(activity);
+  return check.max_abs;
+}
+
+LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
+  validateOptions(options);
+  if (lp.numVariables() == 0) return solveEmpty(lp);
+
+  const auto build_start = Clock::now();
+  const SparseMatrix a = lp.constraintMatrix();
+  const int n = static_cast<int>(lp.numVariables());
+  const int m = static_cast<int>(lp.numRows());
+  const std::vector<double> col_lower = toClpBounds(lp.colLower());
+  const std::vector<double> col_upper = toClpBounds(lp.colUpper());
+  const std::vector<double> row_lower = toClpBounds(lp.rowLower());
+  const std::vector<double> row_upper = toClpBounds(lp.rowUpper());
+
+  ClpSimplex model;
+  model.setLogLevel(0);
+  // Eigen's compressed column-major storage is exactly Clp's gap-free CSC format.
+  model.loadProblem(n, m, a.outerIndexPtr(), a.innerIndexPtr(), a.valuePtr(), col_lower.data(),
+                    col_upper.data(), lp.cost().data(), row_lower.data(), row_upper.data());
+  model.setOptimizationDirection(options.maximize ? -1.0 : 1.0);
+  if (std::isfinite(options.time_limit_seconds)) {
+    model.setMaximumSeconds(options.time_limit_seconds);
+  }
+  model.setMaximumIterations(options.max_iterations);
+  model.setPrimalTolerance(options.primal_tolerance);
+
+  LpAlgorithm algorithm = options.algorithm;
+  if (algorithm == LpAlgorithm::Automatic) {
+    algorithm = lp.numNonzeros() > options.barrier_min_nonzeros ? LpAlgorithm::Barrier
+                                                                 : LpAlgorithm::DualSimplex;
+  }
+  ClpSolve solve_options;
+  switch (algorithm) {
+    case LpAlgorithm::DualSimplex: solve_options.setSolveType(ClpSolve::useDual); break;
+    case LpAlgorithm::PrimalSimplex: solve_options.setSolveType(ClpSolve::usePrimal); break;
+    case LpAlgorithm::Barrier:
+    case LpAlgorithm::Automatic:
+      solve_options.setSolveType(options.crossover ? ClpSolve::useBarrier
+                                                   : ClpSolve::useBarrierNoCross);
+      break;
+  }
+  solve_options.setPresolveType(options.presolve ? ClpSolve::presolveOn : ClpSolve::presolveOff);
+
+  LpSolution sol;
+  SolveInfo& info = sol.info;
+  info.solver = algorithmName(algorithm, options.crossover);
+  info.num_variables = n;
+  info.num_constraints = m;
+  info.num_nonzeros = a.nonZeros();
+  info.build_seconds = secondsSince(build_start);
+
+  const auto solve_start = Clock::now();
+  model.initialSolve(solve_options);
+  int iterations = model.numberIterations();
+  const double sigma = options.maximize ? -1.0 : 1.0;
+
+  // Reads Clp's answer and checks it on the unscaled data; returns whether it is accepted.
+  Vector x;
+  Vector y;
+  ResidualCheck primal;
+  DualCheck dual;
+  SolveStatus status = SolveStatus::NumericalFailure;
+  auto assess = [&] {
+    status = mapClpStatus(model.status(), model.secondaryStatus());
+    x = Eigen::Map<const Vector>(model.primalColumnSolution(), n);
+    primal = checkResidual(lp, a, x, options.residual_tolerance, sol.row_activity);
+    if (model.dualRowSolution() != nullptr) {
+      y = Eigen::Map<const Vector>(model.dualRowSolution(), m);
+      dual = checkDual(lp, a, x, y, sigma, options);
+    } else {
+      y.resize(0);
+      dual = DualCheck{};
+    }
+    return primal.accepted && dual.accepted;
+  };
+  std::string message = "clp status " + std::to_string(model.status()) + ", secondary " +
+                        std::to_string(model.secondaryStatus());
+  if (!assess() && status == SolveStatus::Optimal) {
+    // NOTES §6: Clp can declare optimality at a point that violates the unscaled rows, and
+    // its barrier declares unbounded programs optimal. Retry once from that point with a
+    // simplex method on the unscaled model; it either repairs the point or finds the status.
+    message += "; rejected (primal residual " + std::to_string(primal.max_abs) + ", dual " +
+               std::to_string(dual.max_abs) + ", gap " + std::to_string(dual.relative_gap) +
+               "), retried";
+    model.scaling(0);
+    if (algorithm == LpAlgorithm::DualSimplex) {
+      model.primal();
+      info.solver += "+primal";
+    } else {
+      model.dual();
+      info.solver += "+dual";
+    }
+    iterations += model.numberIterations();
+    if (!assess() && status == SolveStatus::Optimal) {
+      status = SolveStatus::NumericalFailure;
+      message += "; still rejected (primal residual " + std::to_string(primal.max_abs) +
+                 ", dual " + std::to_string(dual.max_abs) + ", gap " +
+                 std::to_string(dual.relative_gap) + ")";
+    } else {
+      message += " -> clp status " + std::to_string(model.status());
+    }
+  }
+  info.solve_seconds = secondsSince(solve_start);
+  info.iterations = iterations;
+  info.status = status;
+  info.message = message;
+  info.max_primal_residual = primal.max_abs;
+  info.max_dual_residual = dual.max_abs;
+  info.relative_gap = dual.relative_gap;
+
+  if (status == SolveStatus::Infeasible || status == SolveStatus::Unbounded) {
+    sol.row_activity.resize(0);
+    return sol;
+  }
+  const Eigen::Map<const Vector> cost(lp.cost().data(), n);
+  info.objective = cost.dot(x) + lp.objectiveOffset();
+  sol.x = std::move(x);
+  if (y.size() == m) {
+    sol.row_duals = std::move(y);
+    sol.reduced_costs = std::move(dual.reduced_costs);
+  }
+  return sol;
+}
+
+}  // namespace safeset

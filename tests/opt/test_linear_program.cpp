@@ -1,0 +1,307 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/opt/linear_program.hpp"
+#include "safeset/opt/lp_solver.hpp"
+
+namespace safeset {
+namespace {
+
+ErrorCode codeOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.code();
+  }
+  return ErrorCode::Internal;
+}
+
+struct AlgorithmCase {
+  LpAlgorithm algorithm;
+  bool crossover;
+};
+
+const std::vector<AlgorithmCase> kAllAlgorithms = {
+    {LpAlgorithm::DualSimplex, true},  {LpAlgorithm::PrimalSimplex, true},
+    {LpAlgorithm::Barrier, true},      {LpAlgorithm::Barrier, false},
+    {LpAlgorithm::Automatic, true},
+};
+
+LpOptions optionsFor(const AlgorithmCase& c) {
+  LpOptions o;
+  o.algorithm = c.algorithm;
+  o.crossover = c.crossover;
+  return o;
+}
+
+// min -x - y  s.t.  x + 2y <= 4,  3x + y <= 6,  x, y >= 0.  Optimum (1.6, 1.2), value -2.8.
+LinearProgram textbookLp() {
+  LinearProgram lp;
+  const Index x = lp.addVariable(0.0, kInf, -1.0);
+  const Index y = lp.addVariable(0.0, kInf, -1.0);
+  lp.addRow({{x, 1.0}, {y, 2.0}}, -kInf, 4.0);
+  lp.addRow({{x, 3.0}, {y, 1.0}}, -kInf, 6.0);
+  return lp;
+}
+
+TEST(LinearProgram, ConstraintMatrixSumsDuplicatesAndDropsCancellations) {
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(3, -1.0, 1.0);
+  lp.addRow({{v[0], 1.0}, {v[0], 2.0}, {v[2], 1.0}, {v[2], -1.0}}, 0.0, 1.0);
+  lp.addToRow(0, v[1], 4.0);
+  const SparseMatrix a = lp.constraintMatrix();
+  EXPECT_EQ(a.rows(), 1);
+  EXPECT_EQ(a.cols(), 3);
+  EXPECT_DOUBLE_EQ(a.coeff(0, 0), 3.0);
+  EXPECT_DOUBLE_EQ(a.coeff(0, 1), 4.0);
+  EXPECT_EQ(a.nonZeros(), 2);
+}
+
+TEST(LinearProgram, DenseRowsHonourDropTolerance) {
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(2);
+  Matrix m(2, 2);
+  m << 1.0, 1e-12, 0.0, -2.0;
+  const std::vector<Index> vars = {v[1], v[0]};
+  const Index first = lp.addDenseRows(m, vars, Vector::Constant(2, -1.0), Vector::Constant(2, 1.0),
+                                      1e-10);
+  EXPECT_EQ(first, 0);
+  const SparseMatrix a = lp.constraintMatrix();
+  EXPECT_EQ(a.nonZeros(), 2);
+  EXPECT_DOUBLE_EQ(a.coeff(0, 1), 1.0);
+  EXPECT_DOUBLE_EQ(a.coeff(1, 0), -2.0);
+}
+
+TEST(LinearProgram, RejectsInvalidInput) {
+  LinearProgram lp;
+  const Index x = lp.addVariable();
+  EXPECT_EQ(codeOf([&] { lp.addRow({{x + 1, 1.0}}, 0.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addRow({{-1, 1.0}}, 0.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addRow({{x, std::nan("")}}, 0.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addRow({{x, 1.0}}, 2.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addRow({{x, 1.0}}, std::nan(""), 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addVariables(2, 1.0, 0.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addVariable(kInf, kInf); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.setBounds(5, 0.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.setCost(x, kInf); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { lp.addToRow(0, x, 1.0); }), ErrorCode::InvalidInput);  // no row yet
+  Matrix m = Matrix::Ones(1, 2);
+  const std::vector<Index> one = {x};
+  EXPECT_EQ(codeOf([&] { lp.addDenseRows(m, one, Vector::Zero(1), Vector::Ones(1)); }),
+            ErrorCode::InvalidInput);
+  // A failed call leaves the program unchanged.
+  EXPECT_EQ(lp.numRows(), 0);
+  EXPECT_EQ(lp.numVariables(), 1);
+  EXPECT_EQ(lp.numNonzeros(), 0);
+  EXPECT_EQ(codeOf([&] {
+              LpOptions o;
+              o.max_iterations = 0;
+              (void)solveLp(lp, o);
+            }),
+            ErrorCode::InvalidInput);
+}
+
+TEST(LpSolver, TextbookLpEveryAlgorithm) {
+  const LinearProgram lp = textbookLp();
+  for (const AlgorithmCase& c : kAllAlgorithms) {
+    const LpSolution sol = solveLp(lp, optionsFor(c));
+    SCOPED_TRACE(sol.info.solver);
+    ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+    EXPECT_NEAR(sol.info.objective, -2.8, 1e-7);
+    EXPECT_NEAR(sol.x[0], 1.6, 1e-6);
+    EXPECT_NEAR(sol.x[1], 1.2, 1e-6);
+    EXPECT_LE(sol.info.max_primal_residual, 1e-7);
+    EXPECT_EQ(sol.info.num_variables, 2);
+    EXPECT_EQ(sol.info.num_constraints, 2);
+    EXPECT_EQ(sol.info.num_nonzeros, 4);
+    EXPECT_NEAR(maxPrimalResidual(lp, sol.x), sol.info.max_primal_residual, 1e-15);
+  }
+}
+
+TEST(LpSolver, MaximizeAndDuals) {
+  LinearProgram lp = textbookLp();
+  lp.setCost(0, 1.0);
+  lp.setCost(1, 1.0);
+  lp.setObjectiveOffset(10.0);
+  LpOptions o;
+  o.maximize = true;
+  o.algorithm = LpAlgorithm::DualSimplex;
+  const LpSolution sol = solveLp(lp, o);
+  ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(sol.info.objective, 12.8, 1e-9);
+  // c = A^T y + d at the optimum.
+  const SparseMatrix a = lp.constraintMatrix();
+  const Eigen::Map<const Vector> c(lp.cost().data(), 2);
+  ASSERT_EQ(sol.row_duals.size(), 2);
+  ASSERT_EQ(sol.reduced_costs.size(), 2);
+  EXPECT_LE((c - a.transpose() * sol.row_duals - sol.reduced_costs).norm(), 1e-9);
+  // Both rows are active, so the duals are the unique solution of A^T y = c: (0.4, 0.2).
+  EXPECT_NEAR(sol.row_duals[0], 0.4, 1e-9);
+  EXPECT_NEAR(sol.row_duals[1], 0.2, 1e-9);
+  EXPECT_LE(sol.info.relative_gap, 1e-12);
+}
+
+TEST(LpSolver, InfeasibleEveryAlgorithm) {
+  LinearProgram lp;
+  const Index x = lp.addVariable(0.0, kInf, 1.0);
+  const Index y = lp.addVariable(0.0, kInf, 1.0);
+  lp.addRow({{x, 1.0}, {y, 1.0}}, -kInf, -1.0);
+  for (const AlgorithmCase& c : kAllAlgorithms) {
+    for (const bool presolve : {true, false}) {
+      LpOptions o = optionsFor(c);
+      o.presolve = presolve;
+      const LpSolution sol = solveLp(lp, o);
+      SCOPED_TRACE(sol.info.solver + (presolve ? " presolve" : " no presolve"));
+      EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
+      EXPECT_EQ(sol.x.size(), 0);
+    }
+  }
+}
+
+TEST(LpSolver, UnboundedEveryAlgorithm) {
+  // min -x  s.t.  x - y <= 1,  x >= 0,  y free.
+  LinearProgram lp;
+  const Index x = lp.addVariable(0.0, kInf, -1.0);
+  const Index y = lp.addVariable();
+  lp.addRow({{x, 1.0}, {y, -1.0}}, -kInf, 1.0);
+  for (const AlgorithmCase& c : kAllAlgorithms) {
+    const LpSolution sol = solveLp(lp, optionsFor(c));
+    SCOPED_TRACE(sol.info.solver);
+    // Clp's barrier calls this optimal (at x ~ 3e13); the dual check must catch it.
+    EXPECT_EQ(sol.info.status, SolveStatus::Unbounded) << sol.info.message;
+  }
+}
+
+TEST(LpSolver, EqualityRowsFreeVariablesAndAbsEpigraph) {
+  // min |x - 3| + |y + 1|  s.t.  x + y = 5, x and y free: optimal value 3 for x in [3, 6].
+  LinearProgram lp;
+  const Index x = lp.addVariable();
+  const Index y = lp.addVariable();
+  lp.addRow({{x, 1.0}, {y, 1.0}}, 5.0, 5.0);
+  const std::vector<Term> ex = {{x, 1.0}};
+  const std::vector<Term> ey = {{y, 1.0}};
+  const Index tx = lp.addAbsEpigraph(ex, -3.0);
+  const Index ty = lp.addAbsEpigraph(ey, 1.0);
+  lp.setCost(tx, 1.0);
+  lp.setCost(ty, 1.0);
+  EXPECT_EQ(lp.numRows(), 5);
+  for (const AlgorithmCase& c : kAllAlgorithms) {
+    const LpSolution sol = solveLp(lp, optionsFor(c));
+    SCOPED_TRACE(sol.info.solver);
+    ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+    EXPECT_NEAR(sol.info.objective, 3.0, 1e-7);
+    EXPECT_NEAR(sol.x[x] + sol.x[y], 5.0, 1e-7);
+    EXPECT_GE(sol.x[x], 3.0 - 1e-6);
+    EXPECT_LE(sol.x[x], 6.0 + 1e-6);
+    EXPECT_NEAR(sol.x[tx], std::abs(sol.x[x] - 3.0), 1e-6);
+    EXPECT_NEAR(sol.row_activity[0], 5.0, 1e-7);
+  }
+}
+
+TEST(LpSolver, EmptyAndRowlessPrograms) {
+  LinearProgram empty;
+  empty.setObjectiveOffset(2.0);
+  LpSolution sol = solveLp(empty);
+  EXPECT_EQ(sol.info.status, SolveStatus::Optimal);
+  EXPECT_DOUBLE_EQ(sol.info.objective, 2.0);
+
+  LinearProgram bounds_only;
+  bounds_only.addVariable(-2.0, 3.0, 1.0);
+  bounds_only.addVariable(-2.0, 3.0, -1.0);
+  sol = solveLp(bounds_only);
+  ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+  EXPECT_NEAR(sol.info.objective, -5.0, 1e-9);
+}
+
+// Random feasible, bounded LP: rows A x <= A x0 + slack (some as equalities), box bounds.
+LinearProgram randomLp(std::mt19937& rng, int n, int m, double density) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> p(0.0, 1.0);
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(n, -10.0, 10.0);
+  Vector x0(n);
+  for (int j = 0; j < n; ++j) {
+    x0[j] = u(rng);
+    lp.setCost(v[j], u(rng));
+    if (p(rng) < 0.1) lp.setBounds(v[j], -kInf, kInf);  // some free variables
+  }
+  // Bound the free variables through a box row so the LP stays bounded.
+  for (int i = 0; i < m; ++i) {
+    std::vector<Term> terms;
+    double activity = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (p(rng) < density) {
+        const double a = u(rng);
+        terms.push_back({v[j], a});
+        activity += a * x0[j];
+      }
+    }
+    if (p(rng) < 0.2) {
+      lp.addRow(terms, activity, activity);
+    } else {
+      lp.addRow(terms, -kInf, activity + p(rng));
+    }
+  }
+  for (int j = 0; j < n; ++j) {
+    if (lp.colLower()[static_cast<std::size_t>(j)] == -kInf) lp.addRow({{v[j], 1.0}}, -10.0, 10.0);
+  }
+  return lp;
+}
+
+TEST(LpSolver, RandomLpsAllAlgorithmsAgree) {
+  std::mt19937 rng(12345);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 20 + 30 * trial;
+    const LinearProgram lp = randomLp(rng, n, n / 2 + 5, 0.3);
+    const LpSolution reference = solveLp(lp, optionsFor({LpAlgorithm::DualSimplex, true}));
+    ASSERT_EQ(reference.info.status, SolveStatus::Optimal) << reference.info.message;
+    for (const AlgorithmCase& c : kAllAlgorithms) {
+      const LpSolution sol = solveLp(lp, optionsFor(c));
+      SCOPED_TRACE(sol.info.solver + " n=" + std::to_string(n));
+      ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+      EXPECT_NEAR(sol.info.objective, reference.info.objective,
+                  1e-6 * (1.0 + std::abs(reference.info.objective)));
+      EXPECT_LE(sol.info.max_primal_residual, 1e-6);
+      EXPECT_LE(sol.info.max_dual_residual, 1e-6);
+      EXPECT_LE(sol.info.relative_gap, 1e-6);
+      EXPECT_NEAR(maxPrimalResidual(lp, sol.x), sol.info.max_primal_residual, 1e-12);
+    }
+  }
+}
+
+TEST(LpSolver, IterationLimitIsReported) {
+  std::mt19937 rng(7);
+  const LinearProgram lp = randomLp(rng, 200, 120, 0.3);
+  LpOptions o;
+  o.algorithm = LpAlgorithm::PrimalSimplex;
+  o.presolve = false;
+  o.max_iterations = 1;
+  const LpSolution sol = solveLp(lp, o);
+  EXPECT_EQ(sol.info.status, SolveStatus::IterationLimit) << sol.info.message;
+}
+
+TEST(LpSolver, ConcurrentSolvesAreIndependent) {
+  std::mt19937 rng(99);
+  const LinearProgram lp = randomLp(rng, 120, 70, 0.3);
+  const double expected = solveLp(lp).info.objective;
+  std::vector<double> results(4, 0.0);
+  std::vector<std::thread> threads;
+  for (std::size_t t = 0; t < results.size(); ++t) {
+    threads.emplace_back([&, t] {
+      LpOptions o;
+      o.algorithm = t % 2 == 0 ? LpAlgorithm::DualSimplex : LpAlgorithm::Barrier;
+      results[t] = solveLp(lp, o).info.objective;
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (const double r : results) EXPECT_NEAR(r, expected, 1e-6 * (1.0 + std::abs(expected)));
+}
+
+}  // namespace
+}  // namespace safeset
