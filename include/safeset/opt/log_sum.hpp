@@ -1,0 +1,47 @@
+#pragma once
+/// Concave program: a weighted sum of logarithms plus a linear term under linear constraints
+/// (NOTES §4 "geometric mean of s", §5), solved with Ipopt (exact Hessian).
+///   maximize   sum_k w_k log(x[v_k]) + c^T x + c0
+///   subject to the rows and bounds of a LinearProgram (whose cost c, c0 is read here in the
+///   MAXIMISATION sense).
+/// Ipopt's Debian build is not thread-safe (two solves in two threads abort the process in
+/// MUMPS, NOTES §6): every solve holds one process-wide mutex, so concurrent calls are safe
+/// but run one after another.
+#include <span>
+
+#include "safeset/opt/linear_program.hpp"
+#include "safeset/opt/solution.hpp"
+
+namespace safeset {
+
+struct LogSumOptions {
+  /// Ipopt's (scaled) optimality tolerance `tol`.
+  double tolerance = 1e-8;
+  /// Ipopt's absolute `constr_viol_tol` (NOTES §5: the default left 5e-6 violations).
+  double constraint_tolerance = 1e-10;
+  int max_iterations = 3000;
+  /// Ipopt's `max_cpu_time`, seconds; kInf = none.
+  double time_limit_seconds = kInf;
+  /// Acceptance of the recomputed residual, as LpOptions::residual_tolerance.
+  double residual_tolerance = 1e-7;
+  /// Optional starting point (numVariables entries); empty = 1 for log variables, 0 for the
+  /// others, projected into the bounds (Ipopt then pushes it into the interior).
+  Vector initial_point;
+};
+
+struct LogSumSolution {
+  SolveInfo info;       ///< objective in the maximisation sense; max_dual_residual = Ipopt's
+                        ///< unscaled dual infeasibility; relative_gap is not computed (0)
+  Vector x;             ///< empty for Infeasible/Unbounded, else Ipopt's final point
+  Vector row_activity;  ///< A x, recomputed
+};
+
+/// Solves the program above. `log_terms` lists (variable, weight) pairs, weight > 0 and
+/// finite; a variable may appear more than once (weights add). Every log variable gets the
+/// lower bound max(lower, 0) (the domain of log); InvalidInput if its upper bound is <= 0,
+/// if a weight is not positive, or an index is out of range.
+[[nodiscard]] LogSumSolution maximizeLogSum(const LinearProgram& lp,
+                                            std::span<const Term> log_terms,
+                                            const LogSumOptions& options = {});
+
+}  // namespace safeset

@@ -1,0 +1,356 @@
+// Sum-of-logs back-end: Ipopt 3.11 with MUMPS (NOTES §5, §6).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wshadow"
+#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
+#pragma GCC diagnostic ignored "-Wold-style-cast"
+#pragma GCC diagnostic ignored "-Woverloaded-virtual"
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#pragma GCC diagnostic pop
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "ipopt_mutex.hpp"
+#include "residual.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/opt/log_sum.hpp"
+#include "safeset/opt/lp_solver.hpp"
+
+namespace safeset {
+
+namespace detail {
+
+std::mutex& ipoptMutex() {
+  // The one piece of process-wide state in safeset: Ipopt/MUMPS (Debian build) is not
+  // re-entrant, so all Ipopt solves are serialised through this mutex.
+  static std::mutex mutex;
+  return mutex;
+}
+
+}  // namespace detail
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using IpIndex = Ipopt::Index;
+using Ipopt::Number;
+
+// Ipopt treats |bound| >= 1e19 (nlp_upper_bound_inf) as infinite.
+constexpr double kIpoptInf = 1e20;
+
+double toIpopt(double b) { return b == kInf ? kIpoptInf : (b == -kInf ? -kIpoptInf : b); }
+
+// minimize f(x) = -(sum_k w_k log x_k + c^T x)  s.t.  l <= A x <= u, bounds.
+class LogSumNlp : public Ipopt::TNLP {
+ public:
+  LogSumNlp(const LinearProgram& lp, std::vector<std::pair<int, double>> logs,
+            std::vector<double> col_lower, Vector start)
+      : lp_(lp), logs_(std::move(logs)), col_lower_(std::move(col_lower)),
+        start_(std::move(start)) {
+    const SparseMatrix a = lp.constraintMatrix();
+    rows_ = Eigen::SparseMatrix<double, Eigen::RowMajor, int>(a);
+    rows_.makeCompressed();
+  }
+
+  bool get_nlp_info(IpIndex& n, IpIndex& m, IpIndex& nnz_jac_g, IpIndex& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<IpIndex>(lp_.numVariables());
+    m = static_cast<IpIndex>(lp_.numRows());
+    nnz_jac_g = static_cast<IpIndex>(rows_.nonZeros());
+    nnz_h_lag = static_cast<IpIndex>(logs_.size());
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(IpIndex n, Number* x_l, Number* x_u, IpIndex m, Number* g_l,
+                       Number* g_u) override {
+    for (IpIndex j = 0; j < n; ++j) {
+      x_l[j] = toIpopt(col_lower_[static_cast<std::size_t>(j)]);
+      x_u[j] = toIpopt(lp_.colUpper()[static_cast<std::size_t>(j)]);
+    }
+    for (IpIndex i = 0; i < m; ++i) {
+      g_l[i] = toIpopt(lp_.rowLower()[static_cast<std::size_t>(i)]);
+      g_u[i] = toIpopt(lp_.rowUpper()[static_cast<std::size_t>(i)]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(IpIndex n, bool init_x, Number* x, bool /*init_z*/, Number* /*z_L*/,
+                          Number* /*z_U*/, IpIndex /*m*/, bool /*init_lambda*/,
+                          Number* /*lambda*/) override {
+    if (init_x) {
+      for (IpIndex j = 0; j < n; ++j) x[j] = start_[j];
+    }
+    return true;
+  }
+
+  bool eval_f(IpIndex n, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    double f = 0.0;
+    for (IpIndex j = 0; j < n; ++j) f -= lp_.cost()[static_cast<std::size_t>(j)] * x[j];
+    for (const auto& [j, w] : logs_) {
+      if (!(x[j] > 0.0)) return false;  // outside the domain: Ipopt shortens the step
+      f -= w * std::log(x[j]);
+    }
+    obj_value = f;
+    return true;
+  }
+
+  bool eval_grad_f(IpIndex n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    for (IpIndex j = 0; j < n; ++j) grad_f[j] = -lp_.cost()[static_cast<std::size_t>(j)];
+    for (const auto& [j, w] : logs_) {
+      if (!(x[j] > 0.0)) return false;
+      grad_f[j] -= w / x[j];
+    }
+    return true;
+  }
+
+  bool eval_g(IpIndex /*n*/, const Number* x, bool /*new_x*/, IpIndex m, Number* g) override {
+    for (IpIndex i = 0; i < m; ++i) {
+      double gi = 0.0;
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor, int>::InnerIterator it(rows_, i); it;
+           ++it) {
+        gi += it.value() * x[it.col()];
+      }
+      g[i] = gi;
+    }
+    return true;
+  }
+
+  bool eval_jac_g(IpIndex /*n*/, const Number* /*x*/, bool /*new_x*/, IpIndex m,
+                  IpIndex /*nele_jac*/, IpIndex* iRow, IpIndex* jCol, Number* values) override {
+    IpIndex k = 0;
+    for (IpIndex i = 0; i < m; ++i) {
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor, int>::InnerIterator it(rows_, i); it;
+           ++it, ++k) {
+        if (values == nullptr) {
+          iRow[k] = i;
+          jCol[k] = it.col();
+        } else {
+          values[k] = it.value();
+        }
+      }
+    }
+    return true;
+  }
+
+  // The constraints are linear, so the Lagrangian's Hessian is obj_factor * diag(w_k / x_k^2).
+  bool eval_h(IpIndex /*n*/, const Number* x, bool /*new_x*/, Number obj_factor, IpIndex /*m*/,
+              const Number* /*lambda*/, bool /*new_lambda*/, IpIndex /*nele_hess*/,
+              IpIndex* iRow, IpIndex* jCol, Number* values) override {
+    for (std::size_t k = 0; k < logs_.size(); ++k) {
+      const auto [j, w] = logs_[k];
+      if (values == nullptr) {
+        iRow[k] = j;
+        jCol[k] = j;
+      } else {
+        if (!(x[j] > 0.0)) return false;
+        values[k] = obj_factor * w / (x[j] * x[j]);
+      }
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, IpIndex n, const Number* x,
+                         const Number* /*z_L*/, const Number* /*z_U*/, IpIndex /*m*/,
+                         const Number* /*g*/, const Number* /*lambda*/, Number /*obj_value*/,
+                         const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    solution_ = Eigen::Map<const Vector>(x, n);
+  }
+
+  [[nodiscard]] const Vector& solution() const { return solution_; }
+
+ private:
+  const LinearProgram& lp_;
+  std::vector<std::pair<int, double>> logs_;
+  std::vector<double> col_lower_;
+  Vector start_;
+  Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;
+  Vector solution_;
+};
+
+SolveStatus mapIpoptStatus(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level: return SolveStatus::Optimal;
+    case Ipopt::Infeasible_Problem_Detected: return SolveStatus::Infeasible;
+    case Ipopt::Diverging_Iterates: return SolveStatus::Unbounded;
+    case Ipopt::Maximum_Iterations_Exceeded: return SolveStatus::IterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded: return SolveStatus::TimeLimit;
+    default: return SolveStatus::NumericalFailure;
+  }
+}
+
+// Is the objective unbounded above on the (nonempty) feasible set? With f = sum w_k log x_k +
+// c^T x it is iff some recession direction d of the feasible set has d_k >= 0 on the log
+// variables and either c^T d > 0, or c^T d = 0 and d_k > 0 for a log variable (log grows
+// without bound along it). Two LPs over the recession cone, normalised by -1 <= d <= 1,
+// decide it. Needed because Ipopt stops at x ~ 1e8 and calls that optimal: the gradient
+// w / x is then below its tolerance.
+bool unboundedAbove(const LinearProgram& lp, const std::map<int, double>& weights,
+                    const std::vector<double>& col_lower) {
+  LinearProgram cone;
+  const Index n = lp.numVariables();
+  const VariableBlock d = cone.addVariables(n, -1.0, 1.0);
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    cone.setBounds(d[j], col_lower[k] == -kInf ? -1.0 : 0.0, lp.colUpper()[k] == kInf ? 1.0 : 0.0);
+  }
+  const SparseMatrix a = lp.constraintMatrix();
+  const SparseMatrix at = a.transpose();
+  std::vector<Term> row;
+  for (Index i = 0; i < lp.numRows(); ++i) {
+    row.clear();
+    for (SparseMatrix::InnerIterator it(at, i); it; ++it) row.push_back({it.row(), it.value()});
+    const auto k = static_cast<std::size_t>(i);
+    cone.addRow(row, lp.rowLower()[k] == -kInf ? -kInf : 0.0,
+                lp.rowUpper()[k] == kInf ? kInf : 0.0);
+  }
+  row.clear();
+  for (Index j = 0; j < n; ++j) {
+    const double cj = lp.cost()[static_cast<std::size_t>(j)];
+    cone.setCost(d[j], cj);
+    if (cj != 0.0) row.push_back({d[j], cj});
+  }
+  LpOptions max;
+  max.maximize = true;
+  constexpr double kPositive = 1e-9;
+  const LpSolution linear = solveLp(cone, max);
+  if (linear.info.optimal() && linear.info.objective > kPositive) return true;
+  cone.addRow(row, 0.0, kInf);
+  for (Index j = 0; j < n; ++j) cone.setCost(d[j], weights.count(static_cast<int>(j)) ? 1.0 : 0.0);
+  const LpSolution logs = solveLp(cone, max);
+  return logs.info.optimal() && logs.info.objective > kPositive;
+}
+
+// Final points beyond this magnitude trigger the exact unboundedness test above.
+constexpr double kLargeIterate = 1e6;
+
+}  // namespace
+
+LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
+                              const LogSumOptions& options) {
+  require(std::isfinite(options.tolerance) && options.tolerance > 0.0,
+          "LogSumOptions::tolerance must be finite and > 0");
+  require(std::isfinite(options.constraint_tolerance) && options.constraint_tolerance > 0.0,
+          "LogSumOptions::constraint_tolerance must be finite and > 0");
+  require(options.max_iterations > 0, "LogSumOptions::max_iterations must be > 0");
+  require(options.time_limit_seconds > 0.0, "LogSumOptions::time_limit_seconds must be > 0");
+  require(std::isfinite(options.residual_tolerance) && options.residual_tolerance > 0.0,
+          "LogSumOptions::residual_tolerance must be finite and > 0");
+  const Index n = lp.numVariables();
+  require(n > 0, "maximizeLogSum: the program has no variables");
+  require(options.initial_point.size() == 0 || options.initial_point.size() == n,
+          "LogSumOptions::initial_point must be empty or have one entry per variable");
+  require(options.initial_point.allFinite(), "LogSumOptions::initial_point holds NaN or Inf");
+
+  const auto build_start = Clock::now();
+  std::map<int, double> weights;  // merges repeated variables
+  for (const Term& t : log_terms) {
+    require(t.variable >= 0 && t.variable < n, "maximizeLogSum: log variable index " +
+                                                   std::to_string(t.variable) + " out of range");
+    require(std::isfinite(t.coefficient) && t.coefficient > 0.0,
+            "maximizeLogSum: weight of log variable " + std::to_string(t.variable) +
+                " must be finite and > 0");
+    weights[static_cast<int>(t.variable)] += t.coefficient;
+  }
+  std::vector<double> col_lower = lp.colLower();  // with the log domains, see below
+  for (const auto& [j, w] : weights) {
+    const auto k = static_cast<std::size_t>(j);
+    require(lp.colUpper()[k] > 0.0, "maximizeLogSum: log variable " + std::to_string(j) +
+                                        " has upper bound <= 0 (log undefined)");
+    col_lower[k] = std::max(col_lower[k], 0.0);
+  }
+  Vector start(n);
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const double guess = options.initial_point.size() == n
+                             ? options.initial_point[j]
+                             : (weights.count(static_cast<int>(j)) != 0 ? 1.0 : 0.0);
+    start[j] = std::clamp(guess, col_lower[k], lp.colUpper()[k]);
+  }
+  Ipopt::SmartPtr<LogSumNlp> nlp = new LogSumNlp(
+      lp, std::vector<std::pair<int, double>>(weights.begin(), weights.end()), col_lower,
+      std::move(start));
+
+  LogSumSolution sol;
+  SolveInfo& info = sol.info;
+  info.solver = "ipopt";
+  info.num_variables = n;
+  info.num_constraints = lp.numRows();
+  info.num_nonzeros = lp.numNonzeros();
+
+  Ipopt::ApplicationReturnStatus status;
+  {
+    const std::lock_guard<std::mutex> lock(detail::ipoptMutex());
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    Ipopt::OptionsList& o = *app->Options();
+    o.SetStringValue("sb", "yes");  // no banner
+    o.SetIntegerValue("print_level", 0);
+    o.SetStringValue("hessian_approximation", "exact");
+    o.SetNumericValue("tol", options.tolerance);
+    o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+    o.SetNumericValue("bound_relax_factor", 0.0);  // NOTES §5: else rows are violated by ~5e-6
+    o.SetIntegerValue("mumps_pivot_order", 6);     // NOTES §6: the default ordering can stall
+    o.SetIntegerValue("max_iter", options.max_iterations);
+    if (std::isfinite(options.time_limit_seconds)) {
+      o.SetNumericValue("max_cpu_time", options.time_limit_seconds);
+    }
+    if (app->Initialize() != Ipopt::Solve_Succeeded) {
+      throw Error(ErrorCode::SolverFailure, "maximizeLogSum: Ipopt failed to initialise");
+    }
+    info.build_seconds = std::chrono::duration<double>(Clock::now() - build_start).count();
+    const auto solve_start = Clock::now();
+    status = app->OptimizeTNLP(nlp);
+    info.solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
+    if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); IsValid(stats)) {
+      info.iterations = stats->IterationCount();
+      Number dual_inf = 0.0, constr_viol = 0.0, complementarity = 0.0, kkt = 0.0;
+      stats->Infeasibilities(dual_inf, constr_viol, complementarity, kkt);
+      info.max_dual_residual = dual_inf;
+    }
+  }
+  info.status = mapIpoptStatus(status);
+  info.message = "ipopt status " + std::to_string(static_cast<int>(status));
+  if (info.status == SolveStatus::Infeasible || info.status == SolveStatus::Unbounded ||
+      nlp->solution().size() != n) {
+    if (nlp->solution().size() != n && info.status == SolveStatus::Optimal) {
+      info.status = SolveStatus::NumericalFailure;
+    }
+    return sol;
+  }
+  sol.x = nlp->solution();
+  const detail::ResidualCheck check = detail::checkResidual(
+      lp, lp.constraintMatrix(), sol.x, options.residual_tolerance, sol.row_activity);
+  info.max_primal_residual = check.max_abs;
+  double objective = lp.objectiveOffset();
+  for (Index j = 0; j < n; ++j) objective += lp.cost()[static_cast<std::size_t>(j)] * sol.x[j];
+  bool in_domain = true;
+  for (const auto& [j, w] : weights) {
+    in_domain = in_domain && sol.x[j] > 0.0;
+    objective += w * std::log(sol.x[j]);
+  }
+  info.objective = objective;
+  if (info.status == SolveStatus::Optimal && (!check.accepted || !in_domain)) {
+    info.status = SolveStatus::NumericalFailure;
+    info.message += "; recomputed residual " + std::to_string(check.max_abs) + " rejected";
+  }
+  if (info.status == SolveStatus::Optimal && sol.x.lpNorm<Eigen::Infinity>() > kLargeIterate &&
+      unboundedAbove(lp, weights, col_lower)) {
+    info.status = SolveStatus::Unbounded;
+    info.message += "; objective unbounded along a recession direction (checked by LP)";
+    sol.x.resize(0);
+    sol.row_activity.resize(0);
+  }
+  return sol;
+}
+
+}  // namespace safeset
