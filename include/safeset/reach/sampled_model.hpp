@@ -15,8 +15,14 @@ struct DiscretizationOptions {
   int taylor_order = 0;
   double remainder_tolerance = 1e-12;
   int max_taylor_order = 40;
-  /// Generators of W~ whose ∞-norm is below this (relative to the largest) are merged into a
-  /// box (sound: it only enlarges W~; NOTES §3 "Conditioning").
+  /// Generators of W~ whose ∞-norm is at most this (relative to the largest) are merged into
+  /// one box together with the remainder term E(dt) ⊗ dt W_aug (sound: it only enlarges W~;
+  /// NOTES §3 "Conditioning"). 0 keeps every nonzero generator.
+  ///
+  /// W~ is not reduced further here: with the separation of Theorem 3.6 its generators enter
+  /// only the disturbance part, which is computed once (reach/reachable_set.hpp,
+  /// disturbanceReach) and never becomes a decision variable; callers that need a smaller W~
+  /// reduce it with sets/ order reduction (sound: enlarges).
   double negligible_generator_ratio = 1e-9;
 };
 
@@ -40,8 +46,12 @@ struct SampledModel {
   [[nodiscard]] Zonotope W_D() const { return W_aug.project(0, nx()); }
 };
 
-/// Builds the sampled-data model. Throws InvalidInput on shape mismatches, NaN/Inf, dt <= 0,
-/// or a CT disturbance set that does not contain the origin.
+/// Builds the sampled-data model. Throws InvalidInput on shape mismatches (W must have
+/// dimension E.cols()), NaN/Inf, dt <= 0, invalid options, a too large ||Ã|| dt, or a CT
+/// disturbance set that does not contain the origin (checked as documented in
+/// sampled_model.cpp: interval-hull test, minimum-norm parameter, then an exact LP via Clp).
+/// Throws SolverFailure if that LP fails. W~ and F have zero rows for the input part (u is constant between samples).
+/// DT models: e^{Ã dt} = [[A, B], [0, I]], A_D = A, B_D = B, W~ = [E W; 0], F = 0, η = 0.
 SampledModel discretize(const LinearSystem& system, const Zonotope& disturbance,
                         const DiscretizationOptions& options = {});
 

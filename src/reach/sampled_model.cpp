@@ -1,0 +1,244 @@
+#include "safeset/reach/sampled_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/opt/lp_solver.hpp"
+#include "safeset/sets/interval.hpp"
+
+namespace safeset {
+namespace {
+
+double infNorm(const Matrix& m) { return m.cwiseAbs().rowwise().sum().maxCoeff(); }
+
+/// Nonnegative Taylor terms T_i = M^i / i! of e^{M} for an elementwise nonnegative M, and the
+/// tails Φ(η) = sum_{i > η} T_i for every η <= max_order.
+///
+/// Φ is accumulated from its own (nonnegative) terms instead of as e^{M} - sum_{i<=η} T_i: the
+/// difference cancels catastrophically once Φ drops below eps·||e^{M}||, which is exactly the
+/// regime of a small tolerance. Terms are summed until the geometric bound of the rest,
+/// ||T_i|| r / (1 - r) with r = ||M|| / (i + 1) < 1 (from ||M^{i+k}/(i+k)!|| <= ||T_i|| r^k),
+/// is negligible; that bound is then added to every entry (an entry of a nonnegative matrix is
+/// at most its ∞-norm), so every Φ(η) returned is a rigorous upper bound in exact arithmetic.
+class RemainderSeries {
+ public:
+  RemainderSeries(const Matrix& m, int max_order) {
+    const double norm_m = infNorm(m);
+    const Index n = m.rows();
+    std::vector<Matrix> terms;
+    terms.push_back(Matrix::Identity(n, n));
+    double rest_bound = 0.0;
+    constexpr int kMaxTerms = 2000;
+    for (int i = 1;; ++i) {
+      require(i < kMaxTerms,
+              "discretize: ||Ã|| dt is too large for the Taylor remainder (reduce system.dt)");
+      terms.push_back(terms.back() * m / static_cast<double>(i));
+      if (i <= max_order + 1) continue;
+      const double r = norm_m / static_cast<double>(i + 1);
+      if (r >= 0.5) continue;
+      const double term_norm = infNorm(terms.back());
+      rest_bound = term_norm * r / (1.0 - r);
+      if (rest_bound <= 1e-30 || rest_bound <= 1e-20 * infNorm(terms[1])) break;
+    }
+    // tails_[η] = sum_{i > η} T_i + rest_bound for η = 0..max_order.
+    tails_.assign(static_cast<size_t>(max_order) + 1, Matrix());
+    Matrix tail = Matrix::Constant(n, n, rest_bound);
+    for (size_t i = terms.size() - 1; i >= 1; --i) {
+      tail += terms[i];
+      if (i - 1 <= static_cast<size_t>(max_order)) tails_[i - 1] = tail;
+    }
+  }
+
+  /// Φ(η) >= e^{M} - sum_{i=0..η} M^i / i! elementwise.
+  [[nodiscard]] const Matrix& tail(int eta) const { return tails_[static_cast<size_t>(eta)]; }
+
+ private:
+  std::vector<Matrix> tails_;
+};
+
+/// Test of 0 ∈ <c, G>, i.e. of the existence of λ with |λ| <= 1 and G λ = -c, in three stages:
+///  1. 0 outside the interval hull (2.7): not contained (exact necessary condition);
+///  2. the minimum-norm solution λ = -G^+ c has |λ| <= 1 and reproduces -c: contained
+///     (exact for parallelotopes, where it is the only solution);
+///  3. otherwise the LP  min t  s.t.  G λ = -c, -t <= λ_j <= t  (Clp): contained iff t* <= 1.
+/// Tolerances are relative (1e-9) to the data scale: a W that misses the origin by less than
+/// that is accepted.
+bool containsOrigin(const Zonotope& z) {
+  const Vector& c = z.center();
+  const Matrix& g = z.generators();
+  const double scale = c.cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff();
+  if (scale == 0.0 || c.isZero(0.0)) return true;
+  const double tol = 1e-9 * scale;
+  const Vector radius = g.cwiseAbs().rowwise().sum();
+  if (((c.cwiseAbs() - radius).array() > tol).any()) return false;
+  if (g.cols() == 0) return false;
+
+  const Eigen::CompleteOrthogonalDecomposition<Matrix> cod(g);
+  const Vector lambda_min_norm = cod.solve(-c);
+  if (lambda_min_norm.cwiseAbs().maxCoeff() <= 1.0 &&
+      (g * lambda_min_norm + c).cwiseAbs().maxCoeff() <= tol)
+    return true;
+
+  LinearProgram lp;
+  const VariableBlock lambda = lp.addVariables(g.cols());
+  const Index t = lp.addVariable(0.0, kInf, 1.0);
+  std::vector<Index> vars(static_cast<size_t>(g.cols()));
+  for (Index j = 0; j < g.cols(); ++j) {
+    vars[static_cast<size_t>(j)] = lambda[j];
+    lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
+    lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
+  }
+  lp.addDenseRows(g, vars, -c, -c);
+  const LpSolution sol = solveLp(lp);
+  if (sol.info.status == SolveStatus::Infeasible) return false;
+  if (!sol.info.optimal())
+    throw Error(ErrorCode::SolverFailure,
+                std::string("disturbance: LP for the test 0 ∈ W failed (") +
+                    toString(sol.info.status) + ")");
+  return sol.x(t) <= 1.0 + 1e-9;
+}
+
+void validateOptions(const DiscretizationOptions& o) {
+  require(o.taylor_order >= 0, "discretize: options.taylor_order must be >= 0");
+  require(std::isfinite(o.remainder_tolerance) && o.remainder_tolerance > 0.0,
+          "discretize: options.remainder_tolerance must be a positive finite number");
+  require(o.max_taylor_order >= 1 && o.max_taylor_order <= 100,
+          "discretize: options.max_taylor_order must lie in [1, 100]");
+  require(o.taylor_order <= o.max_taylor_order,
+          "discretize: options.taylor_order exceeds options.max_taylor_order");
+  require(std::isfinite(o.negligible_generator_ratio) && o.negligible_generator_ratio >= 0.0 &&
+              o.negligible_generator_ratio < 1.0,
+          "discretize: options.negligible_generator_ratio must lie in [0, 1)");
+}
+
+/// Replaces every generator whose ∞-norm is at most `ratio` times the largest one by its
+/// interval hull and adds the diagonal `extra_box` (>= 0); the box is merged into one diagonal
+/// generator block, zero-length box generators are dropped. Sound: the result contains
+/// <c, G> ⊕ <0, diag(extra_box)> (a set of generators is enclosed by its interval hull).
+Zonotope mergeNegligibleIntoBox(const Vector& center, const Matrix& g, const Vector& extra_box,
+                                double ratio) {
+  const Index n = center.size();
+  double largest = 0.0;
+  for (Index j = 0; j < g.cols(); ++j) largest = std::max(largest, g.col(j).cwiseAbs().maxCoeff());
+  Vector box = extra_box;
+  std::vector<Index> keep;
+  for (Index j = 0; j < g.cols(); ++j) {
+    const double norm = g.col(j).cwiseAbs().maxCoeff();
+    if (norm == 0.0) continue;
+    if (norm <= ratio * largest)
+      box += g.col(j).cwiseAbs();
+    else
+      keep.push_back(j);
+  }
+  Index box_count = 0;
+  for (Index i = 0; i < n; ++i) box_count += box(i) > 0.0 ? 1 : 0;
+  Matrix out = Matrix::Zero(n, static_cast<Index>(keep.size()) + box_count);
+  Index col = 0;
+  for (Index j : keep) out.col(col++) = g.col(j);
+  for (Index i = 0; i < n; ++i)
+    if (box(i) > 0.0) out(i, col++) = box(i);
+  return Zonotope(center, std::move(out));
+}
+
+}  // namespace
+
+SampledModel discretize(const LinearSystem& system, const Zonotope& disturbance,
+                        const DiscretizationOptions& options) {
+  system.validate();
+  validateOptions(options);
+  require(disturbance.dim() == system.nw(),
+          "disturbance: dimension " + std::to_string(disturbance.dim()) +
+              " differs from system.E columns " + std::to_string(system.nw()));
+
+  const Index nx = system.nx(), nu = system.nu(), n = nx + nu;
+  SampledModel model;
+  model.system = system;
+  model.disturbance = disturbance;
+  model.A_aug = Matrix::Zero(n, n);  // (2.21)
+  model.A_aug.topLeftCorner(nx, nx) = system.A;
+  model.A_aug.topRightCorner(nx, nu) = system.B;
+
+  // W_aug = (E W) × {0} ⊂ R^{n~}: the disturbance enters the state rows only.
+  Vector w_center = Vector::Zero(n);
+  w_center.head(nx) = system.E * disturbance.center();
+  Matrix w_gen = Matrix::Zero(n, disturbance.numGenerators());
+  w_gen.topRows(nx) = system.E * disturbance.generators();
+
+  if (system.time == TimeDomain::Discrete) {
+    model.exp_A_aug = Matrix::Identity(n, n);
+    model.exp_A_aug.topLeftCorner(nx, nx) = system.A;
+    model.exp_A_aug.topRightCorner(nx, nu) = system.B;
+    model.A_D = system.A;
+    model.B_D = system.B;
+    model.W_aug = Zonotope(w_center, w_gen).withoutZeroGenerators();
+    model.F = IntervalMatrix::point(Matrix::Zero(n, n));
+    model.taylor_order = 0;
+    model.remainder_norm = 0.0;
+    return model;
+  }
+
+  require(containsOrigin(disturbance),
+          "disturbance: a continuous-time disturbance set must contain the origin (Section 2.3)");
+
+  const double dt = system.dt;
+  model.exp_A_aug = (model.A_aug * dt).exp();  // (2.26), scaling and squaring Padé
+  requireFinite(model.exp_A_aug, "discretize: e^{Ã dt} (system.A * system.dt too large)");
+  model.A_D = model.exp_A_aug.topLeftCorner(nx, nx);   // (2.27a)
+  model.B_D = model.exp_A_aug.topRightCorner(nx, nu);  // (2.27b)
+
+  // Remainder E(dt) = [-Φ, Φ], Φ = e^{|Ã| dt} - sum_{i<=η} (|Ã| dt)^i / i!  [A10, Prop. 3.1].
+  const RemainderSeries series(model.A_aug.cwiseAbs() * dt, options.max_taylor_order);
+  int eta = options.taylor_order;
+  if (eta == 0) {
+    eta = options.max_taylor_order;
+    for (int k = 1; k <= options.max_taylor_order; ++k) {
+      if (infNorm(series.tail(k)) <= options.remainder_tolerance) {
+        eta = k;
+        break;
+      }
+    }
+  }
+  const Matrix& phi = series.tail(eta);
+  model.taylor_order = eta;
+  model.remainder_norm = infNorm(phi);
+  const IntervalMatrix remainder = IntervalMatrix::fromCenterRadius(Matrix::Zero(n, n), phi);
+
+  // W~ = (+)_{i=0..η} (Ã^i dt^{i+1} / (i+1)!) W_aug  (+)  E(dt) ⊗ (dt W_aug)  [A10, Thm. 3.2].
+  // The scaled powers are kept as P_i = Ã^i dt^i / i!, so the factor is P_i dt / (i + 1).
+  const Index m = w_gen.cols();
+  Vector wt_center = Vector::Zero(n);
+  Matrix wt_gen(n, (eta + 1) * m);
+  Matrix power = Matrix::Identity(n, n);
+  // F accumulates sum_{i=2..η} [ (i^{-i/(i-1)} - i^{-1/(i-1)}) dt^i, 0 ] Ã^i / i!  [A10, Prop. 3.1]
+  Matrix f_lower = Matrix::Zero(n, n), f_upper = Matrix::Zero(n, n);
+  for (int i = 0; i <= eta; ++i) {
+    if (i > 0) power = power * model.A_aug * (dt / static_cast<double>(i));
+    const double factor = dt / static_cast<double>(i + 1);
+    wt_center += factor * (power * w_center);
+    wt_gen.middleCols(i * m, m) = factor * (power * w_gen);
+    if (i >= 2) {
+      const double di = static_cast<double>(i);
+      // a_i < 0; [a_i, 0] · p is [a_i p, 0] for p >= 0 and [0, a_i p] for p < 0. `power`
+      // already carries dt^i / i!.
+      const double a = std::pow(di, -di / (di - 1.0)) - std::pow(di, -1.0 / (di - 1.0));
+      const Matrix scaled = a * power;
+      f_lower += scaled.cwiseMin(0.0);
+      f_upper += scaled.cwiseMax(0.0);
+    }
+  }
+  const Zonotope remainder_part = multiplyOver(remainder, Zonotope(dt * w_center, dt * w_gen));
+  // multiplyOver's centre C c is 0 (C = 0): only its box generators remain.
+  Vector remainder_box = Vector::Zero(n);
+  for (Index j = 0; j < remainder_part.numGenerators(); ++j)
+    remainder_box += remainder_part.generators().col(j).cwiseAbs();
+  model.W_aug = mergeNegligibleIntoBox(wt_center, wt_gen, remainder_box,
+                                       options.negligible_generator_ratio);
+  model.F = IntervalMatrix(f_lower - phi, f_upper + phi);
+  return model;
+}
+
+}  // namespace safeset
