@@ -43,6 +43,9 @@ class HPolytope {
   [[nodiscard]] Ball chebyshevBall() const;
   /// True if {s : H s <= h} has no point (by an LP).
   [[nodiscard]] bool isEmpty() const;
+  /// True if the recession cone {d : H d <= 0} is {0} (by one LP: the rows of H positively
+  /// span R^n); for a nonempty P this means P is bounded.
+  [[nodiscard]] bool hasBoundedRecessionCone() const;
 
  private:
   Matrix H_;
