@@ -118,11 +118,11 @@ Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, con
   return traj;
 }
 
-Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
-                    const Matrix& K, const SimulationOptions& options) {
+Trajectory simulateStateFeedback(const LinearSystem& system, const Zonotope& disturbance,
+                                 const Vector& x0, const Matrix& K, const SimulationOptions& options) {
   require(K.rows() == system.nu() && K.cols() == system.nx(),
-          "simulate: K must be " + std::to_string(system.nu()) + "x" + std::to_string(system.nx()));
-  requireFinite(K, "simulate: K");
+          "simulateStateFeedback: K must be " + std::to_string(system.nu()) + "x" + std::to_string(system.nx()));
+  requireFinite(K, "simulateStateFeedback: K");
   return simulate(system, disturbance, x0, [&K](Index, const Vector& x) { return Vector(K * x); },
                   options);
 }

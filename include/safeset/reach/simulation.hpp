@@ -55,8 +55,9 @@ struct Trajectory {
 Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
                     const Controller& controller, const SimulationOptions& options);
 
-/// Same with the state feedback u = K x(t_k).
-Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
+/// Same with the state feedback u = K x(t_k). (A separate name: an Eigen expression such as
+/// Matrix::Zero(m, n) is itself callable and would make an overload of simulate ambiguous.)
+Trajectory simulateStateFeedback(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
                     const Matrix& K, const SimulationOptions& options);
 
 }  // namespace safeset
