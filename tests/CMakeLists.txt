@@ -17,7 +17,7 @@ function(safeset_layer_tests layer)
 endfunction()
 
 safeset_layer_tests(core)
-safeset_layer_tests(opt)
+safeset_layer_tests(opt sdp)
 safeset_layer_tests(sets)
 safeset_layer_tests(reach)
 safeset_layer_tests(io nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)

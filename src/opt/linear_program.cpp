@@ -72,9 +72,8 @@ Index LinearProgram::addRow(std::span<const Term> terms, double lower, double up
     require(t.variable >= 0 && t.variable < numVariables(),
             "LinearProgram::addRow: variable index " + std::to_string(t.variable) +
                 " out of range [0, " + std::to_string(numVariables()) + ")");
-    require(std::isfinite(t.coefficient),
-            "LinearProgram::addRow: coefficient of variable " + std::to_string(t.variable) +
-                " is not finite");
+    require(std::isfinite(t.coefficient), "LinearProgram::addRow: coefficient of variable " +
+                                              std::to_string(t.variable) + " is not finite");
   }
   const Index row = numRows();
   for (const Term& t : terms) {
@@ -91,8 +90,8 @@ Index LinearProgram::addDenseRows(const Eigen::Ref<const Matrix>& m, std::span<c
                                   const Eigen::Ref<const Vector>& lower,
                                   const Eigen::Ref<const Vector>& upper, double drop_tol) {
   require(m.cols() == static_cast<Index>(vars.size()),
-          "LinearProgram::addDenseRows: matrix has " + std::to_string(m.cols()) +
-              " columns but " + std::to_string(vars.size()) + " variables were given");
+          "LinearProgram::addDenseRows: matrix has " + std::to_string(m.cols()) + " columns but " +
+              std::to_string(vars.size()) + " variables were given");
   require(lower.size() == m.rows() && upper.size() == m.rows(),
           "LinearProgram::addDenseRows: lower/upper must have one entry per matrix row");
   require(m.allFinite(), "LinearProgram::addDenseRows: matrix holds NaN or Inf");

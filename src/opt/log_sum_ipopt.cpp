@@ -53,7 +53,9 @@ class LogSumNlp : public Ipopt::TNLP {
  public:
   LogSumNlp(const LinearProgram& lp, std::vector<std::pair<int, double>> logs,
             std::vector<double> col_lower, Vector start)
-      : lp_(lp), logs_(std::move(logs)), col_lower_(std::move(col_lower)),
+      : lp_(lp),
+        logs_(std::move(logs)),
+        col_lower_(std::move(col_lower)),
         start_(std::move(start)) {
     const SparseMatrix a = lp.constraintMatrix();
     rows_ = Eigen::SparseMatrix<double, Eigen::RowMajor, int>(a);
@@ -143,8 +145,8 @@ class LogSumNlp : public Ipopt::TNLP {
 
   // The constraints are linear, so the Lagrangian's Hessian is obj_factor * diag(w_k / x_k^2).
   bool eval_h(IpIndex /*n*/, const Number* x, bool /*new_x*/, Number obj_factor, IpIndex /*m*/,
-              const Number* /*lambda*/, bool /*new_lambda*/, IpIndex /*nele_hess*/,
-              IpIndex* iRow, IpIndex* jCol, Number* values) override {
+              const Number* /*lambda*/, bool /*new_lambda*/, IpIndex /*nele_hess*/, IpIndex* iRow,
+              IpIndex* jCol, Number* values) override {
     for (std::size_t k = 0; k < logs_.size(); ++k) {
       const auto [j, w] = logs_[k];
       if (values == nullptr) {
@@ -180,12 +182,18 @@ class LogSumNlp : public Ipopt::TNLP {
 SolveStatus mapIpoptStatus(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level: return SolveStatus::Optimal;
-    case Ipopt::Infeasible_Problem_Detected: return SolveStatus::Infeasible;
-    case Ipopt::Diverging_Iterates: return SolveStatus::Unbounded;
-    case Ipopt::Maximum_Iterations_Exceeded: return SolveStatus::IterationLimit;
-    case Ipopt::Maximum_CpuTime_Exceeded: return SolveStatus::TimeLimit;
-    default: return SolveStatus::NumericalFailure;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return SolveStatus::Optimal;
+    case Ipopt::Infeasible_Problem_Detected:
+      return SolveStatus::Infeasible;
+    case Ipopt::Diverging_Iterates:
+      return SolveStatus::Unbounded;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return SolveStatus::IterationLimit;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return SolveStatus::TimeLimit;
+    default:
+      return SolveStatus::NumericalFailure;
   }
 }
 
@@ -255,8 +263,8 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
   const auto build_start = Clock::now();
   std::map<int, double> weights;  // merges repeated variables
   for (const Term& t : log_terms) {
-    require(t.variable >= 0 && t.variable < n, "maximizeLogSum: log variable index " +
-                                                   std::to_string(t.variable) + " out of range");
+    require(t.variable >= 0 && t.variable < n,
+            "maximizeLogSum: log variable index " + std::to_string(t.variable) + " out of range");
     require(std::isfinite(t.coefficient) && t.coefficient > 0.0,
             "maximizeLogSum: weight of log variable " + std::to_string(t.variable) +
                 " must be finite and > 0");
@@ -277,9 +285,9 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
                              : (weights.count(static_cast<int>(j)) != 0 ? 1.0 : 0.0);
     start[j] = std::clamp(guess, col_lower[k], lp.colUpper()[k]);
   }
-  Ipopt::SmartPtr<LogSumNlp> nlp = new LogSumNlp(
-      lp, std::vector<std::pair<int, double>>(weights.begin(), weights.end()), col_lower,
-      std::move(start));
+  Ipopt::SmartPtr<LogSumNlp> nlp =
+      new LogSumNlp(lp, std::vector<std::pair<int, double>>(weights.begin(), weights.end()),
+                    col_lower, std::move(start));
 
   LogSumSolution sol;
   SolveInfo& info = sol.info;
@@ -341,7 +349,7 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
   info.objective = objective;
   if (info.status == SolveStatus::Optimal && (!check.accepted || !in_domain)) {
     info.status = SolveStatus::NumericalFailure;
-    info.message += "; recomputed residual " + std::to_string(check.max_abs) + " rejected";
+    info.message += "; recomputed residual " + detail::formatNumber(check.max_abs) + " rejected";
   }
   if (info.status == SolveStatus::Optimal && sol.x.lpNorm<Eigen::Infinity>() > kLargeIterate &&
       unboundedAbove(lp, weights, col_lower)) {

@@ -2,23 +2,22 @@
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
 #include <CoinFinite.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "residual.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/lp_solver.hpp"
-#include "residual.hpp"
 
 namespace safeset {
 
 namespace {
 
-using detail::ResidualCheck;
 using detail::checkResidual;
+using detail::ResidualCheck;
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) {
@@ -39,7 +38,7 @@ struct DualCheck {
   double max_abs = 0.0;       // worst multiplier of the wrong sign on an infinite bound
   double relative_gap = 0.0;  // |primal - dual objective| / (1 + |primal objective|)
   bool accepted = true;
-  Vector reduced_costs;       // d = c - A^T y in the caller's sense
+  Vector reduced_costs;  // d = c - A^T y in the caller's sense
 };
 
 // Dual certificate of the minimisation of sigma * (c^T x + c0) (sigma = -1 for maximise):
@@ -66,11 +65,15 @@ DualCheck checkDual(const LinearProgram& lp, const SparseMatrix& a, const Vector
   auto account = [&](double multiplier, double lower, double upper, double term_scale) {
     double wrong_sign = 0.0;
     if (multiplier > 0.0) {
-      if (lower == -kInf) wrong_sign = multiplier;
-      else dual_objective += multiplier * lower;
+      if (lower == -kInf)
+        wrong_sign = multiplier;
+      else
+        dual_objective += multiplier * lower;
     } else if (multiplier < 0.0) {
-      if (upper == kInf) wrong_sign = -multiplier;
-      else dual_objective += multiplier * upper;
+      if (upper == kInf)
+        wrong_sign = -multiplier;
+      else
+        dual_objective += multiplier * upper;
     }
     check.max_abs = std::max(check.max_abs, wrong_sign);
     if (!(wrong_sign <= options.dual_tolerance * (1.0 + term_scale))) check.accepted = false;
@@ -93,20 +96,29 @@ DualCheck checkDual(const LinearProgram& lp, const SparseMatrix& a, const Vector
 
 SolveStatus mapClpStatus(int status, int secondary) {
   switch (status) {
-    case 0: return SolveStatus::Optimal;
-    case 1: return SolveStatus::Infeasible;
-    case 2: return SolveStatus::Unbounded;
-    case 3: return secondary == 9 ? SolveStatus::TimeLimit : SolveStatus::IterationLimit;
-    default: return SolveStatus::NumericalFailure;
+    case 0:
+      return SolveStatus::Optimal;
+    case 1:
+      return SolveStatus::Infeasible;
+    case 2:
+      return SolveStatus::Unbounded;
+    case 3:
+      return secondary == 9 ? SolveStatus::TimeLimit : SolveStatus::IterationLimit;
+    default:
+      return SolveStatus::NumericalFailure;
   }
 }
 
 const char* algorithmName(LpAlgorithm algorithm, bool crossover) {
   switch (algorithm) {
-    case LpAlgorithm::DualSimplex: return "clp-dual";
-    case LpAlgorithm::PrimalSimplex: return "clp-primal";
-    case LpAlgorithm::Barrier: return crossover ? "clp-barrier" : "clp-barrier-nocross";
-    case LpAlgorithm::Automatic: break;
+    case LpAlgorithm::DualSimplex:
+      return "clp-dual";
+    case LpAlgorithm::PrimalSimplex:
+      return "clp-primal";
+    case LpAlgorithm::Barrier:
+      return crossover ? "clp-barrier" : "clp-barrier-nocross";
+    case LpAlgorithm::Automatic:
+      break;
   }
   return "clp";
 }
@@ -187,12 +199,16 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   LpAlgorithm algorithm = options.algorithm;
   if (algorithm == LpAlgorithm::Automatic) {
     algorithm = lp.numNonzeros() > options.barrier_min_nonzeros ? LpAlgorithm::Barrier
-                                                                 : LpAlgorithm::DualSimplex;
+                                                                : LpAlgorithm::DualSimplex;
   }
   ClpSolve solve_options;
   switch (algorithm) {
-    case LpAlgorithm::DualSimplex: solve_options.setSolveType(ClpSolve::useDual); break;
-    case LpAlgorithm::PrimalSimplex: solve_options.setSolveType(ClpSolve::usePrimal); break;
+    case LpAlgorithm::DualSimplex:
+      solve_options.setSolveType(ClpSolve::useDual);
+      break;
+    case LpAlgorithm::PrimalSimplex:
+      solve_options.setSolveType(ClpSolve::usePrimal);
+      break;
     case LpAlgorithm::Barrier:
     case LpAlgorithm::Automatic:
       solve_options.setSolveType(options.crossover ? ClpSolve::useBarrier
@@ -239,9 +255,9 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
     // NOTES §6: Clp can declare optimality at a point that violates the unscaled rows, and
     // its barrier declares unbounded programs optimal. Retry once from that point with a
     // simplex method on the unscaled model; it either repairs the point or finds the status.
-    message += "; rejected (primal residual " + std::to_string(primal.max_abs) + ", dual " +
-               std::to_string(dual.max_abs) + ", gap " + std::to_string(dual.relative_gap) +
-               "), retried";
+    message += "; rejected (primal residual " + detail::formatNumber(primal.max_abs) + ", dual " +
+               detail::formatNumber(dual.max_abs) + ", gap " +
+               detail::formatNumber(dual.relative_gap) + "), retried";
     model.scaling(0);
     if (algorithm == LpAlgorithm::DualSimplex) {
       model.primal();
@@ -253,9 +269,9 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
     iterations += model.numberIterations();
     if (!assess() && status == SolveStatus::Optimal) {
       status = SolveStatus::NumericalFailure;
-      message += "; still rejected (primal residual " + std::to_string(primal.max_abs) +
-                 ", dual " + std::to_string(dual.max_abs) + ", gap " +
-                 std::to_string(dual.relative_gap) + ")";
+      message += "; still rejected (primal residual " + detail::formatNumber(primal.max_abs) +
+                 ", dual " + detail::formatNumber(dual.max_abs) + ", gap " +
+                 detail::formatNumber(dual.relative_gap) + ")";
     } else {
       message += " -> clp status " + std::to_string(model.status());
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace safeset::detail {
 
@@ -51,6 +52,12 @@ ResidualCheck checkResidual(const LinearProgram& lp, const SparseMatrix& a, cons
     record(v, std::max(std::abs(v.bound), abs_activity[i]));
   }
   return check;
+}
+
+std::string formatNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
 }
 
 }  // namespace safeset::detail

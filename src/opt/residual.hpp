@@ -1,6 +1,8 @@
 #pragma once
 // Internal to safeset_opt: primal residual of a point on the unscaled data of a LinearProgram,
 // shared by every back-end (NOTES §6: never trust a back-end's own feasibility claim).
+#include <string>
+
 #include "safeset/opt/linear_program.hpp"
 
 namespace safeset::detail {
@@ -15,5 +17,8 @@ struct ResidualCheck {
 /// sum_j |a_ij x_j|) for a row and |violated bound| for a bound. NaN entries are rejected.
 ResidualCheck checkResidual(const LinearProgram& lp, const SparseMatrix& a, const Vector& x,
                             double tolerance, Vector& activity);
+
+/// "1.23e-05": residuals in solver messages (std::to_string would print 0.000000).
+std::string formatNumber(double v);
 
 }  // namespace safeset::detail

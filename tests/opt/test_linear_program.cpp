@@ -28,8 +28,8 @@ struct AlgorithmCase {
 };
 
 const std::vector<AlgorithmCase> kAllAlgorithms = {
-    {LpAlgorithm::DualSimplex, true},  {LpAlgorithm::PrimalSimplex, true},
-    {LpAlgorithm::Barrier, true},      {LpAlgorithm::Barrier, false},
+    {LpAlgorithm::DualSimplex, true}, {LpAlgorithm::PrimalSimplex, true},
+    {LpAlgorithm::Barrier, true},     {LpAlgorithm::Barrier, false},
     {LpAlgorithm::Automatic, true},
 };
 
@@ -69,8 +69,8 @@ TEST(LinearProgram, DenseRowsHonourDropTolerance) {
   Matrix m(2, 2);
   m << 1.0, 1e-12, 0.0, -2.0;
   const std::vector<Index> vars = {v[1], v[0]};
-  const Index first = lp.addDenseRows(m, vars, Vector::Constant(2, -1.0), Vector::Constant(2, 1.0),
-                                      1e-10);
+  const Index first =
+      lp.addDenseRows(m, vars, Vector::Constant(2, -1.0), Vector::Constant(2, 1.0), 1e-10);
   EXPECT_EQ(first, 0);
   const SparseMatrix a = lp.constraintMatrix();
   EXPECT_EQ(a.nonZeros(), 2);
