@@ -1,9 +1,11 @@
 #pragma once
-// Exact point-in-zonotope test for full-dimensional zonotopes in R^1..R^4 by their half-space
+// Exact point-in-zonotope test for full-dimensional zonotopes in R^1..R^4 (n <= 4) by their half-space
 // representation: every facet normal is orthogonal to n-1 generators (generalised cross
 // product), so checking d^T (p - c) <= ||G^T d||_1 for the normals of all (n-1)-subsets of the
 // generators is necessary and sufficient. Test-only helper (cost grows like C(m, n-1)).
+#include <Eigen/Geometry>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -32,24 +34,23 @@ class ZonotopeHalfspaces {
       if (normals_[i].dot(d) > offsets_[i] + rel_tol * scale_) return false;
     return true;
   }
+  /// max over facets of d^T (p - c) / h: the gauge of p - c (<= 1 iff p ∈ Z).
+  [[nodiscard]] double gauge(const Vector& p) const {
+    const Vector d = p - center_;
+    double g = 0.0;
+    for (size_t i = 0; i < offsets_.size(); ++i)
+      if (offsets_[i] > 0.0) g = std::max(g, normals_[i].dot(d) / offsets_[i]);
+    return g;
+  }
   [[nodiscard]] size_t size() const { return offsets_.size(); }
 
  private:
   void enumerate(const Matrix& g, std::vector<Index>& subset, size_t depth, Index first) {
     if (depth == subset.size()) {
-      const Index n = g.rows();
-      Matrix m(n, n - 1);
-      for (size_t k = 0; k < subset.size(); ++k) m.col(static_cast<Index>(k)) = g.col(subset[k]);
-      Vector normal(n);
-      for (Index i = 0; i < n; ++i) {
-        Matrix minor(n - 1, n - 1);
-        Index r = 0;
-        for (Index row = 0; row < n; ++row)
-          if (row != i) minor.row(r++) = m.row(row);
-        normal(i) = ((i % 2) ? -1.0 : 1.0) * minor.determinant();
-      }
+      const Vector normal = orthogonalComplement(g, subset);
+      double ref = 1.0;
+      for (Index j : subset) ref *= g.col(j).norm();
       const double len = normal.norm();
-      const double ref = m.colwise().norm().prod();
       if (len > 1e-10 * ref && len > 0.0) addNormal(normal / len, g);
       return;
     }
@@ -57,6 +58,24 @@ class ZonotopeHalfspaces {
       subset[depth] = j;
       enumerate(g, subset, depth + 1, j + 1);
     }
+  }
+  /// Generalised cross product of the n-1 columns `subset` of g (n = 2, 3, 4).
+  static Vector orthogonalComplement(const Matrix& g, const std::vector<Index>& subset) {
+    const Index n = g.rows();
+    if (n == 2) return Vector{{-g(1, subset[0]), g(0, subset[0])}};
+    const Eigen::Vector3d a = g.col(subset[0]).head<3>(), b = g.col(subset[1]).head<3>();
+    if (n == 3) return Vector(a.cross(b));
+    Eigen::Matrix<double, 4, 3> m;
+    for (int k = 0; k < 3; ++k) m.col(k) = g.col(subset[static_cast<size_t>(k)]).head<4>();
+    Vector normal(4);
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Matrix3d minor;
+      int r = 0;
+      for (int row = 0; row < 4; ++row)
+        if (row != i) minor.row(r++) = m.row(row);
+      normal(i) = ((i % 2) ? -1.0 : 1.0) * minor.determinant();
+    }
+    return normal;
   }
   void addNormal(const Vector& d, const Matrix& g) {
     const double h = (g.transpose() * d).cwiseAbs().sum();

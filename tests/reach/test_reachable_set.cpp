@@ -1,0 +1,261 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "reach/halfspaces.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/reach/lqr.hpp"
+#include "safeset/reach/reachable_set.hpp"
+#include "safeset/reach/simulation.hpp"
+#include "safeset/sets/interval.hpp"
+
+namespace safeset {
+namespace {
+
+Matrix randomMatrix(Index rows, Index cols, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  Matrix m(rows, cols);
+  for (Index i = 0; i < m.size(); ++i) m.data()[i] = normal(rng);
+  return m;
+}
+
+std::vector<Vector> randomDirections(Index n, int count, std::mt19937_64& rng) {
+  std::vector<Vector> dirs;
+  for (int i = 0; i < count; ++i) dirs.push_back(randomMatrix(n, 1, rng).col(0).normalized());
+  return dirs;
+}
+
+LinearSystem continuousDoubleIntegrator() {
+  LinearSystem s;
+  s.A = Matrix{{0.0, 1.0}, {0.0, 0.0}};
+  s.B = Matrix{{0.0}, {1.0}};
+  s.E = Matrix::Identity(2, 2);
+  s.dt = 0.1;
+  return s;
+}
+
+Zonotope box(const Vector& radius) { return Interval::symmetric(radius).toZonotope(); }
+
+/// Direct recursion (3.5)/(3.8) with the full model at every step (no separation).
+ReachSequence directRecursion(const SampledModel& model, const Matrix& K, const Zonotope& x0, int steps) {
+  ReachSequence seq;
+  Zonotope current = augmentWithFeedback(x0, K);
+  for (int k = 0; k <= steps; ++k) {
+    seq.time_point.push_back(current);
+    if (k == steps) break;
+    seq.time_interval.push_back(reachTimeInterval(model, current));
+    current = augmentWithFeedback(reachTimePoint(model, current).project(0, model.nx()), K);
+  }
+  return seq;
+}
+
+TEST(ReachableSet, TimePointAndIntervalFormulas) {
+  const SampledModel m = discretize(continuousDoubleIntegrator(), box(Vector::Constant(2, 0.1)));
+  const Zonotope z0(Vector{{0.2, -0.1, 0.3}}, Matrix{{0.1, 0.02}, {0.0, 0.1}, {0.05, 0.0}});
+  const Zonotope tp = reachTimePoint(m, z0);
+  EXPECT_TRUE(tp.center().isApprox(m.exp_A_aug * z0.center() + m.W_aug.center(), 1e-15));
+  EXPECT_EQ(tp.numGenerators(), z0.numGenerators() + m.W_aug.numGenerators());
+  const Zonotope ti = reachTimeInterval(m, z0);
+  // The interval set contains both end sets.
+  std::mt19937_64 rng(3);
+  for (const Vector& d : randomDirections(3, 50, rng)) {
+    EXPECT_GE(ti.support(d), tp.support(d) - 1e-14);
+    EXPECT_GE(ti.support(d), z0.support(d) - 1e-14);
+  }
+  EXPECT_THROW((void)reachTimePoint(m, Zonotope::origin(2)), Error);
+  EXPECT_THROW((void)reachTimeInterval(m, Zonotope::origin(4)), Error);
+  EXPECT_THROW((void)augmentWithFeedback(Zonotope::origin(2), Matrix::Zero(1, 3)), Error);
+}
+
+TEST(ReachableSet, SeparationMatchesDirectRecursion) {
+  const LinearSystem s = continuousDoubleIntegrator();
+  const SampledModel m = discretize(s, box(Vector::Constant(2, 0.1)));
+  const Matrix K = dlqr(m.A_D, m.B_D, Matrix::Identity(2, 2), Matrix::Identity(1, 1));
+  const Zonotope x0(Vector{{0.3, 0.1}}, Matrix{{0.2, 0.05}, {0.0, 0.1}});
+  const int steps = 8;
+  const ReachSequence sep = reachClosedLoop(m, K, x0, steps);
+  const ReachSequence direct = directRecursion(m, K, x0, steps);
+  ASSERT_EQ(sep.time_point.size(), static_cast<size_t>(steps + 1));
+  ASSERT_EQ(sep.time_interval.size(), static_cast<size_t>(steps));
+  std::mt19937_64 rng(5);
+  const std::vector<Vector> dirs = randomDirections(3, 40, rng);
+  for (int k = 0; k <= steps; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    // Theorem 3.6: equality at time points, enclosure over time intervals.
+    for (const Vector& d : dirs) {
+      EXPECT_NEAR(sep.time_point[kk].support(d), direct.time_point[kk].support(d), 1e-12);
+      if (k < steps) {
+        EXPECT_GE(sep.time_interval[kk].support(d), direct.time_interval[kk].support(d) - 1e-12);
+      }
+    }
+  }
+  // The disturbance part is the sequence from {0}.
+  const ReachSequence dist = disturbanceReach(m, K, steps);
+  EXPECT_EQ(dist.time_point[0].numGenerators(), 0);
+  for (const Vector& d : dirs)
+    EXPECT_NEAR(dist.time_point[3].support(d),
+                directRecursion(m, K, Zonotope::origin(2), 3).time_point[3].support(d), 1e-14);
+}
+
+TEST(ReachableSet, GeneratorCapIsSound) {
+  const SampledModel m = discretize(continuousDoubleIntegrator(), box(Vector::Constant(2, 0.1)));
+  const Matrix K = dlqr(m.A_D, m.B_D, Matrix::Identity(2, 2), Matrix::Identity(1, 1));
+  DisturbanceReachOptions capped;
+  capped.max_generators = 6;
+  const ReachSequence exact = disturbanceReach(m, K, 20);
+  const ReachSequence reduced = disturbanceReach(m, K, 20, capped);
+  std::mt19937_64 rng(9);
+  const std::vector<Vector> dirs = randomDirections(3, 40, rng);
+  for (size_t k = 0; k < exact.time_point.size(); ++k) {
+    EXPECT_LE(reduced.time_point[k].numGenerators(), 6 + m.W_aug.numGenerators());
+    for (const Vector& d : dirs) EXPECT_GE(reduced.time_point[k].support(d), exact.time_point[k].support(d) - 1e-14);
+  }
+  DisturbanceReachOptions bad;
+  bad.max_generators = 1;
+  EXPECT_THROW((void)disturbanceReach(m, K, 3, bad), Error);
+  EXPECT_THROW((void)disturbanceReach(m, Matrix::Zero(2, 2), 3), Error);
+  EXPECT_THROW((void)disturbanceReach(m, K, -1), Error);
+}
+
+TEST(ReachableSet, DiscreteTimeModelIgnoresIntervals) {
+  LinearSystem s;
+  s.time = TimeDomain::Discrete;
+  s.A = Matrix{{1.0, 1.0}, {0.0, 1.0}};
+  s.B = Matrix{{0.0}, {1.0}};
+  s.E = Matrix{{1.0}, {1.0}};
+  s.dt = 1.0;
+  const SampledModel m = discretize(s, box(Vector::Constant(1, 0.1)));
+  const Zonotope z0(Vector{{0.1, 0.2, 0.0}}, Matrix{{0.1}, {0.0}, {0.2}});
+  const Zonotope ti = reachTimeInterval(m, z0);
+  EXPECT_TRUE(ti.center().isApprox(z0.center(), 0.0));
+  EXPECT_TRUE(ti.generators().isApprox(z0.generators(), 0.0));
+  const Zonotope tp = reachTimePoint(m, z0);
+  EXPECT_TRUE(tp.center().isApprox(Vector{{0.3, 0.2, 0.0}}, 1e-15));
+}
+
+// ---- soundness: reachable sets enclose exactly simulated trajectories -----------------------
+
+struct SoundnessCase {
+  LinearSystem system;
+  Zonotope disturbance;
+  Zonotope initial_state;
+  int steps = 6;
+  int trajectories = 12;
+  int substeps = 25;
+  Index max_generators = 0;
+  double min_expected_gauge = 0.5;
+};
+
+void expectEnclosesTrajectories(const SoundnessCase& c, std::uint64_t seed) {
+  const SampledModel m = discretize(c.system, c.disturbance);
+  const Index nx = m.nx();
+  const Matrix K = dlqr(m.A_D, m.B_D, Matrix::Identity(nx, nx), Matrix::Identity(m.nu(), m.nu()));
+  DisturbanceReachOptions options;
+  options.max_generators = c.max_generators;
+  const ReachSequence seq = reachClosedLoop(m, K, c.initial_state, c.steps, options);
+  std::vector<test::ZonotopeHalfspaces> point_sets, interval_sets;
+  for (const Zonotope& z : seq.time_point) point_sets.emplace_back(z.project(0, nx));
+  if (m.continuous())
+    for (const Zonotope& z : seq.time_interval) interval_sets.emplace_back(z.project(0, nx));
+
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const DisturbanceProfile profiles[] = {DisturbanceProfile::BangBang, DisturbanceProfile::RandomUniform,
+                                         DisturbanceProfile::Constant};
+  double max_gauge = 0.0;  // how close the simulated points come to the boundaries
+  for (int t = 0; t < c.trajectories; ++t) {
+    // Initial states: vertices (worst case) for even t, interior points otherwise.
+    Vector lambda(c.initial_state.numGenerators());
+    for (Index i = 0; i < lambda.size(); ++i)
+      lambda(i) = t % 2 == 0 ? (unit(rng) < 0.0 ? -1.0 : 1.0) : unit(rng);
+    SimulationOptions o;
+    o.steps = c.steps;
+    o.substeps = c.substeps;
+    o.disturbance = profiles[t % 3];
+    o.switch_probability = 0.1;
+    o.seed = seed * 1000 + static_cast<std::uint64_t>(t);
+    const Trajectory traj =
+        simulateStateFeedback(c.system, c.disturbance, c.initial_state.pointAt(lambda), K, o);
+    for (int k = 0; k <= c.steps; ++k) {
+      const size_t kk = static_cast<size_t>(k);
+      EXPECT_TRUE(point_sets[kk].contains(traj.states[kk])) << "time point k=" << k << " traj " << t;
+      if (k > 0) max_gauge = std::max(max_gauge, point_sets[kk].gauge(traj.states[kk]));
+      if (k < c.steps && m.continuous()) {
+        // Every sub-step state in the closed interval [t_k, t_{k+1}].
+        for (int j = 0; j <= traj.substeps; ++j)
+          EXPECT_TRUE(interval_sets[kk].contains(traj.substates[kk * static_cast<size_t>(traj.substeps) +
+                                                               static_cast<size_t>(j)]))
+              << "interval k=" << k << " sub-step " << j << " traj " << t;
+      }
+    }
+  }
+  // Non-vacuous: the sets are not so large that every trajectory stays deep inside them.
+  EXPECT_GT(max_gauge, c.min_expected_gauge);
+}
+
+TEST(ReachSoundness, ContinuousDoubleIntegrator) {
+  SoundnessCase c;
+  c.system = continuousDoubleIntegrator();
+  c.disturbance = box(Vector::Constant(2, 0.1));
+  c.initial_state = Zonotope(Vector{{0.5, -0.2}}, Matrix{{0.2, 0.1}, {0.0, 0.15}});
+  c.steps = 8;
+  expectEnclosesTrajectories(c, 1);
+}
+
+TEST(ReachSoundness, ContinuousUnstablePlantWithInputDisturbance) {
+  SoundnessCase c;
+  c.system.A = Matrix{{0.6, 1.0}, {-0.3, 0.4}};
+  c.system.B = Matrix{{0.2}, {1.0}};
+  c.system.E = Matrix{{1.0}, {0.5}};
+  c.system.dt = 0.2;
+  c.disturbance = Zonotope(Vector::Constant(1, 0.05), Matrix::Constant(1, 1, 0.2));  // 0 ∈ W, off-centre
+  c.initial_state = box(Vector::Constant(2, 0.3));
+  expectEnclosesTrajectories(c, 2);
+}
+
+TEST(ReachSoundness, ContinuousRandomSystems) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Index n = 3 + trial % 2, nu = 1 + trial % 2;
+    SoundnessCase c;
+    c.system.A = randomMatrix(n, n, rng) * 0.8;  // stable and unstable draws
+    c.system.B = randomMatrix(n, nu, rng);
+    c.system.E = Matrix::Identity(n, n);
+    c.system.dt = 0.1;
+    c.disturbance = Zonotope(Vector::Zero(n), 0.05 * randomMatrix(n, n, rng));
+    c.initial_state = Zonotope(0.3 * randomMatrix(n, 1, rng).col(0), 0.2 * Matrix::Identity(n, n));
+    c.steps = 4;
+    c.trajectories = 6;
+    c.substeps = 15;
+    c.max_generators = 2 * n;  // keeps the exact half-space test cheap; reduction is sound
+    expectEnclosesTrajectories(c, 100 + static_cast<std::uint64_t>(trial));
+  }
+}
+
+TEST(ReachSoundness, DiscreteTimeModels) {
+  SoundnessCase c;
+  c.system.time = TimeDomain::Discrete;
+  c.system.A = Matrix{{1.0, 1.0}, {0.0, 1.0}};
+  c.system.B = Matrix{{0.0}, {1.0}};
+  c.system.E = Matrix{{1.0}, {1.0}};
+  c.system.dt = 1.0;
+  c.disturbance = box(Vector::Constant(1, 0.1));
+  c.initial_state = box(Vector::Constant(2, 0.5));
+  c.steps = 10;
+  expectEnclosesTrajectories(c, 3);
+
+  std::mt19937_64 rng(13);
+  SoundnessCase r;
+  r.system.time = TimeDomain::Discrete;
+  r.system.A = randomMatrix(3, 3, rng) * 0.7;
+  r.system.B = randomMatrix(3, 1, rng);
+  r.system.E = randomMatrix(3, 2, rng);
+  r.system.dt = 1.0;
+  r.disturbance = Zonotope(Vector{{0.05, 0.0}}, 0.1 * Matrix::Identity(2, 2));
+  r.initial_state = box(Vector::Constant(3, 0.2));
+  r.steps = 5;
+  expectEnclosesTrajectories(r, 4);
+}
+
+}  // namespace
+}  // namespace safeset
