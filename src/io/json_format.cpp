@@ -45,6 +45,50 @@ void requireObjectWithKeys(const nlohmann::json& j, const std::string& path,
   }
 }
 
+bool isFlatArray(const nlohmann::json& j) {
+  return std::all_of(j.begin(), j.end(), [](const nlohmann::json& e) { return e.is_primitive(); });
+}
+
+/// Indented output with arrays of numbers (vectors, matrix rows, generators) on one line each:
+/// about half the size of nlohmann's indented dump and still readable.
+void dumpReadable(const nlohmann::json& j, int indent, int depth, std::string& out) {
+  const auto pad = [&](int d) { out.append(static_cast<std::size_t>(indent * d), ' '); };
+  const auto dumpLeaf = [&](const nlohmann::json& leaf) {
+    out += leaf.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  };
+  if (j.is_array() && !j.empty() && !isFlatArray(j)) {
+    out += "[\n";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      pad(depth + 1);
+      dumpReadable(j[i], indent, depth + 1, out);
+      out += i + 1 < j.size() ? ",\n" : "\n";
+    }
+    pad(depth);
+    out += "]";
+  } else if (j.is_object() && !j.empty()) {
+    out += "{\n";
+    std::size_t i = 0;
+    for (const auto& item : j.items()) {
+      pad(depth + 1);
+      dumpLeaf(nlohmann::json(item.key()));
+      out += ": ";
+      dumpReadable(item.value(), indent, depth + 1, out);
+      out += ++i < j.size() ? ",\n" : "\n";
+    }
+    pad(depth);
+    out += "}";
+  } else if (j.is_array()) {
+    out += "[";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (i > 0) out += ", ";
+      dumpLeaf(j[i]);
+    }
+    out += "]";
+  } else {
+    dumpLeaf(j);
+  }
+}
+
 }  // namespace
 
 nlohmann::json vectorToJson(const Vector& v) {
@@ -157,7 +201,13 @@ nlohmann::json parseJson(const std::string& text, std::string_view source) {
 nlohmann::json readJsonFile(const std::string& path) { return parseJson(readTextFile(path), path); }
 
 void writeJsonFile(const nlohmann::json& j, const std::string& path, int indent) {
-  const std::string text = j.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  std::string text;
+  if (indent < 0) {
+    text = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  } else {
+    dumpReadable(j, indent, 0, text);
+  }
+  text += "\n";
   if (path == "-") {
     std::cout << text << std::flush;
     if (!std::cout) throw Error(ErrorCode::IoError, "cannot write to standard output");

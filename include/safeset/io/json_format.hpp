@@ -38,10 +38,11 @@ namespace safeset {
 [[nodiscard]] nlohmann::json parseJson(const std::string& text, std::string_view source);
 /// Reads and parses a JSON file (IoError if it cannot be read).
 [[nodiscard]] nlohmann::json readJsonFile(const std::string& path);
-/// Writes `j` (indented by `indent` spaces, or compact if < 0) followed by a newline to `path`,
+/// Writes `j` (indented by `indent` spaces with every array of numbers on one line, or compact
+/// if indent < 0) followed by a newline to `path`,
 /// or to stdout if `path` is "-". Missing parent directories are created. The file is written
 /// to a temporary name and renamed, so a failed run never leaves a truncated result.
 /// IoError on failure.
-void writeJsonFile(const nlohmann::json& j, const std::string& path, int indent = 1);
+void writeJsonFile(const nlohmann::json& j, const std::string& path, int indent = 2);
 
 }  // namespace safeset
