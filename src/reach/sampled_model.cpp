@@ -70,12 +70,12 @@ class RemainderSeries {
 bool containsOrigin(const Zonotope& z) {
   const Vector& c = z.center();
   const Matrix& g = z.generators();
+  if (c.isZero(0.0)) return true;
+  if (g.cols() == 0) return false;  // a single point other than the origin
   const double scale = c.cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff();
-  if (scale == 0.0 || c.isZero(0.0)) return true;
   const double tol = 1e-9 * scale;
   const Vector radius = g.cwiseAbs().rowwise().sum();
   if (((c.cwiseAbs() - radius).array() > tol).any()) return false;
-  if (g.cols() == 0) return false;
 
   const Eigen::CompleteOrthogonalDecomposition<Matrix> cod(g);
   const Vector lambda_min_norm = cod.solve(-c);

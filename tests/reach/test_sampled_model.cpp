@@ -162,6 +162,9 @@ TEST(Discretize, OriginTestForContinuousDisturbance) {
       EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
     }
   };
+  // A single point other than the origin; the origin itself is fine (W = {0}).
+  expectRejected(Zonotope::point(Vector{{0.1, 0.0}}));
+  EXPECT_EQ(discretize(s, Zonotope::origin(2)).W_aug.numGenerators(), 0);
   // Outside the interval hull.
   expectRejected(Zonotope(Vector{{2.0, 0.0}}, Matrix::Identity(2, 2)));
   // Inside the interval hull but not in the (thin, rotated) parallelotope.
