@@ -15,50 +15,59 @@ namespace {
 
 double infNorm(const Matrix& m) { return m.cwiseAbs().rowwise().sum().maxCoeff(); }
 
-/// Nonnegative Taylor terms T_i = M^i / i! of e^{M} for an elementwise nonnegative M, and the
-/// tails Φ(η) = sum_{i > η} T_i for every η <= max_order.
+/// The Taylor remainder Φ(η) = e^{M} - sum_{i=0..η} M^i / i! for an elementwise nonnegative
+/// M = |Ã| dt, with η fixed (fixed_order > 0) or the smallest η <= max_order with
+/// ||Φ(η)||_∞ <= tolerance (fixed_order == 0; η = max_order if none is).
 ///
-/// Φ is accumulated from its own (nonnegative) terms instead of as e^{M} - sum_{i<=η} T_i: the
-/// difference cancels catastrophically once Φ drops below eps·||e^{M}||, which is exactly the
-/// regime of a small tolerance. Terms are summed until the geometric bound of the rest,
-/// ||T_i|| r / (1 - r) with r = ||M|| / (i + 1) < 1 (from ||M^{i+k}/(i+k)!|| <= ||T_i|| r^k),
-/// is negligible; that bound is then added to every entry (an entry of a nonnegative matrix is
-/// at most its ∞-norm), so every Φ(η) returned is a rigorous upper bound in exact arithmetic.
-class RemainderSeries {
- public:
-  RemainderSeries(const Matrix& m, int max_order) {
-    const double norm_m = infNorm(m);
-    const Index n = m.rows();
-    std::vector<Matrix> terms;
-    terms.push_back(Matrix::Identity(n, n));
-    double rest_bound = 0.0;
-    constexpr int kMaxTerms = 2000;
-    for (int i = 1;; ++i) {
-      require(i < kMaxTerms,
-              "discretize: ||Ã|| dt is too large for the Taylor remainder (reduce system.dt)");
-      terms.push_back(terms.back() * m / static_cast<double>(i));
-      if (i <= max_order + 1) continue;
-      const double r = norm_m / static_cast<double>(i + 1);
-      if (r >= 0.5) continue;
-      const double term_norm = infNorm(terms.back());
-      rest_bound = term_norm * r / (1.0 - r);
-      if (rest_bound <= 1e-30 || rest_bound <= 1e-20 * infNorm(terms[1])) break;
-    }
-    // tails_[η] = sum_{i > η} T_i + rest_bound for η = 0..max_order.
-    tails_.assign(static_cast<size_t>(max_order) + 1, Matrix());
-    Matrix tail = Matrix::Constant(n, n, rest_bound);
-    for (size_t i = terms.size() - 1; i >= 1; --i) {
-      tail += terms[i];
-      if (i - 1 <= static_cast<size_t>(max_order)) tails_[i - 1] = tail;
-    }
-  }
-
-  /// Φ(η) >= e^{M} - sum_{i=0..η} M^i / i! elementwise.
-  [[nodiscard]] const Matrix& tail(int eta) const { return tails_[static_cast<size_t>(eta)]; }
-
- private:
-  std::vector<Matrix> tails_;
+/// Φ is accumulated from its own (nonnegative) terms T_i = M^i / i! instead of as the
+/// difference e^{M} - sum: the difference cancels catastrophically once Φ drops below
+/// eps·||e^{M}||, which is exactly the regime of a small tolerance. The terms beyond the last
+/// one computed, T_L, are bounded by ||T_L|| r / (1 - r) with r = ||M|| / (L + 1) < 1 (from
+/// ||M^{L+k}/(L+k)!|| <= ||T_L|| r^k); that bound is added to every entry (an entry of a
+/// nonnegative matrix is at most its ∞-norm), so Φ is a rigorous upper bound in exact
+/// arithmetic. Terms are generated only until that bound is negligible for the η chosen.
+struct Remainder {
+  int order = 0;
+  Matrix phi;
 };
+
+Remainder taylorRemainder(const Matrix& m, int fixed_order, double tolerance, int max_order) {
+  const double norm_m = infNorm(m);
+  const Index n = m.rows();
+  std::vector<Matrix> terms{Matrix::Identity(n, n)};
+  std::vector<double> term_norms{1.0};
+  constexpr int kMaxTerms = 2000;
+  // tail(η) with the rest bound `rest` beyond the last term: Σ_{η < i <= L} T_i + rest.
+  auto tail = [&](int eta, double rest) {
+    Matrix t = Matrix::Constant(n, n, rest);
+    for (size_t i = static_cast<size_t>(eta) + 1; i < terms.size(); ++i) t += terms[i];
+    return t;
+  };
+  for (int i = 1;; ++i) {
+    require(i < kMaxTerms,
+            "discretize: ||Ã|| dt is too large for the Taylor remainder (reduce system.dt)");
+    terms.push_back(terms.back() * m / static_cast<double>(i));
+    term_norms.push_back(infNorm(terms.back()));
+    const double r = norm_m / static_cast<double>(i + 1);
+    if (r >= 0.5) continue;
+    const double rest = term_norms.back() * r / (1.0 - r);
+    if (fixed_order > 0) {
+      // Rest negligible against the leading term of Φ(η) (relative 1e-13).
+      if (i > fixed_order &&
+          (rest <= 1e-13 * term_norms[static_cast<size_t>(fixed_order) + 1] || rest == 0.0))
+        return {fixed_order, tail(fixed_order, rest)};
+      continue;
+    }
+    if (rest > 1e-3 * tolerance && i <= max_order) continue;
+    // Smallest η < i (Φ(η) needs T_{η+1}) meeting the tolerance, if any.
+    for (int eta = 1; eta < i && eta <= max_order; ++eta) {
+      Matrix t = tail(eta, rest);
+      if (infNorm(t) <= tolerance) return {eta, std::move(t)};
+    }
+    if (i > max_order && (rest <= 1e-13 * term_norms[static_cast<size_t>(max_order) + 1] || rest == 0.0))
+      return {max_order, tail(max_order, rest)};
+  }
+}
 
 /// Test of 0 ∈ <c, G>, i.e. of the existence of λ with |λ| <= 1 and G λ = -c, in three stages:
 ///  1. 0 outside the interval hull (2.7): not contained (exact necessary condition);
@@ -191,18 +200,10 @@ SampledModel discretize(const LinearSystem& system, const Zonotope& disturbance,
   model.B_D = model.exp_A_aug.topRightCorner(nx, nu);  // (2.27b)
 
   // Remainder E(dt) = [-Φ, Φ], Φ = e^{|Ã| dt} - sum_{i<=η} (|Ã| dt)^i / i!  [A10, Prop. 3.1].
-  const RemainderSeries series(model.A_aug.cwiseAbs() * dt, options.max_taylor_order);
-  int eta = options.taylor_order;
-  if (eta == 0) {
-    eta = options.max_taylor_order;
-    for (int k = 1; k <= options.max_taylor_order; ++k) {
-      if (infNorm(series.tail(k)) <= options.remainder_tolerance) {
-        eta = k;
-        break;
-      }
-    }
-  }
-  const Matrix& phi = series.tail(eta);
+  const Remainder rem = taylorRemainder(model.A_aug.cwiseAbs() * dt, options.taylor_order,
+                                        options.remainder_tolerance, options.max_taylor_order);
+  const int eta = rem.order;
+  const Matrix& phi = rem.phi;
   model.taylor_order = eta;
   model.remainder_norm = infNorm(phi);
   const IntervalMatrix remainder = IntervalMatrix::fromCenterRadius(Matrix::Zero(n, n), phi);
