@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 40))
       ->capture_default_str();
   reach->add_option("--max-generators", reach_args.max_generators,
-                    "reduce the disturbance part to this many generators (0 = exact; needed above " +
-                        std::to_string(safeset::kMaxExactReachSteps) + " steps)")
+                    "reduce the disturbance part of every set to this many generators (0 = exact; exact sets "
+                    "grow by gen(W~) generators per step)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   CLI::Option* quiet = reach->add_flag("--quiet,-q", reach_args.quiet, "print nothing but errors");

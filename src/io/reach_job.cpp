@@ -2,7 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 #include "safeset/core/error.hpp"
@@ -47,6 +49,19 @@ std::string indexed(const char* name, std::size_t k) { return std::string(name) 
 
 }  // namespace
 
+double estimateReachSetNumbers(int steps, Index n_aug, Index initial_generators, Index disturbance_generators,
+                               Index max_generators) {
+  double total = 0.0;
+  for (int k = 0; k <= steps; ++k) {
+    double disturbance = static_cast<double>(k) * static_cast<double>(disturbance_generators);
+    if (max_generators > 0) disturbance = std::min(disturbance, static_cast<double>(max_generators));
+    const auto g0 = static_cast<double>(initial_generators);
+    total += g0 + disturbance;                                                       // time point k
+    if (k < steps) total += 2.0 * g0 + 1.0 + static_cast<double>(n_aug) + 3.0 * disturbance;  // interval k
+  }
+  return total * static_cast<double>(n_aug);
+}
+
 Matrix resolveFeedback(const ProblemSpec& spec, const SampledModel& model) {
   if (spec.feedback.K) return *spec.feedback.K;
   require(spec.feedback.lqr.has_value(), prefixed(spec, "feedback: neither K nor lqr given"));
@@ -67,9 +82,6 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   require(options.steps >= 1 && options.steps <= kMaxReachSteps,
           "steps: must be between 1 and " + std::to_string(kMaxReachSteps) + ", got " + std::to_string(options.steps));
   require(options.max_generators >= 0, "max-generators: must be >= 0");
-  require(options.max_generators > 0 || options.steps <= kMaxExactReachSteps,
-          "steps: more than " + std::to_string(kMaxExactReachSteps) +
-              " steps need a generator limit (max-generators > 0): exact sets grow by gen(W~) generators per step");
   require(options.max_generators == 0 || options.max_generators >= spec.system.nx(),
           "max-generators: must be 0 or at least n_x = " + std::to_string(spec.system.nx()));
   if (!spec.initial_set) {
@@ -81,6 +93,19 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   auto t = Clock::now();
   result.model = discretize(spec.system, spec.disturbance, options.discretization);
   result.discretize_seconds = secondsSince(t);
+  const double numbers =
+      estimateReachSetNumbers(options.steps, result.model.naug(), result.initial_set.numGenerators(),
+                              result.model.W_aug.numGenerators(), options.max_generators);
+  if (numbers > kMaxReachSetNumbers) {
+    char estimate[32];
+    std::snprintf(estimate, sizeof estimate, "%.1e", numbers);
+    throw Error(ErrorCode::InvalidInput,
+                "steps: " + std::to_string(options.steps) + " steps would store about " + estimate +
+                    " numbers in the reachable sets (limit " + std::to_string(static_cast<long long>(kMaxReachSetNumbers)) +
+                    "; W~ has " + std::to_string(result.model.W_aug.numGenerators()) +
+                    " generators and exact sets grow by that many per step): use fewer steps or a generator limit "
+                    "(--max-generators)");
+  }
 
   t = Clock::now();
   result.K = resolveFeedback(spec, result.model);

@@ -15,9 +15,15 @@ namespace safeset {
 
 namespace {
 
+/// A scalar for a message: at most 40 characters, control characters shown as '?' (keeps the
+/// message on one printable line).
 std::string quotedText(const std::string& s) {
   constexpr std::size_t kMaxShown = 40;
-  return "'" + (s.size() > kMaxShown ? s.substr(0, kMaxShown) + "..." : s) + "'";
+  std::string shown = s.size() > kMaxShown ? s.substr(0, kMaxShown) + "..." : s;
+  for (char& c : shown) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  }
+  return "'" + shown + "'";
 }
 
 std::string typeName(const YAML::Node& node) {

@@ -147,8 +147,10 @@ TEST(ReachJob, RejectsBadOptionsAndMissingInitialSet) {
     options.steps = steps;
     EXPECT_NE(expectInvalid(spec, options).find("steps: must be between 1 and"), std::string::npos) << steps;
   }
-  options.steps = kMaxExactReachSteps + 1;
-  EXPECT_NE(expectInvalid(spec, options).find("need a generator limit"), std::string::npos);
+  options.steps = 5000;  // exact: ~N^2 growth
+  EXPECT_NE(expectInvalid(spec, options).find("steps: 5000 steps would store about"), std::string::npos);
+  options.max_generators = 20;  // with a limit the growth is linear
+  EXPECT_LT(estimateReachSetNumbers(options.steps, 3, 2, 3, options.max_generators), kMaxReachSetNumbers);
   options.steps = 5;
   options.max_generators = 1;
   EXPECT_NE(expectInvalid(spec, options).find("max-generators: must be 0 or at least n_x"), std::string::npos);

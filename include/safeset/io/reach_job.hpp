@@ -28,10 +28,14 @@
 
 namespace safeset {
 
-/// Largest accepted N. Exact sets grow by gen(W~) generators per step, so N above
-/// kMaxExactReachSteps needs ReachJobOptions::max_generators > 0.
+/// Largest accepted N.
 inline constexpr int kMaxReachSteps = 100000;
-inline constexpr int kMaxExactReachSteps = 1000;
+/// Budget for the numbers held by the reachable sets of one job (about 8 bytes each in memory
+/// and 20 in the result file). Exact sets grow by about gen(W~) generators per step for time
+/// points and 3 gen(W~) for time intervals, so the total grows with N^2; a job whose a-priori
+/// estimate (estimateReachSetNumbers) exceeds this is rejected with InvalidInput before it
+/// starts, asking for fewer steps or a generator limit, instead of exhausting memory.
+inline constexpr double kMaxReachSetNumbers = 1e7;
 
 struct ReachJobOptions {
   int steps = 10;                        ///< N, in [1, kMaxReachSteps]
@@ -55,7 +59,14 @@ struct ReachJobResult {
 /// feedback.lqr) if (A_D, B_D) is not stabilizable or the weights are rejected.
 [[nodiscard]] Matrix resolveFeedback(const ProblemSpec& spec, const SampledModel& model);
 
-/// Runs the job. InvalidInput if the spec has no initial_set or the options are out of range.
+/// A-priori estimate of the numbers stored by the N + 1 time-point and N time-interval sets
+/// (augmented dimension `n_aug`) from an initial set with `initial_generators` generators and a
+/// W~ with `disturbance_generators` generators; max_generators as in ReachJobOptions.
+[[nodiscard]] double estimateReachSetNumbers(int steps, Index n_aug, Index initial_generators,
+                                             Index disturbance_generators, Index max_generators);
+
+/// Runs the job. InvalidInput if the spec has no initial_set, the options are out of range or
+/// the sets would exceed kMaxReachSetNumbers.
 [[nodiscard]] ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& options);
 
 /// The result file of the format above.
