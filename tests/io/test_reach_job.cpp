@@ -16,13 +16,17 @@
 #include "safeset/io/spec.hpp"
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/sets/interval.hpp"
 
 namespace safeset {
 namespace {
 
 std::string examplePath(const std::string& name) {
+  // SAFESET_SOURCE_DIR from CTest, else the source tree this file was compiled from.
   const char* dir = std::getenv("SAFESET_SOURCE_DIR");
-  return std::string(dir != nullptr ? dir : ".") + "/examples/" + name;
+  const std::string root =
+      dir != nullptr ? dir : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().string();
+  return root + "/examples/" + name;
 }
 
 /// Exact membership by the parameter LP (2.1), which throws Infeasible outside the set.
@@ -80,6 +84,12 @@ TEST_P(ReachJobExample, ResultStructureAndSimulatedTrajectoriesStayInside) {
   EXPECT_TRUE(read["constraints"]["input"]["satisfied"].get<bool>());
   // Z_0 is the initial set itself.
   EXPECT_TRUE(sets.time_point[0].center().isApprox(spec.initial_set->center()));
+
+  // Negative control: the membership test does reject points outside the sets.
+  for (const Zonotope& z : {sets.time_point.back(), sets.time_interval.back()}) {
+    const Interval hull = z.intervalHull();
+    EXPECT_FALSE(inZonotope(z, hull.upper() + 0.01 * (hull.upper() - hull.lower())));
+  }
 
   const bool continuous = spec.system.time == TimeDomain::Continuous;
   const Matrix K = sets.K;

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -40,8 +42,9 @@ std::string specWith(const std::string& section, const std::string& text) {
 }
 
 std::string sourceDir() {
-  const char* dir = std::getenv("SAFESET_SOURCE_DIR");
-  return dir != nullptr ? dir : ".";
+  // SAFESET_SOURCE_DIR from CTest, else the source tree this file was compiled from.
+  if (const char* dir = std::getenv("SAFESET_SOURCE_DIR")) return dir;
+  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().string();
 }
 
 TEST(Spec, ParsesBoxFormYaml) {
@@ -342,6 +345,51 @@ TEST(Spec, MessagesCarryLineNumbers) {
     EXPECT_NE(std::string(e.what()).find("system.B: row 2 has 2 entries, expected 1 (line 4)"), std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace safeset
+
+namespace safeset {
+namespace {
+
+// Random edits of a valid spec must give a spec or a safeset::Error, never another exception
+// or a crash (bounded, fixed seed).
+TEST(Spec, RandomEditsNeverEscapeAsOtherExceptions) {
+  const std::string base = readTextFile(sourceDir() + "/examples/double_integrator_ct.yaml");
+  const std::string alphabet = "[]{}:,-#'\"\n .0123456789eEanfi!&*|>?%@`\t";
+  std::mt19937_64 rng(2026);
+  int parsed = 0, rejected = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // Edited as a vector: GCC 12 reports a false -Wrestrict on std::string insert at -O3.
+    std::vector<char> chars(base.begin(), base.end());
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const auto pos = static_cast<std::ptrdiff_t>(rng() % chars.size());
+      const char symbol = alphabet[rng() % alphabet.size()];
+      switch (rng() % 3) {
+        case 0: chars.erase(chars.begin() + pos); break;
+        case 1: chars.insert(chars.begin() + pos, symbol); break;
+        default: chars[static_cast<std::size_t>(pos)] = symbol; break;
+      }
+      if (chars.empty()) chars.push_back('x');
+    }
+    const std::string text(chars.begin(), chars.end());
+    try {
+      (void)parseSpec(text, "fuzz.yaml");
+      ++parsed;
+    } catch (const Error& err) {
+      ++rejected;
+      const std::string message = err.what();
+      EXPECT_EQ(err.code(), ErrorCode::InvalidInput) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+      EXPECT_EQ(message.rfind("fuzz.yaml: ", 0), 0U) << message;
+    } catch (const std::exception& other) {
+      ADD_FAILURE() << "escaped " << other.what() << " for:\n" << text;
+    }
+  }
+  EXPECT_GT(rejected, 50);
+  EXPECT_GT(parsed, 10);  // comments and whitespace edits keep the spec valid
 }
 
 }  // namespace
