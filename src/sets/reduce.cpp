@@ -28,8 +28,7 @@ Matrix columns(const Matrix& g, const std::vector<Index>& idx, size_t first, siz
 }
 
 /// Generators of U · interval(U^T <0, G>) = U diag(|U^T G| 1), zero columns dropped.
-Matrix orientedBox(const Matrix& u, const Matrix& g) {
-  const Vector radius = (u.transpose() * g).cwiseAbs().rowwise().sum();
+Matrix orientedBox(const Matrix& u, const Vector& radius) {
   Index nonzero = 0;
   for (Index i = 0; i < radius.size(); ++i) nonzero += radius(i) > 0.0 ? 1 : 0;
   Matrix out(u.rows(), nonzero);
@@ -57,7 +56,10 @@ Zonotope keepAndBox(const Zonotope& z, const Vector& score, Index keep, bool pca
   const Matrix kept = columns(g, idx, 0, k);
   const Matrix rest = columns(g, idx, k, idx.size());
   const Matrix u = pca ? principalAxes(rest) : Matrix::Identity(z.dim(), z.dim());
-  const Matrix boxed = orientedBox(u, rest);
+  // (2.7) in the frame U; for U = I the product U^T G is skipped (it dominates for large n).
+  const Vector radius = pca ? Vector((u.transpose() * rest).cwiseAbs().rowwise().sum())
+                            : Vector(rest.cwiseAbs().rowwise().sum());
+  const Matrix boxed = orientedBox(u, radius);
   Matrix out(z.dim(), kept.cols() + boxed.cols());
   out << kept, boxed;
   return Zonotope(z.center(), std::move(out));
