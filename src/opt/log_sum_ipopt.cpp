@@ -1,14 +1,7 @@
 // Sum-of-logs back-end: Ipopt 3.11 with MUMPS (NOTES §5, §6).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
-#pragma GCC diagnostic ignored "-Wold-style-cast"
-#pragma GCC diagnostic ignored "-Woverloaded-virtual"
-#pragma GCC diagnostic ignored "-Wunused-parameter"
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
-#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <chrono>
@@ -251,6 +244,9 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
   require(std::isfinite(options.constraint_tolerance) && options.constraint_tolerance > 0.0,
           "LogSumOptions::constraint_tolerance must be finite and > 0");
   require(options.max_iterations > 0, "LogSumOptions::max_iterations must be > 0");
+  require(options.mumps_pivot_order >= 0 && options.mumps_pivot_order <= 7 &&
+              options.mumps_pivot_order != 1,
+          "LogSumOptions::mumps_pivot_order must be 0 or 2..7");
   require(options.time_limit_seconds > 0.0, "LogSumOptions::time_limit_seconds must be > 0");
   require(std::isfinite(options.residual_tolerance) && options.residual_tolerance > 0.0,
           "LogSumOptions::residual_tolerance must be finite and > 0");
@@ -307,7 +303,7 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
     o.SetNumericValue("tol", options.tolerance);
     o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
     o.SetNumericValue("bound_relax_factor", 0.0);  // NOTES §5: else rows are violated by ~5e-6
-    o.SetIntegerValue("mumps_pivot_order", 6);     // NOTES §6: the default ordering can stall
+    o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
     o.SetIntegerValue("max_iter", options.max_iterations);
     if (std::isfinite(options.time_limit_seconds)) {
       o.SetNumericValue("max_cpu_time", options.time_limit_seconds);

@@ -22,6 +22,12 @@ struct LogSumOptions {
   int max_iterations = 3000;
   /// Ipopt's `max_cpu_time`, seconds; kInf = none.
   double time_limit_seconds = kInf;
+  /// MUMPS fill-reducing ordering (Ipopt's `mumps_pivot_order`): 0 AMD, 2 AMF, 3 SCOTCH,
+  /// 4 PORD, 5 METIS, 6 QAMD, 7 automatic. Measured on the inner-box program of
+  /// bench/bench_opt.cpp (1.6k variables, 34k nonzeros): 7 and 2 take 0.25–0.3 s CPU, 0 and 6
+  /// 2.8–2.9 s, 3 and 4 3.5–5 s, so the default is 7; NOTES §6 saw 7 stall on a max-det
+  /// identification problem where 0 or 6 worked — switch if a solve stalls.
+  int mumps_pivot_order = 7;
   /// Acceptance of the recomputed residual, as LpOptions::residual_tolerance.
   double residual_tolerance = 1e-7;
   /// Optional starting point (numVariables entries); empty = 1 for log variables, 0 for the
