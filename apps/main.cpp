@@ -128,6 +128,12 @@ int main(int argc, char** argv) {
   CLI::Option* quiet = reach->add_flag("--quiet,-q", reach_args.quiet, "print nothing but errors");
   reach->add_flag("--verbose,-v", reach_args.verbose, "print model, gain and constraint summary")->excludes(quiet);
 
+  // CLI11 would report an unknown command as "A subcommand is required".
+  const auto known = app.get_subcommands([&](CLI::App* sub) { return argc > 1 && sub->check_name(argv[1]); });
+  if (argc > 1 && argv[1][0] != '-' && known.empty()) {
+    return printError(std::string("unknown command '") + argv[1] + "' (commands: reach; see 'safeset --help')",
+                      static_cast<int>(safeset::ErrorCode::InvalidInput));
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -101,6 +101,7 @@ expect 2 "steps would store about" reach "$src/examples/msd_chain_2.yaml" --out 
 expect 2 "--taylor-order" reach "$good" --out "$tmp/o.json" --taylor-order 99
 expect 2 "--quiet" reach "$good" --out "$tmp/o.json" --quiet --verbose
 expect 2 "subcommand" 
+expect 2 "unknown command 'frobnicate'" frobnicate
 expect 2 "--bogus" reach "$good" --out "$tmp/o.json" --bogus
 
 if [[ -e "$tmp/o.json" ]]; then
