@@ -91,7 +91,11 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   ReachJobResult result;
   result.initial_set = *spec.initial_set;
   auto t = Clock::now();
-  result.model = discretize(spec.system, spec.disturbance, options.discretization);
+  try {
+    result.model = discretize(spec.system, spec.disturbance, options.discretization);
+  } catch (const Error& e) {
+    throw Error(e.code(), prefixed(spec, e.what()));  // its messages name the spec field
+  }
   result.discretize_seconds = secondsSince(t);
   const double numbers =
       estimateReachSetNumbers(options.steps, result.model.naug(), result.initial_set.numGenerators(),
@@ -116,7 +120,18 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   t = Clock::now();
   DisturbanceReachOptions reach_options;
   reach_options.max_generators = options.max_generators;
-  result.sets = reachClosedLoop(result.model, result.K, result.initial_set, options.steps, reach_options);
+  try {
+    result.sets = reachClosedLoop(result.model, result.K, result.initial_set, options.steps, reach_options);
+  } catch (const Error& e) {
+    std::string hint;
+    if (result.closed_loop_spectral_radius >= 1.0) {
+      char radius[32];
+      std::snprintf(radius, sizeof radius, "%.4g", result.closed_loop_spectral_radius);
+      hint = std::string(" (A_D + B_D K has spectral radius ") + radius +
+             ", so the sets grow geometrically; use fewer steps or a stabilizing K)";
+    }
+    throw Error(e.code(), prefixed(spec, std::string("reach: ") + e.what() + hint));
+  }
   result.reach_seconds = secondsSince(t);
   const auto n_sets = static_cast<std::size_t>(options.steps);
   if (result.sets.time_point.size() != n_sets + 1 || result.sets.time_interval.size() != n_sets) {
