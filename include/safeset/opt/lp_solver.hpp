@@ -51,9 +51,11 @@ struct LpOptions {
   double dual_tolerance = 1e-6;
   /// ... and |primal - dual objective| <= gap_tolerance * (1 + |primal objective|).
   double gap_tolerance = 1e-6;
-  /// Automatic: programs with more nonzeros than this use Barrier, smaller ones DualSimplex
-  /// (measured in bench/bench_opt.cpp, see bench/README.md).
-  Index barrier_min_nonzeros = 20000;
+  /// Automatic: programs with more nonzeros than this use Barrier (with crossover as set
+  /// above), smaller ones DualSimplex. On (2.15) containment LPs the barrier was 1.3–3× faster
+  /// than the dual simplex from ~5k nonzeros up (bench/README.md, "## opt" and "## sets");
+  /// below, both take about a millisecond and the simplex needs no crossover.
+  Index barrier_min_nonzeros = 5000;
 };
 
 struct LpSolution {
