@@ -275,6 +275,24 @@ TEST(LpSolver, RandomLpsAllAlgorithmsAgree) {
   }
 }
 
+TEST(LpSolver, RejectedCertificateIsRetried) {
+  // The first program of RandomLpsAllAlgorithmsAgree: its interior (non-crossover) answer has
+  // a relative gap ~1.7e-9, so a 1e-12 gap tolerance rejects it and the dual simplex retry,
+  // started from that point, must deliver an accepted vertex.
+  std::mt19937 rng(12345);
+  const LinearProgram lp = randomLp(rng, 20, 15, 0.3);
+  LpOptions strict_gap;
+  strict_gap.algorithm = LpAlgorithm::Barrier;
+  strict_gap.crossover = false;
+  strict_gap.gap_tolerance = 1e-12;
+  const LpSolution repaired = solveLp(lp, strict_gap);
+  EXPECT_EQ(repaired.info.status, SolveStatus::Optimal) << repaired.info.message;
+  EXPECT_EQ(repaired.info.solver, "clp-barrier-nocross+dual");
+  EXPECT_LE(repaired.info.relative_gap, 1e-12);
+  const LpSolution reference = solveLp(lp);
+  EXPECT_NEAR(repaired.info.objective, reference.info.objective, 1e-9);
+}
+
 TEST(LpSolver, IterationLimitIsReported) {
   std::mt19937 rng(7);
   const LinearProgram lp = randomLp(rng, 200, 120, 0.3);
