@@ -80,7 +80,8 @@ ReachSequence disturbanceReach(const SampledModel& model, const Matrix& K, int s
   seq.time_point.push_back(Zonotope::origin(model.naug()));
   for (int k = 0; k < steps; ++k) {
     const Zonotope& current = seq.time_point.back();
-    seq.time_interval.push_back(reachTimeInterval(model, current));
+    // Exactly zero columns (e.g. conv_over's centre difference at k = 0) carry no set.
+    seq.time_interval.push_back(reachTimeInterval(model, current).withoutZeroGenerators());
     seq.time_point.push_back(nextAugmented(model, K, current, true, options));
   }
   return seq;

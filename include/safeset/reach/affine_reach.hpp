@@ -104,9 +104,11 @@ AffineZonotope timeIntervalHomogeneous(const SampledModel& model, const Variable
 
 /// Rows enforcing Z ⊆ P = {y : H y <= h} by (2.14): for each face i,
 ///   h_i^T c + Σ_j t_ij + Σ_j |h_i^T g_j| (constant) + |h_i|^T W s <= h_i,
-/// with epigraph variables t_ij >= |h_i^T g_j| for every variable generator column j.
-/// Exact (necessary and sufficient) for the box part and the constant part; returns the index
-/// of the first of the dim(P) face rows.
+/// with epigraph variables t_ij >= |h_i^T g_j| for every variable generator column j (the box
+/// block is exact without epigraphs because W s >= 0). Since (2.14) is exact, for fixed
+/// zonotope variables the rows are feasible iff Z ⊆ P. Constraints on the state only are
+/// imposed with the lifted polytope <H_x Π_x, h_x> (Π_x = [I 0], (2.19)). Returns the index of
+/// the first of the numHalfspaces(P) face rows (consecutive).
 Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPolytope& polytope);
 
 /// P ⊖ D = {y : H y <= h - (H c_D + |H G_D| 1)} (exact for a polytope minus a zonotope): the
