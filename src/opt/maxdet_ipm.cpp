@@ -201,6 +201,8 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   require(std::isfinite(options.tolerance) && options.tolerance > 0.0,
           "MaxDetOptions::tolerance must be finite and > 0");
   require(options.max_iterations > 0, "MaxDetOptions::max_iterations must be > 0");
+  require(std::isfinite(options.acceptable_tolerance) && options.acceptable_tolerance > 0.0,
+          "MaxDetOptions::acceptable_tolerance must be finite and > 0");
   require(std::isfinite(options.residual_tolerance) && options.residual_tolerance > 0.0,
           "MaxDetOptions::residual_tolerance must be finite and > 0");
   require(options.divergence_threshold > 0.0, "MaxDetOptions::divergence_threshold must be > 0");
@@ -219,9 +221,20 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   const Index q = form.e.rows();
   const Index offset = block.start;
   const TriangleMap tri(n);
-  const Eigen::Map<const Vector> cost(lp.cost().data(), nz);
-  const double primal_scale = 1.0 + std::max(form.h.size() ? form.h.lpNorm<Eigen::Infinity>() : 0.0,
-                                             q ? form.e_rhs.lpNorm<Eigen::Infinity>() : 0.0);
+  // The constraints are homogeneous in z up to their right-hand sides, and
+  // log det(rho B) = log det B + n log rho, so the program is solved for z' = z / rho with
+  // right-hand sides h / rho, e / rho and cost rho c, rho the largest |right-hand side|. This
+  // makes the start B = I, s >= 1, lambda = 1 well scaled for data of any magnitude.
+  double rho = 0.0;
+  if (p > 0) rho = std::max(rho, form.h.lpNorm<Eigen::Infinity>());
+  if (q > 0) rho = std::max(rho, form.e_rhs.lpNorm<Eigen::Infinity>());
+  rho = rho > 0.0 ? std::clamp(rho, 1e-12, 1e12) : 1.0;
+  const Vector h = form.h / rho;
+  const Vector e_rhs = form.e_rhs / rho;
+  const Vector cost = rho * Eigen::Map<const Vector>(lp.cost().data(), nz);
+  const double log_rho_n = static_cast<double>(n) * std::log(rho);
+  const double primal_scale = 1.0 + std::max(p ? h.lpNorm<Eigen::Infinity>() : 0.0,
+                                             q ? e_rhs.lpNorm<Eigen::Infinity>() : 0.0);
   const double dual_scale = 1.0 + cost.lpNorm<Eigen::Infinity>();
   const RowSparse gt = form.g.transpose();
   const RowSparse et = form.e.transpose();
@@ -230,7 +243,7 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   Iterate it;
   it.z = Vector::Zero(nz);
   for (Index i = 0; i < n; ++i) it.z[offset + symmetricIndex(i, i)] = 1.0;
-  it.s = (form.h - form.g * it.z).cwiseMax(1.0);
+  it.s = (h - form.g * it.z).cwiseMax(1.0);
   it.lambda = Vector::Ones(p);
   it.nu = Vector::Zero(q);
 
@@ -252,6 +265,11 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   int iteration = 0;
   double best_worst = kInf;
   int best_iteration = 0;
+  // Best iterate that is primal feasible and complementary within tolerance: near the optimum
+  // the dual residual can hit a rounding floor (lambda / s ~ 1 / mu makes the KKT system
+  // ill-conditioned), and such a point is returned if it meets acceptable_tolerance.
+  Iterate acceptable;
+  double acceptable_dual = kInf, acceptable_log_det = 0.0, acceptable_gap = 0.0;
   for (;; ++iteration) {
     w = llt.solve(Matrix::Identity(n, n));
     log_det = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
@@ -260,10 +278,10 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
       grad[offset + static_cast<Index>(k)] -= 2.0 * tri.alpha[k] * w(tri.row[k], tri.col[k]);
     }
     r_d = grad + gt * it.lambda + et * it.nu;
-    r_pi = form.g * it.z + it.s - form.h;
-    r_pe = form.e * it.z - form.e_rhs;
+    r_pi = form.g * it.z + it.s - h;
+    r_pe = form.e * it.z - e_rhs;
     const double mu = p > 0 ? it.s.dot(it.lambda) / static_cast<double>(p) : 0.0;
-    const double objective = log_det + cost.dot(it.z) + lp.objectiveOffset();
+    const double objective = log_det + log_rho_n + cost.dot(it.z) + lp.objectiveOffset();
     primal_res = std::max(p ? r_pi.lpNorm<Eigen::Infinity>() : 0.0,
                           q ? r_pe.lpNorm<Eigen::Infinity>() : 0.0) /
                  primal_scale;
@@ -280,13 +298,20 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
       message = "converged";
       break;
     }
+    if (primal_res <= options.tolerance && gap <= options.tolerance && dual_res < acceptable_dual) {
+      acceptable = it;
+      acceptable_dual = dual_res;
+      acceptable_gap = gap;
+      acceptable_log_det = log_det;
+    }
     if (iteration >= options.max_iterations) break;
-    // Stall guard: no tenfold progress of the worst measure within 25 iterations.
+    // Stall guard: no tenfold progress of the worst measure within 25 iterations (5 once an
+    // acceptable point is at hand).
     const double worst = std::max({primal_res, dual_res, gap});
     if (worst < 0.1 * best_worst) {
       best_worst = worst;
       best_iteration = iteration;
-    } else if (iteration - best_iteration >= 25) {
+    } else if (iteration - best_iteration >= (acceptable_dual < kInf ? 5 : 25)) {
       status = SolveStatus::NumericalFailure;
       message = "stalled (relative residuals: primal " + detail::formatNumber(primal_res) +
                 ", dual " + detail::formatNumber(dual_res) + ", gap " + detail::formatNumber(gap) +
@@ -340,6 +365,11 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
       const double mu_aff =
           (it.s + step_aff * ds).dot(it.lambda + step_aff * dl) / static_cast<double>(p);
       sigma = std::clamp(std::pow(mu_aff / mu, 3.0), 0.0, 1.0);
+      // Do not drive the complementarity far below the tolerance: it only worsens the
+      // conditioning while the residuals catch up.
+      const double mu_floor =
+          0.1 * options.tolerance * (1.0 + std::abs(objective)) / static_cast<double>(p);
+      sigma = std::max(sigma, std::min(1.0, mu_floor / mu));
       ds_aff = ds;
       dl_aff = dl;
       r_c = it.s.cwiseProduct(it.lambda) + ds_aff.cwiseProduct(dl_aff) -
@@ -375,9 +405,19 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
     it.lambda += step * dl;
     it.nu += step * dnu;
   }
+  if (status != SolveStatus::Optimal && status != SolveStatus::Unbounded &&
+      acceptable_dual <= options.acceptable_tolerance) {
+    message = "converged to the acceptable level (relative dual residual " +
+              detail::formatNumber(acceptable_dual) + "; " + message + ")";
+    status = SolveStatus::Optimal;
+    it = acceptable;
+    log_det = acceptable_log_det;
+    dual_res = acceptable_dual;
+    gap = acceptable_gap;
+  }
   info.solve_seconds = secondsSince(solve_start);
   info.iterations = iteration;
-  info.max_dual_residual = dual_res * dual_scale;
+  info.max_dual_residual = dual_res * dual_scale / rho;  // gradient in the original z
   info.relative_gap = gap;
 
   if (status != SolveStatus::Optimal && status != SolveStatus::Unbounded) {
@@ -392,12 +432,12 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   info.message = message;
   if (status == SolveStatus::Infeasible || status == SolveStatus::Unbounded) return sol;
 
-  sol.x = it.z;
+  sol.x = rho * it.z;
   sol.b = symmetricFromVariables(sol.x, block, n);
   const detail::ResidualCheck check = detail::checkResidual(
       lp, lp.constraintMatrix(), sol.x, options.residual_tolerance, sol.row_activity);
   info.max_primal_residual = check.max_abs;
-  info.objective = log_det + cost.dot(sol.x) + lp.objectiveOffset();
+  info.objective = log_det + log_rho_n + cost.dot(it.z) + lp.objectiveOffset();
   if (status == SolveStatus::Optimal && !check.accepted) {
     info.status = SolveStatus::NumericalFailure;
     info.message += "; recomputed residual " + detail::formatNumber(check.max_abs) + " rejected";

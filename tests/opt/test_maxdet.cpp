@@ -310,6 +310,24 @@ TEST(MaxDet, EllipsoidInPolytopeMatchesCsdp) {
   }
 }
 
+TEST(MaxDet, ScalingThePolytopeShiftsTheObjective) {
+  // Scaling the polytope by alpha scales B by alpha: log det grows by n log(alpha).
+  std::mt19937 rng(8);
+  const int n = 4;
+  const Polytope p = randomPolytope(rng, n, 2 * n);
+  const MaxDetSolution base = solveMaxDet(ellipsoidMaxDet(p).maxdet);
+  ASSERT_EQ(base.info.status, SolveStatus::Optimal) << base.info.message;
+  for (const double alpha : {1e-6, 1e-3, 1e3, 1e6}) {
+    Polytope scaled = p;
+    scaled.b *= alpha;
+    const MaxDetSolution sol = solveMaxDet(ellipsoidMaxDet(scaled).maxdet);
+    SCOPED_TRACE("alpha=" + std::to_string(alpha));
+    ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+    EXPECT_NEAR(sol.info.objective, base.info.objective + n * std::log(alpha), 1e-7);
+    EXPECT_LE((sol.b / alpha - base.b).lpNorm<Eigen::Infinity>(), 1e-6);
+  }
+}
+
 TEST(MaxDet, SparseNormalMatrixPathAgreesWithDense) {
   // The ellipsoid rows are dense enough for the BLAS-3 path; 60 extra box variables (cost -1,
   // optimum 0) make G sparse, so the same B must come out of the sparse accumulation.

@@ -37,9 +37,14 @@ struct MaxDetOptions {
   /// Stop when the relative primal residual, dual residual and gap are all below this.
   double tolerance = 1e-9;
   int max_iterations = 100;
+  /// If the method stalls or hits max_iterations, its best iterate with primal residual and
+  /// gap below `tolerance` is still reported Optimal when its relative dual residual is below
+  /// this (the residual can reach a rounding floor near the optimum); the message says so.
+  double acceptable_tolerance = 1e-6;
   /// Acceptance of the recomputed residual, as LpOptions::residual_tolerance.
   double residual_tolerance = 1e-7;
-  /// Iterates beyond this magnitude are reported as Unbounded. A heuristic (the method has no
+  /// Iterates beyond this magnitude (of z / rho, rho the largest |right-hand side|, so
+  /// relative to the data's scale) are reported as Unbounded. A heuristic (the method has no
   /// certificate of unboundedness), but needed: along an unbounded direction the gradient of
   /// log det decays like 1/|B|, so without it a point with |B| ~ 1/tolerance would pass the
   /// convergence test. Checked before convergence; raise it for badly scaled data.
