@@ -1,6 +1,7 @@
 // LP back-end: COIN-OR Clp 1.17 (NOTES §5). One ClpSimplex per call, no shared state.
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
+#include <CoinError.hpp>
 #include <CoinFinite.hpp>
 #include <algorithm>
 #include <chrono>
@@ -226,7 +227,15 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   info.build_seconds = secondsSince(build_start);
 
   const auto solve_start = Clock::now();
-  model.initialSolve(solve_options);
+  try {
+    model.initialSolve(solve_options);
+  } catch (const CoinError& e) {  // Clp reports internal failures by throwing
+    info.solve_seconds = secondsSince(solve_start);
+    info.status = SolveStatus::NumericalFailure;
+    info.message = "clp threw: " + e.message();
+    sol.row_activity.resize(0);
+    return sol;
+  }
   int iterations = model.numberIterations();
   const double sigma = options.maximize ? -1.0 : 1.0;
 
@@ -259,12 +268,22 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
                detail::formatNumber(dual.max_abs) + ", gap " +
                detail::formatNumber(dual.relative_gap) + "), retried";
     model.scaling(0);
-    if (algorithm == LpAlgorithm::DualSimplex) {
-      model.primal();
-      info.solver += "+primal";
-    } else {
-      model.dual();
-      info.solver += "+dual";
+    try {
+      if (algorithm == LpAlgorithm::DualSimplex) {
+        info.solver += "+primal";
+        model.primal();
+      } else {
+        info.solver += "+dual";
+        model.dual();
+      }
+    } catch (const CoinError& e) {
+      info.solve_seconds = secondsSince(solve_start);
+      info.status = SolveStatus::NumericalFailure;
+      info.message = message + "; clp threw: " + e.message();
+      info.iterations = iterations;
+      info.max_primal_residual = primal.max_abs;
+      sol.x = std::move(x);
+      return sol;
     }
     iterations += model.numberIterations();
     if (!assess() && status == SolveStatus::Optimal) {

@@ -29,7 +29,8 @@ struct LpOptions {
   LpAlgorithm algorithm = LpAlgorithm::Automatic;
   /// Barrier only: follow the interior point by a crossover to a vertex (basic) solution.
   /// Without crossover the answer is an interior (possibly non-vertex) optimum and slightly
-  /// less accurate, but much faster on large programs (NOTES §5).
+  /// less accurate (row violations ~1e-10 instead of ~1e-13), but 20–35% faster on large
+  /// programs (NOTES §5, bench/README.md).
   bool crossover = true;
   /// Let Clp presolve the program (recommended; the answer is always mapped back).
   bool presolve = true;
