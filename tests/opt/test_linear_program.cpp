@@ -275,6 +275,31 @@ TEST(LpSolver, RandomLpsAllAlgorithmsAgree) {
   }
 }
 
+TEST(LpSolver, RandomLpsMaximizeMatchesNegatedMinimize) {
+  std::mt19937 rng(777);
+  for (int trial = 0; trial < 3; ++trial) {
+    const LinearProgram lp = randomLp(rng, 40 + 20 * trial, 30, 0.3);
+    LinearProgram negated = lp;
+    for (Index j = 0; j < lp.numVariables(); ++j) {
+      negated.setCost(j, -lp.cost()[static_cast<std::size_t>(j)]);
+    }
+    const LpSolution reference = solveLp(negated, optionsFor({LpAlgorithm::DualSimplex, true}));
+    ASSERT_EQ(reference.info.status, SolveStatus::Optimal) << reference.info.message;
+    for (const AlgorithmCase& c : kAllAlgorithms) {
+      LpOptions o = optionsFor(c);
+      o.maximize = true;
+      const LpSolution sol = solveLp(lp, o);
+      SCOPED_TRACE(sol.info.solver);
+      ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+      EXPECT_NEAR(sol.info.objective, -reference.info.objective,
+                  1e-6 * (1.0 + std::abs(reference.info.objective)));
+      EXPECT_EQ(sol.info.solver.find('+'), std::string::npos);  // accepted without a retry
+      EXPECT_LE(sol.info.max_dual_residual, 1e-6);
+      EXPECT_LE(sol.info.relative_gap, 1e-6);
+    }
+  }
+}
+
 TEST(LpSolver, RejectedCertificateIsRetried) {
   // The first program of RandomLpsAllAlgorithmsAgree: its interior (non-crossover) answer has
   // a relative gap ~1.7e-9, so a 1e-12 gap tolerance rejects it and the dual simplex retry,
