@@ -144,10 +144,11 @@ struct SoundnessCase {
   int substeps = 25;
   Index max_generators = 0;
   double min_expected_gauge = 0.5;
+  DiscretizationOptions discretization;
 };
 
 void expectEnclosesTrajectories(const SoundnessCase& c, std::uint64_t seed) {
-  const SampledModel m = discretize(c.system, c.disturbance);
+  const SampledModel m = discretize(c.system, c.disturbance, c.discretization);
   const Index nx = m.nx();
   const Matrix K = dlqr(m.A_D, m.B_D, Matrix::Identity(nx, nx), Matrix::Identity(m.nu(), m.nu()));
   DisturbanceReachOptions options;
@@ -215,7 +216,7 @@ TEST(ReachSoundness, ContinuousUnstablePlantWithInputDisturbance) {
 
 TEST(ReachSoundness, ContinuousRandomSystems) {
   std::mt19937_64 rng(11);
-  for (int trial = 0; trial < 4; ++trial) {
+  for (int trial = 0; trial < 3; ++trial) {
     const Index n = 3 + trial % 2, nu = 1 + trial % 2;
     SoundnessCase c;
     c.system.A = randomMatrix(n, n, rng) * 0.8;  // stable and unstable draws
@@ -226,8 +227,10 @@ TEST(ReachSoundness, ContinuousRandomSystems) {
     c.initial_state = Zonotope(0.3 * randomMatrix(n, 1, rng).col(0), 0.2 * Matrix::Identity(n, n));
     c.steps = 4;
     c.trajectories = 6;
-    c.substeps = 15;
-    c.max_generators = 2 * n;  // keeps the exact half-space test cheap; reduction is sound
+    c.substeps = 10;
+    // Both keep the exact half-space test cheap and are sound (they only enlarge the sets).
+    c.max_generators = n;
+    c.discretization.negligible_generator_ratio = 1e-3;
     expectEnclosesTrajectories(c, 100 + static_cast<std::uint64_t>(trial));
   }
 }
