@@ -2,7 +2,7 @@
 /// Linear time-invariant plant M = (A, B, E, W, CT|DT), Sections 2.3 and 3.2:
 ///   CT: x'(t) = A x(t) + B u(t) + E w(t),  u piecewise constant over [t_k, t_k + dt)  (2.17)
 ///   DT: x_{k+1} = A x_k + B u_k + E w_k     (A, B are then already A_D, B_D)
-/// The disturbance set W lives in the model's ReachOptions-independent data (see
+/// The disturbance set W is passed to discretize() and kept in SampledModel (see
 /// sampled_model.hpp); this type carries only the matrices and the sampling period.
 #include "safeset/core/linalg.hpp"
 
