@@ -11,9 +11,10 @@ function(safeset_layer_tests layer)
   add_executable(test_${layer} ${_src})
   target_link_libraries(test_${layer} PRIVATE safeset_${layer} ${ARGN} GTest::gtest_main)
   target_include_directories(test_${layer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${layer} PRIVATE SAFESET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(test_${layer} PRIVATE ${SAFESET_WARNINGS})
   gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;SAFESET_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endfunction()
 
 safeset_layer_tests(core)

@@ -10,6 +10,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "source_dir.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/io/json_format.hpp"
 #include "safeset/io/reach_job.hpp"
@@ -22,11 +23,7 @@ namespace safeset {
 namespace {
 
 std::string examplePath(const std::string& name) {
-  // SAFESET_SOURCE_DIR from CTest, else the source tree this file was compiled from.
-  const char* dir = std::getenv("SAFESET_SOURCE_DIR");
-  const std::string root =
-      dir != nullptr ? dir : std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().string();
-  return root + "/examples/" + name;
+  return test::sourceDir() + "/examples/" + name;
 }
 
 /// Exact membership by the parameter LP (2.1), which throws Infeasible outside the set.

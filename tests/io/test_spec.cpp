@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/io/spec.hpp"
 #include "safeset/sets/interval.hpp"
@@ -41,11 +42,7 @@ std::string specWith(const std::string& section, const std::string& text) {
   return out;
 }
 
-std::string sourceDir() {
-  // SAFESET_SOURCE_DIR from CTest, else the source tree this file was compiled from.
-  if (const char* dir = std::getenv("SAFESET_SOURCE_DIR")) return dir;
-  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path().string();
-}
+std::string sourceDir() { return test::sourceDir(); }
 
 TEST(Spec, ParsesBoxFormYaml) {
   const ProblemSpec spec = parseSpec(specWith("", ""), "spec.yaml");
