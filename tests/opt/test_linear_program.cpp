@@ -9,18 +9,12 @@
 #include "safeset/core/error.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/lp_solver.hpp"
+#include "test_support.hpp"
 
 namespace safeset {
 namespace {
 
-ErrorCode codeOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return ErrorCode::Internal;
-}
+using test::codeOf;
 
 struct AlgorithmCase {
   LpAlgorithm algorithm;

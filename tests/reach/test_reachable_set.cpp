@@ -8,6 +8,7 @@
 #include "safeset/reach/reachable_set.hpp"
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/interval.hpp"
+#include "reach/systems.hpp"
 
 namespace safeset {
 namespace {
@@ -25,14 +26,7 @@ std::vector<Vector> randomDirections(Index n, int count, std::mt19937_64& rng) {
   return dirs;
 }
 
-LinearSystem continuousDoubleIntegrator() {
-  LinearSystem s;
-  s.A = Matrix{{0.0, 1.0}, {0.0, 0.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix::Identity(2, 2);
-  s.dt = 0.1;
-  return s;
-}
+LinearSystem continuousDoubleIntegrator() { return test::doubleIntegratorCT(0.1); }
 
 Zonotope box(const Vector& radius) { return Interval::symmetric(radius).toZonotope(); }
 

@@ -6,18 +6,12 @@
 #include "safeset/core/error.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
+#include "reach/systems.hpp"
 
 namespace safeset {
 namespace {
 
-LinearSystem doubleIntegrator(double dt) {
-  LinearSystem s;
-  s.A = Matrix{{0.0, 1.0}, {0.0, 0.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix::Identity(2, 2);
-  s.dt = dt;
-  return s;
-}
+LinearSystem doubleIntegrator(double dt) { return test::doubleIntegratorCT(dt); }
 
 Zonotope box(const Vector& radius) { return Interval::symmetric(radius).toZonotope(); }
 

@@ -6,18 +6,12 @@
 #include "safeset/core/error.hpp"
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/interval.hpp"
+#include "reach/systems.hpp"
 
 namespace safeset {
 namespace {
 
-LinearSystem doubleIntegrator() {
-  LinearSystem s;
-  s.A = Matrix{{0.0, 1.0}, {0.0, 0.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix::Identity(2, 2);
-  s.dt = 0.1;
-  return s;
-}
+LinearSystem doubleIntegrator() { return test::doubleIntegratorCT(0.1); }
 
 TEST(Simulation, ExactForConstantInputAndDisturbance) {
   // With a constant disturbance the sampled states follow the closed form of the double

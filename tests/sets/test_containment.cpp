@@ -10,18 +10,12 @@
 #include "safeset/core/error.hpp"
 #include "safeset/sets/vertices.hpp"
 #include "sets/random_sets.hpp"
+#include "test_support.hpp"
 
 namespace safeset {
 namespace {
 
-ErrorCode codeOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return ErrorCode::Internal;
-}
+using test::codeOf;
 
 /// max over the vertices of Z of H_i v, per row (exact support of the vertex set).
 Vector vertexSupport(const HPolytope& p, const std::vector<Vector>& verts) {

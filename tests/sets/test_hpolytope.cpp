@@ -9,6 +9,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/sets/interval.hpp"
 #include "sets/random_sets.hpp"
+#include "test_support.hpp"
 
 namespace safeset {
 namespace {
@@ -17,14 +18,7 @@ HPolytope box(const Vector& lower, const Vector& upper) {
   return Interval(lower, upper).toPolytope();
 }
 
-ErrorCode codeOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return ErrorCode::Internal;
-}
+using test::codeOf;
 
 TEST(HPolytope, RejectsInvalidData) {
   EXPECT_THROW(HPolytope(Matrix::Ones(2, 2), Vector::Ones(3)), Error);

@@ -9,18 +9,12 @@
 #include "safeset/core/error.hpp"
 #include "safeset/sets/interval.hpp"
 #include "sets/random_sets.hpp"
+#include "test_support.hpp"
 
 namespace safeset {
 namespace {
 
-ErrorCode codeOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.code();
-  }
-  return ErrorCode::Internal;
-}
+using test::codeOf;
 
 double cross2(const Vector& a, const Vector& b) { return a(0) * b(1) - a(1) * b(0); }
 
