@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
-#include "safeset/opt/lp_solver.hpp"
+#include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
 
 namespace safeset {
@@ -67,48 +67,6 @@ Remainder taylorRemainder(const Matrix& m, int fixed_order, double tolerance, in
     if (i > max_order && (rest <= 1e-13 * term_norms[static_cast<size_t>(max_order) + 1] || rest == 0.0))
       return {max_order, tail(max_order, rest)};
   }
-}
-
-/// Test of 0 ∈ <c, G>, i.e. of the existence of λ with |λ| <= 1 and G λ = -c, in three stages:
-///  1. 0 outside the interval hull (2.7): not contained (exact necessary condition);
-///  2. the minimum-norm solution λ = -G^+ c has |λ| <= 1 and reproduces -c: contained
-///     (exact for parallelotopes, where it is the only solution);
-///  3. otherwise the LP  min t  s.t.  G λ = -c, -t <= λ_j <= t  (Clp): contained iff t* <= 1.
-/// Tolerances are relative (1e-9) to the data scale: a W that misses the origin by less than
-/// that is accepted.
-bool containsOrigin(const Zonotope& z) {
-  const Vector& c = z.center();
-  const Matrix& g = z.generators();
-  if (c.isZero(0.0)) return true;
-  if (g.cols() == 0) return false;  // a single point other than the origin
-  const double scale = c.cwiseAbs().maxCoeff() + g.cwiseAbs().maxCoeff();
-  const double tol = 1e-9 * scale;
-  const Vector radius = g.cwiseAbs().rowwise().sum();
-  if (((c.cwiseAbs() - radius).array() > tol).any()) return false;
-
-  const Eigen::CompleteOrthogonalDecomposition<Matrix> cod(g);
-  const Vector lambda_min_norm = cod.solve(-c);
-  if (lambda_min_norm.cwiseAbs().maxCoeff() <= 1.0 &&
-      (g * lambda_min_norm + c).cwiseAbs().maxCoeff() <= tol)
-    return true;
-
-  LinearProgram lp;
-  const VariableBlock lambda = lp.addVariables(g.cols());
-  const Index t = lp.addVariable(0.0, kInf, 1.0);
-  std::vector<Index> vars(static_cast<size_t>(g.cols()));
-  for (Index j = 0; j < g.cols(); ++j) {
-    vars[static_cast<size_t>(j)] = lambda[j];
-    lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
-    lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
-  }
-  lp.addDenseRows(g, vars, -c, -c);
-  const LpSolution sol = solveLp(lp);
-  if (sol.info.status == SolveStatus::Infeasible) return false;
-  if (!sol.info.optimal())
-    throw Error(ErrorCode::SolverFailure,
-                std::string("disturbance: LP for the test 0 ∈ W failed (") +
-                    toString(sol.info.status) + ")");
-  return sol.x(t) <= 1.0 + 1e-9;
 }
 
 void validateOptions(const DiscretizationOptions& o) {
@@ -190,7 +148,7 @@ SampledModel discretize(const LinearSystem& system, const Zonotope& disturbance,
     return model;
   }
 
-  require(containsOrigin(disturbance),
+  require(containsPoint(disturbance, Vector::Zero(disturbance.dim())),
           "disturbance: a continuous-time disturbance set must contain the origin (Section 2.3)");
 
   const double dt = system.dt;

@@ -292,4 +292,14 @@ Vector parameterVector(const Zonotope& z, const Vector& point, ParameterCost cos
   return sol.x.head(m).cwiseMax(-1.0).cwiseMin(1.0);
 }
 
+bool containsPoint(const Zonotope& z, const Vector& point, const LpOptions& lp_options) {
+  try {
+    (void)parameterVector(z, point, ParameterCost::Feasibility, lp_options);
+    return true;
+  } catch (const Error& e) {
+    if (e.code() == ErrorCode::Infeasible) return false;
+    throw;
+  }
+}
+
 }  // namespace safeset

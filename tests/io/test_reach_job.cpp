@@ -26,16 +26,8 @@ std::string examplePath(const std::string& name) {
   return test::sourceDir() + "/examples/" + name;
 }
 
-/// Exact membership by the parameter LP (2.1), which throws Infeasible outside the set.
-bool inZonotope(const Zonotope& z, const Vector& x) {
-  try {
-    (void)parameterVector(z, x, ParameterCost::Feasibility);
-  } catch (const Error& e) {
-    if (e.code() == ErrorCode::Infeasible) return false;
-    throw;
-  }
-  return true;
-}
+/// Exact membership by the parameter LP (2.1).
+bool inZonotope(const Zonotope& z, const Vector& x) { return containsPoint(z, x); }
 
 std::string expectInvalid(const ProblemSpec& spec, const ReachJobOptions& options) {
   try {

@@ -95,4 +95,8 @@ enum class ParameterCost {
                                      ParameterCost cost = ParameterCost::InfNorm,
                                      const LpOptions& lp_options = {});
 
+/// Point membership p ∈ Z by (2.1) with J = 0 (same tolerances as parameterVector).
+[[nodiscard]] bool containsPoint(const Zonotope& z, const Vector& point,
+                                 const LpOptions& lp_options = {});
+
 }  // namespace safeset
