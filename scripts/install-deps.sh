@@ -4,9 +4,9 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev coinor-libclp-dev coinor-libipopt-dev libsdp-dev
-  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev libboost-dev libpugixml-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  pybind11-dev python3-dev python3-numpy python3-pytest
+  python3   # CLI end-to-end tests check the JSON output with the standard library
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
