@@ -112,12 +112,7 @@ TEST(ReachableSet, GeneratorCapIsSound) {
 }
 
 TEST(ReachableSet, DiscreteTimeModelIgnoresIntervals) {
-  LinearSystem s;
-  s.time = TimeDomain::Discrete;
-  s.A = Matrix{{1.0, 1.0}, {0.0, 1.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix{{1.0}, {1.0}};
-  s.dt = 1.0;
+  const LinearSystem s = test::doubleIntegratorDT();
   const SampledModel m = discretize(s, box(Vector::Constant(1, 0.1)));
   const Zonotope z0(Vector{{0.1, 0.2, 0.0}}, Matrix{{0.1}, {0.0}, {0.2}});
   const Zonotope ti = reachTimeInterval(m, z0);

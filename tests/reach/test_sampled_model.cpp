@@ -124,12 +124,7 @@ TEST(Discretize, GeneralDisturbanceMatrix) {
 }
 
 TEST(Discretize, DiscreteTimeModel) {
-  LinearSystem s;
-  s.time = TimeDomain::Discrete;
-  s.A = Matrix{{1.0, 1.0}, {0.0, 1.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix{{1.0}, {1.0}};
-  s.dt = 1.0;
+  const LinearSystem s = test::doubleIntegratorDT();
   const Zonotope w(Vector::Constant(1, 0.05), Matrix::Constant(1, 1, 0.1));  // need not contain 0
   const SampledModel m = discretize(s, w);
   EXPECT_FALSE(m.continuous());

@@ -68,12 +68,7 @@ TEST(Simulation, DisturbanceProfilesAndSeeds) {
 }
 
 TEST(Simulation, DiscreteTime) {
-  LinearSystem s;
-  s.time = TimeDomain::Discrete;
-  s.A = Matrix{{1.0, 1.0}, {0.0, 1.0}};
-  s.B = Matrix{{0.0}, {1.0}};
-  s.E = Matrix{{1.0}, {1.0}};
-  s.dt = 1.0;
+  const LinearSystem s = test::doubleIntegratorDT();
   const Zonotope w(Vector::Zero(1), Matrix::Constant(1, 1, 0.1));
   SimulationOptions o;
   o.steps = 3;
