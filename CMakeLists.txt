@@ -58,8 +58,9 @@ safeset_layer(core)
 safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT)
 safeset_layer(sets DEPS safeset_opt)
 safeset_layer(reach DEPS safeset_sets)
+safeset_layer(synthesis DEPS safeset_reach)
 # yaml-cpp and nlohmann_json are PUBLIC: io/spec_node.hpp exposes YAML::Node and io/*.hpp nlohmann::json.
-safeset_layer(io DEPS safeset_reach PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
+safeset_layer(io DEPS safeset_synthesis PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
 target_compile_definitions(safeset_io PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
 
 add_library(safeset INTERFACE)

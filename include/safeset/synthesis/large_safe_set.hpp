@@ -1,0 +1,55 @@
+#pragma once
+/// Large safe sets of Section 3.5 by generator scaling, Z_x(t_0) = <c, G_fixed diag(s)>:
+///   cop3.20  (3.20)/(3.21) zero terminal constraint (state feedback (3.4)); hands over to
+///            u = K x at t_{k_x0} (Prop. 3.12 via the recurrent set S_Kx of Alg. 3.1)
+///   cop3.22  (3.22) into a given safe terminal set (either controller)
+///   cop3.23  (3.23) back into Z_x(t_0) itself (either controller; RCI for steps = 1)
+/// Cost: VolumeCost (Subsection 3.5.4). `auto_steps` increments k_{x,0} from 1 until two
+/// consecutive optimal costs differ by less than cost_tolerance (Theorem 3.13 makes the (3.20)
+/// cost nondecreasing; for (3.22) the absolute difference is used, NOTES §4).
+#include "safeset/core/progress.hpp"
+#include "safeset/opt/lp_solver.hpp"
+#include "safeset/synthesis/certificate.hpp"
+#include "safeset/synthesis/safe_set_result.hpp"
+#include "safeset/synthesis/volume_cost.hpp"
+
+namespace safeset {
+
+struct LargeSafeSetOptions {
+  ControllerKind controller = ControllerKind::StateFeedback;  ///< cop3.20: StateFeedback only
+  int steps = 1;               ///< k_{x,0} >= 1 (the first value tried if auto_steps)
+  bool auto_steps = false;
+  double cost_tolerance = 1e-5;
+  int max_steps = 200;         ///< auto_steps gives up (returns the last set) beyond this
+  VolumeCost cost = VolumeCost::Sum;
+  Matrix fixed_generators;     ///< G_fixed, n_x × m, required, nonzero columns
+  /// Lower bound of s: 0 for (3.20)/(3.22), positive for (3.23) (s > 0, needed by (2.15)).
+  double min_scaling = 1e-6;
+  Index disturbance_order = 1;            ///< DisturbanceFeedback (ReachProgramOptions)
+  Index max_disturbance_generators = 0;   ///< StateFeedback disturbance part cap
+  bool sampling_times_only = false;       ///< constraints at t_k only (Fig. 3.8)
+  VolumeCostOptions solver;
+  SynthesisTolerances tolerances;
+  CertifyOptions certify;
+  ProgressSink progress;
+};
+
+/// (3.20). `recurrent` is the Alg. 3.1 safe set S_Kx of problem.K used by the certificate
+/// (Prop. 3.12); it is returned nested as controller-independent evidence in
+/// result.values/notes and must have been computed for the same problem. Result: method
+/// "cop3.20", controller StateFeedback with k_{x,0} corrections, after StateFeedback,
+/// return_step = k_{x,0}, cost = J*, series {"steps", "cost"} when auto_steps.
+[[nodiscard]] SafeSetResult largeSafeSetZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
+                                                     const LargeSafeSetOptions& options);
+
+/// (3.22) into `terminal` (a certified safe set with its controller). Result: method
+/// "cop3.22", after Terminal with controller.terminal = terminal, return_step = k_{x,0}.
+[[nodiscard]] SafeSetResult largeSafeSetIntoTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
+                                                     const LargeSafeSetOptions& options);
+
+/// (3.23). Result: method "cop3.23", after Restart, return_step = k_{x,0}. Infeasible
+/// programs throw Infeasible (message: add generators / raise steps, Prop. 3.15).
+[[nodiscard]] SafeSetResult largeSafeSetSelfReturning(const SafeSetProblem& problem,
+                                                      const LargeSafeSetOptions& options);
+
+}  // namespace safeset
