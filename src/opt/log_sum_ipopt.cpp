@@ -3,6 +3,8 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/lp_solver.hpp"
+#include "safeset/opt/maxdet.hpp"
 
 namespace safeset {
 
@@ -44,15 +47,19 @@ double toIpopt(double b) { return b == kInf ? kIpoptInf : (b == -kInf ? -kIpoptI
 // minimize f(x) = -(sum_k w_k log x_k + c^T x)  s.t.  l <= A x <= u, bounds.
 class LogSumNlp : public Ipopt::TNLP {
  public:
-  LogSumNlp(const LinearProgram& lp, std::vector<std::pair<int, double>> logs,
+  LogSumNlp(const LinearProgram& lp, std::vector<std::pair<int, double>> logs, const LogDetTerm* det,
             std::vector<double> col_lower, Vector start)
       : lp_(lp),
         logs_(std::move(logs)),
+        det_(det != nullptr ? *det : LogDetTerm{}),
         col_lower_(std::move(col_lower)),
         start_(std::move(start)) {
     const SparseMatrix a = lp.constraintMatrix();
     rows_ = Eigen::SparseMatrix<double, Eigen::RowMajor, int>(a);
     rows_.makeCompressed();
+    for (Index j = 0; j < det_.n; ++j) {
+      for (Index i = 0; i <= j; ++i) entries_.emplace_back(i, j);  // position symmetricIndex(i, j)
+    }
   }
 
   bool get_nlp_info(IpIndex& n, IpIndex& m, IpIndex& nnz_jac_g, IpIndex& nnz_h_lag,
@@ -60,7 +67,8 @@ class LogSumNlp : public Ipopt::TNLP {
     n = static_cast<IpIndex>(lp_.numVariables());
     m = static_cast<IpIndex>(lp_.numRows());
     nnz_jac_g = static_cast<IpIndex>(rows_.nonZeros());
-    nnz_h_lag = static_cast<IpIndex>(logs_.size());
+    const auto d = static_cast<IpIndex>(entries_.size());
+    nnz_h_lag = static_cast<IpIndex>(logs_.size()) + d * (d + 1) / 2;
     index_style = C_STYLE;
     return true;
   }
@@ -94,6 +102,11 @@ class LogSumNlp : public Ipopt::TNLP {
       if (!(x[j] > 0.0)) return false;  // outside the domain: Ipopt shortens the step
       f -= w * std::log(x[j]);
     }
+    if (det_.n > 0) {
+      double log_det = 0.0;
+      if (!inverse(x, nullptr, &log_det)) return false;
+      f -= det_.weight * log_det;
+    }
     obj_value = f;
     return true;
   }
@@ -103,6 +116,15 @@ class LogSumNlp : public Ipopt::TNLP {
     for (const auto& [j, w] : logs_) {
       if (!(x[j] > 0.0)) return false;
       grad_f[j] -= w / x[j];
+    }
+    if (det_.n > 0) {
+      Matrix c;
+      if (!inverse(x, &c, nullptr)) return false;
+      // d log det B / d B_ij = (B^{-1})_ij; an off-diagonal variable stands for B_ij and B_ji.
+      for (std::size_t p = 0; p < entries_.size(); ++p) {
+        const auto [i, j] = entries_[p];
+        grad_f[det_.sym_matrix.start + static_cast<Index>(p)] -= det_.weight * (i == j ? c(i, i) : 2.0 * c(i, j));
+      }
     }
     return true;
   }
@@ -136,11 +158,15 @@ class LogSumNlp : public Ipopt::TNLP {
     return true;
   }
 
-  // The constraints are linear, so the Lagrangian's Hessian is obj_factor * diag(w_k / x_k^2).
+  // The constraints are linear, so the Lagrangian's Hessian is obj_factor times the Hessian of
+  // the objective: diag(w_k / x_k^2) for the logs, and for -w log det B the dense block
+  // w tr(C E_a C E_b) (C = B^{-1}, E_a the symmetric unit matrix of variable a). Duplicate
+  // (row, column) entries are summed by Ipopt.
   bool eval_h(IpIndex /*n*/, const Number* x, bool /*new_x*/, Number obj_factor, IpIndex /*m*/,
               const Number* /*lambda*/, bool /*new_lambda*/, IpIndex /*nele_hess*/, IpIndex* iRow,
               IpIndex* jCol, Number* values) override {
-    for (std::size_t k = 0; k < logs_.size(); ++k) {
+    std::size_t k = 0;
+    for (; k < logs_.size(); ++k) {
       const auto [j, w] = logs_[k];
       if (values == nullptr) {
         iRow[k] = j;
@@ -148,6 +174,31 @@ class LogSumNlp : public Ipopt::TNLP {
       } else {
         if (!(x[j] > 0.0)) return false;
         values[k] = obj_factor * w / (x[j] * x[j]);
+      }
+    }
+    if (det_.n == 0) return true;
+    Matrix c;
+    if (values != nullptr && !inverse(x, &c, nullptr)) return false;
+    const auto start = static_cast<IpIndex>(det_.sym_matrix.start);
+    for (std::size_t a = 0; a < entries_.size(); ++a) {
+      for (std::size_t b = 0; b <= a; ++b, ++k) {
+        if (values == nullptr) {
+          iRow[k] = start + static_cast<IpIndex>(a);
+          jCol[k] = start + static_cast<IpIndex>(b);
+          continue;
+        }
+        const auto [i, j] = entries_[a];
+        const auto [r, t] = entries_[b];
+        // Σ over the unit pairs (p, q) of a and (u, v) of b of C_qu C_vp.
+        double h = 0.0;
+        const Index pa[2][2] = {{i, j}, {j, i}};
+        const Index pb[2][2] = {{r, t}, {t, r}};
+        const int na = i == j ? 1 : 2;
+        const int nb = r == t ? 1 : 2;
+        for (int x1 = 0; x1 < na; ++x1) {
+          for (int x2 = 0; x2 < nb; ++x2) h += c(pa[x1][1], pb[x2][0]) * c(pb[x2][1], pa[x1][0]);
+        }
+        values[k] = obj_factor * det_.weight * h;
       }
     }
     return true;
@@ -163,9 +214,31 @@ class LogSumNlp : public Ipopt::TNLP {
 
   [[nodiscard]] const Vector& solution() const { return solution_; }
 
+  // B^{-1} and/or log det B at x; false if B is not positive definite (outside the domain).
+  bool inverse(const Number* x, Matrix* c, double* log_det) const {
+    Matrix b(det_.n, det_.n);
+    for (std::size_t p = 0; p < entries_.size(); ++p) {
+      const auto [i, j] = entries_[p];
+      b(i, j) = b(j, i) = x[det_.sym_matrix.start + static_cast<Index>(p)];
+    }
+    const Eigen::LLT<Matrix> llt(b);
+    if (llt.info() != Eigen::Success) return false;
+    double half_log_det = 0.0;
+    for (Index i = 0; i < det_.n; ++i) {
+      const double d = llt.matrixLLT()(i, i);
+      if (!(d > 0.0)) return false;
+      half_log_det += std::log(d);
+    }
+    if (log_det != nullptr) *log_det = 2.0 * half_log_det;
+    if (c != nullptr) *c = llt.solve(Matrix::Identity(det_.n, det_.n));
+    return true;
+  }
+
  private:
   const LinearProgram& lp_;
   std::vector<std::pair<int, double>> logs_;
+  LogDetTerm det_;
+  std::vector<std::pair<Index, Index>> entries_;  // (i, j), i <= j, of each log det variable
   std::vector<double> col_lower_;
   Vector start_;
   Eigen::SparseMatrix<double, Eigen::RowMajor, int> rows_;
@@ -237,8 +310,10 @@ constexpr double kLargeIterate = 1e6;
 
 }  // namespace
 
-LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
-                              const LogSumOptions& options) {
+namespace {
+
+LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> log_terms, const LogDetTerm* det,
+                               const LogSumOptions& options) {
   require(std::isfinite(options.tolerance) && options.tolerance > 0.0,
           "LogSumOptions::tolerance must be finite and > 0");
   require(std::isfinite(options.constraint_tolerance) && options.constraint_tolerance > 0.0,
@@ -256,6 +331,14 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
           "LogSumOptions::initial_point must be empty or have one entry per variable");
   require(options.initial_point.allFinite(), "LogSumOptions::initial_point holds NaN or Inf");
 
+  if (det != nullptr) {
+    require(det->n >= 1, "maximizeLogDetLogSum: the order of B must be >= 1");
+    require(std::isfinite(det->weight) && det->weight > 0.0,
+            "maximizeLogDetLogSum: the log det weight must be finite and > 0");
+    require(det->sym_matrix.size == det->n * (det->n + 1) / 2 && det->sym_matrix.start >= 0 &&
+                det->sym_matrix.start + det->sym_matrix.size <= n,
+            "maximizeLogDetLogSum: the symmetric-matrix block does not fit the program");
+  }
   const auto build_start = Clock::now();
   std::map<int, double> weights;  // merges repeated variables
   for (const Term& t : log_terms) {
@@ -281,8 +364,13 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
                              : (weights.count(static_cast<int>(j)) != 0 ? 1.0 : 0.0);
     start[j] = std::clamp(guess, col_lower[k], lp.colUpper()[k]);
   }
+  if (det != nullptr && options.initial_point.size() != n) {
+    for (Index j = 0; j < det->n; ++j) {
+      for (Index i = 0; i <= j; ++i) start[det->sym_matrix.start + symmetricIndex(i, j)] = i == j ? 1.0 : 0.0;
+    }
+  }
   Ipopt::SmartPtr<LogSumNlp> nlp =
-      new LogSumNlp(lp, std::vector<std::pair<int, double>>(weights.begin(), weights.end()),
+      new LogSumNlp(lp, std::vector<std::pair<int, double>>(weights.begin(), weights.end()), det,
                     col_lower, std::move(start));
 
   LogSumSolution sol;
@@ -342,19 +430,36 @@ LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log
     in_domain = in_domain && sol.x[j] > 0.0;
     objective += w * std::log(sol.x[j]);
   }
+  if (det != nullptr) {
+    double log_det = 0.0;
+    in_domain = in_domain && nlp->inverse(sol.x.data(), nullptr, &log_det);
+    objective += det->weight * log_det;
+  }
   info.objective = objective;
   if (info.status == SolveStatus::Optimal && (!check.accepted || !in_domain)) {
     info.status = SolveStatus::NumericalFailure;
     info.message += "; recomputed residual " + detail::formatNumber(check.max_abs) + " rejected";
   }
-  if (info.status == SolveStatus::Optimal && sol.x.lpNorm<Eigen::Infinity>() > kLargeIterate &&
-      unboundedAbove(lp, weights, col_lower)) {
+  if (det == nullptr && info.status == SolveStatus::Optimal &&
+      sol.x.lpNorm<Eigen::Infinity>() > kLargeIterate && unboundedAbove(lp, weights, col_lower)) {
     info.status = SolveStatus::Unbounded;
     info.message += "; objective unbounded along a recession direction (checked by LP)";
     sol.x.resize(0);
     sol.row_activity.resize(0);
   }
   return sol;
+}
+
+}  // namespace
+
+LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
+                              const LogSumOptions& options) {
+  return solveLogProgram(lp, log_terms, nullptr, options);
+}
+
+LogSumSolution maximizeLogDetLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
+                                    const LogDetTerm& log_det, const LogSumOptions& options) {
+  return solveLogProgram(lp, log_terms, &log_det, options);
 }
 
 }  // namespace safeset

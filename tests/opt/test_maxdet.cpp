@@ -19,6 +19,7 @@ extern "C" {
 }
 
 #include "safeset/core/error.hpp"
+#include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/maxdet.hpp"
 
 namespace safeset {
@@ -308,6 +309,28 @@ TEST(MaxDet, EllipsoidInPolytopeMatchesCsdp) {
       }
     }
   }
+}
+
+TEST(MaxDet, IpoptLogDetPathAgreesWithTheDenseMethod) {
+  // maximizeLogDetLogSum (sparse, Ipopt) is the dense IPM's counterpart for large programs.
+  std::mt19937 rng(77);
+  for (int n = 2; n <= 5; ++n) {
+    const Polytope p = randomPolytope(rng, n, 2 * n);
+    const EllipsoidProblem e = ellipsoidMaxDet(p);
+    const MaxDetSolution dense = solveMaxDet(e.maxdet);
+    ASSERT_EQ(dense.info.status, SolveStatus::Optimal) << dense.info.message;
+    const LogSumSolution sparse =
+        maximizeLogDetLogSum(e.maxdet.lp, {}, LogDetTerm{e.maxdet.sym_matrix, n, 1.0});
+    SCOPED_TRACE("n=" + std::to_string(n));
+    ASSERT_EQ(sparse.info.status, SolveStatus::Optimal) << sparse.info.message;
+    EXPECT_NEAR(sparse.info.objective, dense.info.objective, 1e-6 * (1.0 + std::abs(dense.info.objective)));
+    const Matrix b = symmetricFromVariables(sparse.x, e.maxdet.sym_matrix, n);
+    EXPECT_LE((b - dense.b).lpNorm<Eigen::Infinity>(), 1e-4);
+  }
+  LinearProgram bad;
+  const VariableBlock sym = addSymmetricMatrix(bad, 2);
+  EXPECT_THROW((void)maximizeLogDetLogSum(bad, {}, LogDetTerm{sym, 3, 1.0}), Error);
+  EXPECT_THROW((void)maximizeLogDetLogSum(bad, {}, LogDetTerm{sym, 2, 0.0}), Error);
 }
 
 TEST(MaxDet, ScalingThePolytopeShiftsTheObjective) {

@@ -50,4 +50,23 @@ struct LogSumSolution {
                                             std::span<const Term> log_terms,
                                             const LogSumOptions& options = {});
 
+/// A weighted log det term w log det B for a symmetric n × n matrix B stored in a block of
+/// the program's variables as its upper triangle (layout of opt/maxdet.hpp, symmetricIndex).
+struct LogDetTerm {
+  VariableBlock sym_matrix;  ///< n (n + 1) / 2 variables
+  Index n = 0;               ///< >= 1
+  double weight = 1.0;       ///< > 0
+};
+
+/// maximize  w log det B + sum_k w_k log(x[v_k]) + c^T x + c0  under the LinearProgram's rows
+/// and bounds, by Ipopt with the exact Hessian (the log det block is dense, n(n+1)/2 squared
+/// entries; everything else stays sparse). The sparse counterpart of solveMaxDet (dense, for
+/// up to a few thousand variables): use it for large synthesis programs with a small B.
+/// Iterates with B not positive definite are rejected (Ipopt shortens the step); the start
+/// has B = I unless options.initial_point is given. Unboundedness is not detected (bounded
+/// feasible sets are the caller's precondition). Errors as maximizeLogSum.
+[[nodiscard]] LogSumSolution maximizeLogDetLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
+                                                  const LogDetTerm& log_det,
+                                                  const LogSumOptions& options = {});
+
 }  // namespace safeset
