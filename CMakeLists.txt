@@ -59,8 +59,9 @@ safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT
 safeset_layer(sets DEPS safeset_opt)
 safeset_layer(reach DEPS safeset_sets)
 safeset_layer(synthesis DEPS safeset_reach)
+safeset_layer(control DEPS safeset_synthesis)
 # yaml-cpp and nlohmann_json are PUBLIC: io/spec_node.hpp exposes YAML::Node and io/*.hpp nlohmann::json.
-safeset_layer(io DEPS safeset_synthesis PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
+safeset_layer(io DEPS safeset_control PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
 target_compile_definitions(safeset_io PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
 
 add_library(safeset INTERFACE)
@@ -80,7 +81,7 @@ if(SAFESET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_io safeset_cli EXPORT safesetTargets
+install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control safeset_io safeset_cli EXPORT safesetTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
