@@ -1,0 +1,128 @@
+// Benchmarks of the synthesis layer: one run of each Chapter 3 method on the example problems
+// (examples/*.yaml, so they match the CLI and the table report). Wall-clock medians over
+// repetitions; the table report (bench/tables/table_report.cpp) puts single runs beside the
+// dissertation's numbers. Run with OPENBLAS_NUM_THREADS=1.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+
+#include "safeset/io/reach_job.hpp"
+#include "safeset/io/spec.hpp"
+#include "safeset/sets/reduce.hpp"
+#include "safeset/synthesis/disturbance_feedback_safe_set.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+#include "safeset/synthesis/large_safe_set.hpp"
+#include "safeset/synthesis/safe_set_scaling.hpp"
+#include "safeset/synthesis/small_rci_set.hpp"
+#include "safeset/synthesis/small_safe_set.hpp"
+
+namespace {
+
+using namespace safeset;
+
+const SafeSetProblem& problem(const std::string& example) {
+  static std::map<std::string, SafeSetProblem> cache;  // benchmarks run on one thread
+  auto it = cache.find(example);
+  if (it == cache.end()) {
+    const ProblemSpec spec = loadSpec(std::string(SAFESET_SOURCE_DIR) + "/examples/" + example);
+    SafeSetProblem p;
+    p.model = discretize(spec.system, spec.disturbance);
+    p.state_constraints = *spec.state_constraints;
+    p.input_constraints = *spec.input_constraints;
+    p.K = resolveFeedback(spec, p.model);
+    it = cache.emplace(example, std::move(p)).first;
+  }
+  return it->second;
+}
+
+std::string msd(int N) { return "msd_chain/msd_" + std::to_string(N) + "_alg3.3.yaml"; }
+const std::string kDiCt = "double_integrator_ct/alg3.1.yaml";
+
+void report(benchmark::State& state, const SafeSetResult& r) {
+  state.counters["model_s"] = r.timing.model_seconds;
+  state.counters["solve_s"] = r.timing.solve_seconds;
+  state.counters["certify_s"] = r.timing.certify_seconds;
+}
+
+void BM_Alg31_Msd(benchmark::State& state) {
+  const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallSafeSetStateFeedback(p));
+  report(state, r);
+}
+BENCHMARK(BM_Alg31_Msd)->Arg(2)->Arg(4)->Arg(7)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Alg33_Msd(benchmark::State& state) {
+  const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
+  const SafeSetResult small = smallSafeSetStateFeedback(p);
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = scaleSafeSet(p, small));
+  report(state, r);
+}
+BENCHMARK(BM_Alg33_Msd)->Arg(2)->Arg(4)->Arg(7)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Cop320_DoubleIntegrator(benchmark::State& state) {
+  const SafeSetProblem& p = problem(kDiCt);
+  const SafeSetResult small = smallSafeSetStateFeedback(p);
+  LargeSafeSetOptions o;
+  o.steps = static_cast<int>(state.range(0));
+  o.fixed_generators = halfCircleGenerators(10);
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetZeroTerminal(p, small, o));
+  report(state, r);
+}
+BENCHMARK(BM_Cop320_DoubleIntegrator)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Cop320_Msd(benchmark::State& state) {
+  const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
+  const SafeSetResult small = smallSafeSetStateFeedback(p);
+  const SafeSetResult scaled = scaleSafeSet(p, small);
+  LargeSafeSetOptions o;
+  o.steps = 10;
+  o.cost = state.range(1) == 0 ? VolumeCost::Sum : VolumeCost::LogDet;
+  o.fixed_generators = reduce(scaled.safe_set, 1, ReductionMethod::Pca).generators();
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetZeroTerminal(p, small, o));
+  report(state, r);
+}
+BENCHMARK(BM_Cop320_Msd)->Args({2, 0})->Args({2, 1})->Args({7, 0})->Args({7, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Cop323_DoubleIntegrator(benchmark::State& state) {
+  const SafeSetProblem& p = problem(kDiCt);
+  LargeSafeSetOptions o;
+  o.steps = 1;
+  o.cost = static_cast<VolumeCost>(state.range(0));
+  o.fixed_generators = halfCircleGenerators(10);
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetSelfReturning(p, o));
+  report(state, r);
+}
+BENCHMARK(BM_Cop323_DoubleIntegrator)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Cop315_Msd(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const SafeSetProblem& p = problem(msd(N));
+  SmallRciOptions o;
+  o.generators = 100;
+  o.scaling_point = Vector::Zero(2 * N);
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallRciSet(p, o));
+  report(state, r);
+}
+BENCHMARK(BM_Cop315_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Alg32_Msd(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const SafeSetProblem& p = problem(msd(N));
+  DisturbanceFeedbackSafeSetOptions o;
+  o.steps = 3;
+  o.order = 1;
+  o.scaling_point = Vector::Zero(2 * N);
+  SafeSetResult r;
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallSafeSetDisturbanceFeedback(p, o));
+  report(state, r);
+}
+BENCHMARK(BM_Alg32_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
