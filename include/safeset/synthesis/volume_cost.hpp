@@ -4,7 +4,9 @@
 ///   Sum            1^T s                                    (LP, Clp)
 ///   GeometricMean  (Π s_i)^{1/m}: maximise (1/m) Σ log s_i   (maximizeLogSum)
 ///   LogDet         ellipsoid <c_E, B B> with c_E + B e_i ∈ Z (i = 1..n_x; each a point
-///                  p = c + G_fixed μ, |μ| <= s), maximise log det B (solveMaxDet); the
+///                  p = c + G_fixed μ, |μ| <= s), maximise log det B (solveMaxDet); c_E = c,
+///                  the zonotope's centre (a free c_E makes the program unbounded: c_E - t 1
+///                  with B + t 1 1^T keeps every point c_E + B e_i); the
 ///                  reported cost is log det S = 2 log det B, S = B² the shape matrix, as in
 ///                  Tables 3.6/3.7
 ///   Box            <c_I, diag(s_I)> ⊆ Z by (2.15) (addZonotopeContainmentRows), maximise the

@@ -1,0 +1,169 @@
+#include "safeset/synthesis/volume_cost.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "safeset/sets/containment.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+HPolytope box(const Vector& lower, const Vector& upper) {
+  const Index n = lower.size();
+  Matrix H(2 * n, n);
+  H << Matrix::Identity(n, n), -Matrix::Identity(n, n);
+  Vector h(2 * n);
+  h << upper, -lower;
+  return HPolytope(H, h);
+}
+
+/// A program with Z = <c, G diag(s)> ⊆ X by (2.14) (addContainmentRows; exact), s >= 0, c
+/// free unless `fixed_center` is given.
+struct ScaledProgram {
+  LinearProgram lp;
+  ScaledZonotopeVariables set;
+};
+
+ScaledProgram scaledInPolytope(const Matrix& G, const HPolytope& X, const Vector* fixed_center = nullptr) {
+  ScaledProgram p;
+  const Index n = G.rows(), m = G.cols();
+  p.set.generators = G;
+  p.set.scaling = addVariableMatrix(p.lp, m, 1, 0.0, kInf);
+  AffineZonotope z;
+  z.dim = n;
+  if (fixed_center != nullptr) {
+    p.set.center_offset = *fixed_center;
+  } else {
+    p.set.center_offset = Vector::Zero(n);
+    p.set.center = addVariableMatrix(p.lp, n, 1);
+    z.center.push_back({Matrix::Identity(n, n), p.set.center});
+  }
+  z.center_offset = p.set.center_offset;
+  for (Index j = 0; j < m; ++j) z.generators.push_back({G.col(j), p.set.scaling.middleRows(j, 1)});
+  z.constant_generators = Matrix(n, 0);
+  z.box_weights = Matrix(n, 0);
+  (void)addContainmentRows(p.lp, z, X);
+  return p;
+}
+
+VolumeCostOptions exactOptions() {
+  VolumeCostOptions o;
+  o.backoff = 0.0;
+  return o;
+}
+
+TEST(VolumeCost, NamesRoundTrip) {
+  for (VolumeCost c : {VolumeCost::Sum, VolumeCost::GeometricMean, VolumeCost::LogDet, VolumeCost::Box})
+    EXPECT_EQ(parseVolumeCost(toString(c)), c);
+  EXPECT_EQ(test::codeOf([] { (void)parseVolumeCost("volume"); }), ErrorCode::InvalidInput);
+}
+
+// G = I in X = [-2, 2] x [-1, 1], centre 0: s = (2, 1). Sum 3, geometric mean sqrt 2,
+// log det S = log det diag(4, 1) = 2 log 2, largest box radii (2, 1).
+TEST(VolumeCost, AxisAlignedBoxHasTheAnalyticOptimum) {
+  const HPolytope X = box(Vector::Constant(2, -1.0).cwiseProduct(Vector{{2.0, 1.0}}), Vector{{2.0, 1.0}});
+  const Vector origin = Vector::Zero(2);
+  const ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X, &origin);
+
+  const VolumeCostSolution sum = solveWithVolumeCost(p.lp, VolumeCost::Sum, p.set, exactOptions());
+  ASSERT_TRUE(sum.info.optimal()) << sum.info.message;
+  EXPECT_NEAR(sum.cost, 3.0, 1e-7);
+  EXPECT_NEAR(p.set.scaling.valueIn(sum.x)(0, 0), 2.0, 1e-7);
+
+  const VolumeCostSolution mean = solveWithVolumeCost(p.lp, VolumeCost::GeometricMean, p.set, exactOptions());
+  ASSERT_TRUE(mean.info.optimal()) << mean.info.message;
+  EXPECT_NEAR(mean.cost, std::sqrt(2.0), 1e-6);
+
+  const VolumeCostSolution logdet = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set, exactOptions());
+  ASSERT_TRUE(logdet.info.optimal()) << logdet.info.message;
+  EXPECT_NEAR(logdet.cost, 2.0 * std::log(2.0), 1e-6);
+  ASSERT_TRUE(logdet.ellipsoid.has_value());
+  EXPECT_TRUE(logdet.ellipsoid->shape().isApprox(Matrix(Vector{{4.0, 1.0}}.asDiagonal()), 1e-6));
+  EXPECT_NEAR(logdet.ellipsoid->center().norm(), 0.0, 1e-12);
+
+}
+
+// A free centre: X = [0, 2] x [0, 4] gives c = (1, 2), s = (1, 2), S = diag(1, 4).
+TEST(VolumeCost, FreeCentreIsPlacedInTheMiddle) {
+  const HPolytope X = box(Vector::Zero(2), Vector{{2.0, 4.0}});
+  const ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X);
+  const VolumeCostSolution logdet = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set, exactOptions());
+  ASSERT_TRUE(logdet.info.optimal()) << logdet.info.message;
+  EXPECT_NEAR(logdet.cost, std::log(4.0), 1e-6);
+  EXPECT_TRUE(logdet.ellipsoid->center().isApprox(Vector{{1.0, 2.0}}, 1e-6));
+  const VolumeCostSolution mean = solveWithVolumeCost(p.lp, VolumeCost::GeometricMean, p.set, exactOptions());
+  ASSERT_TRUE(mean.info.optimal()) << mean.info.message;
+  EXPECT_NEAR(mean.cost, std::sqrt(2.0), 1e-6);
+  EXPECT_TRUE(p.set.center.valueIn(mean.x).col(0).isApprox(Vector{{1.0, 2.0}}, 1e-6));
+}
+
+// The backoff shrinks the added rows: |μ| <= (1 - b) s gives log det S = 4 log(1 - b) in [-1, 1]².
+TEST(VolumeCost, BackoffShrinksTheEllipsoidPoints) {
+  const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
+  const Vector origin = Vector::Zero(2);
+  const ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X, &origin);
+  VolumeCostOptions o;
+  o.backoff = 1e-2;
+  const VolumeCostSolution logdet = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set, o);
+  ASSERT_TRUE(logdet.info.optimal()) << logdet.info.message;
+  EXPECT_NEAR(logdet.cost, 4.0 * std::log(0.99), 1e-6);
+}
+
+// Sum agrees with a direct LP maximising 1^T s on ten half-circle generators.
+TEST(VolumeCost, SumAgreesWithADirectLp) {
+  const HPolytope X = box(Vector{{-1.0, -0.5}}, Vector{{1.5, 1.0}});
+  const Matrix G = halfCircleGenerators(10);
+  const ScaledProgram p = scaledInPolytope(G, X);
+  const VolumeCostSolution sum = solveWithVolumeCost(p.lp, VolumeCost::Sum, p.set, exactOptions());
+  ASSERT_TRUE(sum.info.optimal()) << sum.info.message;
+
+  LinearProgram direct = p.lp;
+  for (Index j = 0; j < G.cols(); ++j) direct.setCost(p.set.scaling(j, 0), 1.0);
+  LpOptions max;
+  max.maximize = true;
+  const LpSolution ref = solveLp(direct, max);
+  ASSERT_TRUE(ref.info.optimal());
+  EXPECT_NEAR(sum.cost, ref.info.objective, 1e-7 * (1.0 + std::abs(ref.info.objective)));
+
+  // Every cost's answer keeps Z inside X (the caller's rows are kept).
+  for (VolumeCost c : {VolumeCost::GeometricMean, VolumeCost::LogDet}) {
+    const VolumeCostSolution sol = solveWithVolumeCost(p.lp, c, p.set);
+    ASSERT_TRUE(sol.info.optimal()) << toString(c) << ": " << sol.info.message;
+    const Zonotope z(p.set.center.valueIn(sol.x).col(0), G * p.set.scaling.valueIn(sol.x).col(0).asDiagonal());
+    EXPECT_GE(containmentMargin(X, z), -1e-7) << toString(c);
+    EXPECT_GT(sol.cost, c == VolumeCost::LogDet ? -10.0 : 0.0) << toString(c);
+  }
+}
+
+TEST(VolumeCost, InfeasibleProgramIsReportedNotThrown) {
+  const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
+  ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X);
+  p.lp.setBounds(p.set.scaling(0, 0), 2.0, kInf);  // s_0 >= 2 but Z ⊆ [-1, 1]² needs s_0 <= 1
+  for (VolumeCost c : {VolumeCost::Sum, VolumeCost::GeometricMean, VolumeCost::LogDet}) {
+    const VolumeCostSolution sol = solveWithVolumeCost(p.lp, c, p.set);
+    EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << toString(c) << ": " << sol.info.message;
+  }
+}
+
+TEST(VolumeCost, RejectsInvalidPrograms) {
+  const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
+  ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X);
+  LinearProgram with_cost = p.lp;
+  with_cost.setCost(0, 1.0);
+  EXPECT_EQ(test::codeOf([&] { (void)solveWithVolumeCost(with_cost, VolumeCost::Sum, p.set); }),
+            ErrorCode::InvalidInput);
+  ScaledZonotopeVariables no_scaling = p.set;
+  no_scaling.scaling = {};
+  EXPECT_EQ(test::codeOf([&] { (void)solveWithVolumeCost(p.lp, VolumeCost::Sum, no_scaling); }),
+            ErrorCode::InvalidInput);
+  ScaledZonotopeVariables bad = p.set;
+  bad.center_offset = Vector::Zero(3);
+  EXPECT_EQ(test::codeOf([&] { (void)solveWithVolumeCost(p.lp, VolumeCost::LogDet, bad); }),
+            ErrorCode::InvalidInput);
+}
+
+}  // namespace
+}  // namespace safeset
