@@ -112,15 +112,26 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
       }
     }
   }
-  MaxDetProblem problem{std::move(lp), b, n};
-  MaxDetSolution sol = solveMaxDet(problem, options.max_det);
+  Index equalities = 0;
+  for (Index r = 0; r < lp.numRows(); ++r) equalities += lp.rowLower()[static_cast<size_t>(r)] == lp.rowUpper()[static_cast<size_t>(r)];
   VolumeCostSolution out;
-  out.info = sol.info;
+  Matrix root;
+  if (lp.numVariables() + equalities <= options.dense_max_det_limit) {
+    MaxDetSolution sol = solveMaxDet(MaxDetProblem{std::move(lp), b, n}, options.max_det);
+    out.info = sol.info;
+    out.x = std::move(sol.x);
+    root = std::move(sol.b);
+  } else {
+    // Large synthesis programs: the dense IPM works on (variables + equalities)² matrices.
+    LogSumSolution sol = maximizeLogDetLogSum(lp, {}, LogDetTerm{b, n, 1.0}, options.log_sum);
+    out.info = sol.info;
+    out.x = std::move(sol.x);
+    if (out.x.size() > 0) root = symmetricFromVariables(out.x, b, n);
+  }
   if (!out.info.optimal()) classifyInfeasible(feasibility_copy, options.lp, out.info);
-  out.x = std::move(sol.x);
   if (out.info.optimal()) {
     out.cost = 2.0 * out.info.objective;  // log det S = 2 log det B (Tables 3.6/3.7)
-    Matrix shape = sol.b * sol.b;
+    Matrix shape = root * root;
     shape = 0.5 * (shape + shape.transpose());
     try {
       out.ellipsoid = Ellipsoid(centerAt(set, out.x), shape);

@@ -100,6 +100,20 @@ TEST(VolumeCost, FreeCentreIsPlacedInTheMiddle) {
   EXPECT_TRUE(p.set.center.valueIn(mean.x).col(0).isApprox(Vector{{1.0, 2.0}}, 1e-6));
 }
 
+// Large programs take the sparse Ipopt form of the max-det program; same optimum.
+TEST(VolumeCost, SparseLogDetAgreesWithTheDenseIpm) {
+  const HPolytope X = box(Vector{{-1.0, -0.5}}, Vector{{1.5, 1.0}});
+  const ScaledProgram p = scaledInPolytope(halfCircleGenerators(6), X);
+  const VolumeCostSolution dense = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set);
+  VolumeCostOptions sparse_options;
+  sparse_options.dense_max_det_limit = 0;
+  const VolumeCostSolution sparse = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set, sparse_options);
+  ASSERT_TRUE(dense.info.optimal()) << dense.info.message;
+  ASSERT_TRUE(sparse.info.optimal()) << sparse.info.message;
+  EXPECT_NEAR(dense.cost, sparse.cost, 1e-6);
+  EXPECT_TRUE(dense.ellipsoid->shape().isApprox(sparse.ellipsoid->shape(), 1e-4));
+}
+
 // The backoff shrinks the added rows: |μ| <= (1 - b) s gives log det S = 4 log(1 - b) in [-1, 1]².
 TEST(VolumeCost, BackoffShrinksTheEllipsoidPoints) {
   const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));

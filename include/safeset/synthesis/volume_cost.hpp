@@ -34,6 +34,9 @@ struct VolumeCostOptions {
   LpOptions lp;
   LogSumOptions log_sum;
   MaxDetOptions max_det;
+  /// LogDet: programs with at most this many variables + equality rows use the dense max-det
+  /// IPM (solveMaxDet), larger ones the sparse Ipopt form (maximizeLogDetLogSum, log_sum options).
+  Index dense_max_det_limit = 2000;
   double backoff = 1e-6;  ///< for the rows this module adds (SynthesisTolerances)
 };
 
