@@ -21,9 +21,11 @@ void requireShape(const VariableMatrix& v, Index rows, Index cols, const char* w
               " variable matrix, got " + std::to_string(v.rows) + "x" + std::to_string(v.cols));
 }
 
-/// Rows  out(:, j) - Σ_t maps[t] · in[t](:, j) = 0  for every column j.
+/// Rows  out(:, j) - Σ_t maps[t] · in[t](:, j) = offset  for every column j (offset: one value
+/// per row of out, the same for every column; empty for zero).
 void addLinearRows(LinearProgram& lp, const VariableMatrix& out,
-                   const std::vector<std::pair<const Matrix*, VariableMatrix>>& terms) {
+                   const std::vector<std::pair<const Matrix*, VariableMatrix>>& terms,
+                   const Vector& offset = {}) {
   std::vector<Term> row;
   for (Index j = 0; j < out.cols; ++j) {
     for (Index i = 0; i < out.rows; ++i) {
@@ -32,7 +34,8 @@ void addLinearRows(LinearProgram& lp, const VariableMatrix& out,
       for (const auto& [map, in] : terms)
         for (Index l = 0; l < in.rows; ++l)
           if ((*map)(i, l) != 0.0) row.push_back({in(l, j), -(*map)(i, l)});
-      lp.addRow(row, 0.0, 0.0);
+      const double value = offset.size() > 0 ? offset(i) : 0.0;
+      lp.addRow(row, value, value);
     }
   }
 }
@@ -83,6 +86,29 @@ Zonotope AffineZonotope::evaluate(const Eigen::Ref<const Vector>& x) const {
   return Zonotope(std::move(c), std::move(g));
 }
 
+AffineZonotope AffineZonotope::project(Index first, Index count) const {
+  require(first >= 0 && count >= 0 && first + count <= dim, "AffineZonotope::project: rows out of range");
+  AffineZonotope z;
+  z.dim = count;
+  z.center_offset = center_offset.segment(first, count);
+  for (const MappedVariables& b : center) z.center.push_back({b.map.middleRows(first, count), b.vars});
+  for (const MappedVariables& b : generators) z.generators.push_back({b.map.middleRows(first, count), b.vars});
+  z.constant_generators = constant_generators.middleRows(first, count);
+  // Rows of diag(W s) outside the range are dropped with their (then zero) columns.
+  z.box_weights = box_weights.middleRows(first, count);
+  z.box_vars = box_vars;
+  return z;
+}
+
+AffineZonotope AffineZonotope::operator+(const Zonotope& constant) const {
+  require(constant.dim() == dim, "AffineZonotope + Zonotope: dimensions differ");
+  AffineZonotope z = *this;
+  z.center_offset += constant.center();
+  z.constant_generators.conservativeResize(dim, constant_generators.cols() + constant.numGenerators());
+  z.constant_generators.rightCols(constant.numGenerators()) = constant.generators();
+  return z;
+}
+
 AffineZonotope affineZonotope(const VariableMatrix& center, const VariableMatrix& generators) {
   require(center.cols == 1 && generators.rows == center.rows,
           "affineZonotope: centre must be n x 1 and generators n x m");
@@ -99,7 +125,7 @@ AffineZonotope affineZonotope(const VariableMatrix& center, const VariableMatrix
 
 void addTimePointRows(LinearProgram& lp, const SampledModel& model, const VariableMatrix& center,
                       const VariableMatrix& generators, const VariableMatrix& next_center,
-                      const VariableMatrix& next_generators) {
+                      const VariableMatrix& next_generators, const Vector& next_center_offset) {
   const Index n = model.naug(), nx = model.nx();
   requireShape(center, n, 1, "addTimePointRows: center");
   requireShape(generators, n, generators.cols, "addTimePointRows: generators");
@@ -107,8 +133,11 @@ void addTimePointRows(LinearProgram& lp, const SampledModel& model, const Variab
   requireShape(next_generators, nx, generators.cols, "addTimePointRows: next_generators");
   for (const VariableMatrix* v : {&center, &generators, &next_center, &next_generators})
     requireInProgram(lp, *v, "addTimePointRows");
+  require(next_center_offset.size() == 0 || next_center_offset.size() == nx,
+          "addTimePointRows: next_center_offset must be empty or have n_x entries");
+  requireFinite(next_center_offset, "addTimePointRows: next_center_offset");
   const Matrix step = model.exp_A_aug.topRows(nx);  // Π_x e^{Ã dt} = [A_D B_D], (3.5b)
-  addLinearRows(lp, next_center, {{&step, center}});
+  addLinearRows(lp, next_center, {{&step, center}}, next_center_offset);
   addLinearRows(lp, next_generators, {{&step, generators}});
 }
 

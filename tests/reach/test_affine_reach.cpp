@@ -144,6 +144,59 @@ TEST(AffineReach, ContainmentRowsAreExactForFixedSets) {
   }
 }
 
+TEST(AffineReach, ProjectionAndConstantSum) {
+  const Fixture f = makeFixture();
+  ClosedLoopProgram p = buildClosedLoop(f);
+  const size_t k = 1;
+  const VariableMatrix s = addAbsRowSumBound(p.lp, p.centers[k], p.generators[k]);
+  const AffineZonotope z = timeIntervalHomogeneous(f.model, p.centers[k], p.generators[k], s);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal;
+  Vector x(p.lp.numVariables());
+  for (Index i = 0; i < x.size(); ++i) x(i) = std::abs(normal(rng));
+  const Zonotope full = z.evaluate(x);
+  const Zonotope constant(Vector{{0.1, -0.2, 0.3, 0.0}}, Matrix{{0.1, 0.0}, {0.2, 0.1}, {0.0, 0.0}, {0.0, 0.3}});
+  for (const auto& [first, count] : {std::pair<Index, Index>{0, 3}, {3, 1}, {1, 2}}) {
+    const Zonotope projected = z.project(first, count).evaluate(x);
+    const Zonotope reference = full.project(first, count);
+    EXPECT_TRUE(projected.center().isApprox(reference.center(), 1e-14));
+    for (int d = 0; d < 20; ++d) {
+      Vector dir(count);
+      for (Index i = 0; i < count; ++i) dir(i) = normal(rng);
+      EXPECT_NEAR(projected.support(dir), reference.support(dir), 1e-12);
+    }
+  }
+  const Zonotope sum = (z + constant).evaluate(x);
+  const Zonotope reference = full + constant;
+  EXPECT_TRUE(sum.center().isApprox(reference.center(), 1e-14));
+  for (int d = 0; d < 20; ++d) {
+    Vector dir(4);
+    for (Index i = 0; i < 4; ++i) dir(i) = normal(rng);
+    EXPECT_NEAR(sum.support(dir), reference.support(dir), 1e-12);
+  }
+  EXPECT_THROW((void)z.project(2, 3), Error);
+  EXPECT_THROW((void)(z + Zonotope::origin(3)), Error);
+}
+
+TEST(AffineReach, TimePointRowsWithCentreOffset) {
+  const Fixture f = makeFixture();
+  LinearProgram lp;
+  const Index n = f.model.naug(), nx = f.model.nx();
+  const VariableMatrix a = addVariableMatrix(lp, n, 1), h = addVariableMatrix(lp, n, 2);
+  const VariableMatrix next_a = addVariableMatrix(lp, nx, 1), next_h = addVariableMatrix(lp, nx, 2);
+  const Vector offset{{0.1, -0.2, 0.05}};
+  addTimePointRows(lp, f.model, a, h, next_a, next_h, offset);
+  Vector x = Vector::Zero(lp.numVariables());
+  const Vector av{{0.3, 0.1, -0.2, 0.4}};
+  for (Index i = 0; i < n; ++i) x(a(i, 0)) = av(i);
+  const Vector next = f.model.exp_A_aug.topRows(nx) * av + offset;
+  for (Index i = 0; i < nx; ++i) x(next_a(i, 0)) = next(i);
+  EXPECT_LT(maxPrimalResidual(lp, x), 1e-14);
+  x(next_a(0, 0)) -= offset(0);
+  EXPECT_GT(maxPrimalResidual(lp, x), 0.09);
+  EXPECT_THROW(addTimePointRows(lp, f.model, a, h, next_a, next_h, Vector::Zero(2)), Error);
+}
+
 TEST(AffineReach, TighteningByDisturbance) {
   const HPolytope box = Interval(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0)).toPolytope();
   const HPolytope tight = tightenByDisturbance(box, Zonotope(Vector{{0.1, 0.0}}, Matrix{{0.1, 0.1}, {0.0, 0.2}}));

@@ -72,18 +72,26 @@ struct AffineZonotope {
 
   /// The zonotope at a primal point x (box generators of zero length are kept).
   [[nodiscard]] Zonotope evaluate(const Eigen::Ref<const Vector>& x) const;
+  /// Rows first..first+count-1 of every block (Π_x, Π_u of an augmented set, (2.19)); the box
+  /// block keeps its variables with the rows of its weights, so the projection is exact.
+  [[nodiscard]] AffineZonotope project(Index first, Index count) const;
+  /// Z ⊕ D for a constant zonotope D: centres add, D's generators join the constant ones.
+  [[nodiscard]] AffineZonotope operator+(const Zonotope& constant) const;
 };
 
 /// The augmented set <a, H> itself, a: n × 1, H: n × m.
 AffineZonotope affineZonotope(const VariableMatrix& center, const VariableMatrix& generators);
 
 /// (3.5b)/(3.11b) for the homogeneous part: equality rows
-///   next_center = [A_D B_D] center,  next_generators(:, j) = [A_D B_D] generators(:, j)
+///   next_center = [A_D B_D] center (+ next_center_offset),
+///   next_generators(:, j) = [A_D B_D] generators(:, j)
 /// where center/generators are augmented (n~ rows) and next_* are state parts (n_x rows, e.g.
 /// the first n_x rows of the next step's augmented variables). Generator counts must agree.
+/// next_center_offset (n_x, or empty for zero) is the centre Π_x c_W~ that (3.11b) adds when
+/// the disturbance is carried in the variables (disturbance feedback).
 void addTimePointRows(LinearProgram& lp, const SampledModel& model, const VariableMatrix& center,
                       const VariableMatrix& generators, const VariableMatrix& next_center,
-                      const VariableMatrix& next_generators);
+                      const VariableMatrix& next_generators, const Vector& next_center_offset = {});
 
 /// (3.5a): equality rows input = K · state (+ correction, if given), column by column; all
 /// arguments have the same number of columns, input/correction n_u rows, state n_x rows.

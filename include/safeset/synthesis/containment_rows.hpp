@@ -24,7 +24,9 @@ struct ScaledZonotopeVariables {
 ///   G_o Γ' = G_inner,  G_o γ' = c_o - c_inner,  Σ_j |Γ'_ij| + |γ'_i| <= (1 - backoff) s_i,
 /// with |.| split into nonnegative parts. Sufficient for containment (exact if G_o is square
 /// and invertible). `inner` may have constant generators and a box block (each a column).
-/// Returns the block of the Γ' variables (gen_o × gen(inner), column-major) for inspection.
+/// Returns the variables of the split [Γ' γ'] = P - N (P, N >= 0) for inspection, as one
+/// gen_o × 2(gen(inner) + 1) block [P N]: columns 0..g-1 of each half are Γ' (inner columns in
+/// the order of AffineZonotope::evaluate), column g is γ' (g = gen(inner)).
 VariableMatrix addZonotopeContainmentRows(LinearProgram& lp, const AffineZonotope& inner,
                                           const ScaledZonotopeVariables& outer, double backoff);
 
