@@ -143,9 +143,32 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
   return out;
 }
 
-VolumeCostSolution solveBox(LinearProgram, const ScaledZonotopeVariables&, const VolumeCostOptions&) {
-  // Needs addZonotopeContainmentRows (containment_rows.cpp), which lands separately.
-  throw Error(ErrorCode::InvalidInput, "solveWithVolumeCost: the box cost is not available yet");
+VolumeCostSolution solveBox(LinearProgram lp, const ScaledZonotopeVariables& set, const VolumeCostOptions& options) {
+  // Subsection 3.5.4: <c_I, diag(s_I)> ⊆ Z by (2.15), maximise the geometric mean of s_I.
+  const Index n = set.generators.rows();
+  const LinearProgram feasibility_copy = lp;
+  const VariableMatrix center = addVariableMatrix(lp, n, 1);
+  const VariableMatrix radii = addVariableMatrix(lp, n, 1, 0.0, kInf);
+  AffineZonotope inner;
+  inner.dim = n;
+  inner.center_offset = Vector::Zero(n);
+  inner.center.push_back({Matrix::Identity(n, n), center});
+  inner.constant_generators = Matrix(n, 0);
+  inner.box_weights = Matrix::Identity(n, n);
+  inner.box_vars = radii;
+  (void)addZonotopeContainmentRows(lp, inner, set, options.backoff);
+  std::vector<Term> logs;
+  for (Index i = 0; i < n; ++i) logs.push_back({radii(i, 0), 1.0 / static_cast<double>(n)});
+  LogSumSolution sol = maximizeLogSum(lp, logs, options.log_sum);
+  VolumeCostSolution out;
+  out.info = sol.info;
+  if (!out.info.optimal()) classifyInfeasible(feasibility_copy, options.lp, out.info);
+  out.x = std::move(sol.x);
+  if (out.info.optimal()) {
+    out.cost = std::exp(out.info.objective);
+    out.inner_box = Zonotope(center.valueIn(out.x), radii.valueIn(out.x).col(0).asDiagonal());
+  }
+  return out;
 }
 
 }  // namespace

@@ -84,6 +84,12 @@ TEST(VolumeCost, AxisAlignedBoxHasTheAnalyticOptimum) {
   EXPECT_TRUE(logdet.ellipsoid->shape().isApprox(Matrix(Vector{{4.0, 1.0}}.asDiagonal()), 1e-6));
   EXPECT_NEAR(logdet.ellipsoid->center().norm(), 0.0, 1e-12);
 
+  const VolumeCostSolution inner = solveWithVolumeCost(p.lp, VolumeCost::Box, p.set, exactOptions());
+  ASSERT_TRUE(inner.info.optimal()) << inner.info.message;
+  EXPECT_NEAR(inner.cost, std::sqrt(2.0), 1e-6);
+  ASSERT_TRUE(inner.inner_box.has_value());
+  EXPECT_TRUE(inner.inner_box->generators().isApprox(Matrix(Vector{{2.0, 1.0}}.asDiagonal()), 1e-6));
+
 }
 
 // A free centre: X = [0, 2] x [0, 4] gives c = (1, 2), s = (1, 2), S = diag(1, 4).
@@ -112,6 +118,20 @@ TEST(VolumeCost, SparseLogDetAgreesWithTheDenseIpm) {
   ASSERT_TRUE(sparse.info.optimal()) << sparse.info.message;
   EXPECT_NEAR(dense.cost, sparse.cost, 1e-6);
   EXPECT_TRUE(dense.ellipsoid->shape().isApprox(sparse.ellipsoid->shape(), 1e-4));
+}
+
+// A constant parallelogram <0, [[1, 1], [0, 1]]> (no scaling variables, s = 1): the largest
+// centred box has r_1 + r_2 <= 1 at its corner (r_1, -r_2), so r = (1/2, 1/2); (2.15) is
+// exact for a square invertible G.
+TEST(VolumeCost, BoxInAConstantParallelogram) {
+  ScaledZonotopeVariables set;
+  set.center_offset = Vector::Zero(2);
+  set.generators = Matrix{{1.0, 1.0}, {0.0, 1.0}};
+  const VolumeCostSolution inner = solveWithVolumeCost(LinearProgram{}, VolumeCost::Box, set, exactOptions());
+  ASSERT_TRUE(inner.info.optimal()) << inner.info.message;
+  EXPECT_NEAR(inner.cost, 0.5, 1e-6);
+  EXPECT_TRUE(inner.inner_box->generators().isApprox(Matrix(Vector{{0.5, 0.5}}.asDiagonal()), 1e-5));
+  EXPECT_LT(inner.inner_box->center().norm(), 1e-5);
 }
 
 // The backoff shrinks the added rows: |μ| <= (1 - b) s gives log det S = 4 log(1 - b) in [-1, 1]².
@@ -143,7 +163,7 @@ TEST(VolumeCost, SumAgreesWithADirectLp) {
   EXPECT_NEAR(sum.cost, ref.info.objective, 1e-7 * (1.0 + std::abs(ref.info.objective)));
 
   // Every cost's answer keeps Z inside X (the caller's rows are kept).
-  for (VolumeCost c : {VolumeCost::GeometricMean, VolumeCost::LogDet}) {
+  for (VolumeCost c : {VolumeCost::GeometricMean, VolumeCost::LogDet, VolumeCost::Box}) {
     const VolumeCostSolution sol = solveWithVolumeCost(p.lp, c, p.set);
     ASSERT_TRUE(sol.info.optimal()) << toString(c) << ": " << sol.info.message;
     const Zonotope z(p.set.center.valueIn(sol.x).col(0), G * p.set.scaling.valueIn(sol.x).col(0).asDiagonal());
@@ -156,7 +176,7 @@ TEST(VolumeCost, InfeasibleProgramIsReportedNotThrown) {
   const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
   ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X);
   p.lp.setBounds(p.set.scaling(0, 0), 2.0, kInf);  // s_0 >= 2 but Z ⊆ [-1, 1]² needs s_0 <= 1
-  for (VolumeCost c : {VolumeCost::Sum, VolumeCost::GeometricMean, VolumeCost::LogDet}) {
+  for (VolumeCost c : {VolumeCost::Sum, VolumeCost::GeometricMean, VolumeCost::LogDet, VolumeCost::Box}) {
     const VolumeCostSolution sol = solveWithVolumeCost(p.lp, c, p.set);
     EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << toString(c) << ": " << sol.info.message;
   }
