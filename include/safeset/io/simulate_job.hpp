@@ -1,0 +1,87 @@
+#pragma once
+/// The `safeset simulate` job: Monte-Carlo runs of the true plant (reach/simulation.hpp; CT:
+/// exact sub-steps with piecewise-constant disturbances) under the controller of a synth result
+/// (control/safe_set_controller.hpp), counting every violation of the guarantee.
+///
+/// Runs r = 0..R-1: the initial state is x(t_0) = c + G λ in the safe set with λ a random vertex
+/// of [-1, 1]^m (r even) or uniform in [-1, 1]^m (r odd); the disturbance profile is
+/// RandomUniform for r mod 4 in {0, 1} and BangBang otherwise, so every pairing occurs. Each run
+/// has its own random streams derived from (seed, r): results do not depend on the order the
+/// runs are executed in, and runs share no state.
+///
+/// Violations (counted separately; total = their sum):
+///   state       a sub-step state x(t_k + j h) (and x(t_N)) outside X: some row with
+///               h_i - H_i x < -1e-9 (1 + |h_i|)  (exact half-space test; DT: the states x_k)
+///   input       an input u(t_k) outside U, same test
+///   controller  a run whose controller found no parameter vector where the guarantee says one
+///               exists (NotCertified from SafeSetControllerRuntime: the state left the safe set
+///               at a restart or hand-over, or a measured disturbance is outside W~); the run is
+///               not checked beyond that step
+/// Margins are min_i (h_i - H_i x) in the units of the spec's rows (negative = outside).
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "safeset/io/spec.hpp"
+#include "safeset/io/synth_job.hpp"
+#include "safeset/reach/sampled_model.hpp"
+
+namespace safeset {
+
+/// Relative tolerance of the X / U half-space tests (see above).
+inline constexpr double kSimulationConstraintTolerance = 1e-9;
+
+struct SimulateJobOptions {
+  int runs = 100;       ///< R >= 1
+  int steps = 100;      ///< T >= 1 sampling steps per run
+  int substeps = 10;    ///< sub-steps per sampling period (CT), >= 1
+  std::uint64_t seed = 1;
+  double switch_probability = 0.2;  ///< BangBang profile
+  /// Accepted |λ| excess of the controller's parameter vectors: initial states on the boundary
+  /// (vertices) are found by an LP whose answer is accurate to about 1e-9 relative.
+  double parameter_tolerance = 1e-7;
+  DiscretizationOptions discretization;  ///< must reproduce the result's A_D, B_D
+  std::size_t max_reported_runs = 20;    ///< per-run first violations listed in the report
+};
+
+struct RunViolation {
+  int run = 0;
+  int step = 0;         ///< sampling step k
+  int substep = 0;      ///< sub-step j within [t_k, t_{k+1}) (state violations)
+  std::string kind;     ///< "state", "input", "controller"
+  double margin = 0.0;  ///< state/input: the row margin; controller: NaN
+  std::string message;  ///< controller: the runtime's message
+};
+
+struct SimulateJobReport {
+  int runs = 0, steps = 0, substeps = 1;
+  std::uint64_t seed = 1;
+  long long state_violations = 0;       ///< sub-step states outside X
+  long long input_violations = 0;       ///< inputs outside U
+  long long controller_violations = 0;  ///< runs whose controller failed
+  int runs_with_violation = 0;
+  double worst_state_margin = 0.0, worst_input_margin = 0.0;
+  std::vector<RunViolation> first_violations;  ///< first violation of each failing run (capped)
+  double seconds = 0.0;
+  [[nodiscard]] long long totalViolations() const {
+    return state_violations + input_violations + controller_violations;
+  }
+};
+
+/// Runs the Monte-Carlo job for the plant of `spec` (X, U required) and the result read back
+/// from a file. InvalidInput if the result does not belong to the spec's sampled model (A_D,
+/// B_D differ by more than 1e-9 relative), has no executable controller, or options are out
+/// of range.
+[[nodiscard]] SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile& result,
+                                               const SimulateJobOptions& options);
+
+/// The report file: safeset_version, command "simulate", spec, result, method, runs, steps,
+/// substeps, seed, violations {state, input, controller, total}, runs_with_violation,
+/// worst_state_margin, worst_input_margin, seconds, first_violations [{run, step, substep,
+/// kind, margin, message}], tolerance.
+[[nodiscard]] nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& result_source,
+                                                  const SynthResultFile& result, const SimulateJobReport& report);
+
+}  // namespace safeset
