@@ -129,7 +129,7 @@ SafeSetResult smallSafeSetDisturbanceFeedback(const SafeSetProblem& problem,
   require(options.order >= 1, "alg3.2: order must be >= 1");
   require(options.steps >= 1, "alg3.2: steps must be >= 1");
   require(options.max_iterations >= 1, "alg3.2: max_iterations must be >= 1");
-  require(options.disturbance_order >= 1, "alg3.2: disturbance_order must be >= 1");
+  require(options.disturbance_order >= 0, "alg3.2: disturbance_order must be >= 0 (0: no reduction)");
   const Vector scaling_point =
       options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
   require(scaling_point.size() == nx && scaling_point.allFinite(),

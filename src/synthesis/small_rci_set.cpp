@@ -69,7 +69,9 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
   // (3.15e) [c_x(t_1) G_x(t_1)] = [c_x(t_0) 0 G_x(t_0)]. G_x(t_1) = [propagated (m), Π_x W~ (g_w)]
   // (reach_program.hpp); the columns of a zonotope may be permuted freely and those of G_x(t_0)
   // are free variables, so the first g_w propagated columns are the zero block and the others
-  // shift G_x(t_0) by g_w columns.
+  // shift G_x(t_0) by g_w columns. The equality makes the return hold with zero margin, which
+  // the a-posteriori (2.15) check cannot confirm within LP residuals; the copied columns are
+  // therefore contracted by (1 - backoff): Π_x R~(t_1) = <c, (1 - backoff) [0 G_x(t_0)]> ⊆ Z.
   const VariableMatrix& center = program.initialCenter();
   const VariableMatrix& generators = program.initialGenerators();
   for (Index i = 0; i < nx; ++i) lp.addRow({{next_center(i, 0), 1.0}, {center(i, 0), -1.0}}, 0.0, 0.0);
@@ -78,7 +80,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
       if (j < g_w)
         lp.addRow({{next_generators(i, j), 1.0}}, 0.0, 0.0);
       else
-        lp.addRow({{next_generators(i, j), 1.0}, {generators(i, j - g_w), -1.0}}, 0.0, 0.0);
+        lp.addRow({{next_generators(i, j), 1.0}, {generators(i, j - g_w), -(1.0 - backoff)}}, 0.0, 0.0);
     }
   }
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.15f,g)
@@ -107,7 +109,7 @@ SafeSetResult smallRciSet(const SafeSetProblem& problem, const SmallRciOptions& 
   require(options.generators >= 0, "cop3.15: generators must be >= 0");
   require(options.min_generators >= 1 && options.max_generators >= options.min_generators,
           "cop3.15: need 1 <= min_generators <= max_generators");
-  require(options.disturbance_order >= 1, "cop3.15: disturbance_order must be >= 1");
+  require(options.disturbance_order >= 0, "cop3.15: disturbance_order must be >= 0 (0: no reduction)");
   const Vector scaling_point =
       options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
   require(scaling_point.size() == nx && scaling_point.allFinite(),
