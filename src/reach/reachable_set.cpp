@@ -23,7 +23,7 @@ void requireGain(const SampledModel& model, const Matrix& K, const char* what) {
 
 /// Π_x e^{Ã dt} Z~ (⊕ Π_x W~ if with_disturbance), re-augmented with the new input u = K x:
 /// one step of (3.5b) followed by (3.5a) with zero correction.
-Zonotope nextAugmented(const SampledModel& model, const Matrix& K, const Zonotope& augmented,
+Zonotope stepUnchecked(const SampledModel& model, const Matrix& K, const Zonotope& augmented,
                        bool with_disturbance, const DisturbanceReachOptions& options) {
   const Index nx = model.nx();
   const Matrix step = model.exp_A_aug.topRows(nx);  // Π_x e^{Ã dt} = [A_D, B_D]
@@ -68,6 +68,15 @@ Zonotope augmentWithFeedback(const Zonotope& state_set, const Matrix& K) {
   return state_set.stack(K * state_set);  // (3.5a), Z_u = {0}
 }
 
+Zonotope nextClosedLoopTimePoint(const SampledModel& model, const Matrix& K, const Zonotope& augmented,
+                                 bool with_disturbance, const DisturbanceReachOptions& options) {
+  requireGain(model, K, "nextClosedLoopTimePoint");
+  requireAugmented(model, augmented, "nextClosedLoopTimePoint");
+  require(options.max_generators == 0 || options.max_generators >= model.nx(),
+          "nextClosedLoopTimePoint: options.max_generators must be 0 or >= n_x");
+  return stepUnchecked(model, K, augmented, with_disturbance, options);
+}
+
 ReachSequence disturbanceReach(const SampledModel& model, const Matrix& K, int steps,
                                const DisturbanceReachOptions& options) {
   requireGain(model, K, "disturbanceReach");
@@ -82,7 +91,7 @@ ReachSequence disturbanceReach(const SampledModel& model, const Matrix& K, int s
     const Zonotope& current = seq.time_point.back();
     // Exactly zero columns (e.g. conv_over's centre difference at k = 0) carry no set.
     seq.time_interval.push_back(reachTimeInterval(model, current).withoutZeroGenerators());
-    seq.time_point.push_back(nextAugmented(model, K, current, true, options));
+    seq.time_point.push_back(stepUnchecked(model, K, current, true, options));
   }
   return seq;
 }
@@ -108,7 +117,7 @@ ReachSequence reachClosedLoop(const SampledModel& model, const Matrix& K, const 
     // the disturbance part's interval set.
     seq.time_interval.push_back(reachTimeIntervalHomogeneous(model, homogeneous) +
                                 disturbance.time_interval[kk]);
-    homogeneous = nextAugmented(model, K, homogeneous, false, options);
+    homogeneous = stepUnchecked(model, K, homogeneous, false, options);
   }
   return seq;
 }

@@ -111,6 +111,32 @@ TEST(ReachableSet, GeneratorCapIsSound) {
   EXPECT_THROW((void)disturbanceReach(m, K, -1), Error);
 }
 
+TEST(ReachableSet, SingleStepsReproduceTheSequences) {
+  const SampledModel m = discretize(continuousDoubleIntegrator(), box(Vector::Constant(2, 0.1)));
+  const Matrix K{{-2.0, -2.5}};
+  const Zonotope x0(Vector{{0.1, -0.2}}, Matrix{{0.3, 0.1}, {0.0, 0.2}});
+  const int steps = 6;
+  const DisturbanceReachOptions capped{4, ReductionMethod::Girard};
+  const ReachSequence d = disturbanceReach(m, K, steps, capped);
+  const ReachSequence full = reachClosedLoop(m, K, x0, steps);
+  Zonotope dist = Zonotope::origin(m.naug());
+  Zonotope hom = augmentWithFeedback(x0, K);
+  for (int k = 1; k <= steps; ++k) {
+    dist = nextClosedLoopTimePoint(m, K, dist, true, capped);
+    hom = nextClosedLoopTimePoint(m, K, hom, false);
+    const size_t kk = static_cast<size_t>(k);
+    EXPECT_EQ(dist.center(), d.time_point[kk].center());
+    EXPECT_EQ(dist.generators(), d.time_point[kk].generators());
+    EXPECT_LE(dist.numGenerators(), 4 + m.W_D().numGenerators());
+    EXPECT_EQ(hom.numGenerators(), x0.numGenerators());
+    const Zonotope exact = disturbanceReach(m, K, k).time_point[kk];
+    EXPECT_TRUE((hom + exact).generators().isApprox(full.time_point[kk].generators(), 1e-14));
+  }
+  EXPECT_THROW((void)nextClosedLoopTimePoint(m, K, Zonotope::origin(2), true), Error);
+  EXPECT_THROW((void)nextClosedLoopTimePoint(m, Matrix{{1.0}}, dist, true), Error);
+  EXPECT_THROW((void)nextClosedLoopTimePoint(m, K, dist, true, {1, ReductionMethod::Girard}), Error);
+}
+
 TEST(ReachableSet, DiscreteTimeModelIgnoresIntervals) {
   const LinearSystem s = test::doubleIntegratorDT();
   const SampledModel m = discretize(s, box(Vector::Constant(1, 0.1)));

@@ -46,6 +46,15 @@ struct DisturbanceReachOptions {
   ReductionMethod reduction = ReductionMethod::Girard;
 };
 
+/// One sampling step of the closed loop u = K x(t_k) with zero correction: the state part
+/// Π_x e^{Ã dt} Z~ = [A_D B_D] Z~ of (3.5b) (⊕ W_D = Π_x W~ if `with_disturbance`, then
+/// reduced as DisturbanceReachOptions says), re-augmented with the new input K x (3.5a).
+/// The recursion of disturbanceReach (with disturbance) and of the homogeneous part of
+/// reachClosedLoop (without); for callers that propagate step by step (Alg. 3.1 line 5).
+/// Preconditions: augmented.dim() == n~, K n_u × n_x finite.
+Zonotope nextClosedLoopTimePoint(const SampledModel& model, const Matrix& K, const Zonotope& augmented,
+                                 bool with_disturbance, const DisturbanceReachOptions& options = {});
+
 /// Disturbance-only sequence R~_Kx(t_k, {0}, {0}) (k = 0..N) and R~_Kx([t_k, t_{k+1}), {0}, {0})
 /// (k = 0..N-1) of Theorem 3.6: the part of every closed-loop reachable set that does not
 /// depend on Z_x(t_0) or on the correction inputs. Synthesis computes it once and tightens

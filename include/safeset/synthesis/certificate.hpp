@@ -41,7 +41,9 @@ struct CertifyOptions {
 /// The augmented reachable sets of the exported controller from the whole safe set:
 /// time_point[k] = R~(t_k) for k = 0..steps, time_interval[k] = R~([t_k, t_{k+1})) for k < steps.
 /// Beyond the correction sequence the "after" rule applies with u = K x (StateFeedback) —
-/// Restart/Terminal sequences are not followed (steps <= L for those). Used by the certificate,
+/// Restart/Terminal sequences are not followed (steps <= L for those; the input rows of
+/// time_point[L] are then {0} for disturbance feedback, K x for state feedback — the next input
+/// belongs to the restarted or terminal controller). Used by the certificate,
 /// by `safeset synth --reach` output and by plots.
 [[nodiscard]] ReachSequence controllerReach(const SafeSetProblem& problem, const SafeSetResult& result,
                                             int steps, Index max_disturbance_generators = 0);

@@ -1,0 +1,354 @@
+#include "safeset/synthesis/certificate.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "safeset/core/error.hpp"
+#include "safeset/sets/interval.hpp"
+
+namespace safeset {
+namespace {
+
+std::string dims(Index rows, Index cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
+
+double maxAbs(const Matrix& m) { return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff(); }
+
+void requireGainShape(const SampledModel& model, const Matrix& K, const std::string& what) {
+  require(K.rows() == model.nu() && K.cols() == model.nx(),
+          what + ": controller.K must be " + dims(model.nu(), model.nx()) + ", got " + dims(K.rows(), K.cols()));
+  requireFinite(K, what + ": controller.K");
+}
+
+/// The corrections Z_u(t_k) must have n_u rows and gen(safe_set) (+ k gen(W~) for disturbance
+/// feedback) generators, (3.4) and (3.10).
+void requireCorrectionShapes(const SampledModel& model, const SafeSetResult& result, const std::string& what) {
+  const SafeSetController& ctl = result.controller;
+  const Index m = result.safe_set.numGenerators();
+  const Index gw = result.disturbance_set.numGenerators();
+  for (size_t k = 0; k < ctl.correction.size(); ++k) {
+    const Zonotope& zu = ctl.correction[k];
+    const Index expected =
+        ctl.kind == ControllerKind::StateFeedback ? m : m + static_cast<Index>(k) * gw;
+    require(zu.dim() == model.nu() && zu.numGenerators() == expected,
+            what + ": controller.correction[" + std::to_string(k) + "] must be " +
+                std::to_string(model.nu()) + "-dimensional with " + std::to_string(expected) +
+                " generators, got dimension " + std::to_string(zu.dim()) + " with " +
+                std::to_string(zu.numGenerators()));
+  }
+}
+
+/// [x; u] with u = K x + correction (3.5a); `correction` may be null (zero correction).
+Zonotope augmentWithCorrection(const Zonotope& state, const Matrix& K, const Zonotope* correction) {
+  if (correction == nullptr) return augmentWithFeedback(state, K);
+  const Zonotope input(K * state.center() + correction->center(),
+                       K * state.generators() + correction->generators());
+  return state.stack(input);
+}
+
+/// State feedback (3.4): homogeneous part of Theorem 3.6 from [Z_x; K Z_x + Z_u(t_0)] with the
+/// corrections, then u = K x; the disturbance part of disturbanceReach is added.
+ReachSequence stateFeedbackReach(const SampledModel& model, const SafeSetResult& result, int steps,
+                                 const DisturbanceReachOptions& options) {
+  const SafeSetController& ctl = result.controller;
+  const size_t L = ctl.correction.size();
+  const ReachSequence disturbance = disturbanceReach(model, ctl.K, steps, options);
+  const Matrix step = model.exp_A_aug.topRows(model.nx());  // [A_D B_D], (3.5b)
+
+  ReachSequence seq;
+  seq.time_point.reserve(static_cast<size_t>(steps) + 1);
+  seq.time_interval.reserve(static_cast<size_t>(steps));
+  Zonotope homogeneous = augmentWithCorrection(result.safe_set, ctl.K, L > 0 ? &ctl.correction[0] : nullptr);
+  for (int k = 0; k <= steps; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    seq.time_point.push_back(homogeneous + disturbance.time_point[kk]);
+    if (k == steps) break;
+    // (3.8) separated by Theorem 3.6 (Prop. 3.4/3.5).
+    seq.time_interval.push_back(reachTimeIntervalHomogeneous(model, homogeneous) +
+                                disturbance.time_interval[kk]);
+    if (kk + 1 < L) {
+      homogeneous = augmentWithCorrection(step * homogeneous, ctl.K, &ctl.correction[kk + 1]);
+    } else {
+      homogeneous = nextClosedLoopTimePoint(model, ctl.K, homogeneous, false);
+    }
+  }
+  return seq;
+}
+
+/// Disturbance feedback (3.11): the whole augmented set; every step appends the g_w columns of
+/// Π_x W~ (W~ = result.disturbance_set, whose generators λ_{w,k} refer to) and adds its centre.
+/// The input rows are the corrections [c_k; G_k], after the sequence u = K x (after ==
+/// StateFeedback).
+ReachSequence disturbanceFeedbackReach(const SampledModel& model, const SafeSetResult& result, int steps) {
+  const SafeSetController& ctl = result.controller;
+  const size_t L = ctl.correction.size();
+  const Index nx = model.nx();
+  const Zonotope& w = result.disturbance_set;
+  const Zonotope wx = w.project(0, nx);
+  const Matrix step = model.exp_A_aug.topRows(nx);  // [A_D B_D], (3.11b)
+
+  ReachSequence seq;
+  seq.time_point.reserve(static_cast<size_t>(steps) + 1);
+  seq.time_interval.reserve(static_cast<size_t>(steps));
+  Zonotope current = result.safe_set.stack(ctl.correction[0]);  // (3.11a)
+  for (int k = 0; k <= steps; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    seq.time_point.push_back(current);
+    if (k == steps) break;
+    // (2.22b): W~ enters the time-interval set once.
+    seq.time_interval.push_back(model.continuous() ? reachTimeIntervalHomogeneous(model, current) + w : current);
+    Matrix generators(nx, current.numGenerators() + wx.numGenerators());
+    generators << step * current.generators(), wx.generators();
+    const Zonotope state(step * current.center() + wx.center(), generators);
+    if (kk + 1 < L) {
+      current = state.stack(ctl.correction[kk + 1]);
+    } else if (ctl.after == AfterSequence::StateFeedback) {
+      current = augmentWithFeedback(state, ctl.K);
+    } else {
+      // t_L of a Restart/Terminal controller: the next input belongs to the restarted
+      // sequence or the terminal controller; only the state part is used.
+      current = state.stack(Zonotope(Vector::Zero(model.nu()), Matrix::Zero(model.nu(), state.numGenerators())));
+    }
+  }
+  return seq;
+}
+
+/// (2.15) for inner ⊆ outer. For a square, well-conditioned outer generator matrix (a
+/// parallelotope) Γ = G2^{-1} G1 and γ = G2^{-1}(c2 - c1) are the unique solution of the
+/// equality rows, so s* is the row-sum maximum of |[Γ γ]| in closed form (the LP would have
+/// gen(outer) · gen(inner) columns; the return sets of recurrent sets have thousands of
+/// generators). The answer is accepted with the same residual test as containedIn.
+ZonotopeContainment zonotopeContainment(const Zonotope& inner, const Zonotope& outer,
+                                        const ContainmentOptions& options) {
+  const Matrix& g2 = outer.generators();
+  if (g2.rows() == g2.cols() && g2.rows() > 0 && inner.dim() == outer.dim()) {
+    const Eigen::JacobiSVD<Matrix> svd(g2);
+    const Vector& sigma = svd.singularValues();
+    if (sigma.minCoeff() > 1e-10 * sigma.maxCoeff()) {
+      const Eigen::PartialPivLU<Matrix> lu(g2);
+      Matrix rhs(inner.dim(), inner.numGenerators() + 1);
+      rhs << inner.generators(), outer.center() - inner.center();
+      const Matrix gamma = lu.solve(rhs);
+      ZonotopeContainment result;
+      result.gamma_matrix = gamma.leftCols(inner.numGenerators());
+      result.gamma_vector = gamma.col(inner.numGenerators());
+      result.generator_residual = maxAbs(Matrix(inner.generators() - g2 * result.gamma_matrix));
+      result.center_residual =
+          maxAbs(Matrix(outer.center() - inner.center() - g2 * result.gamma_vector));
+      result.scaling = gamma.cwiseAbs().rowwise().sum().maxCoeff();
+      const double scale = std::max({maxAbs(inner.generators()), maxAbs(g2), maxAbs(inner.center()),
+                                     maxAbs(outer.center())});
+      const double acceptance = options.tol * (1.0 + scale);
+      result.contained = result.generator_residual <= acceptance && result.center_residual <= acceptance &&
+                         result.scaling <= 1.0 + options.tol;
+      result.info.status = SolveStatus::Optimal;
+      result.info.solver = "closed form (parallelotope)";
+      return result;
+    }
+  }
+  return containedIn(inner, outer, options);
+}
+
+/// X × U as one polytope of the augmented space (block diagonal).
+HPolytope stateInputPolytope(const HPolytope& X, const HPolytope& U) {
+  Matrix H = Matrix::Zero(X.numHalfspaces() + U.numHalfspaces(), X.dim() + U.dim());
+  H.topLeftCorner(X.numHalfspaces(), X.dim()) = X.H();
+  H.bottomRightCorner(U.numHalfspaces(), U.dim()) = U.H();
+  Vector h(X.numHalfspaces() + U.numHalfspaces());
+  h << X.h(), U.h();
+  return HPolytope(H, h);
+}
+
+class CheckList {
+ public:
+  explicit CheckList(Certificate& certificate) : certificate_(certificate) {}
+
+  void polytope(const std::string& condition, double margin) {
+    certificate_.checks.push_back({condition, "2.14", margin, margin >= 0.0});
+  }
+  void zonotope(const std::string& condition, const ZonotopeContainment& c) {
+    certificate_.checks.push_back({condition, "2.15", 1.0 - c.scaling, c.contained});
+  }
+  /// A structural condition of the controller (no containment test; margin 0 or -1, not
+  /// counted in min_margin).
+  void structure(const std::string& condition, bool holds) {
+    certificate_.checks.push_back({condition, "structure", holds ? 0.0 : -1.0, holds});
+  }
+  void nested(const std::string& prefix, const Certificate& nested) {
+    for (const CertificateCheck& c : nested.checks)
+      certificate_.checks.push_back({prefix + c.condition, c.test, c.margin, c.holds});
+  }
+
+ private:
+  Certificate& certificate_;
+};
+
+void summarize(Certificate& certificate) {
+  certificate.min_margin = kInf;
+  size_t failed = 0;
+  const CertificateCheck* first_failed = nullptr;
+  for (const CertificateCheck& c : certificate.checks) {
+    // Structural checks have no margin in the units of a containment test.
+    if (c.test != "structure") certificate.min_margin = std::min(certificate.min_margin, c.margin);
+    if (!c.holds) {
+      ++failed;
+      if (first_failed == nullptr) first_failed = &c;
+    }
+  }
+  certificate.holds = failed == 0;
+  std::ostringstream s;
+  s.precision(3);
+  if (certificate.holds) {
+    s << certificate.checks.size() << " checks hold, min margin " << certificate.min_margin;
+  } else {
+    s << failed << " of " << certificate.checks.size() << " checks fail, first " << first_failed->condition
+      << " (test " << first_failed->test << ", margin " << first_failed->margin << ")";
+  }
+  certificate.summary = s.str();
+}
+
+void requireSameK(const Matrix& a, const Matrix& b, const std::string& what) {
+  const bool same = a.rows() == b.rows() && a.cols() == b.cols() &&
+                    maxAbs(Matrix(a - b)) <= 1e-12 * (1.0 + maxAbs(a));
+  require(same, what);
+}
+
+}  // namespace
+
+ReachSequence controllerReach(const SafeSetProblem& problem, const SafeSetResult& result, int steps,
+                              Index max_disturbance_generators) {
+  const SampledModel& model = problem.model;
+  const SafeSetController& ctl = result.controller;
+  const size_t L = ctl.correction.size();
+  require(steps >= 0, "controllerReach: steps must be >= 0");
+  require(result.safe_set.dim() == model.nx(), "controllerReach: safe_set has dimension " +
+                                                   std::to_string(result.safe_set.dim()) + ", expected n_x = " +
+                                                   std::to_string(model.nx()));
+  require(ctl.after == AfterSequence::StateFeedback || static_cast<size_t>(steps) <= L,
+          "controllerReach: steps = " + std::to_string(steps) + " exceeds the correction sequence (" +
+              std::to_string(L) + ") of a Restart/Terminal controller");
+  const bool uses_feedback = ctl.kind == ControllerKind::StateFeedback || L == 0 ||
+                             (ctl.after == AfterSequence::StateFeedback && static_cast<size_t>(steps) >= L);
+  if (uses_feedback) requireGainShape(model, ctl.K, "controllerReach");
+  if (ctl.kind == ControllerKind::DisturbanceFeedback && L > 0)
+    require(result.disturbance_set.dim() == model.naug(),
+            "controllerReach: disturbance_set has dimension " + std::to_string(result.disturbance_set.dim()) +
+                ", expected n_x + n_u = " + std::to_string(model.naug()) + " for disturbance feedback");
+  requireCorrectionShapes(model, result, "controllerReach");
+
+  if (ctl.kind == ControllerKind::StateFeedback || L == 0) {
+    DisturbanceReachOptions options;
+    options.max_generators = max_disturbance_generators;
+    return stateFeedbackReach(model, result, steps, options);
+  }
+  return disturbanceFeedbackReach(model, result, steps);
+}
+
+Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& result,
+                           const SafeSetResult* recurrent, const CertifyOptions& options) {
+  const SampledModel& model = problem.model;
+  const HPolytope& X = problem.state_constraints;
+  const HPolytope& U = problem.input_constraints;
+  require(X.dim() == model.nx(), "certifySafeSet: state constraints have dimension " + std::to_string(X.dim()) +
+                                     ", expected n_x = " + std::to_string(model.nx()));
+  require(U.dim() == model.nu(), "certifySafeSet: input constraints have dimension " + std::to_string(U.dim()) +
+                                     ", expected n_u = " + std::to_string(model.nu()));
+  require(result.safe_set.dim() == model.nx(), "certifySafeSet: safe_set has dimension " +
+                                                   std::to_string(result.safe_set.dim()) + ", expected n_x = " +
+                                                   std::to_string(model.nx()));
+  const SafeSetController& ctl = result.controller;
+  const int L = static_cast<int>(ctl.correction.size());
+  const int kr = result.return_step;
+
+  Certificate certificate;
+  CheckList checks(certificate);
+  checks.polytope("safe set in X", containmentMargin(X, result.safe_set));
+
+  if (ctl.kind == ControllerKind::DisturbanceFeedback && L > 0) {
+    // The λ_{w,k} of (2.24) exist only if the model's W~ lies in the W~ the method used.
+    require(result.disturbance_set.dim() == model.naug(),
+            "certifySafeSet: disturbance_set has dimension " + std::to_string(result.disturbance_set.dim()) +
+                ", expected n_x + n_u = " + std::to_string(model.naug()));
+    checks.zonotope("W~ of the model in disturbance_set",
+                    zonotopeContainment(model.W_aug, result.disturbance_set, options.containment));
+  }
+
+  const bool recurrent_set = L == 0 && ctl.after == AfterSequence::StateFeedback;
+  int steps = L;
+  if (recurrent_set) {
+    checks.structure("return step k_r >= 1", kr >= 1);
+    steps = std::max(kr, 0);
+  } else if (ctl.after == AfterSequence::Restart) {
+    checks.structure("Restart: return step k_r = correction length " + std::to_string(L), kr == L && L >= 1);
+  }
+
+  const ReachSequence seq = controllerReach(problem, result, steps, options.max_disturbance_generators);
+  const HPolytope xu = stateInputPolytope(X, U);
+  const std::string interval_label = recurrent_set ? "(3.14b,c) k=" : "R~([t_k, t_k+1)) in X x U k=";
+  const std::string point_label = recurrent_set ? "(3.14b,c) at t_k, k=" : "R~(t_k) in X x U k=";
+  for (int k = 0; k < steps; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    if (model.continuous()) {
+      checks.polytope(interval_label + std::to_string(k), containmentMargin(xu, seq.time_interval[kk]));
+    } else {
+      checks.polytope(point_label + std::to_string(k), containmentMargin(xu, seq.time_point[kk]));
+    }
+  }
+  const Zonotope final_state = seq.time_point[static_cast<size_t>(steps)].project(0, model.nx());
+
+  if (recurrent_set) {
+    if (kr < 1) {
+      summarize(certificate);
+      return certificate;
+    }
+    const std::string label = "(3.14a) return at k=" + std::to_string(kr);
+    const ZonotopeContainment direct = zonotopeContainment(final_state, result.safe_set, options.containment);
+    if (direct.contained) {
+      checks.zonotope(label, direct);
+    } else {
+      // Prop. 3.9: S ⊆ box(X) and R(t_kr, box(X)) ⊆ S give R(t_kr, S) ⊆ S (monotonicity).
+      const Interval box = X.boxEnclosure();
+      const double in_box = containmentMargin(box.toPolytope(), result.safe_set);
+      DisturbanceReachOptions dist;
+      dist.max_generators = options.max_disturbance_generators;
+      const Zonotope from_box =
+          reachClosedLoop(model, ctl.K, box.toZonotope(), kr, dist).time_point[static_cast<size_t>(kr)].project(
+              0, model.nx());
+      const ZonotopeContainment chain = zonotopeContainment(from_box, result.safe_set, options.containment);
+      if (!(in_box >= 0.0 && chain.contained)) checks.zonotope(label, direct);
+      checks.polytope(label + " via Prop. 3.9: safe set in box(X)", in_box);
+      checks.zonotope(label + " via Prop. 3.9: R~(t_k, box(X)) in safe set", chain);
+    }
+  } else if (ctl.after == AfterSequence::Restart) {
+    checks.zonotope("return into the safe set at k=" + std::to_string(L),
+                    zonotopeContainment(final_state, result.safe_set, options.containment));
+  } else if (ctl.after == AfterSequence::Terminal) {
+    require(ctl.terminal != nullptr, "certifySafeSet: controller.after is Terminal but controller.terminal is null");
+    require(ctl.terminal->safe_set.dim() == model.nx(), "certifySafeSet: terminal safe_set has dimension " +
+                                                            std::to_string(ctl.terminal->safe_set.dim()));
+    checks.zonotope("(3.22c) into the terminal set at k=" + std::to_string(L),
+                    zonotopeContainment(final_state, ctl.terminal->safe_set, options.containment));
+    checks.nested("terminal: ", certifySafeSet(problem, *ctl.terminal, recurrent, options));
+  } else {
+    // after == StateFeedback with corrections: (3.21), Prop. 3.12.
+    require(recurrent != nullptr,
+            "certifySafeSet: a controller that hands over to u = K x after its corrections needs the "
+            "recurrent safe set S_Kx of that K");
+    const SafeSetController& rc = recurrent->controller;
+    require(rc.kind == ControllerKind::StateFeedback && rc.correction.empty() &&
+                rc.after == AfterSequence::StateFeedback,
+            "certifySafeSet: the recurrent set must have a StateFeedback controller without corrections");
+    requireSameK(rc.K, ctl.K, "certifySafeSet: the recurrent set was computed for another K");
+    checks.zonotope("(3.21) into S_Kx at k=" + std::to_string(L),
+                    zonotopeContainment(final_state, recurrent->safe_set, options.containment));
+    checks.nested("recurrent: ", certifySafeSet(problem, *recurrent, nullptr, options));
+  }
+  summarize(certificate);
+  return certificate;
+}
+
+}  // namespace safeset
