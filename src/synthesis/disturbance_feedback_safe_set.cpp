@@ -181,7 +181,15 @@ SafeSetResult smallSafeSetDisturbanceFeedback(const SafeSetProblem& problem,
   // certificate fails, (3.16) is re-solved with a 10x and then 100x larger backoff.
   const auto certify = [&] {
     const Clock::time_point certify_start = Clock::now();
-    result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
+    try {
+      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
+    } catch (const Error& e) {
+      // A (2.15) LP the back-end cannot solve accurately is a failed certificate; the retry
+      // below enlarges the margin, which makes that LP strictly feasible.
+      if (e.code() != ErrorCode::SolverFailure) throw;
+      result.certificate = Certificate{};
+      result.certificate.summary = e.what();
+    }
     result.timing.certify_seconds += secondsSince(certify_start);
   };
   certify();
