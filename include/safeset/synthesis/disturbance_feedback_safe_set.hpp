@@ -25,9 +25,12 @@ struct DisturbanceFeedbackSafeSetOptions {
 };
 
 /// Result: method "alg3.2", controller DisturbanceFeedback with k_{x,0} corrections, after
-/// Restart, return_step = k_{x,0}, cost = s_X*, values {"iterations", "s_X"}. Throws
-/// Infeasible if (3.16) stays infeasible for max_iterations G_fixed updates (message: raise
-/// order or steps, or move the scaling point).
+/// Restart, return_step = k_{x,0}, cost = s_X*, values {"iterations", "s_X", "order",
+/// "generators", "backoff"}, notes {"reduction"}. If the certificate fails, (3.16) is
+/// re-solved with a 10x and a 100x larger backoff ("backoff" is the one used). Throws
+/// Infeasible if (3.17) is infeasible or (3.16) stays infeasible for max_iterations G_fixed
+/// updates (message: raise order or steps, or move the scaling point), NotCertified if the
+/// certificate still fails.
 [[nodiscard]] SafeSetResult smallSafeSetDisturbanceFeedback(const SafeSetProblem& problem,
                                                             const DisturbanceFeedbackSafeSetOptions& options = {});
 

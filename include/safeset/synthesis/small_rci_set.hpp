@@ -27,8 +27,12 @@ struct SmallRciOptions {
 };
 
 /// Result: method "cop3.15", controller DisturbanceFeedback with one correction, after
-/// Restart, return_step 1, cost = s_X*, values {"generators", "s_X"}. Throws Infeasible if no
-/// m up to max_generators is feasible.
+/// Restart, return_step 1, cost = s_X*, values {"generators", "s_X", "backoff"}. (3.15e) is
+/// imposed with the copied columns contracted by (1 - backoff), so the return into the set
+/// has a margin the a-posteriori (2.15) check can confirm. If the certificate fails, the
+/// program is re-solved with a 10x and a 100x larger backoff ("backoff" is the one used).
+/// Throws Infeasible if no m up to max_generators is feasible, NotCertified if the
+/// certificate still fails.
 [[nodiscard]] SafeSetResult smallRciSet(const SafeSetProblem& problem, const SmallRciOptions& options = {});
 
 }  // namespace safeset
