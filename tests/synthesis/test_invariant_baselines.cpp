@@ -1,0 +1,107 @@
+#include "safeset/synthesis/invariant_baselines.hpp"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <random>
+
+#include "safeset/core/error.hpp"
+#include "safeset/reach/simulation.hpp"
+#include "safeset/sets/containment.hpp"
+#include "safeset/sets/interval.hpp"
+#include "synthesis/msd_chain.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+/// DT double integrator with a full-dimensional box disturbance (E = I): W_D is a box, so
+/// line 7 of Alg. 2.1 is in closed form.
+test::PlantWithSets boxDisturbedDiscretePlant() {
+  test::PlantWithSets p;
+  p.system = test::doubleIntegratorDT();
+  p.system.E = Matrix::Identity(2, 2);
+  p.disturbance = Interval::symmetric(Vector::Constant(2, 0.05)).toZonotope();
+  p.state_constraints = Interval::symmetric(Vector::Constant(2, 5.0)).toPolytope();
+  p.input_constraints = Interval::symmetric(Vector::Constant(1, 2.0)).toPolytope();
+  return p;
+}
+
+void expectRobustlyInvariant(const SafeSetProblem& problem, const Zonotope& S, std::uint64_t seed) {
+  const Matrix closed_loop = problem.model.A_D + problem.model.B_D * problem.K;
+  const Zonotope wd = problem.model.W_D();
+  std::mt19937_64 rng(seed);
+  std::bernoulli_distribution coin(0.5);
+  auto vertex = [&](Index m) {
+    Vector l(m);
+    for (Index j = 0; j < m; ++j) l(j) = coin(rng) ? 1.0 : -1.0;
+    return l;
+  };
+  for (int run = 0; run < 10; ++run) {
+    Vector x = S.pointAt(vertex(S.numGenerators()));
+    for (int k = 0; k < 20; ++k) {
+      x = closed_loop * x + wd.pointAt(vertex(wd.numGenerators()));
+      ASSERT_TRUE(containsPoint(S, x)) << "run " << run << " step " << k;
+    }
+  }
+}
+
+TEST(RpiOuter, ContinuousDoubleIntegrator) {
+  const SafeSetProblem problem = test::safeSetProblem(test::doubleIntegratorPlant());
+  RpiOuterOptions options;
+  options.epsilon = 0.1;  // fewer iterations keep the (2.15) check of the certificate small
+  const SafeSetResult r = rpiOuterApproximation(problem, options);
+  EXPECT_EQ(r.method, "alg2.1");
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  const double alpha = r.values.at("alpha");
+  const double beta = r.values.at("beta");
+  const int i = static_cast<int>(r.values.at("iterations"));
+  EXPECT_LE(alpha, options.epsilon / (options.epsilon + beta));
+  EXPECT_NEAR(*r.scaling, 1.0 / (1.0 - alpha), 1e-15);
+  EXPECT_EQ(r.safe_set.numGenerators(), i * problem.model.W_D().withoutZeroGenerators().numGenerators());
+  EXPECT_EQ(r.return_step, 1);
+  EXPECT_TRUE(r.controller.correction.empty());
+  expectRobustlyInvariant(problem, r.safe_set, 3);
+  std::cout << "alg2.1 CT double integrator: i = " << i << ", alpha = " << alpha << ", total "
+            << r.timing.total_seconds << " s\n";
+}
+
+TEST(RpiOuter, BoxDisturbanceUsesTheExactScaling) {
+  const SafeSetProblem problem = test::safeSetProblem(boxDisturbedDiscretePlant());
+  const SafeSetResult r = rpiOuterApproximation(problem);
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  // Line 7 in closed form equals the (2.15) LP value for a parallelotope outer set.
+  const Matrix closed_loop = problem.model.A_D + problem.model.B_D * problem.K;
+  const int i = static_cast<int>(r.values.at("iterations"));
+  Matrix power = problem.model.W_D().generators();
+  for (int j = 0; j < i; ++j) power = closed_loop * power;
+  const Zonotope wd = problem.model.W_D();
+  const double lp = containedIn(Zonotope(Vector::Zero(2), power), wd).scaling;
+  EXPECT_NEAR(r.values.at("alpha"), lp, 1e-7);
+  expectRobustlyInvariant(problem, r.safe_set, 5);
+}
+
+TEST(RpiOuter, InvalidInputsAndFailures) {
+  const SafeSetProblem base = test::safeSetProblem(test::doubleIntegratorPlant());
+  SafeSetProblem p = base;
+  p.K = Matrix();
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::InvalidInput);
+  p.K = Matrix::Zero(1, 2);
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::InvalidInput);
+  // A segment W_D (E = [1; 1]) has no interior: line 7 is undefined.
+  test::PlantWithSets segment = boxDisturbedDiscretePlant();
+  segment.system.E = Matrix{{1.0}, {1.0}};
+  segment.disturbance = Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope();
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(test::safeSetProblem(segment)); }),
+            ErrorCode::InvalidInput);
+  RpiOuterOptions options;
+  options.max_iterations = 2;
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(base, options); }), ErrorCode::NotCertified);
+  // Tight input bounds: the RPI set violates U.
+  p = test::safeSetProblem(boxDisturbedDiscretePlant());
+  p.input_constraints = Interval::symmetric(Vector::Constant(1, 0.01)).toPolytope();
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::NotCertified);
+}
+
+}  // namespace
+}  // namespace safeset
