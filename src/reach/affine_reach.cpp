@@ -234,15 +234,31 @@ Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPoly
     face_rows[static_cast<size_t>(i)] = lp.addRow(row, -kInf, rhs);
   }
   // Epigraphs t_ij >= |h_i^T g_j| for the variable generator columns, appended to the faces.
+  // Opposite faces (h_p = -h_i, e.g. the two faces of a box per axis) share one epigraph,
+  // since |h_p^T g| = |h_i^T g|: half the epigraph rows for interval constraint sets.
+  std::vector<Index> opposite(static_cast<size_t>(H.rows()), -1);
+  for (Index i = 0; i < H.rows(); ++i)
+    for (Index p = 0; p < i; ++p)
+      if (opposite[static_cast<size_t>(p)] < 0 && (H.row(p) + H.row(i)).isZero(0.0) && !H.row(i).isZero(0.0)) {
+        opposite[static_cast<size_t>(i)] = p;
+        break;
+      }
+  std::vector<Index> epigraph(static_cast<size_t>(H.rows()));
   for (size_t b = 0; b < z.generators.size(); ++b) {
     const VariableMatrix& vars = z.generators[b].vars;
     for (Index j = 0; j < vars.cols; ++j) {
       for (Index i = 0; i < H.rows(); ++i) {
-        row.clear();
-        for (Index l = 0; l < vars.rows; ++l)
-          if (mapped_generators[b](i, l) != 0.0) row.push_back({vars(l, j), mapped_generators[b](i, l)});
-        if (row.empty()) continue;
-        lp.addToRow(face_rows[static_cast<size_t>(i)], lp.addAbsEpigraph(row), 1.0);
+        const size_t ii = static_cast<size_t>(i);
+        epigraph[ii] = -1;
+        if (opposite[ii] >= 0) {
+          epigraph[ii] = epigraph[static_cast<size_t>(opposite[ii])];
+        } else {
+          row.clear();
+          for (Index l = 0; l < vars.rows; ++l)
+            if (mapped_generators[b](i, l) != 0.0) row.push_back({vars(l, j), mapped_generators[b](i, l)});
+          if (!row.empty()) epigraph[ii] = lp.addAbsEpigraph(row);
+        }
+        if (epigraph[ii] >= 0) lp.addToRow(face_rows[ii], epigraph[ii], 1.0);
       }
     }
   }

@@ -1,0 +1,261 @@
+#include "safeset/synthesis/large_safe_set.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/synthesis/reach_program.hpp"
+
+namespace safeset {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+enum class Terminal { Zero, IntoSet, SelfReturn };
+
+/// The DT view of a CT problem for `sampling_times_only` (Fig. 3.8): x+ = A_D x + B_D u + w_D,
+/// w_D ∈ W_D = Π_x W~ (2.28). Its time points are those of the sampled-data model, and its
+/// constraints hold at sampling times only, which is what the program enforces; the result
+/// is certified against it.
+SafeSetProblem samplingTimesProblem(const SafeSetProblem& problem) {
+  if (!problem.model.continuous()) return problem;
+  LinearSystem dt;
+  dt.time = TimeDomain::Discrete;
+  dt.A = problem.model.A_D;
+  dt.B = problem.model.B_D;
+  dt.E = Matrix::Identity(problem.model.nx(), problem.model.nx());
+  dt.dt = problem.model.system.dt;
+  SafeSetProblem out = problem;
+  out.model = discretize(dt, problem.model.W_D());
+  return out;
+}
+
+struct Method {
+  const char* id;
+  Terminal terminal;
+  const Zonotope* terminal_set = nullptr;  // IntoSet
+};
+
+void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method) {
+  const std::string id = method.id;
+  const Index nx = problem.model.nx(), nu = problem.model.nu();
+  require(nx >= 1 && problem.model.exp_A_aug.rows() == problem.model.naug(), id + ": the model is not discretized");
+  require(problem.state_constraints.dim() == nx, id + ": state constraints X must have dimension n_x");
+  require(problem.input_constraints.dim() == nu, id + ": input constraints U must have dimension n_u");
+  const Matrix& g = options.fixed_generators;
+  require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
+  requireFinite(g, id + ": fixed_generators");
+  for (Index j = 0; j < g.cols(); ++j)
+    require(g.col(j).cwiseAbs().maxCoeff() > 0.0, id + ": fixed_generators column " + std::to_string(j) + " is zero");
+  require(options.steps >= 1, id + ": steps (k_x0) must be >= 1");
+  require(!options.auto_steps || options.max_steps >= options.steps, id + ": max_steps must be >= steps");
+  require(std::isfinite(options.cost_tolerance) && options.cost_tolerance >= 0.0,
+          id + ": cost_tolerance must be finite and >= 0");
+  require(std::isfinite(options.min_scaling) && options.min_scaling >= 0.0, id + ": min_scaling must be finite and >= 0");
+  if (method.terminal == Terminal::SelfReturn)
+    require(options.min_scaling > 0.0, id + ": min_scaling must be > 0 ((3.23) needs s > 0 for (2.15))");
+  if (method.terminal == Terminal::Zero)
+    require(options.controller == ControllerKind::StateFeedback, id + ": (3.20) uses the state feedback controller (3.4)");
+  if (options.controller == ControllerKind::StateFeedback) {
+    require(problem.K.rows() == nu && problem.K.cols() == nx,
+            id + ": K must be " + std::to_string(nu) + "x" + std::to_string(nx) + " for state feedback");
+    requireFinite(problem.K, id + ": K");
+  }
+  require(options.tolerances.constraint_backoff >= 0.0 && options.tolerances.constraint_backoff < 1.0,
+          id + ": tolerances.constraint_backoff must be in [0, 1)");
+  if (method.terminal_set != nullptr)
+    require(method.terminal_set->dim() == nx && method.terminal_set->numGenerators() >= 1,
+            id + ": the terminal safe set must be an n_x-dimensional zonotope with generators");
+}
+
+/// One program (3.20), (3.22) or (3.23) for k_x0 = steps, built and solved.
+struct Solved {
+  std::unique_ptr<LinearProgram> lp;  // ReachProgram keeps a pointer: heap, never moved
+  std::optional<ReachProgram> program;
+  VolumeCostSolution solution;
+  double model_seconds = 0.0;
+};
+
+Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
+                    int steps) {
+  Solved s;
+  const auto start = Clock::now();
+  s.lp = std::make_unique<LinearProgram>();
+  InitialSetParameterization init;
+  init.kind = InitialSetParameterization::Kind::GeneratorScaled;
+  init.fixed_generators = options.fixed_generators;  // (3.20b), (3.22b), (3.23b)
+  // s >= 0 for (3.20b)/(3.22b); s >= min_scaling > 0 for (3.23), where (2.15) needs s > 0.
+  init.min_scaling = method.terminal == Terminal::SelfReturn ? options.min_scaling : 0.0;
+  ReachProgramOptions reach;
+  reach.controller = options.controller;
+  reach.steps = steps;
+  if (options.controller == ControllerKind::StateFeedback) reach.K = problem.K;
+  reach.max_disturbance_generators = options.max_disturbance_generators;
+  reach.disturbance_order = options.disturbance_order;
+  reach.sampling_times_only = options.sampling_times_only;
+  s.program.emplace(*s.lp, problem.model, init, reach);
+  ReachProgram& program = *s.program;
+  const double backoff = options.tolerances.constraint_backoff;
+  // (3.20d,e), (3.22d,e), (3.23d,e)
+  program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);
+  switch (method.terminal) {
+    case Terminal::Zero: program.addZeroTerminal(); break;                                   // (3.20c)
+    case Terminal::IntoSet: program.addTerminalInZonotope(*method.terminal_set, backoff); break;  // (3.22c)
+    case Terminal::SelfReturn: program.addTerminalInInitialSet(backoff); break;             // (3.23c)
+  }
+  const double build_seconds = secondsSince(start);
+  const auto solve_start = Clock::now();
+  s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
+  // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
+  s.model_seconds = build_seconds + std::max(0.0, secondsSince(solve_start) - s.solution.info.solve_seconds);
+  return s;
+}
+
+std::string formatCost(double cost) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", cost);
+  return buffer;
+}
+
+[[noreturn]] void throwUnsolved(const Method& method, int steps, const SolveInfo& info) {
+  if (info.status == SolveStatus::Infeasible) {
+    std::string hint;
+    switch (method.terminal) {
+      case Terminal::Zero: hint = "check 0 in X and 0 in U and that K is stabilizing"; break;
+      case Terminal::IntoSet: hint = "raise steps (k_x0) or use a larger terminal safe set"; break;
+      case Terminal::SelfReturn: hint = "add generators to fixed_generators or raise steps (k_x0), Prop. 3.15"; break;
+    }
+    throw Error(ErrorCode::Infeasible, std::string(method.id) + ": program infeasible for k_x0 = " +
+                                           std::to_string(steps) + "; " + hint);
+  }
+  throw Error(ErrorCode::SolverFailure, std::string(method.id) + ": solver returned " + toString(info.status) +
+                                            " for k_x0 = " + std::to_string(steps) + " (" + info.message + ")");
+}
+
+SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
+                  const SafeSetResult* recurrent, const SafeSetResult* terminal) {
+  const auto start = Clock::now();
+  validate(problem, options, method);
+  SafeSetResult result;
+  result.method = method.id;
+  std::vector<double> series_steps, series_cost;
+  std::optional<Solved> best;
+  int best_steps = 0;
+  std::optional<double> previous_cost;
+  bool converged = false;
+  const int last = options.auto_steps ? options.max_steps : options.steps;
+  for (int k = options.steps; k <= last; ++k) {
+    const auto step_start = Clock::now();
+    Solved solved = solveProgram(problem, options, method, k);
+    const SolveInfo& info = solved.solution.info;
+    result.timing.model_seconds += solved.model_seconds;
+    result.timing.solve_seconds += info.solve_seconds;
+    result.solver.programs += 1;
+    result.solver.iterations += info.iterations;
+    const double ms = 1e3 * secondsSince(step_start);
+    if (!info.optimal()) {
+      // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
+      if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
+      reportProgress(options.progress, "k_x0=" + std::to_string(k) + " infeasible (" + formatCost(ms) + " ms)");
+      continue;
+    }
+    const double cost = solved.solution.cost;
+    result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, info.max_primal_residual);
+    reportProgress(options.progress,
+                   "k_x0=" + std::to_string(k) + " cost=" + formatCost(cost) + " (" + formatCost(ms) + " ms)");
+    series_steps.push_back(k);
+    series_cost.push_back(cost);
+    best.emplace(std::move(solved));
+    best_steps = k;
+    // Theorem 3.13 ((3.20): nondecreasing); (3.22): absolute difference (NOTES §4).
+    if (previous_cost && std::abs(cost - *previous_cost) < options.cost_tolerance) {
+      converged = true;
+      break;
+    }
+    previous_cost = cost;
+  }
+  if (!best) throw Error(ErrorCode::Infeasible, std::string(method.id) + ": infeasible for every k_x0 in " +
+                                                    std::to_string(options.steps) + ".." + std::to_string(last));
+
+  const ReachProgram& program = *best->program;
+  const Vector& x = best->solution.x;
+  result.safe_set = program.initialSetAt(x);
+  result.controller = program.controllerAt(x);
+  result.disturbance_set = program.disturbanceSet();
+  result.return_step = best_steps;
+  result.cost = best->solution.cost;
+  result.solver.last = best->solution.info;
+  switch (method.terminal) {
+    case Terminal::Zero: result.controller.after = AfterSequence::StateFeedback; break;  // (3.21)
+    case Terminal::IntoSet:
+      result.controller.after = AfterSequence::Terminal;
+      result.controller.terminal = std::make_shared<const SafeSetResult>(*terminal);
+      break;
+    case Terminal::SelfReturn: result.controller.after = AfterSequence::Restart; break;
+  }
+  result.values["k_x0"] = best_steps;
+  result.values["generators"] = static_cast<double>(options.fixed_generators.cols());
+  result.values["program_variables"] = static_cast<double>(best->solution.info.num_variables);
+  result.values["program_rows"] = static_cast<double>(best->solution.info.num_constraints);
+  result.values["program_nonzeros"] = static_cast<double>(best->solution.info.num_nonzeros);
+  result.notes["cost"] = toString(options.cost);
+  result.notes["controller"] =
+      options.controller == ControllerKind::StateFeedback ? "state-feedback" : "disturbance-feedback";
+  if (options.sampling_times_only) result.notes["constraints"] = "sampling-times";
+  if (recurrent != nullptr) {
+    // Prop. 3.12 evidence: the recurrent set S_Kx of u = K x the sequence hands over to.
+    result.notes["recurrent_method"] = recurrent->method;
+    result.values["recurrent_return_step"] = recurrent->return_step;
+    result.values["recurrent_generators"] = static_cast<double>(recurrent->safe_set.numGenerators());
+  }
+  if (options.auto_steps) {
+    result.notes["auto_steps"] = converged ? "converged" : "max_steps reached";
+    result.series["steps"] = std::move(series_steps);
+    result.series["cost"] = std::move(series_cost);
+  }
+
+  const auto certify_start = Clock::now();
+  result.certificate = certifySafeSet(options.sampling_times_only ? samplingTimesProblem(problem) : problem, result,
+                                      recurrent, options.certify);
+  result.timing.certify_seconds = secondsSince(certify_start);
+  result.timing.total_seconds = secondsSince(start);
+  if (!result.certificate.holds)
+    throw Error(ErrorCode::NotCertified, std::string(method.id) + ": the a-posteriori certificate failed: " +
+                                             result.certificate.summary);
+  return result;
+}
+
+}  // namespace
+
+SafeSetResult largeSafeSetZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
+                                       const LargeSafeSetOptions& options) {
+  require(recurrent.safe_set.dim() == problem.model.nx(),
+          "cop3.20: the recurrent safe set S_Kx must have dimension n_x");
+  require(recurrent.controller.kind == ControllerKind::StateFeedback && recurrent.controller.correction.empty() &&
+              recurrent.controller.after == AfterSequence::StateFeedback,
+          "cop3.20: the recurrent set must be a safe set of u = K x (Alg. 3.1 / Alg. 3.3)");
+  require(problem.K.size() > 0 && recurrent.controller.K.rows() == problem.K.rows() && recurrent.controller.K.cols() == problem.K.cols() &&
+              (recurrent.controller.K - problem.K).cwiseAbs().maxCoeff() <= 1e-12 * (1.0 + problem.K.cwiseAbs().maxCoeff()),
+          "cop3.20: the recurrent set was computed for another K");
+  return run(problem, options, {"cop3.20", Terminal::Zero}, &recurrent, nullptr);
+}
+
+SafeSetResult largeSafeSetIntoTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
+                                       const LargeSafeSetOptions& options) {
+  return run(problem, options, {"cop3.22", Terminal::IntoSet, &terminal.safe_set}, nullptr, &terminal);
+}
+
+SafeSetResult largeSafeSetSelfReturning(const SafeSetProblem& problem, const LargeSafeSetOptions& options) {
+  return run(problem, options, {"cop3.23", Terminal::SelfReturn}, nullptr, nullptr);
+}
+
+}  // namespace safeset

@@ -1,0 +1,239 @@
+#include "safeset/synthesis/large_safe_set.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "safeset/reach/simulation.hpp"
+#include "safeset/sets/containment.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+#include "safeset/synthesis/small_safe_set.hpp"
+#include "synthesis/msd_chain.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+struct DoubleIntegrator {
+  test::PlantWithSets plant;
+  SafeSetProblem problem;
+  SafeSetResult recurrent;  // S_Kx of Alg. 3.1
+};
+
+const DoubleIntegrator& doubleIntegrator() {
+  static const DoubleIntegrator d = [] {
+    DoubleIntegrator out;
+    out.plant = test::doubleIntegratorPlant();
+    out.problem = test::safeSetProblem(out.plant);
+    out.recurrent = smallSafeSetStateFeedback(out.problem);
+    return out;
+  }();
+  return d;
+}
+
+/// Section 3.6.2 plant: x+ = [[1, 1], [0, 1]] x + [0; 1] u + [1; 1] w, |w| <= 0.1.
+test::PlantWithSets discreteDoubleIntegrator() {
+  test::PlantWithSets plant;
+  plant.system = test::doubleIntegratorDT();
+  plant.disturbance = Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope();
+  plant.state_constraints = Interval::symmetric(Vector::Constant(2, 1.0)).toPolytope();
+  plant.input_constraints = Interval::symmetric(Vector::Constant(1, 1.0)).toPolytope();
+  return plant;
+}
+
+LargeSafeSetOptions baseOptions(int steps) {
+  LargeSafeSetOptions o;
+  o.steps = steps;
+  o.cost = VolumeCost::Sum;
+  o.fixed_generators = halfCircleGenerators(10);
+  return o;
+}
+
+/// Runs the exported controller on the true plant from random points of the safe set, with
+/// the semantics of safe_set_result.hpp (StateFeedback or DisturbanceFeedback sequence, then
+/// u = K x, Restart, or the terminal set's own u = K x), and checks X and U at every sub-step.
+void monteCarlo(const test::PlantWithSets& plant, const SafeSetProblem& problem, const SafeSetResult& result,
+                int runs, int steps) {
+  const SampledModel& model = problem.model;
+  const Index nx = model.nx();
+  const Zonotope w_x = result.disturbance_set.project(0, nx);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int run = 0; run < runs; ++run) {
+    Vector lambda0(result.safe_set.numGenerators());
+    for (Index i = 0; i < lambda0.size(); ++i) lambda0(i) = unit(rng);
+    const Vector x0 = result.safe_set.pointAt(lambda0);
+    // Controller state: start of the current sequence, λ_{x,0}, λ_w so far, last x and u.
+    int sequence_start = 0;
+    Vector lambda;
+    std::vector<Vector> lambda_w;
+    Vector last_x, last_u;
+    const SafeSetController& c = result.controller;
+    const int L = static_cast<int>(c.correction.size());
+    bool after_sequence = false;
+    const Controller controller = [&](Index k_index, const Vector& x) -> Vector {
+      const int k = static_cast<int>(k_index);
+      if (k == 0 || (c.after == AfterSequence::Restart && k - sequence_start == L)) {
+        sequence_start = k;
+        lambda = parameterVector(result.safe_set, x);
+        lambda_w.clear();
+      } else if (c.kind == ControllerKind::DisturbanceFeedback && !after_sequence) {
+        const Vector w = x - model.A_D * last_x - model.B_D * last_u;  // (2.24)
+        lambda_w.push_back(parameterVector(w_x, w));
+      }
+      const int j = k - sequence_start;
+      Vector u;
+      if (j < L) {
+        const Zonotope& z = c.correction[static_cast<size_t>(j)];
+        Vector params(z.numGenerators());
+        params.head(lambda.size()) = lambda;
+        for (size_t i = 0; i < lambda_w.size() && c.kind == ControllerKind::DisturbanceFeedback; ++i)
+          params.segment(lambda.size() + static_cast<Index>(i) * w_x.numGenerators(), w_x.numGenerators()) = lambda_w[i];
+        u = z.center() + z.generators() * params;
+        if (c.kind == ControllerKind::StateFeedback) u += c.K * x;
+      } else {
+        after_sequence = true;  // StateFeedback after (3.21), or the terminal set S_Kx's u = K x
+        const Matrix& K = c.after == AfterSequence::Terminal ? c.terminal->controller.K : c.K;
+        u = K * x;
+      }
+      last_x = x;
+      last_u = u;
+      return u;
+    };
+    SimulationOptions sim;
+    sim.steps = steps;
+    sim.substeps = 5;
+    sim.seed = static_cast<std::uint64_t>(run + 1);
+    sim.disturbance = run % 2 == 0 ? DisturbanceProfile::BangBang : DisturbanceProfile::RandomUniform;
+    const Trajectory t = simulate(plant.system, plant.disturbance, x0, controller, sim);
+    for (const Vector& x : t.substates) EXPECT_TRUE(problem.state_constraints.contains(x, 1e-9)) << x.transpose();
+    for (const Vector& u : t.inputs) EXPECT_TRUE(problem.input_constraints.contains(u, 1e-9)) << u.transpose();
+  }
+}
+
+TEST(LargeSafeSet, ZeroTerminalCostIsNondecreasingInSteps) {
+  const DoubleIntegrator& d = doubleIntegrator();
+  LargeSafeSetOptions o = baseOptions(1);
+  o.auto_steps = true;
+  o.cost_tolerance = 0.0;  // never converges: runs k_x0 = 1..10
+  o.max_steps = 10;
+  std::vector<std::string> lines;
+  o.progress = [&](const std::string& line) { lines.push_back(line); };
+  const SafeSetResult r = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  EXPECT_EQ(r.method, "cop3.20");
+  ASSERT_EQ(r.series.at("cost").size(), 10u);
+  ASSERT_EQ(lines.size(), 10u);
+  EXPECT_EQ(lines[4].rfind("k_x0=5 cost=", 0), 0u) << lines[4];
+  const std::vector<double>& cost = r.series.at("cost");
+  for (size_t k = 1; k < cost.size(); ++k) EXPECT_GE(cost[k], cost[k - 1] - 1e-6) << "k_x0 = " << k + 1;  // Thm. 3.13
+  EXPECT_GT(cost.back(), cost.front());
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  EXPECT_EQ(r.return_step, 10);
+  EXPECT_EQ(r.controller.correction.size(), 10u);
+  EXPECT_EQ(r.controller.after, AfterSequence::StateFeedback);
+  EXPECT_EQ(r.notes.at("auto_steps"), "max_steps reached");
+  EXPECT_NEAR(r.cost, r.series.at("cost").back(), 1e-12);
+  EXPECT_EQ(r.solver.programs, 10);
+  EXPECT_GT(r.timing.model_seconds, 0.0);
+  EXPECT_TRUE(isContained(r.safe_set, d.problem.state_constraints, 1e-9));
+  monteCarlo(d.plant, d.problem, r, 4, 25);
+}
+
+TEST(LargeSafeSet, ZeroTerminalAutoStepsConverges) {
+  // The DT plant converges within a few steps (the CT one at k_x0 = 33, too slow for a unit
+  // test: 33 programs of up to 33 steps).
+  const test::PlantWithSets plant = discreteDoubleIntegrator();
+  const SafeSetProblem problem = test::safeSetProblem(plant);
+  const SafeSetResult recurrent = smallSafeSetStateFeedback(problem);
+  LargeSafeSetOptions o = baseOptions(1);
+  o.auto_steps = true;
+  const SafeSetResult r = largeSafeSetZeroTerminal(problem, recurrent, o);
+  EXPECT_EQ(r.notes.at("auto_steps"), "converged");
+  const std::vector<double>& cost = r.series.at("cost");
+  ASSERT_GE(cost.size(), 2u);
+  EXPECT_LT(std::abs(cost.back() - cost[cost.size() - 2]), o.cost_tolerance);
+  EXPECT_EQ(r.return_step, static_cast<int>(r.series.at("steps").back()));
+  EXPECT_TRUE(r.certificate.holds);
+  // The converged set is much larger than the recurrent S_Kx it hands over to.
+  EXPECT_GT(r.safe_set.generators().cwiseAbs().sum(), 2.0 * recurrent.safe_set.generators().cwiseAbs().sum());
+  monteCarlo(plant, problem, r, 4, 20);
+}
+
+TEST(LargeSafeSet, SamplingTimesOnlyGivesALargerSet) {
+  const DoubleIntegrator& d = doubleIntegrator();
+  LargeSafeSetOptions o = baseOptions(6);
+  const SafeSetResult ct = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  o.sampling_times_only = true;
+  const SafeSetResult dt = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  EXPECT_TRUE(dt.certificate.holds) << dt.certificate.summary;
+  EXPECT_EQ(dt.notes.at("constraints"), "sampling-times");
+  EXPECT_GE(dt.cost, ct.cost - 1e-7);
+}
+
+TEST(LargeSafeSet, IntoTerminalBothControllers) {
+  const DoubleIntegrator& d = doubleIntegrator();
+  for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
+    LargeSafeSetOptions o = baseOptions(5);
+    o.controller = kind;
+    const SafeSetResult r = largeSafeSetIntoTerminal(d.problem, d.recurrent, o);
+    EXPECT_EQ(r.method, "cop3.22");
+    EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+    EXPECT_EQ(r.controller.after, AfterSequence::Terminal);
+    ASSERT_TRUE(r.controller.terminal);
+    EXPECT_EQ(r.controller.terminal->method, d.recurrent.method);
+    EXPECT_EQ(r.return_step, 5);
+    EXPECT_GT(r.cost, 0.0);
+    monteCarlo(d.plant, d.problem, r, 3, 20);
+  }
+}
+
+TEST(LargeSafeSet, SelfReturningRciSetBothControllers) {
+  const DoubleIntegrator& d = doubleIntegrator();
+  for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
+    LargeSafeSetOptions o = baseOptions(1);  // k_x0 = 1: an RCI set (Prop. 3.15)
+    o.controller = kind;
+    const SafeSetResult r = largeSafeSetSelfReturning(d.problem, o);
+    EXPECT_EQ(r.method, "cop3.23");
+    EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+    EXPECT_EQ(r.controller.after, AfterSequence::Restart);
+    EXPECT_EQ(r.return_step, 1);
+    EXPECT_GT(r.cost, 0.5);
+    EXPECT_GT(r.safe_set.generators().cwiseAbs().minCoeff() + 1.0, 0.0);
+    monteCarlo(d.plant, d.problem, r, 3, 15);
+  }
+}
+
+TEST(LargeSafeSet, DiscreteTimeModel) {
+  const test::PlantWithSets plant = discreteDoubleIntegrator();
+  const SafeSetProblem problem = test::safeSetProblem(plant);
+  for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
+    LargeSafeSetOptions o = baseOptions(2);
+    o.controller = kind;
+    const SafeSetResult r = largeSafeSetSelfReturning(problem, o);
+    EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+    monteCarlo(plant, problem, r, 3, 12);
+  }
+}
+
+TEST(LargeSafeSet, InvalidInputAndInfeasible) {
+  const DoubleIntegrator& d = doubleIntegrator();
+  LargeSafeSetOptions o = baseOptions(1);
+  o.fixed_generators = Matrix::Zero(2, 3);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  o = baseOptions(0);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  o = baseOptions(1);
+  o.min_scaling = 0.0;
+  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  o = baseOptions(1);
+  o.controller = ControllerKind::DisturbanceFeedback;
+  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetZeroTerminal(d.problem, d.recurrent, o); }), ErrorCode::InvalidInput);
+  // One generator direction cannot return into itself under a 2-D disturbance.
+  o = baseOptions(1);
+  o.fixed_generators = Matrix{{1.0}, {0.0}};
+  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::Infeasible);
+}
+
+}  // namespace
+}  // namespace safeset
