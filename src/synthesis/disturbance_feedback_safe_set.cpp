@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
@@ -61,7 +62,7 @@ Zonotope directionsFromExpansion(const SafeSetProblem& problem, const Zonotope& 
   program.constrainInputPoints(problem.input_constraints, 0, options.steps, backoff);  // (3.17d)
   const double model_seconds = secondsSince(start);
 
-  const LpSolution sol = solveLp(lp, options.lp);
+  const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
   if (sol.info.status == SolveStatus::Infeasible)
     throw Error(ErrorCode::Infeasible, "alg3.2: (3.17) is infeasible (the inputs cannot keep the reachable sets in U; "
@@ -102,7 +103,7 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.16g,h)
   const double model_seconds = secondsSince(start);
 
-  const LpSolution sol = solveLp(lp, options.lp);
+  const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
   ScaledAttempt attempt;
   attempt.info = sol.info;

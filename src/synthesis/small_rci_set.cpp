@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
@@ -86,7 +87,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.15f,g)
   attempt.model_seconds = secondsSince(start);
 
-  const LpSolution sol = solveLp(lp, options.lp);
+  const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   attempt.info = sol.info;
   if (sol.info.status == SolveStatus::Infeasible) return attempt;
   if (!sol.info.optimal())

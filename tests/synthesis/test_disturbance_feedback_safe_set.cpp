@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <string>
 
 #include "disturbance_feedback_runner.hpp"
 #include "msd_chain.hpp"
@@ -66,6 +67,20 @@ TEST(DisturbanceFeedbackSafeSet, MassSpringDamperChainTwo) {
   EXPECT_EQ(mc.state_violations, 0);
   EXPECT_EQ(mc.input_violations, 0);
   EXPECT_EQ(mc.missed_returns, 0);
+}
+
+// Clp's barrier without crossover returns an answer for (3.16) here that fails safeset's
+// dual/gap acceptance test; the simplex fallback must still produce the certified set.
+TEST(DisturbanceFeedbackSafeSet, RecoversFromAnLpNumericalFailure) {
+  const SafeSetProblem problem = test::safeSetProblem(test::msdChain(2));
+  DisturbanceFeedbackSafeSetOptions o;
+  o.steps = 3;
+  o.lp.crossover = false;  // Automatic: barrier for (3.16) (> 5k nonzeros)
+  const SafeSetResult r = smallSafeSetDisturbanceFeedback(problem, o);
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  EXPECT_LT(r.cost, 0.2);
+  EXPECT_EQ(r.solver.last.solver.rfind("clp-barrier", 0), std::string::npos)  // a simplex fallback did
+      << r.solver.last.solver;
 }
 
 TEST(DisturbanceFeedbackSafeSet, RejectsInvalidOptions) {
