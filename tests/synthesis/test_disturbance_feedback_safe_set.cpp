@@ -33,14 +33,19 @@ void expectShape(const SafeSetResult& r, int steps, Index generators) {
   EXPECT_LT(r.cost, 1.0);
 }
 
+DisturbanceFeedbackSafeSetOptions originOptions(int steps) {
+  DisturbanceFeedbackSafeSetOptions o;
+  o.steps = steps;
+  o.order = 1;
+  o.scaling_point = Vector::Zero(2);
+  return o;
+}
+
 // Section 3.6.1 (Fig. 3.4): k_x0 = 1 (an RCI set) and k_x0 = 5 with order 1.
 TEST(DisturbanceFeedbackSafeSet, DoubleIntegratorIsCertifiedAndSafeInSimulation) {
   const SafeSetProblem problem = test::safeSetProblem(test::doubleIntegratorPlant());
   for (int steps : {1, 5}) {
-    DisturbanceFeedbackSafeSetOptions o;
-    o.steps = steps;
-    o.order = 1;
-    o.scaling_point = Vector::Zero(2);
+    const DisturbanceFeedbackSafeSetOptions o = originOptions(steps);
     const SafeSetResult r = smallSafeSetDisturbanceFeedback(problem, o);
     print(steps == 1 ? "alg3.2 double integrator k_x0 = 1" : "alg3.2 double integrator k_x0 = 5", r);
     expectShape(r, steps, 2);
