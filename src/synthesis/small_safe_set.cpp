@@ -1,5 +1,6 @@
 #include "safeset/synthesis/small_safe_set.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -49,8 +50,25 @@ struct DisturbanceTightening {
   std::vector<Vector> row_support;
 };
 
+/// H c + |H G| 1, in column blocks (no rows × gen(Z) temporary: the disturbance sets have
+/// thousands of generators and large temporaries cost more in page faults than in flops).
 Vector rowSupport(const HPolytope& polytope, const Zonotope& z) {
-  return polytope.H() * z.center() + (polytope.H() * z.generators()).cwiseAbs().rowwise().sum();
+  constexpr Index kBlock = 256;
+  const Matrix& H = polytope.H();
+  const Matrix& G = z.generators();
+  Vector support = H * z.center();
+  for (Index first = 0; first < G.cols(); first += kBlock) {
+    const Index count = std::min(kBlock, G.cols() - first);
+    support += (H * G.middleCols(first, count)).cwiseAbs().rowwise().sum();
+  }
+  return support;
+}
+
+/// Interval hull (2.7) of the state part Π_x Z without copying the generators.
+Interval stateHull(const Zonotope& augmented, Index nx) {
+  const Vector c = augmented.center().head(nx);
+  const Vector r = augmented.generators().topRows(nx).cwiseAbs().rowwise().sum();
+  return Interval(c - r, c + r);
 }
 
 /// Smallest (2.14) margin of (3.14b,c) for the candidate S over k < k_Kx, stopping at the first
@@ -101,17 +119,19 @@ SafeSetResult smallSafeSetStateFeedback(const SafeSetProblem& problem, const Sma
   DisturbanceTightening tightening;
   int k = 0;
   double distance = kInf;
-  Zonotope z_x;
   while (true) {
-    const Zonotope interval_set =
-        model.continuous() ? reachTimeInterval(model, disturbance).withoutZeroGenerators() : disturbance;
-    tightening.row_support.push_back(rowSupport(state_input, interval_set));
+    if (model.continuous()) {
+      tightening.row_support.push_back(rowSupport(state_input, reachTimeInterval(model, disturbance)));
+    } else {
+      tightening.row_support.push_back(rowSupport(state_input, disturbance));
+    }
     disturbance = nextClosedLoopTimePoint(model, K, disturbance, true, dist_options);
     homogeneous = nextClosedLoopTimePoint(model, K, homogeneous, false);
     ++k;
-    const Zonotope z_0 = disturbance.project(0, nx);
-    z_x = (homogeneous + disturbance).project(0, nx);
-    distance = hausdorffDistance(z_x, z_0.intervalHull());  // line 5, box norm (2.8g)
+    // Line 5, box norm (2.8g). The distance depends on interval hulls only, and the hull of
+    // Z_X,k = Π_x(homogeneous ⊕ disturbance) is the sum of both hulls.
+    const Interval hull_0 = stateHull(disturbance, nx);
+    distance = hausdorffDistance((stateHull(homogeneous, nx) + hull_0).toZonotope(), hull_0);
     if (k % 50 == 0) {
       std::ostringstream s;
       s << "alg3.1: k = " << k << ", dist = " << distance;
@@ -124,6 +144,7 @@ SafeSetResult smallSafeSetStateFeedback(const SafeSetProblem& problem, const Sma
                       std::to_string(k) + " steps (max_steps); raise max_steps or epsilon");
   }
   const int k_Kx = k;
+  const Zonotope z_x = (homogeneous + disturbance).project(0, nx);
   {
     std::ostringstream s;
     s << "alg3.1: k_Kx = " << k_Kx << ", dist = " << distance << ", order(Z_X,k) = " << z_x.order();

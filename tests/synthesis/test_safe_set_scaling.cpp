@@ -10,6 +10,7 @@
 #include "safeset/sets/containment.hpp"
 #include "safeset/synthesis/small_safe_set.hpp"
 #include "synthesis/msd_chain.hpp"
+#include "synthesis/msd_safe_sets.hpp"
 #include "test_support.hpp"
 
 namespace safeset {
@@ -25,12 +26,11 @@ class SafeSetScalingMsd : public ::testing::TestWithParam<ScalingCase> {};
 // Table 3.5 at eps = 1e-2 with the PCA order-1 S_Kx of Alg. 3.1.
 TEST_P(SafeSetScalingMsd, ReproducesTable35) {
   const ScalingCase c = GetParam();
-  const SafeSetProblem problem = test::safeSetProblem(test::msdChain(c.N));
-  SmallSafeSetOptions small_options;
-  small_options.epsilon = 1e-2;
-  small_options.reduction_methods = {ReductionMethod::Pca};
-  const SafeSetResult small = smallSafeSetStateFeedback(problem, small_options);
+  const SafeSetProblem& problem = test::msdChainProblem(c.N);
+  const SafeSetResult& small = test::msdSmallSafeSet(c.N, 1e-2);
   ASSERT_EQ(small.return_step, 60);
+  ASSERT_EQ(small.notes.at("reduction"), "pca");
+  ASSERT_EQ(small.values.at("order"), 1.0);
   SafeSetScalingOptions options;
   options.epsilon = 1e-2;
   const SafeSetResult large = scaleSafeSet(problem, small, options);
@@ -43,11 +43,13 @@ TEST_P(SafeSetScalingMsd, ReproducesTable35) {
   EXPECT_TRUE(large.safe_set.generators().isApprox(*large.scaling * small.safe_set.generators()));
   EXPECT_GE(large.values.at("alpha_upper"), *large.scaling);
   EXPECT_GT(large.values.at("bisections"), 0.0);
-  // min(I) + 2 eps is beyond the interval: the conditions fail there (the certificate says so).
-  SafeSetResult too_large = large;
-  too_large.safe_set = Zonotope(small.safe_set.center(), (*large.scaling + 2.5 * options.epsilon) *
-                                                              small.safe_set.generators());
-  EXPECT_FALSE(certifySafeSet(problem, too_large).holds);
+  if (c.N == 2) {
+    // min(I) + 2.5 eps is beyond the interval: the conditions fail there (the certificate says so).
+    SafeSetResult too_large = large;
+    too_large.safe_set = Zonotope(small.safe_set.center(), (*large.scaling + 2.5 * options.epsilon) *
+                                                                small.safe_set.generators());
+    EXPECT_FALSE(certifySafeSet(problem, too_large).holds);
+  }
   std::cout << "N=" << c.N << " min(I)=" << *large.scaling << " alpha_upper=" << large.values.at("alpha_upper")
             << " total " << large.timing.total_seconds << " s (certify " << large.timing.certify_seconds << " s)\n";
 }

@@ -10,6 +10,7 @@
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
 #include "synthesis/msd_chain.hpp"
+#include "synthesis/msd_safe_sets.hpp"
 #include "test_support.hpp"
 
 namespace safeset {
@@ -134,10 +135,7 @@ class SmallSafeSetMsd : public ::testing::TestWithParam<MsdCase> {};
 // Table 3.2 (NOTES §4: the discrete LQR reproduces k_Kx exactly; order 1 for N = 2, 3).
 TEST_P(SmallSafeSetMsd, ReproducesTable32) {
   const MsdCase c = GetParam();
-  const SafeSetProblem problem = test::safeSetProblem(test::msdChain(c.N));
-  SmallSafeSetOptions options;
-  options.epsilon = c.epsilon;
-  const SafeSetResult r = smallSafeSetStateFeedback(problem, options);
+  const SafeSetResult& r = test::msdSmallSafeSet(c.N, c.epsilon);
   EXPECT_EQ(r.return_step, c.k_Kx);
   EXPECT_EQ(r.values.at("k_Kx"), c.k_Kx);
   EXPECT_EQ(r.values.at("order"), 1.0);
