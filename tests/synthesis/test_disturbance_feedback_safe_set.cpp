@@ -8,6 +8,7 @@
 #include "disturbance_feedback_runner.hpp"
 #include "msd_chain.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/synthesis/small_rci_set.hpp"
 #include "test_support.hpp"
 
 namespace safeset {
@@ -56,6 +57,22 @@ TEST(DisturbanceFeedbackSafeSet, DoubleIntegratorIsCertifiedAndSafeInSimulation)
     EXPECT_EQ(mc.missed_returns, 0);
     EXPECT_EQ(mc.restarts, 3 * ((100 + steps - 1) / steps));
   }
+}
+
+// Section 3.6.1: with k_x0 = 1, Alg. 3.2 finds for o > 1 the RCI set of (3.15) (8 generators)
+// with only 4 generators.
+TEST(DisturbanceFeedbackSafeSet, DoubleIntegratorOrderTwoMatchesTheRciSet) {
+  const SafeSetProblem problem = test::safeSetProblem(test::doubleIntegratorPlant());
+  DisturbanceFeedbackSafeSetOptions o = originOptions(1);
+  o.order = 2;
+  const SafeSetResult r = smallSafeSetDisturbanceFeedback(problem, o);
+  SmallRciOptions rci;
+  rci.scaling_point = Vector::Zero(2);
+  const SafeSetResult reference = smallRciSet(problem, rci);
+  print("alg3.2 double integrator k_x0 = 1, o = 2", r);
+  expectShape(r, 1, 4);
+  EXPECT_NEAR(r.cost, reference.cost, 1e-4);
+  EXPECT_LT(r.safe_set.numGenerators(), reference.safe_set.numGenerators());
 }
 
 // Table 3.4: MSD chain N = 2, k_x0 = 3, o = 1; the dissertation reports s_X* = 0.053.
