@@ -9,6 +9,7 @@
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
+#include "safeset/sets/vertices.hpp"
 #include "synthesis/msd_chain.hpp"
 #include "test_support.hpp"
 
@@ -101,6 +102,75 @@ TEST(RpiOuter, InvalidInputsAndFailures) {
   p = test::safeSetProblem(boxDisturbedDiscretePlant());
   p.input_constraints = Interval::symmetric(Vector::Constant(1, 0.01)).toPolytope();
   EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::NotCertified);
+}
+
+/// The DT double integrator of Section 3.6.2 (NOTES §4): W_D = [1; 1] [-0.1, 0.1],
+/// X = [-1, 1]^2, U = [-1, 1].
+SafeSetProblem discreteDoubleIntegrator() {
+  SafeSetProblem p;
+  p.model = discretize(test::doubleIntegratorDT(), Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope());
+  p.state_constraints = Interval::symmetric(Vector::Constant(2, 1.0)).toPolytope();
+  p.input_constraints = Interval::symmetric(Vector::Constant(1, 1.0)).toPolytope();
+  return p;
+}
+
+TEST(RciInner, DiscreteDoubleIntegrator) {
+  const SafeSetProblem problem = discreteDoubleIntegrator();
+  const PolytopicRciResult r = rciInnerApproximation(problem);
+  EXPECT_TRUE(r.certified);
+  EXPECT_GT(r.iterations, 1);
+  EXPECT_GT(r.volume, 0.5);
+  EXPECT_LT(r.volume, 4.0);
+  EXPECT_TRUE(r.safe_set.contains(Vector::Zero(2)));
+  // Every vertex is in X and can be steered into S robustly; the half-spaces are irredundant.
+  const std::vector<Vector> corners = vertices(r.safe_set);
+  EXPECT_EQ(corners.size(), static_cast<size_t>(r.safe_set.numHalfspaces()));
+  for (const Vector& v : corners) EXPECT_TRUE(problem.state_constraints.contains(v, 1e-12));
+  // Random closed-loop check: from each vertex, the best input of a grid keeps the successor
+  // set of W_D in S.
+  const Zonotope wd = problem.model.W_D();
+  for (const Vector& v : corners) {
+    bool found = false;
+    for (int j = 0; j <= 2000 && !found; ++j) {
+      const double u = -1.0 + j * 0.001;
+      const Vector next = problem.model.A_D * v + problem.model.B_D * Vector::Constant(1, u);
+      found = r.safe_set.contains(next + wd.generators().col(0), 1e-6) &&
+              r.safe_set.contains(next - wd.generators().col(0), 1e-6);
+    }
+    EXPECT_TRUE(found);
+  }
+  std::cout << "alg2.2 DT double integrator: " << r.iterations << " iterations, " << r.safe_set.numHalfspaces()
+            << " half-spaces, area " << r.volume << ", " << r.seconds << " s\n";
+}
+
+TEST(RciInner, ScalarSystemConvergesToTheKnownMrciSet) {
+  // x+ = 1.2 x + u + w, |u| <= 1, |w| <= 0.1, X = [-10, 10]: the MRCI set is [-4.5, 4.5].
+  LinearSystem s;
+  s.time = TimeDomain::Discrete;
+  s.A = Matrix::Constant(1, 1, 1.2);
+  s.B = Matrix::Identity(1, 1);
+  s.E = Matrix::Identity(1, 1);
+  s.dt = 1.0;
+  SafeSetProblem p;
+  p.model = discretize(s, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope());
+  p.state_constraints = Interval::symmetric(Vector::Constant(1, 10.0)).toPolytope();
+  p.input_constraints = Interval::symmetric(Vector::Constant(1, 1.0)).toPolytope();
+  const PolytopicRciResult r = rciInnerApproximation(p);
+  EXPECT_TRUE(r.certified);
+  EXPECT_NEAR(r.volume, 9.0, 1e-7);
+  EXPECT_LE(r.volume, 9.0);
+}
+
+TEST(RciInner, InvalidInputsAndEmptySets) {
+  SafeSetProblem p = test::safeSetProblem(test::msdChain(2));
+  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p); }), ErrorCode::InvalidInput);
+  p = discreteDoubleIntegrator();
+  RciInnerOptions options;
+  options.epsilon = 0.0;
+  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p, options); }), ErrorCode::InvalidInput);
+  // W_D too large for U: no RCI set.
+  p.model = discretize(test::doubleIntegratorDT(), Interval::symmetric(Vector::Constant(1, 0.9)).toZonotope());
+  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p); }), ErrorCode::Infeasible);
 }
 
 }  // namespace
