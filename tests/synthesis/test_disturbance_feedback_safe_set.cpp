@@ -42,6 +42,12 @@ DisturbanceFeedbackSafeSetOptions originOptions(int steps) {
   return o;
 }
 
+SmallRciOptions rciOriginOptions() {
+  SmallRciOptions o;
+  o.scaling_point = Vector::Zero(2);
+  return o;
+}
+
 // Section 3.6.1 (Fig. 3.4): k_x0 = 1 (an RCI set) and k_x0 = 5 with order 1.
 TEST(DisturbanceFeedbackSafeSet, DoubleIntegratorIsCertifiedAndSafeInSimulation) {
   const SafeSetProblem problem = test::safeSetProblem(test::doubleIntegratorPlant());
@@ -66,9 +72,7 @@ TEST(DisturbanceFeedbackSafeSet, DoubleIntegratorOrderTwoMatchesTheRciSet) {
   DisturbanceFeedbackSafeSetOptions o = originOptions(1);
   o.order = 2;
   const SafeSetResult r = smallSafeSetDisturbanceFeedback(problem, o);
-  SmallRciOptions rci;
-  rci.scaling_point = Vector::Zero(2);
-  const SafeSetResult reference = smallRciSet(problem, rci);
+  const SafeSetResult reference = smallRciSet(problem, rciOriginOptions());
   print("alg3.2 double integrator k_x0 = 1, o = 2", r);
   expectShape(r, 1, 4);
   EXPECT_NEAR(r.cost, reference.cost, 1e-4);
