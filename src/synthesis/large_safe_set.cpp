@@ -86,7 +86,7 @@ struct Solved {
 };
 
 Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
-                    int steps) {
+                    int steps, double backoff) {
   Solved s;
   const auto start = Clock::now();
   s.lp = std::make_unique<LinearProgram>();
@@ -104,7 +104,6 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   reach.sampling_times_only = options.sampling_times_only;
   s.program.emplace(*s.lp, problem.model, init, reach);
   ReachProgram& program = *s.program;
-  const double backoff = options.tolerances.constraint_backoff;
   // (3.20d,e), (3.22d,e), (3.23d,e)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);
   switch (method.terminal) {
@@ -155,7 +154,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   const int last = options.auto_steps ? options.max_steps : options.steps;
   for (int k = options.steps; k <= last; ++k) {
     const auto step_start = Clock::now();
-    Solved solved = solveProgram(problem, options, method, k);
+    Solved solved = solveProgram(problem, options, method, k, options.tolerances.constraint_backoff);
     const SolveInfo& info = solved.solution.info;
     result.timing.model_seconds += solved.model_seconds;
     result.timing.solve_seconds += info.solve_seconds;
@@ -186,27 +185,31 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   if (!best) throw Error(ErrorCode::Infeasible, std::string(method.id) + ": infeasible for every k_x0 in " +
                                                     std::to_string(options.steps) + ".." + std::to_string(last));
 
-  const ReachProgram& program = *best->program;
-  const Vector& x = best->solution.x;
-  result.safe_set = program.initialSetAt(x);
-  result.controller = program.controllerAt(x);
-  result.disturbance_set = program.disturbanceSet();
+  // The program's answer: set, controller and its diagnostics.
+  const auto adopt = [&](const Solved& solved) {
+    const ReachProgram& program = *solved.program;
+    const Vector& x = solved.solution.x;
+    result.safe_set = program.initialSetAt(x);
+    result.controller = program.controllerAt(x);
+    result.disturbance_set = program.disturbanceSet();
+    result.cost = solved.solution.cost;
+    result.solver.last = solved.solution.info;
+    result.values["program_variables"] = static_cast<double>(solved.solution.info.num_variables);
+    result.values["program_rows"] = static_cast<double>(solved.solution.info.num_constraints);
+    result.values["program_nonzeros"] = static_cast<double>(solved.solution.info.num_nonzeros);
+    switch (method.terminal) {
+      case Terminal::Zero: result.controller.after = AfterSequence::StateFeedback; break;  // (3.21)
+      case Terminal::IntoSet:
+        result.controller.after = AfterSequence::Terminal;
+        result.controller.terminal = std::make_shared<const SafeSetResult>(*terminal);
+        break;
+      case Terminal::SelfReturn: result.controller.after = AfterSequence::Restart; break;
+    }
+  };
+  adopt(*best);
   result.return_step = best_steps;
-  result.cost = best->solution.cost;
-  result.solver.last = best->solution.info;
-  switch (method.terminal) {
-    case Terminal::Zero: result.controller.after = AfterSequence::StateFeedback; break;  // (3.21)
-    case Terminal::IntoSet:
-      result.controller.after = AfterSequence::Terminal;
-      result.controller.terminal = std::make_shared<const SafeSetResult>(*terminal);
-      break;
-    case Terminal::SelfReturn: result.controller.after = AfterSequence::Restart; break;
-  }
   result.values["k_x0"] = best_steps;
   result.values["generators"] = static_cast<double>(options.fixed_generators.cols());
-  result.values["program_variables"] = static_cast<double>(best->solution.info.num_variables);
-  result.values["program_rows"] = static_cast<double>(best->solution.info.num_constraints);
-  result.values["program_nonzeros"] = static_cast<double>(best->solution.info.num_nonzeros);
   result.notes["cost"] = toString(options.cost);
   result.notes["controller"] =
       options.controller == ControllerKind::StateFeedback ? "state-feedback" : "disturbance-feedback";
@@ -223,10 +226,40 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     result.series["cost"] = std::move(series_cost);
   }
 
-  const auto certify_start = Clock::now();
-  result.certificate = certifySafeSet(options.sampling_times_only ? samplingTimesProblem(problem) : problem, result,
-                                      recurrent, options.certify);
-  result.timing.certify_seconds = secondsSince(certify_start);
+  const SafeSetProblem certified_problem = options.sampling_times_only ? samplingTimesProblem(problem) : problem;
+  const auto certify = [&] {
+    const auto certify_start = Clock::now();
+    try {
+      result.certificate = certifySafeSet(certified_problem, result, recurrent, options.certify);
+    } catch (const Error& e) {
+      // A (2.15) LP the back-end cannot solve accurately counts as a failed certificate; the
+      // retry below enlarges the margin, which makes that LP strictly feasible.
+      if (e.code() != ErrorCode::SolverFailure) throw;
+      result.certificate = Certificate{};
+      result.certificate.summary = e.what();
+    }
+    result.timing.certify_seconds += secondsSince(certify_start);
+  };
+  certify();
+  // The (2.15) rows of (3.22c)/(3.23c) are certified on G diag(s) with possibly small s, whose
+  // equality residuals can eat the row backoff: re-solve with a 10x, then 100x larger backoff.
+  double backoff = options.tolerances.constraint_backoff;
+  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
+    backoff = std::max(10.0 * backoff, 1e-8);
+    reportProgress(options.progress, std::string(method.id) + ": certificate failed (" + result.certificate.summary +
+                                         "); re-solving k_x0=" + std::to_string(best_steps) + " with backoff " +
+                                         formatCost(backoff));
+    const Solved again = solveProgram(problem, options, method, best_steps, backoff);
+    result.timing.model_seconds += again.model_seconds;
+    result.timing.solve_seconds += again.solution.info.solve_seconds;
+    result.solver.programs += 1;
+    result.solver.iterations += again.solution.info.iterations;
+    if (!again.solution.info.optimal()) break;
+    result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
+    adopt(again);
+    certify();
+  }
+  result.values["backoff"] = backoff;
   result.timing.total_seconds = secondsSince(start);
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, std::string(method.id) + ": the a-posteriori certificate failed: " +
