@@ -1,11 +1,16 @@
 #include "safeset/reach/affine_reach.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "safeset/core/error.hpp"
 
 namespace safeset {
 namespace {
+
+/// Relative size below which a box coefficient of a (2.14) row is dropped (see there).
+constexpr double kNegligibleCoefficient = 1e-13;
 
 void requireInProgram(const LinearProgram& lp, const VariableMatrix& v, const char* what) {
   require(v.rows >= 0 && v.cols >= 0 && v.start >= 0 && (v.cols <= 1 || v.stride >= v.rows),
@@ -228,8 +233,15 @@ Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPoly
     for (size_t b = 0; b < z.center.size(); ++b)
       for (Index l = 0; l < z.center[b].vars.rows; ++l)
         if (mapped_centers[b](i, l) != 0.0) row.push_back({z.center[b].vars(l, 0), mapped_centers[b](i, l)});
+    // Box weights below the row's floating-point resolution (the remainder part of F is
+    // ~1e-16) are dropped: they change the row by less than its rounding error but upset the
+    // solver's scaling (Clp's barrier failed on them, NOTES §3 "Conditioning").
+    double largest = H.row(i).cwiseAbs().maxCoeff();
+    for (const Term& t : row) largest = std::max(largest, std::abs(t.coefficient));
+    if (box_part.cols() > 0) largest = std::max(largest, box_part.row(i).maxCoeff());
+    const double negligible = kNegligibleCoefficient * largest;
     for (Index l = 0; l < z.box_vars.rows; ++l)
-      if (box_part(i, l) != 0.0) row.push_back({z.box_vars(l, 0), box_part(i, l)});
+      if (box_part(i, l) > negligible) row.push_back({z.box_vars(l, 0), box_part(i, l)});
     const double rhs = h(i) - H.row(i).dot(z.center_offset) - constant_part(i);
     face_rows[static_cast<size_t>(i)] = lp.addRow(row, -kInf, rhs);
   }

@@ -114,7 +114,9 @@ AffineZonotope timeIntervalHomogeneous(const SampledModel& model, const Variable
 ///   h_i^T c + Σ_j t_ij + Σ_j |h_i^T g_j| (constant) + |h_i|^T W s <= h_i,
 /// with epigraph variables t_ij >= |h_i^T g_j| for every variable generator column j (the box
 /// block is exact without epigraphs because W s >= 0). Since (2.14) is exact, for fixed
-/// zonotope variables the rows are feasible iff Z ⊆ P. Constraints on the state only are
+/// zonotope variables the rows are feasible iff Z ⊆ P (box weights below 1e-13 of a row's
+/// largest coefficient are dropped — below its rounding error, but harmful to solver scaling;
+/// synthesis results are re-certified with the exact sets anyway). Constraints on the state only are
 /// imposed with the lifted polytope <H_x Π_x, h_x> (Π_x = [I 0], (2.19)). Returns the index of
 /// the first of the numHalfspaces(P) face rows (consecutive).
 Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPolytope& polytope);
