@@ -67,7 +67,16 @@ ParameterFit fitParameters(const Zonotope& z, const Vector& point) {
     lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
     lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
   }
-  const LpSolution solution = solveLp(lp);
+  // Tighter than the defaults: a state on the boundary (a vertex λ) must come back with
+  // ||λ||_∞ within about 1e-9 of 1, not within Clp's default 1e-7 feasibility tolerance.
+  LpOptions options;
+  options.algorithm = LpAlgorithm::DualSimplex;
+  options.primal_tolerance = 1e-10;
+  options.residual_tolerance = 1e-10;
+  LpSolution solution = solveLp(lp, options);
+  if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
+    solution = solveLp(lp);  // the tight tolerances were not reachable: Clp's defaults
+  }
   if (solution.info.status == SolveStatus::Infeasible) return fit;
   if (!solution.info.optimal()) {
     throw Error(ErrorCode::SolverFailure, std::string("parameter vector (2.1): LP ended with status ") +
@@ -144,8 +153,10 @@ struct SafeSetControllerRuntime::State {
     if (fit.scaling > 1.0 + tolerance) {
       char buffer[64];
       std::snprintf(buffer, sizeof buffer, "%.6g", fit.scaling - 1.0);
+      char accepted[32];
+      std::snprintf(accepted, sizeof accepted, "%.3g", tolerance);
       throw Error(code, what + " is not in the safe set: its smallest parameter vector (2.1) has ||lambda||_inf = 1 + " +
-                            buffer + " (tolerance " + std::to_string(tolerance) + ")");
+                            buffer + " (accepted: 1 + " + accepted + ")");
     }
     // Clip the rounding excess so that |λ| <= 1 holds exactly, as the guarantee assumes.
     return fit.lambda.cwiseMax(-1.0).cwiseMin(1.0);

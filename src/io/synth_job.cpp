@@ -40,9 +40,10 @@ bool usesStateFeedback(const SynthesisSpec& s) {
   return (s.method == "cop3.22" || s.method == "cop3.23") && s.controller == ControllerKind::StateFeedback;
 }
 
+/// The methods prefix their lines with their id; nested ones also get their field path.
 ProgressSink prefixedSink(const Context& ctx, const SynthesisSpec& s) {
-  if (!ctx.progress) return {};
-  const std::string prefix = s.path == "synthesis" ? s.method + ": " : s.path + " (" + s.method + "): ";
+  if (!ctx.progress || s.path == "synthesis") return ctx.progress;
+  const std::string prefix = s.path + ": ";
   const ProgressSink& sink = ctx.progress;
   return [sink, prefix](const std::string& line) { sink(prefix + line); };
 }
@@ -149,7 +150,7 @@ SafeSetResult runMethod(const SynthesisSpec& s, const Context& ctx, std::shared_
                                        " needs the gain K of u = K x; add feedback: {lqr: {Q, R}} or {K: ..})"));
   }
   const ProgressSink progress = prefixedSink(ctx, s);
-  reportProgress(progress, "started");
+  reportProgress(progress, s.method + ": started");
   SafeSetResult result;
   if (s.method == "alg3.1") {
     SmallSafeSetOptions o;
@@ -209,7 +210,7 @@ SafeSetResult runMethod(const SynthesisSpec& s, const Context& ctx, std::shared_
     throw Error(ErrorCode::Internal, s.path + ": no dispatch for method " + s.method);
   }
   requireCertified(result, s);
-  reportProgress(progress, "certificate: " + result.certificate.summary);
+  reportProgress(progress, s.method + ": certificate: " + result.certificate.summary);
   return result;
 }
 
@@ -247,7 +248,7 @@ SynthJobResult computeSynthJob(const ProblemSpec& spec, const SynthJobOptions& o
     if (s.epsilon) o.epsilon = *s.epsilon;
     if (s.max_iterations) o.max_iterations = *s.max_iterations;
     o.progress = prefixedSink(ctx, s);
-    reportProgress(o.progress, "started");
+    reportProgress(o.progress, "alg2.2: started");
     job.rci = rciInnerApproximation(problem, o);
     if (!job.rci->certified) {
       throw Error(ErrorCode::NotCertified,
