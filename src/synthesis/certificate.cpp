@@ -10,6 +10,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/sets/interval.hpp"
+#include "reach_margins.hpp"
 
 namespace safeset {
 namespace {
@@ -50,19 +51,65 @@ Zonotope augmentWithCorrection(const Zonotope& state, const Matrix& K, const Zon
   return state.stack(input);
 }
 
+/// Homogeneous part of (3.5) at t_{k+1} from t_k: [A_D B_D] then u = K x + Z_u(t_{k+1})
+/// (zero correction beyond the sequence).
+Zonotope nextHomogeneous(const SampledModel& model, const SafeSetController& ctl, const Zonotope& homogeneous,
+                         size_t k) {
+  if (k + 1 < ctl.correction.size())
+    return augmentWithCorrection(model.exp_A_aug.topRows(model.nx()) * homogeneous, ctl.K, &ctl.correction[k + 1]);
+  return nextClosedLoopTimePoint(model, ctl.K, homogeneous, false);
+}
+
+Zonotope initialHomogeneous(const SafeSetResult& result) {
+  const SafeSetController& ctl = result.controller;
+  return augmentWithCorrection(result.safe_set, ctl.K, ctl.correction.empty() ? nullptr : &ctl.correction[0]);
+}
+
+/// The sequence of stateFeedbackReach reduced to what the certificate needs, step by step
+/// without storing it (the disturbance parts of recurrent sets have thousands of generators
+/// per step): the (2.14) margins of R~([t_k, t_{k+1})) ⊆ X × U (R~(t_k) for DT models) for
+/// k < steps — the slack of a Minkowski sum is h minus the supports of its parts — and both
+/// parts at t_steps.
+struct StreamedStateFeedback {
+  std::vector<double> margins;
+  Zonotope homogeneous;
+  Zonotope disturbance;
+};
+
+StreamedStateFeedback streamStateFeedback(const SampledModel& model, const SafeSetResult& result, int steps,
+                                          const DisturbanceReachOptions& options, const HPolytope& state_input) {
+  const SafeSetController& ctl = result.controller;
+  StreamedStateFeedback out;
+  out.homogeneous = initialHomogeneous(result);
+  out.disturbance = Zonotope::origin(model.naug());
+  for (int k = 0; k < steps; ++k) {
+    Vector slack;
+    if (model.continuous()) {
+      // (3.8) separated by Theorem 3.6 (Prop. 3.4/3.5), as in stateFeedbackReach.
+      slack = state_input.h() - detail::intervalRowSupport(model, state_input, out.homogeneous, false) -
+              detail::intervalRowSupport(model, state_input, out.disturbance, true);
+    } else {
+      slack = state_input.h() - detail::rowSupport(state_input, out.homogeneous) -
+              detail::rowSupport(state_input, out.disturbance);
+    }
+    out.margins.push_back(slack.size() == 0 ? kInf : slack.minCoeff());
+    out.disturbance = nextClosedLoopTimePoint(model, ctl.K, out.disturbance, true, options);
+    out.homogeneous = nextHomogeneous(model, ctl, out.homogeneous, static_cast<size_t>(k));
+  }
+  return out;
+}
+
 /// State feedback (3.4): homogeneous part of Theorem 3.6 from [Z_x; K Z_x + Z_u(t_0)] with the
 /// corrections, then u = K x; the disturbance part of disturbanceReach is added.
 ReachSequence stateFeedbackReach(const SampledModel& model, const SafeSetResult& result, int steps,
                                  const DisturbanceReachOptions& options) {
   const SafeSetController& ctl = result.controller;
-  const size_t L = ctl.correction.size();
   const ReachSequence disturbance = disturbanceReach(model, ctl.K, steps, options);
-  const Matrix step = model.exp_A_aug.topRows(model.nx());  // [A_D B_D], (3.5b)
 
   ReachSequence seq;
   seq.time_point.reserve(static_cast<size_t>(steps) + 1);
   seq.time_interval.reserve(static_cast<size_t>(steps));
-  Zonotope homogeneous = augmentWithCorrection(result.safe_set, ctl.K, L > 0 ? &ctl.correction[0] : nullptr);
+  Zonotope homogeneous = initialHomogeneous(result);
   for (int k = 0; k <= steps; ++k) {
     const size_t kk = static_cast<size_t>(k);
     seq.time_point.push_back(homogeneous + disturbance.time_point[kk]);
@@ -70,11 +117,7 @@ ReachSequence stateFeedbackReach(const SampledModel& model, const SafeSetResult&
     // (3.8) separated by Theorem 3.6 (Prop. 3.4/3.5).
     seq.time_interval.push_back(reachTimeIntervalHomogeneous(model, homogeneous) +
                                 disturbance.time_interval[kk]);
-    if (kk + 1 < L) {
-      homogeneous = augmentWithCorrection(step * homogeneous, ctl.K, &ctl.correction[kk + 1]);
-    } else {
-      homogeneous = nextClosedLoopTimePoint(model, ctl.K, homogeneous, false);
-    }
+    homogeneous = nextHomogeneous(model, ctl, homogeneous, kk);
   }
   return seq;
 }
@@ -151,16 +194,6 @@ ZonotopeContainment zonotopeContainment(const Zonotope& inner, const Zonotope& o
     }
   }
   return containedIn(inner, outer, options);
-}
-
-/// X × U as one polytope of the augmented space (block diagonal).
-HPolytope stateInputPolytope(const HPolytope& X, const HPolytope& U) {
-  Matrix H = Matrix::Zero(X.numHalfspaces() + U.numHalfspaces(), X.dim() + U.dim());
-  H.topLeftCorner(X.numHalfspaces(), X.dim()) = X.H();
-  H.bottomRightCorner(U.numHalfspaces(), U.dim()) = U.H();
-  Vector h(X.numHalfspaces() + U.numHalfspaces());
-  h << X.h(), U.h();
-  return HPolytope(H, h);
 }
 
 class CheckList {
@@ -286,42 +319,53 @@ Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& r
     checks.structure("Restart: return step k_r = correction length " + std::to_string(L), kr == L && L >= 1);
   }
 
-  const ReachSequence seq = controllerReach(problem, result, steps, options.max_disturbance_generators);
-  const HPolytope xu = stateInputPolytope(X, U);
-  const std::string interval_label = recurrent_set ? "(3.14b,c) k=" : "R~([t_k, t_k+1)) in X x U k=";
-  const std::string point_label = recurrent_set ? "(3.14b,c) at t_k, k=" : "R~(t_k) in X x U k=";
-  for (int k = 0; k < steps; ++k) {
-    const size_t kk = static_cast<size_t>(k);
-    if (model.continuous()) {
-      checks.polytope(interval_label + std::to_string(k), containmentMargin(xu, seq.time_interval[kk]));
-    } else {
-      checks.polytope(point_label + std::to_string(k), containmentMargin(xu, seq.time_point[kk]));
+  const HPolytope xu = detail::stateInputPolytope(X, U);
+  const std::string label = model.continuous()
+                                ? (recurrent_set ? "(3.14b,c) k=" : "R~([t_k, t_k+1)) in X x U k=")
+                                : (recurrent_set ? "(3.14b,c) at t_k, k=" : "R~(t_k) in X x U k=");
+  DisturbanceReachOptions dist;
+  dist.max_generators = options.max_disturbance_generators;
+  Zonotope final_state;
+  Zonotope final_disturbance;  // state feedback: the disturbance part at t_steps (Prop. 3.9 chain)
+  if (ctl.kind == ControllerKind::StateFeedback || L == 0) {
+    // Same sets as controllerReach, streamed.
+    requireGainShape(model, ctl.K, "certifySafeSet");
+    requireCorrectionShapes(model, result, "certifySafeSet");
+    const StreamedStateFeedback streamed = streamStateFeedback(model, result, steps, dist, xu);
+    for (int k = 0; k < steps; ++k) checks.polytope(label + std::to_string(k), streamed.margins[static_cast<size_t>(k)]);
+    final_state = (streamed.homogeneous + streamed.disturbance).project(0, model.nx());
+    final_disturbance = streamed.disturbance;
+  } else {
+    const ReachSequence seq = controllerReach(problem, result, steps, options.max_disturbance_generators);
+    for (int k = 0; k < steps; ++k) {
+      const size_t kk = static_cast<size_t>(k);
+      checks.polytope(label + std::to_string(k),
+                      containmentMargin(xu, model.continuous() ? seq.time_interval[kk] : seq.time_point[kk]));
     }
+    final_state = seq.time_point[static_cast<size_t>(steps)].project(0, model.nx());
   }
-  const Zonotope final_state = seq.time_point[static_cast<size_t>(steps)].project(0, model.nx());
 
   if (recurrent_set) {
     if (kr < 1) {
       summarize(certificate);
       return certificate;
     }
-    const std::string label = "(3.14a) return at k=" + std::to_string(kr);
+    const std::string return_label = "(3.14a) return at k=" + std::to_string(kr);
     const ZonotopeContainment direct = zonotopeContainment(final_state, result.safe_set, options.containment);
     if (direct.contained) {
-      checks.zonotope(label, direct);
+      checks.zonotope(return_label, direct);
     } else {
-      // Prop. 3.9: S ⊆ box(X) and R(t_kr, box(X)) ⊆ S give R(t_kr, S) ⊆ S (monotonicity).
+      // Prop. 3.9: S ⊆ box(X) and R(t_kr, box(X)) ⊆ S give R(t_kr, S) ⊆ S (monotonicity); the
+      // disturbance part of R(t_kr, box(X)) is the one of R(t_kr, S) (Theorem 3.6).
       const Interval box = X.boxEnclosure();
       const double in_box = containmentMargin(box.toPolytope(), result.safe_set);
-      DisturbanceReachOptions dist;
-      dist.max_generators = options.max_disturbance_generators;
-      const Zonotope from_box =
-          reachClosedLoop(model, ctl.K, box.toZonotope(), kr, dist).time_point[static_cast<size_t>(kr)].project(
-              0, model.nx());
-      const ZonotopeContainment chain = zonotopeContainment(from_box, result.safe_set, options.containment);
-      if (!(in_box >= 0.0 && chain.contained)) checks.zonotope(label, direct);
-      checks.polytope(label + " via Prop. 3.9: safe set in box(X)", in_box);
-      checks.zonotope(label + " via Prop. 3.9: R~(t_k, box(X)) in safe set", chain);
+      Zonotope from_box = augmentWithFeedback(box.toZonotope(), ctl.K);
+      for (int k = 0; k < kr; ++k) from_box = nextClosedLoopTimePoint(model, ctl.K, from_box, false);
+      const ZonotopeContainment chain = zonotopeContainment((from_box + final_disturbance).project(0, model.nx()),
+                                                            result.safe_set, options.containment);
+      if (!(in_box >= 0.0 && chain.contained)) checks.zonotope(return_label, direct);
+      checks.polytope(return_label + " via Prop. 3.9: safe set in box(X)", in_box);
+      checks.zonotope(return_label + " via Prop. 3.9: R~(t_k, box(X)) in safe set", chain);
     }
   } else if (ctl.after == AfterSequence::Restart) {
     checks.zonotope("return into the safe set at k=" + std::to_string(L),

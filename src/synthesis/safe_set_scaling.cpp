@@ -8,6 +8,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/sets/containment.hpp"
+#include "reach_margins.hpp"
 
 namespace safeset {
 namespace {
@@ -44,15 +45,6 @@ void validate(const SafeSetProblem& problem, const SafeSetResult& small, const S
           "alg3.3: max_disturbance_generators must be 0 or >= n_x");
 }
 
-HPolytope stateInputPolytope(const HPolytope& X, const HPolytope& U) {
-  Matrix H = Matrix::Zero(X.numHalfspaces() + U.numHalfspaces(), X.dim() + U.dim());
-  H.topLeftCorner(X.numHalfspaces(), X.dim()) = X.H();
-  H.bottomRightCorner(U.numHalfspaces(), U.dim()) = U.H();
-  Vector h(X.numHalfspaces() + U.numHalfspaces());
-  h << X.h(), U.h();
-  return HPolytope(H, h);
-}
-
 /// (3.14b,c) for <c, α G> as affine functions of α. The time-interval set of the homogeneous
 /// part of <c, α G> is that of {c} ⊕ α times that of <0, G> (Prop. 3.4/3.5 hold with equality
 /// because <0, G> has a zero centre, and (2.12), (2.13) are positively homogeneous in a
@@ -73,24 +65,23 @@ ScaledConditions scaledConditions(const SafeSetProblem& problem, const SafeSetRe
   const SampledModel& model = problem.model;
   const Matrix& K = small.controller.K;
   const int steps = small.return_step;
-  const HPolytope state_input = stateInputPolytope(problem.state_constraints, problem.input_constraints);
+  const HPolytope state_input = detail::stateInputPolytope(problem.state_constraints, problem.input_constraints);
   DisturbanceReachOptions dist_options;
   dist_options.max_generators = options.max_disturbance_generators;
-  const ReachSequence disturbance = disturbanceReach(model, K, steps, dist_options);  // once
 
+  // The disturbance part (computed once, step by step as disturbanceReach does), the part of
+  // the centre and the part of the generators.
   const Zonotope& S = small.safe_set;
+  Zonotope disturbance = Zonotope::origin(model.naug());
   Zonotope center_part = augmentWithFeedback(Zonotope::point(S.center()), K);
   Zonotope generator_part = augmentWithFeedback(Zonotope(Vector::Zero(S.dim()), S.generators()), K);
   ScaledConditions conditions;
   for (int k = 0; k < steps; ++k) {
-    const size_t kk = static_cast<size_t>(k);
-    const Zonotope c_set = model.continuous()
-                               ? reachTimeIntervalHomogeneous(model, center_part) + disturbance.time_interval[kk]
-                               : center_part + disturbance.time_point[kk];
-    const Zonotope g_set =
-        model.continuous() ? reachTimeIntervalHomogeneous(model, generator_part) : generator_part;
-    conditions.base.push_back(containmentSlack(state_input, c_set));
-    conditions.spread.push_back((state_input.H() * g_set.generators()).cwiseAbs().rowwise().sum());
+    conditions.base.push_back(state_input.h() -
+                              detail::intervalRowSupport(model, state_input, center_part, false) -
+                              detail::intervalRowSupport(model, state_input, disturbance, true));
+    conditions.spread.push_back(detail::intervalRowSupport(model, state_input, generator_part, false));
+    disturbance = nextClosedLoopTimePoint(model, K, disturbance, true, dist_options);
     center_part = nextClosedLoopTimePoint(model, K, center_part, false);
     generator_part = nextClosedLoopTimePoint(model, K, generator_part, false);
   }

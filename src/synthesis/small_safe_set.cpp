@@ -10,10 +10,13 @@
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
+#include "reach_margins.hpp"
 
 namespace safeset {
 namespace {
 
+using detail::rowSupport;
+using detail::stateInputPolytope;
 using Clock = std::chrono::steady_clock;
 
 double secondsSince(Clock::time_point start) {
@@ -50,20 +53,6 @@ struct DisturbanceTightening {
   std::vector<Vector> row_support;
 };
 
-/// H c + |H G| 1, in column blocks (no rows × gen(Z) temporary: the disturbance sets have
-/// thousands of generators and large temporaries cost more in page faults than in flops).
-Vector rowSupport(const HPolytope& polytope, const Zonotope& z) {
-  constexpr Index kBlock = 256;
-  const Matrix& H = polytope.H();
-  const Matrix& G = z.generators();
-  Vector support = H * z.center();
-  for (Index first = 0; first < G.cols(); first += kBlock) {
-    const Index count = std::min(kBlock, G.cols() - first);
-    support += (H * G.middleCols(first, count)).cwiseAbs().rowwise().sum();
-  }
-  return support;
-}
-
 /// Interval hull (2.7) of the state part Π_x Z without copying the generators.
 Interval stateHull(const Zonotope& augmented, Index nx) {
   const Vector c = augmented.center().head(nx);
@@ -79,22 +68,13 @@ double recurrenceMargin(const SampledModel& model, const Matrix& K, const Zonoto
   double margin = kInf;
   const size_t steps = tightening.row_support.size();
   for (size_t k = 0; k < steps; ++k) {
-    const Zonotope set = model.continuous() ? reachTimeIntervalHomogeneous(model, homogeneous) : homogeneous;
-    const Vector slack = state_input.h() - tightening.row_support[k] - rowSupport(state_input, set);
+    const Vector slack = state_input.h() - tightening.row_support[k] -
+                         detail::intervalRowSupport(model, state_input, homogeneous, false);
     margin = std::min(margin, slack.minCoeff());
     if (margin < 0.0) return margin;
     if (k + 1 < steps) homogeneous = nextClosedLoopTimePoint(model, K, homogeneous, false);
   }
   return margin;
-}
-
-HPolytope stateInputPolytope(const HPolytope& X, const HPolytope& U) {
-  Matrix H = Matrix::Zero(X.numHalfspaces() + U.numHalfspaces(), X.dim() + U.dim());
-  H.topLeftCorner(X.numHalfspaces(), X.dim()) = X.H();
-  H.bottomRightCorner(U.numHalfspaces(), U.dim()) = U.H();
-  Vector h(X.numHalfspaces() + U.numHalfspaces());
-  h << X.h(), U.h();
-  return HPolytope(H, h);
 }
 
 }  // namespace
@@ -121,7 +101,7 @@ SafeSetResult smallSafeSetStateFeedback(const SafeSetProblem& problem, const Sma
   double distance = kInf;
   while (true) {
     if (model.continuous()) {
-      tightening.row_support.push_back(rowSupport(state_input, reachTimeInterval(model, disturbance)));
+      tightening.row_support.push_back(detail::intervalRowSupport(model, state_input, disturbance, true));
     } else {
       tightening.row_support.push_back(rowSupport(state_input, disturbance));
     }

@@ -36,6 +36,28 @@ TEST(Certificate, RecurrentSetOfAlg31Holds) {
   EXPECT_NE(c.summary.find("checks hold"), std::string::npos);
 }
 
+TEST(Certificate, MarginsAreThoseOfTheControllerReachSets) {
+  // The certificate evaluates (2.14) on the separated parts step by step; the margins must be
+  // those of the sets controllerReach returns.
+  const SafeSetProblem& problem = doubleIntegratorProblem();
+  SafeSetResult r = doubleIntegratorSafeSet();
+  r.controller.correction.assign(3, Zonotope(Vector::Constant(1, 0.05), Matrix::Constant(1, 2, 0.01)));
+  r.return_step = 3;
+  const Certificate c = certifySafeSet(problem, r, &doubleIntegratorSafeSet());
+  const ReachSequence seq = controllerReach(problem, r, 3);
+  Matrix H = Matrix::Zero(6, 3);
+  H.topLeftCorner(4, 2) = problem.state_constraints.H();
+  H.bottomRightCorner(2, 1) = problem.input_constraints.H();
+  Vector h(6);
+  h << problem.state_constraints.h(), problem.input_constraints.h();
+  const HPolytope xu(H, h);
+  for (int k = 0; k < 3; ++k) {
+    const CertificateCheck& check = c.checks[static_cast<size_t>(1 + k)];
+    EXPECT_EQ(check.condition, "R~([t_k, t_k+1)) in X x U k=" + std::to_string(k));
+    EXPECT_NEAR(check.margin, containmentMargin(xu, seq.time_interval[static_cast<size_t>(k)]), 1e-13);
+  }
+}
+
 TEST(Certificate, ShrunkenOrShiftedSetFails) {
   SafeSetResult shrunk = doubleIntegratorSafeSet();
   shrunk.safe_set = Zonotope(shrunk.safe_set.center(), 0.5 * shrunk.safe_set.generators());
