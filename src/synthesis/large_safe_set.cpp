@@ -119,11 +119,14 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   return s;
 }
 
-std::string formatCost(double cost) {
+std::string formatNumber(const char* format, double value) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", cost);
+  std::snprintf(buffer, sizeof buffer, format, value);
   return buffer;
 }
+
+std::string formatCost(double cost) { return formatNumber("%.6g", cost); }
+std::string formatMilliseconds(double ms) { return formatNumber("%.0f", ms); }
 
 [[noreturn]] void throwUnsolved(const Method& method, int steps, const SolveInfo& info) {
   if (info.status == SolveStatus::Infeasible) {
@@ -164,13 +167,13 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     if (!info.optimal()) {
       // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
       if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
-      reportProgress(options.progress, "k_x0=" + std::to_string(k) + " infeasible (" + formatCost(ms) + " ms)");
+      reportProgress(options.progress, "k_x0=" + std::to_string(k) + " infeasible (" + formatMilliseconds(ms) + " ms)");
       continue;
     }
     const double cost = solved.solution.cost;
     result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, info.max_primal_residual);
     reportProgress(options.progress,
-                   "k_x0=" + std::to_string(k) + " cost=" + formatCost(cost) + " (" + formatCost(ms) + " ms)");
+                   "k_x0=" + std::to_string(k) + " cost=" + formatCost(cost) + " (" + formatMilliseconds(ms) + " ms)");
     series_steps.push_back(k);
     series_cost.push_back(cost);
     best.emplace(std::move(solved));

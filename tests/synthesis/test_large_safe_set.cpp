@@ -199,7 +199,8 @@ TEST(LargeSafeSet, SelfReturningRciSetBothControllers) {
     EXPECT_EQ(r.controller.after, AfterSequence::Restart);
     EXPECT_EQ(r.return_step, 1);
     EXPECT_GT(r.cost, 0.5);
-    EXPECT_GT(r.safe_set.generators().cwiseAbs().minCoeff() + 1.0, 0.0);
+    for (Index j = 0; j < r.safe_set.numGenerators(); ++j)  // s >= min_scaling, unit G_fixed columns
+      EXPECT_GE(r.safe_set.generators().col(j).norm(), o.min_scaling * (1.0 - 1e-9));
     monteCarlo(d.plant, d.problem, r, 3, 15);
   }
 }

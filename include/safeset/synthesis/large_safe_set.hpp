@@ -4,7 +4,7 @@
 ///            u = K x at t_{k_x0} (Prop. 3.12 via the recurrent set S_Kx of Alg. 3.1)
 ///   cop3.22  (3.22) into a given safe terminal set (either controller)
 ///   cop3.23  (3.23) back into Z_x(t_0) itself (either controller; RCI for steps = 1)
-/// Cost: VolumeCost (Subsection 3.5.4). `auto_steps` increments k_{x,0} from 1 until two
+/// Cost: VolumeCost (Subsection 3.5.4). `auto_steps` increments k_{x,0} from `steps` until two
 /// consecutive optimal costs differ by less than cost_tolerance (Theorem 3.13 makes the (3.20)
 /// cost nondecreasing; for (3.22) the absolute difference is used, NOTES §4).
 #include "safeset/core/progress.hpp"
@@ -23,7 +23,8 @@ struct LargeSafeSetOptions {
   int max_steps = 200;         ///< auto_steps gives up (returns the last set) beyond this
   VolumeCost cost = VolumeCost::Sum;
   Matrix fixed_generators;     ///< G_fixed, n_x × m, required, nonzero columns
-  /// Lower bound of s: 0 for (3.20)/(3.22), positive for (3.23) (s > 0, needed by (2.15)).
+  /// Lower bound of s in (3.23), must be positive (s > 0, needed by (2.15)); (3.20)/(3.22)
+  /// always use s >= 0 (Theorem 3.13's feasible point s = 0 needs it).
   double min_scaling = 1e-6;
   Index disturbance_order = 1;            ///< DisturbanceFeedback (ReachProgramOptions)
   Index max_disturbance_generators = 0;   ///< StateFeedback disturbance part cap
