@@ -194,6 +194,17 @@ SafeSetControllerRuntime::SafeSetControllerRuntime(const SampledModel& model, co
   state_->root = &result;
 }
 
+SafeSetControllerRuntime::SafeSetControllerRuntime(const SafeSetControllerRuntime& other)
+    : tolerance(other.tolerance), state_(std::make_shared<State>(*other.state_)) {}
+
+SafeSetControllerRuntime& SafeSetControllerRuntime::operator=(const SafeSetControllerRuntime& other) {
+  if (this != &other) {
+    tolerance = other.tolerance;
+    state_ = std::make_shared<State>(*other.state_);
+  }
+  return *this;
+}
+
 void SafeSetControllerRuntime::reset(const Vector& x0) {
   State& s = *state_;
   require(x0.size() == s.model->nx(),

@@ -136,7 +136,9 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
     };
     const std::size_t last_substate =
         static_cast<std::size_t>(checked_steps) * static_cast<std::size_t>(traj.substeps);
-    for (std::size_t i = 0; i <= last_substate && i < traj.substates.size(); ++i) {
+    // A result guaranteed at sampling times only (constraints_at: sampling) is checked there.
+    const std::size_t stride = file.sampling_times_only ? static_cast<std::size_t>(traj.substeps) : 1;
+    for (std::size_t i = 0; i <= last_substate && i < traj.substates.size(); i += stride) {
       const RowTest t = testRows(X, traj.substates[i]);
       report.worst_state_margin = std::min(report.worst_state_margin, t.margin);
       if (t.violated) {
@@ -197,6 +199,7 @@ nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& 
   j["worst_state_margin"] = finiteOrNull(report.worst_state_margin);
   j["worst_input_margin"] = finiteOrNull(report.worst_input_margin);
   j["tolerance"] = kSimulationConstraintTolerance;
+  j["constraints_at"] = file.sampling_times_only ? "sampling" : "continuous";
   nlohmann::json first = nlohmann::json::array();
   for (const RunViolation& v : report.first_violations) {
     first.push_back({{"run", v.run},

@@ -216,6 +216,8 @@ nlohmann::json synthResultToJson(const ProblemSpec& spec, const SynthJobResult& 
     j["names"] = std::move(names);
   }
   j["feedback"] = job.problem.K.size() == 0 ? "none" : (job.K_from_lqr ? "lqr" : "given");
+  // Where X and U are guaranteed: DT models and `constraints_at: sampling` only at t_k.
+  j["constraints_at"] = !model.continuous() || job.synthesis.sampling_times_only ? "sampling" : "continuous";
   if (job.rci) {
     const PolytopicRciResult& rci = *job.rci;
     j["safe_set_polytope"] = polytopeToJson(rci.safe_set);
@@ -343,6 +345,11 @@ SynthResultFile synthResultFromJson(const nlohmann::json& j, const std::string& 
   out.A_D = matrixFromJson(member(system, sub(path, "system"), "A_D"), sub(path, "system.A_D"));
   if (out.A_D.rows() != out.A_D.cols()) fail(sub(path, "system.A_D"), "must be square");
   out.B_D = matrixFromJson(member(system, sub(path, "system"), "B_D"), sub(path, "system.B_D"), out.A_D.rows());
+  if (const nlohmann::json* at = optionalMember(j, "constraints_at")) {
+    const std::string where = stringAt(*at, sub(path, "constraints_at"));
+    if (where != "continuous" && where != "sampling") fail(sub(path, "constraints_at"), "expected \"continuous\" or \"sampling\"");
+    out.sampling_times_only = where == "sampling";
+  }
   out.result = safeSetResultFromJson(j, path, out.A_D.rows(), out.B_D.cols());
   return out;
 }

@@ -60,6 +60,11 @@ TEST(SafeSetController, RecurrentStateFeedbackIsKx) {
   EXPECT_DOUBLE_EQ(runtime.input(Vector::Constant(1, -0.4))(0), 0.1);
   EXPECT_EQ(runtime.stepInSequence(), 2);
   EXPECT_EQ(runtime.activeStage(), 0);
+  // A copy carries the running state over and then evolves on its own.
+  SafeSetControllerRuntime copy = runtime;
+  (void)copy.input(Vector::Zero(1));
+  EXPECT_EQ(copy.stepInSequence(), 3);
+  EXPECT_EQ(runtime.stepInSequence(), 2);
 }
 
 TEST(SafeSetController, StateOutsideSafeSetOrNonFiniteIsInvalidInput) {

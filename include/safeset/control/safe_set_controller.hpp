@@ -2,7 +2,8 @@
 /// Runs the controller of a SafeSetResult online (semantics in synthesis/safe_set_result.hpp):
 /// λ_{x,0} by (2.1) with J = ||λ||_∞ (NOTES §4) at t_0 and at every restart, λ_{w,k} from the
 /// measured states by (2.24), the correction sequence, then the `after` rule. One object per
-/// simulated plant; not thread-safe (holds the running state), cheap to copy.
+/// simulated plant; not thread-safe (holds the running state). Copies are independent: a copy
+/// carries the running state over and then evolves on its own.
 #include <memory>
 #include <string>
 
@@ -14,6 +15,11 @@ class SafeSetControllerRuntime {
  public:
   /// `result` must outlive the runtime. `model` gives A_D, B_D for (2.24).
   SafeSetControllerRuntime(const SampledModel& model, const SafeSetResult& result);
+  SafeSetControllerRuntime(const SafeSetControllerRuntime& other);
+  SafeSetControllerRuntime& operator=(const SafeSetControllerRuntime& other);
+  SafeSetControllerRuntime(SafeSetControllerRuntime&&) noexcept = default;
+  SafeSetControllerRuntime& operator=(SafeSetControllerRuntime&&) noexcept = default;
+  ~SafeSetControllerRuntime() = default;
 
   /// Starts at t_0 with the measured x(t_0). Throws InvalidInput (message names the distance)
   /// if x(t_0) is not in the safe set (within `tolerance` of the parameter bound |λ| <= 1).

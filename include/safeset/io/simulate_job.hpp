@@ -11,7 +11,8 @@
 ///
 /// Violations (counted separately; total = their sum):
 ///   state       a sub-step state x(t_k + j h) (and x(t_N)) outside X: some row with
-///               h_i - H_i x < -1e-9 (1 + |h_i|)  (exact half-space test; DT: the states x_k)
+///               h_i - H_i x < -1e-9 (1 + |h_i|)  (exact half-space test; DT models and results
+///               with constraints_at: sampling: the states x(t_k) only, where the guarantee holds)
 ///   input       an input u(t_k) outside U, same test
 ///   controller  a run whose controller found no parameter vector where the guarantee says one
 ///               exists (NotCertified from SafeSetControllerRuntime: the state left the safe set
@@ -80,7 +81,7 @@ struct SimulateJobReport {
 /// The report file: safeset_version, command "simulate", spec, result, method, runs, steps,
 /// substeps, seed, violations {state, input, controller, total}, runs_with_violation,
 /// worst_state_margin, worst_input_margin, seconds, first_violations [{run, step, substep,
-/// kind, margin, message}], tolerance.
+/// kind, margin, message}], tolerance, constraints_at.
 [[nodiscard]] nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& result_source,
                                                   const SynthResultFile& result, const SimulateJobReport& report);
 

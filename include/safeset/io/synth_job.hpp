@@ -119,7 +119,8 @@ struct SynthJobResult {
 
 /// The result file (README "Result format (synth)"):
 ///   safeset_version, command "synth", spec, name, method, method_name, system {time, dt, A_D, B_D},
-///   names, feedback ("lqr" | "given" | "none"),
+///   names, feedback ("lqr" | "given" | "none"), constraints_at ("continuous" | "sampling": where
+///   the guarantee holds),
 ///   safe_set, controller {type, K, correction, after, terminal}, disturbance_set_dt (W~,
 ///   augmented), return_step, scaling, cost, certificate {holds, min_margin, summary, checks},
 ///   timing {discretize_s, model_s, solve_s, certify_s, total_s}, solver {...},
@@ -142,6 +143,8 @@ struct SynthResultFile {
   TimeDomain time = TimeDomain::Continuous;
   double dt = 0.0;
   Matrix A_D, B_D;
+  /// "constraints_at": "sampling" — X and U are guaranteed at sampling times only (Fig. 3.8).
+  bool sampling_times_only = false;
 };
 [[nodiscard]] SynthResultFile synthResultFromJson(const nlohmann::json& j, const std::string& source);
 [[nodiscard]] SynthResultFile readSynthResultFile(const std::string& path);
