@@ -95,8 +95,10 @@ TEST(DisturbanceFeedbackSafeSet, MassSpringDamperChainTwo) {
   EXPECT_EQ(mc.missed_returns, 0);
 }
 
-// Clp's barrier without crossover returns an answer for (3.16) here that fails safeset's
-// dual/gap acceptance test; the simplex fallback must still produce the certified set.
+// Clp's barrier without crossover returned an answer for (3.16) here that failed safeset's
+// dual/gap acceptance test; the simplex fallback must still produce the certified set. Since
+// addContainmentRows drops negligible box coefficients, Clp's own retry may already repair
+// the barrier answer ("clp-barrier-nocross+dual"), so either path is accepted.
 TEST(DisturbanceFeedbackSafeSet, RecoversFromAnLpNumericalFailure) {
   const SafeSetProblem problem = test::safeSetProblem(test::msdChain(2));
   DisturbanceFeedbackSafeSetOptions o;
@@ -105,8 +107,9 @@ TEST(DisturbanceFeedbackSafeSet, RecoversFromAnLpNumericalFailure) {
   const SafeSetResult r = smallSafeSetDisturbanceFeedback(problem, o);
   EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
   EXPECT_LT(r.cost, 0.2);
-  EXPECT_EQ(r.solver.last.solver.rfind("clp-barrier", 0), std::string::npos)  // a simplex fallback did
-      << r.solver.last.solver;
+  const std::string& solver = r.solver.last.solver;
+  EXPECT_TRUE(solver.rfind("clp-barrier", 0) == std::string::npos || solver.find('+') != std::string::npos)
+      << solver;  // a simplex fallback, or Clp's retry after the rejected barrier answer
 }
 
 TEST(DisturbanceFeedbackSafeSet, RejectsInvalidOptions) {
