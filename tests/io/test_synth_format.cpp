@@ -206,6 +206,7 @@ TEST(SynthResultFile, WritesAndReadsBackEveryControllerField) {
   EXPECT_EQ(j["controller"]["terminal"]["controller"]["after"], "state_feedback");
   EXPECT_EQ(j["disturbance_set_dt"]["center"].size(), 2u);  // augmented n_x + n_u
   EXPECT_EQ(j["system"]["time"], "discrete");
+  EXPECT_EQ(j["constraints_at"], "sampling");  // DT: X and U hold at the sampling times
 
   namespace fs = std::filesystem;
   const fs::path file = fs::temp_directory_path() / ("safeset_synth_" + std::to_string(::getpid()) + ".json");
@@ -213,6 +214,7 @@ TEST(SynthResultFile, WritesAndReadsBackEveryControllerField) {
   const SynthResultFile back = readSynthResultFile(file.string());
   fs::remove(file);
   EXPECT_EQ(back.time, TimeDomain::Discrete);
+  EXPECT_TRUE(back.sampling_times_only);
   EXPECT_EQ(back.A_D, model.A_D);
   const SafeSetResult& b = back.result;
   EXPECT_EQ(b.safe_set.generators(), r.safe_set.generators());
