@@ -117,6 +117,15 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
   VolumeCostSolution out;
   Matrix root;
   if (lp.numVariables() + equalities <= options.dense_max_det_limit) {
+    // An infeasible program is recognised by one LP first (cheap at this size): the IPM would
+    // spend its iteration limit on it before running the same check with default LP options.
+    LpOptions feasibility = options.lp;
+    feasibility.maximize = false;
+    const LpSolution check = solveLp(feasibility_copy, feasibility);
+    if (check.info.status == SolveStatus::Infeasible) {
+      out.info = check.info;
+      return out;
+    }
     MaxDetSolution sol = solveMaxDet(MaxDetProblem{std::move(lp), b, n}, options.max_det);
     out.info = sol.info;
     out.x = std::move(sol.x);

@@ -172,14 +172,26 @@ TEST(VolumeCost, SumAgreesWithADirectLp) {
   }
 }
 
-TEST(VolumeCost, InfeasibleProgramIsReportedNotThrown) {
+SolveStatus statusOfInfeasibleProgram(VolumeCost c) {
   const HPolytope X = box(Vector::Constant(2, -1.0), Vector::Constant(2, 1.0));
   ScaledProgram p = scaledInPolytope(Matrix::Identity(2, 2), X);
   p.lp.setBounds(p.set.scaling(0, 0), 2.0, kInf);  // s_0 >= 2 but Z ⊆ [-1, 1]² needs s_0 <= 1
-  for (VolumeCost c : {VolumeCost::Sum, VolumeCost::GeometricMean, VolumeCost::LogDet, VolumeCost::Box}) {
-    const VolumeCostSolution sol = solveWithVolumeCost(p.lp, c, p.set);
-    EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << toString(c) << ": " << sol.info.message;
-  }
+  VolumeCostOptions o;
+  o.lp.presolve = false;  // CoinUtils' presolve leaks memory when it detects this infeasibility (LeakSanitizer)
+  return solveWithVolumeCost(p.lp, c, p.set, o).info.status;
+}
+
+TEST(VolumeCost, InfeasibleSumIsReportedNotThrown) {
+  EXPECT_EQ(statusOfInfeasibleProgram(VolumeCost::Sum), SolveStatus::Infeasible);
+}
+TEST(VolumeCost, InfeasibleGeometricMeanIsReportedNotThrown) {
+  EXPECT_EQ(statusOfInfeasibleProgram(VolumeCost::GeometricMean), SolveStatus::Infeasible);
+}
+TEST(VolumeCost, InfeasibleLogDetIsReportedNotThrown) {
+  EXPECT_EQ(statusOfInfeasibleProgram(VolumeCost::LogDet), SolveStatus::Infeasible);
+}
+TEST(VolumeCost, InfeasibleBoxIsReportedNotThrown) {
+  EXPECT_EQ(statusOfInfeasibleProgram(VolumeCost::Box), SolveStatus::Infeasible);
 }
 
 TEST(VolumeCost, RejectsInvalidPrograms) {
