@@ -126,3 +126,5 @@ void BM_Alg32_Msd(benchmark::State& state) {
 BENCHMARK(BM_Alg32_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
+
+BENCHMARK_MAIN();
