@@ -412,6 +412,19 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
   }
   info.status = mapIpoptStatus(status);
   info.message = "ipopt status " + std::to_string(static_cast<int>(status));
+  if (info.status == SolveStatus::Infeasible) {
+    // Ipopt's infeasibility detection is local (a stationary point of the constraint
+    // violation), not a proof: report Infeasible only if an LP proves the rows empty.
+    LinearProgram rows = lp;
+    for (Index j = 0; j < n; ++j) rows.setCost(j, 0.0);
+    for (const auto& [j, w] : weights) rows.setBounds(j, col_lower[static_cast<std::size_t>(j)], lp.colUpper()[static_cast<std::size_t>(j)]);
+    LpOptions no_presolve;
+    no_presolve.presolve = false;
+    if (solveLp(rows, no_presolve).info.status != SolveStatus::Infeasible) {
+      info.status = SolveStatus::NumericalFailure;
+      info.message += " (local infeasibility; the linear constraints are feasible by LP)";
+    }
+  }
   if (info.status == SolveStatus::Infeasible || info.status == SolveStatus::Unbounded ||
       nlp->solution().size() != n) {
     if (nlp->solution().size() != n && info.status == SolveStatus::Optimal) {

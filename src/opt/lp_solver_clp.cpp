@@ -260,7 +260,36 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   };
   std::string message = "clp status " + std::to_string(model.status()) + ", secondary " +
                         std::to_string(model.secondaryStatus());
-  if (!assess() && status == SolveStatus::Optimal) {
+  const bool accepted_first = assess();
+  if (status == SolveStatus::Infeasible || status == SolveStatus::Unbounded) {
+    // Clp's infeasibility/unboundedness claims on its scaled model were wrong on badly scaled
+    // synthesis programs (generators near 1e-6): confirm with the other simplex method on the
+    // unscaled model before reporting them.
+    message += "; confirming";
+    model.scaling(0);
+    try {
+      if (algorithm == LpAlgorithm::PrimalSimplex) {
+        info.solver += "+dual";
+        model.dual();
+      } else {
+        info.solver += "+primal";
+        model.primal();
+      }
+    } catch (const CoinError& e) {
+      info.solve_seconds = secondsSince(solve_start);
+      info.status = SolveStatus::NumericalFailure;
+      info.message = message + "; clp threw: " + e.message();
+      sol.row_activity.resize(0);
+      return sol;
+    }
+    iterations += model.numberIterations();
+    const bool accepted = assess();
+    message += " -> clp status " + std::to_string(model.status());
+    if (status == SolveStatus::Optimal && !accepted) {
+      status = SolveStatus::NumericalFailure;
+      message += " (rejected, primal residual " + detail::formatNumber(primal.max_abs) + ")";
+    }
+  } else if (!accepted_first && status == SolveStatus::Optimal) {
     // NOTES §6: Clp can declare optimality at a point that violates the unscaled rows, and
     // its barrier declares unbounded programs optimal. Retry once from that point with a
     // simplex method on the unscaled model; it either repairs the point or finds the status.

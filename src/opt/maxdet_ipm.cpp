@@ -422,7 +422,10 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
 
   if (status != SolveStatus::Optimal && status != SolveStatus::Unbounded) {
     // A cheap certificate for the common failure: the linear constraints alone are empty.
-    const LpSolution feasibility = solveLp(lp);
+    // Without presolve: CoinUtils' presolve leaks memory on infeasible programs (LeakSanitizer).
+    LpOptions no_presolve;
+    no_presolve.presolve = false;
+    const LpSolution feasibility = solveLp(lp, no_presolve);
     if (feasibility.info.status == SolveStatus::Infeasible) {
       status = SolveStatus::Infeasible;
       message += "; the linear constraints are infeasible (Clp)";

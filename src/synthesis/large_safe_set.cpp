@@ -137,7 +137,8 @@ std::string formatMilliseconds(double ms) { return formatNumber("%.0f", ms); }
       case Terminal::SelfReturn: hint = "add generators to fixed_generators or raise steps (k_x0), Prop. 3.15"; break;
     }
     throw Error(ErrorCode::Infeasible, std::string(method.id) + ": program infeasible for k_x0 = " +
-                                           std::to_string(steps) + "; " + hint);
+                                           std::to_string(steps) + "; " + hint + " (" + info.solver + ": " +
+                                           info.message + ")");
   }
   throw Error(ErrorCode::SolverFailure, std::string(method.id) + ": solver returned " + toString(info.status) +
                                             " for k_x0 = " + std::to_string(steps) + " (" + info.message + ")");

@@ -121,19 +121,28 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
     // spend its iteration limit on it before running the same check with default LP options.
     LpOptions feasibility = options.lp;
     feasibility.maximize = false;
+    // Without presolve: on badly scaled synthesis programs (generators near min_scaling)
+    // Clp's presolve declared feasible programs infeasible.
+    feasibility.presolve = false;
     const LpSolution check = solveLp(feasibility_copy, feasibility);
     if (check.info.status == SolveStatus::Infeasible) {
       out.info = check.info;
       return out;
     }
-    MaxDetSolution sol = solveMaxDet(MaxDetProblem{std::move(lp), b, n}, options.max_det);
+    MaxDetSolution sol = solveMaxDet(MaxDetProblem{lp, b, n}, options.max_det);
     out.info = sol.info;
     out.x = std::move(sol.x);
     root = std::move(sol.b);
-  } else {
+  }
+  if (!out.info.optimal() && out.info.status != SolveStatus::Infeasible) {
+    // The dense IPM is fast but not robust on every synthesis program (a singular KKT system
+    // with fixed or redundant variables, stalls); the sparse Ipopt form is the fallback and the
+    // only path for large programs.
     // Large synthesis programs: the dense IPM works on (variables + equalities)² matrices.
+    const std::string dense_message = out.info.solver.empty() ? "" : out.info.solver + ": " + out.info.message + "; ";
     LogSumSolution sol = maximizeLogDetLogSum(lp, {}, LogDetTerm{b, n, 1.0}, options.log_sum);
     out.info = sol.info;
+    out.info.message = dense_message + out.info.message;
     out.x = std::move(sol.x);
     if (out.x.size() > 0) root = symmetricFromVariables(out.x, b, n);
   }
