@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Quick start: installs the Debian packages, builds safeset (release) and computes the
-# reachable sets of the bundled CT double-integrator example into out/reach.json.
+# Quick start: installs the Debian packages, builds safeset (release), computes the large safe
+# set (3.20) of the bundled CT double integrator with its safety-preserving controller, checks
+# it by simulating the true plant, and computes the plant's reachable sets.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh
 cmake --preset release
 cmake --build --preset release -j "$(nproc)"
 mkdir -p out
+./build/release/safeset synth examples/double_integrator_ct/cop3.20.yaml --out out/safe_set.json
+./build/release/safeset simulate examples/double_integrator_ct/cop3.20.yaml out/safe_set.json --runs 1000 --steps 300
 ./build/release/safeset reach examples/double_integrator_ct.yaml --steps 20 --out out/reach.json
-echo "quickstart: wrote out/reach.json"
+echo "quickstart: wrote out/safe_set.json and out/reach.json"
