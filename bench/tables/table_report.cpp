@@ -62,6 +62,18 @@ std::string numg(double v) {
 }
 
 // "≠" if ours and theirs differ by more than 10 % (relative to theirs).
+/// Tables 3.6/3.7 head their column log(det(S*)), but the tabulated numbers are det(B*)^{1/n_x}
+/// (B* = S*^{1/2}, the geometric mean of its eigenvalues, YALMIP's geomean of the root): they are
+/// positive although c + B e_i ∈ Z ⊆ X = [-1,1]^{n_x} with c the centre bounds det B <= Π B_ii <= 1
+/// (Hadamard), and exp(log det S / (2 n_x)) of ours reproduces N = 2 to 0.5 % (0.322/0.699/0.844
+/// against 0.321/0.695/0.840 in Table 3.6 (a), 0.817 against 0.817 in Table 3.7).
+double dissertationLogDetValue(double log_det_s, int n_x) { return std::exp(log_det_s / (2.0 * n_x)); }
+
+/// "log det S (det(B)^{1/n})".
+std::string logDetCell(double log_det_s, int n_x) {
+  return num(log_det_s) + " (" + num(dissertationLogDetValue(log_det_s, n_x)) + ")";
+}
+
 bool differs(double ours, double theirs) {
   if (!std::isfinite(ours) || !std::isfinite(theirs)) return true;
   return std::abs(ours - theirs) > 0.1 * std::max(std::abs(theirs), 1e-12);
@@ -298,8 +310,9 @@ Table table34(Context& c) {
 
 Table table36(Context& c) {
   Table t{"3.6", "Large safe parallelotopes by (3.20), log det cost (MSD chain)",
-          {"N", "k_x0", "(a) G = reduce(S*_Kx, 1): time [s] total (model / solve / certify)", "diss. [s]", "ratio", "log det S*",
-           "diss.", "(b) G = reduce(Z*_(3.15), 1): time [s]", "diss. [s]", "log det S*", "diss.", "flag"},
+          {"N", "k_x0", "(a) G = reduce(S*_Kx, 1): time [s] total (model / solve / certify)", "diss. [s]", "ratio",
+           "log det S* (det(B*)^(1/n))", "diss.", "(b) G = reduce(Z*_(3.15), 1): time [s]", "diss. [s]",
+           "log det S* (det(B*)^(1/n))", "diss.", "flag"},
           {}, {}};
   for (const T36& d : kTable36) {
     if (d.N > c.max_n) continue;
@@ -319,18 +332,22 @@ Table table36(Context& c) {
     const Run a = solve(scaled, "G from alg3.3");
     const Run b = solve(rci, "G from (3.15)");
     const double la = a.ok ? a.result.cost : NAN, lb = b.ok ? b.result.cost : NAN;
+    const int n_x = 2 * d.N;
     t.rows.push_back({std::to_string(d.N), std::to_string(d.k), a.ok ? timeCell(a) : "error: " + a.error,
-                      num(d.time_a), ratioCell(a, d.time_a), num(la), num(d.logdet_a),
-                      b.ok ? timeCell(b) : "error: " + b.error, num(d.time_b), num(lb), num(d.logdet_b),
-                      differs(la, d.logdet_a) || differs(lb, d.logdet_b) ? "≠" : ""});
+                      num(d.time_a), ratioCell(a, d.time_a), logDetCell(la, n_x), num(d.logdet_a),
+                      b.ok ? timeCell(b) : "error: " + b.error, num(d.time_b), logDetCell(lb, n_x), num(d.logdet_b),
+                      differs(dissertationLogDetValue(la, n_x), d.logdet_a) ||
+                              differs(dissertationLogDetValue(lb, n_x), d.logdet_b)
+                          ? "≠"
+                          : ""});
   }
   return t;
 }
 
 Table table37(Context& c) {
   Table t{"3.7", "Large RCI sets by (3.23), k_x0 = 1, log det cost, G = reduce(Z*_(3.15), o) (MSD chain)",
-          {"N", "min order", "diss.", "order 3: time [s] total (model / solve / certify)", "diss. [s]", "ratio", "log det S*",
-           "diss.", "flag"},
+          {"N", "min order", "diss.", "order 3: time [s] total (model / solve / certify)", "diss. [s]", "ratio",
+           "log det S* (det(B*)^(1/n))", "diss.", "flag"},
           {}, {}};
   for (const T37& d : kTable37) {
     if (d.N > c.max_n) continue;
@@ -353,8 +370,10 @@ Table table37(Context& c) {
     const double l3 = r3.ok ? r3.result.cost : NAN;
     t.rows.push_back({std::to_string(d.N), min_order > 0 ? std::to_string(min_order) : "> 3",
                       std::to_string(d.min_order), r3.ok ? timeCell(r3) : "error: " + r3.error, num(d.time),
-                      ratioCell(r3, d.time), num(l3), num(d.logdet),
-                      differs(min_order, d.min_order) || differs(l3, d.logdet) ? "≠" : ""});
+                      ratioCell(r3, d.time), logDetCell(l3, 2 * d.N), num(d.logdet),
+                      differs(min_order, d.min_order) || differs(dissertationLogDetValue(l3, 2 * d.N), d.logdet)
+                          ? "≠"
+                          : ""});
   }
   return t;
 }
