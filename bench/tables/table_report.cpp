@@ -61,7 +61,6 @@ std::string numg(double v) {
   return b;
 }
 
-// "≠" if ours and theirs differ by more than 10 % (relative to theirs).
 /// Tables 3.6/3.7 head their column log(det(S*)), but the tabulated numbers are det(B*)^{1/n_x}
 /// (B* = S*^{1/2}, the geometric mean of its eigenvalues, YALMIP's geomean of the root): they are
 /// positive although c + B e_i ∈ Z ⊆ X = [-1,1]^{n_x} with c the centre bounds det B <= Π B_ii <= 1
@@ -74,6 +73,7 @@ std::string logDetCell(double log_det_s, int n_x) {
   return num(log_det_s) + " (" + num(dissertationLogDetValue(log_det_s, n_x)) + ")";
 }
 
+// "≠" if ours and theirs differ by more than 10 % (relative to theirs).
 bool differs(double ours, double theirs) {
   if (!std::isfinite(ours) || !std::isfinite(theirs)) return true;
   return std::abs(ours - theirs) > 0.1 * std::max(std::abs(theirs), 1e-12);
