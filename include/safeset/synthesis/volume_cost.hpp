@@ -7,8 +7,10 @@
 ///                  p = c + G_fixed μ, |μ| <= s), maximise log det B (solveMaxDet); c_E = c,
 ///                  the zonotope's centre (a free c_E makes the program unbounded: c_E - t 1
 ///                  with B + t 1 1^T keeps every point c_E + B e_i); the
-///                  reported cost is log det S = 2 log det B, S = B² the shape matrix, as in
-///                  Tables 3.6/3.7
+///                  reported cost is log det S = 2 log det B, S = B² the shape matrix. (The
+///                  column "log(det(S*))" of Tables 3.6/3.7 holds det(B)^(1/n_x) =
+///                  exp(cost / (2 n_x)): that matches ours to 0.5 %, and log det S <= 0 here
+///                  since B_ii <= 1 in X = [-1, 1]^n and Hadamard's inequality; docs/tables.md.)
 ///   Box            <c_I, diag(s_I)> ⊆ Z by (2.15) (addZonotopeContainmentRows), maximise the
 ///                  geometric mean of s_I (reported as that mean)
 #include <optional>
@@ -35,8 +37,11 @@ struct VolumeCostOptions {
   LogSumOptions log_sum;
   MaxDetOptions max_det;
   /// LogDet: programs with at most this many variables + equality rows use the dense max-det
-  /// IPM (solveMaxDet), larger ones the sparse Ipopt form (maximizeLogDetLogSum, log_sum options).
-  Index dense_max_det_limit = 2000;
+  /// IPM (solveMaxDet), larger ones the sparse Ipopt form (maximizeLogDetLogSum, log_sum
+  /// options). The dense method is cubic in that size: on the (3.20) program of the MSD chain
+  /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
+  /// small ellipsoid programs of NOTES §5 favour it by 10–40×.
+  Index dense_max_det_limit = 400;
   double backoff = 1e-6;  ///< for the rows this module adds (SynthesisTolerances)
 };
 
