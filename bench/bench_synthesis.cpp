@@ -9,6 +9,7 @@
 
 #include "safeset/io/reach_job.hpp"
 #include "safeset/io/spec.hpp"
+#include "safeset/io/synth_job.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/synthesis/disturbance_feedback_safe_set.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
@@ -26,12 +27,7 @@ const SafeSetProblem& problem(const std::string& example) {
   auto it = cache.find(example);
   if (it == cache.end()) {
     const ProblemSpec spec = loadSpec(std::string(SAFESET_SOURCE_DIR) + "/examples/" + example);
-    SafeSetProblem p;
-    p.model = discretize(spec.system, spec.disturbance);
-    p.state_constraints = *spec.state_constraints;
-    p.input_constraints = *spec.input_constraints;
-    p.K = resolveFeedback(spec, p.model);
-    it = cache.emplace(example, std::move(p)).first;
+    it = cache.emplace(example, makeSafeSetProblem(spec)).first;
   }
   return it->second;
 }

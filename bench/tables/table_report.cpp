@@ -28,6 +28,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/io/reach_job.hpp"
 #include "safeset/io/spec.hpp"
+#include "safeset/io/synth_job.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/sets/vertices.hpp"
 #include "safeset/synthesis/disturbance_feedback_safe_set.hpp"
@@ -85,17 +86,6 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
   std::vector<std::string> notes;
 };
-
-SafeSetProblem problemFrom(const ProblemSpec& spec) {
-  require(spec.state_constraints && spec.input_constraints,
-          spec.source + ": the report needs state and input constraints");
-  SafeSetProblem p;
-  p.model = discretize(spec.system, spec.disturbance);
-  p.state_constraints = *spec.state_constraints;
-  p.input_constraints = *spec.input_constraints;
-  p.K = resolveFeedback(spec, p.model);
-  return p;
-}
 
 struct Run {
   bool ok = false;
@@ -197,7 +187,7 @@ const SafeSetProblem& msdProblem(Context& c, int N) {
   auto it = c.msd.find(N);
   if (it == c.msd.end()) {
     const fs::path path = c.examples / "msd_chain" / ("msd_" + std::to_string(N) + "_alg3.3.yaml");
-    it = c.msd.emplace(N, problemFrom(loadSpec(path.string()))).first;
+    it = c.msd.emplace(N, makeSafeSetProblem(loadSpec(path.string()))).first;
   }
   return it->second;
 }
@@ -392,7 +382,7 @@ Table figure311(Context& c) {
   Table t{"fig3.11", "RCI set volumes by (3.23), k_x0 = 1, relative to Alg. 2.2 (DT double integrator)",
           {"generators", "sum", "geomean", "logdet", "box"}, {}, {}};
   const fs::path spec_path = c.examples / "double_integrator_dt" / "cop3.23_sum.yaml";
-  const SafeSetProblem p = problemFrom(loadSpec(spec_path.string()));
+  const SafeSetProblem p = makeSafeSetProblem(loadSpec(spec_path.string()));
   progress("alg2.2 (MRCI reference)");
   double reference = NAN;
   try {

@@ -216,29 +216,33 @@ SafeSetResult runMethod(const SynthesisSpec& s, const Context& ctx, std::shared_
 
 }  // namespace
 
-SynthJobResult computeSynthJob(const ProblemSpec& spec, const SynthJobOptions& options) {
-  const auto start = Clock::now();
-  SynthJobResult job;
-  job.synthesis = parseSynthesisSection(spec);
+SafeSetProblem makeSafeSetProblem(const ProblemSpec& spec, const DiscretizationOptions& discretization) {
   if (!spec.state_constraints) {
     throw Error(ErrorCode::InvalidInput, prefixed(spec, "constraints.state: missing required field (needed by synth)"));
   }
   if (!spec.input_constraints) {
     throw Error(ErrorCode::InvalidInput, prefixed(spec, "constraints.input: missing required field (needed by synth)"));
   }
-  SafeSetProblem& problem = job.problem;
+  SafeSetProblem problem;
   problem.state_constraints = *spec.state_constraints;
   problem.input_constraints = *spec.input_constraints;
-  auto t = Clock::now();
   try {
-    problem.model = discretize(spec.system, spec.disturbance, options.discretization);
+    problem.model = discretize(spec.system, spec.disturbance, discretization);
   } catch (const Error& e) {
     throw Error(e.code(), prefixed(spec, e.what()));
   }
-  if (spec.feedback.K || spec.feedback.lqr) {
-    problem.K = resolveFeedback(spec, problem.model);
-    job.K_from_lqr = !spec.feedback.K.has_value();
-  }
+  if (spec.feedback.K || spec.feedback.lqr) problem.K = resolveFeedback(spec, problem.model);
+  return problem;
+}
+
+SynthJobResult computeSynthJob(const ProblemSpec& spec, const SynthJobOptions& options) {
+  const auto start = Clock::now();
+  SynthJobResult job;
+  job.synthesis = parseSynthesisSection(spec);
+  auto t = Clock::now();
+  job.problem = makeSafeSetProblem(spec, options.discretization);
+  SafeSetProblem& problem = job.problem;
+  job.K_from_lqr = spec.feedback.lqr.has_value() && !spec.feedback.K.has_value();
   job.discretize_seconds = secondsSince(t);
 
   const Context ctx{spec, problem, options.progress};

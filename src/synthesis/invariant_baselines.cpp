@@ -309,13 +309,17 @@ SafeSetResult rpiOuterApproximation(const SafeSetProblem& problem, const RpiOute
 
   SafeSetResult result;
   result.method = "alg2.1";
-  result.safe_set = Zonotope(Vector::Zero(nx), sum / (1.0 - alpha));  // line 11
+  // Line 11 with the factor 1/(1-α) enlarged by 1e-9 (relative): with exactly 1/(1-α) the RPI
+  // condition holds with equality, so the certificate's (2.15) margin is zero up to rounding
+  // (-4e-14 was seen); any s >= 1/(1-α) keeps A S ⊕ W ⊆ S, a larger one with a positive margin.
+  constexpr double kRpiInflation = 1.0 + 1e-9;
+  result.safe_set = Zonotope(Vector::Zero(nx), sum * (kRpiInflation / (1.0 - alpha)));  // line 11
   result.controller.kind = ControllerKind::StateFeedback;
   result.controller.K = problem.K;
   result.controller.after = AfterSequence::StateFeedback;
   result.disturbance_set = model.W_aug;
   result.return_step = 1;
-  result.scaling = 1.0 / (1.0 - alpha);
+  result.scaling = kRpiInflation / (1.0 - alpha);
   result.cost = 0.0;
   result.values["iterations"] = i;
   result.values["alpha"] = alpha;

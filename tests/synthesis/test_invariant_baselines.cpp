@@ -58,7 +58,9 @@ TEST(RpiOuter, ContinuousDoubleIntegrator) {
   const double beta = r.values.at("beta");
   const int i = static_cast<int>(r.values.at("iterations"));
   EXPECT_LE(alpha, options.epsilon / (options.epsilon + beta));
-  EXPECT_NEAR(*r.scaling, 1.0 / (1.0 - alpha), 1e-15);
+  // Line 11's 1/(1-α), enlarged by 1e-9 so the RPI condition holds with a positive margin.
+  EXPECT_NEAR(*r.scaling, (1.0 + 1e-9) / (1.0 - alpha), 1e-15);
+  EXPECT_GT(r.certificate.min_margin, 0.0);
   EXPECT_EQ(r.safe_set.numGenerators(), i * problem.model.W_D().withoutZeroGenerators().numGenerators());
   EXPECT_EQ(r.return_step, 1);
   EXPECT_TRUE(r.controller.correction.empty());

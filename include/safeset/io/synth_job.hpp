@@ -93,6 +93,13 @@ struct SynthesisSpec {
 /// sizes are checked against the spec's system, file names resolved against spec.source.
 [[nodiscard]] SynthesisSpec parseSynthesisSection(const ProblemSpec& spec);
 
+/// The SafeSetProblem of a spec: the sampled model (discretize), X and U (required:
+/// InvalidInput naming constraints.state / constraints.input otherwise) and K from the feedback
+/// section if it has one (resolveFeedback; empty otherwise). Used by synth, benchmarks and the
+/// table report, so all of them solve the same problem.
+[[nodiscard]] SafeSetProblem makeSafeSetProblem(const ProblemSpec& spec,
+                                                const DiscretizationOptions& discretization = {});
+
 struct SynthJobOptions {
   DiscretizationOptions discretization;
   ProgressSink progress;  ///< one line per event, prefixed by the method id
