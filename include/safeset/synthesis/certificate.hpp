@@ -43,8 +43,8 @@ struct CertifyOptions {
 /// Beyond the correction sequence the "after" rule applies with u = K x (StateFeedback) —
 /// Restart/Terminal sequences are not followed (steps <= L for those; the input rows of
 /// time_point[L] are then {0} for disturbance feedback, K x for state feedback — the next input
-/// belongs to the restarted or terminal controller). Used by the certificate,
-/// by `safeset synth --reach` output and by plots.
+/// belongs to the restarted or terminal controller). Used by the certificate
+/// and by the plots of issue 4.
 [[nodiscard]] ReachSequence controllerReach(const SafeSetProblem& problem, const SafeSetResult& result,
                                             int steps, Index max_disturbance_generators = 0);
 
