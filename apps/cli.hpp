@@ -1,0 +1,33 @@
+#pragma once
+// Shared pieces of the `safeset` command-line tool. Each subcommand lives in its own
+// apps/<name>_command.cpp: `add<Name>Command` registers its options on the top-level app and
+// returns the function that runs it once parsed. The commands stay thin: their logic is a job
+// of the io layer (include/safeset/io/), tested there.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace safeset::cli {
+
+/// Runs a parsed subcommand; returns the process exit code (README "Exit codes").
+using CommandRunner = std::function<int()>;
+
+struct Command {
+  CLI::App* app = nullptr;
+  CommandRunner run;
+};
+
+enum class Verbosity { Quiet, Normal, Verbose };
+
+/// Adds --quiet/-q and --verbose/-v (mutually exclusive) to `sub`; `verbosity` is set on parse.
+void addVerbosityFlags(CLI::App& sub, Verbosity& verbosity, const std::string& verbose_help);
+
+/// Prints "safeset: error: <message>" (one line) on stderr and returns `code`.
+int printError(const std::string& message, int code);
+
+Command addReachCommand(CLI::App& app);
+Command addSynthCommand(CLI::App& app);
+Command addSimulateCommand(CLI::App& app);
+
+}  // namespace safeset::cli

@@ -1,0 +1,78 @@
+// `safeset synth SPEC --out FILE`: certified safe set with its controller (io/synth_job.hpp).
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli.hpp"
+#include "safeset/io/json_format.hpp"
+#include "safeset/io/spec.hpp"
+#include "safeset/io/synth_job.hpp"
+
+namespace safeset::cli {
+namespace {
+
+struct SynthArgs {
+  std::string spec_path;
+  std::string out_path;
+  int taylor_order = 0;
+  Verbosity verbosity = Verbosity::Normal;
+};
+
+int runSynth(const SynthArgs& args) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const ProblemSpec spec = loadSpec(args.spec_path);
+
+  SynthJobOptions options;
+  options.discretization.taylor_order = args.taylor_order;
+  if (args.verbosity != Verbosity::Quiet) {
+    options.progress = [](const std::string& line) { std::cerr << "safeset: synth: " << line << std::endl; };
+  }
+  // Throws NotCertified (exit 5) rather than return an uncertified set: nothing is written then.
+  const SynthJobResult job = computeSynthJob(spec, options);
+  nlohmann::json j = synthResultToJson(spec, job);
+  j["timing"]["total_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+  writeJsonFile(j, args.out_path);
+
+  if (args.verbosity == Verbosity::Quiet) return 0;
+  const std::string target = args.out_path == "-" ? "stdout" : args.out_path;
+  const double seconds = j["timing"]["total_s"].get<double>();
+  if (job.rci) {
+    std::cerr << "safeset: synth: alg2.2: polytope with " << job.rci->safe_set.numHalfspaces() << " half-spaces after "
+              << job.rci->iterations << " iterations, RCI condition holds at every vertex -> " << target << " ("
+              << seconds << " s)" << std::endl;
+    return 0;
+  }
+  const SafeSetResult& r = *job.result;
+  if (args.verbosity == Verbosity::Verbose) {
+    for (const CertificateCheck& check : r.certificate.checks) {
+      std::cerr << "safeset: synth: check " << check.condition << " by (" << check.test << "): margin " << check.margin
+                << (check.holds ? "" : " FAILS") << "\n";
+    }
+  }
+  std::cerr << "safeset: synth: " << r.method << ": safe set with " << r.safe_set.numGenerators()
+            << " generators, return step " << r.return_step << ", " << r.controller.correction.size()
+            << " corrections; certificate: " << r.certificate.summary << " -> " << target << " (" << seconds << " s)"
+            << std::endl;
+  return 0;
+}
+
+}  // namespace
+
+Command addSynthCommand(CLI::App& app) {
+  auto args = std::make_shared<SynthArgs>();
+  CLI::App* synth = app.add_subcommand(
+      "synth", "Safe set with an executable safety-preserving controller (the spec's synthesis section), certified");
+  synth->add_option("SPEC", args->spec_path, "problem spec with a synthesis section (YAML or JSON)")->required();
+  synth->add_option("--out,-o", args->out_path, "result JSON file ('-' for stdout)")->required();
+  synth->add_option("--taylor-order", args->taylor_order, "Taylor order eta (0 = adaptive)")
+      ->check(CLI::Range(0, 40))
+      ->capture_default_str();
+  addVerbosityFlags(*synth, args->verbosity, "also print every certificate check");
+  return {synth, [args] { return runSynth(*args); }};
+}
+
+}  // namespace safeset::cli
