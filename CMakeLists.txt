@@ -3,7 +3,7 @@ project(safeset VERSION 0.1.0 LANGUAGES CXX)
 
 # Safe sets with safety-preserving controllers for linear sampled-data systems.
 # Layers (lower never includes higher): core < opt < sets < reach < synthesis < control
-# < filter < traffic; io sits above the numerical layers; apps/ holds the CLI.
+# (< filter, Ch. 5); traffic (Ch. 6) needs only core; io sits above all of them and apps/ holds the CLI.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +26,8 @@ pkg_check_modules(YAMLCPP REQUIRED IMPORTED_TARGET yaml-cpp)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry
 
 set(SAFESET_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wnull-dereference)
@@ -60,8 +62,10 @@ safeset_layer(sets DEPS safeset_opt)
 safeset_layer(reach DEPS safeset_sets)
 safeset_layer(synthesis DEPS safeset_reach)
 safeset_layer(control DEPS safeset_synthesis)
+# Chapter 6 needs only core: occupancy polygons and CommonRoad scenarios are their own world.
+safeset_layer(traffic DEPS safeset_core Boost::headers PRIVATE_DEPS pugixml::pugixml)
 # yaml-cpp and nlohmann_json are PUBLIC: io/spec_node.hpp exposes YAML::Node and io/*.hpp nlohmann::json.
-safeset_layer(io DEPS safeset_control PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
+safeset_layer(io DEPS safeset_control safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
 target_compile_definitions(safeset_io PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
 
 add_library(safeset INTERFACE)
@@ -82,7 +86,7 @@ if(SAFESET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control safeset_io safeset_cli EXPORT safesetTargets
+install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control safeset_traffic safeset_io safeset_cli EXPORT safesetTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

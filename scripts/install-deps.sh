@@ -6,6 +6,9 @@ PACKAGES=(
   libeigen3-dev coinor-libclp-dev coinor-libipopt-dev libsdp-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libboost-dev libpugixml-dev          # traffic: polygon clipping (Boost.Geometry), CommonRoad XML
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
+  librsvg2-bin                          # rendering test of the SVG plots (rsvg-convert)
   python3   # CLI end-to-end tests check the JSON output with the standard library
 )
 missing=()

@@ -23,6 +23,7 @@ safeset_layer_tests(sets)
 safeset_layer_tests(reach)
 safeset_layer_tests(synthesis)
 safeset_layer_tests(control)
+safeset_layer_tests(traffic)
 safeset_layer_tests(io nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
 
 # End-to-end tests of the CLI binary (tests/apps/*.sh), run through CTest.
