@@ -25,7 +25,10 @@ struct Lane {
 /// Ids of the lanelets whose polygon contains `p` (borders included).
 [[nodiscard]] std::vector<int> laneletsContaining(const Scenario& scenario, const Point& p);
 
-/// The polygon of lanelet `id` (left border followed by the reversed right border).
+/// The outline of a lanelet: right border followed by the reversed left border, oriented
+/// counter-clockwise (reversed if the file's borders are swapped), consecutive duplicate
+/// points removed; `convex` is false. Not validated: borders that cross give a
+/// self-intersecting outline.
 [[nodiscard]] Polygon laneletPolygon(const Lanelet& lanelet);
 
 }  // namespace safeset::traffic

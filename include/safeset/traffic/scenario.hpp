@@ -62,7 +62,7 @@ struct ObstacleState {
   int time_step = 0;
   Point position = Point::Zero();
   double orientation = 0.0;                               ///< rad
-  double velocity = 0.0;                                  ///< m/s, along the orientation
+  double velocity = 0.0;  ///< m/s, along the orientation; required for dynamic obstacles, 0 if a static one has none
   double acceleration = std::numeric_limits<double>::quiet_NaN();  ///< NaN if not given
 };
 
@@ -74,7 +74,7 @@ struct Obstacle {
   std::string type;        ///< "car", "truck", "pedestrian", "parkedVehicle", ... as in the file
   Shape shape;             ///< body in the obstacle's own frame
   ObstacleState initial;
-  std::vector<ObstacleState> trajectory;  ///< time steps after initial.time_step, increasing
+  std::vector<ObstacleState> trajectory;  ///< time steps after initial.time_step, strictly increasing
   /// State at `time_step` (initial or trajectory); nullopt outside the recorded range.
   [[nodiscard]] std::optional<ObstacleState> stateAt(int time_step) const;
 };
