@@ -17,6 +17,7 @@ option(SAFESET_WERROR "Treat warnings as errors" OFF)
 option(SAFESET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SAFESET_BUILD_TESTS "Build unit tests" ON)
 option(SAFESET_BUILD_BENCH "Build Google Benchmark targets" ON)
+option(SAFESET_BUILD_PYTHON "Build the safeset Python module (pybind11, /usr/bin/python3)" ON)
 
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -85,9 +86,25 @@ endif()
 if(SAFESET_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(SAFESET_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
-install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control safeset_traffic safeset_io safeset_cli EXPORT safesetTargets
+# Installed package: headers, the layer libraries, the CLI and a CMake config, so that
+# find_package(safeset) + target_link_libraries(app safeset::safeset) works (tests/package/).
+install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control
+                safeset_traffic safeset_io safeset_cli
+  EXPORT safesetTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(SAFESET_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/safeset)
+install(EXPORT safesetTargets NAMESPACE safeset:: DESTINATION ${SAFESET_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/safesetConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/safesetConfig.cmake
+  INSTALL_DESTINATION ${SAFESET_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/safesetConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/safesetConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/safesetConfigVersion.cmake
+  DESTINATION ${SAFESET_CMAKE_DIR})

@@ -33,3 +33,11 @@ foreach(t ${_cli_tests})
   add_test(NAME cli.${_name} COMMAND bash ${t} $<TARGET_FILE:safeset_cli> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${_name} PROPERTIES LABELS cli ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endforeach()
+
+# The installed package works for a consumer project (find_package + safeset::safeset).
+# Not under the sanitizers: the consumer would need the same instrumentation flags.
+if(NOT SAFESET_SANITIZE)
+  add_test(NAME package.consumer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh
+    ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package.consumer PROPERTIES LABELS package ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endif()
