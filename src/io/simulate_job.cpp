@@ -10,6 +10,7 @@
 
 #include "safeset/control/safe_set_controller.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/io/json_format.hpp"
 #include "safeset/io/version.hpp"
 #include "safeset/reach/simulation.hpp"
 
@@ -52,6 +53,7 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
   require(options.runs >= 1 && options.runs <= 10000000, "runs: must be between 1 and 10000000");
   require(options.steps >= 1 && options.steps <= 10000000, "steps: must be between 1 and 10000000");
   require(options.substeps >= 1 && options.substeps <= 100000, "substeps: must be between 1 and 100000");
+  require(options.keep_trajectories >= 0, "keep trajectories: must be >= 0");
   require(options.parameter_tolerance >= 0.0 && options.parameter_tolerance < 1e-2,
           "parameter tolerance: must be in [0, 1e-2)");
   if (!spec.state_constraints) {
@@ -127,7 +129,7 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
       }
       return last_input;
     };
-    const Trajectory traj = simulate(spec.system, spec.disturbance, x0, controller, sim);
+    Trajectory traj = simulate(spec.system, spec.disturbance, x0, controller, sim);
 
     const int checked_steps = controller_failure ? controller_failure->step : options.steps;
     std::optional<RunViolation> first;
@@ -173,6 +175,7 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
       ++report.runs_with_violation;
       if (report.first_violations.size() < options.max_reported_runs) report.first_violations.push_back(*first);
     }
+    if (r < options.keep_trajectories) report.trajectories.push_back(std::move(traj));
   }
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;
@@ -210,6 +213,22 @@ nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& 
                      {"message", v.message}});
   }
   j["first_violations"] = std::move(first);
+  if (!report.trajectories.empty()) {
+    const auto vectors = [](const std::vector<Vector>& vs) {
+      nlohmann::json list = nlohmann::json::array();
+      for (const Vector& v : vs) list.push_back(vectorToJson(v));
+      return list;
+    };
+    nlohmann::json trajectories = nlohmann::json::array();
+    for (std::size_t r = 0; r < report.trajectories.size(); ++r) {
+      const Trajectory& t = report.trajectories[r];
+      trajectories.push_back({{"run", r},
+                              {"states", vectors(t.states)},
+                              {"inputs", vectors(t.inputs)},
+                              {"substates", vectors(t.substates)}});
+    }
+    j["trajectories"] = std::move(trajectories);
+  }
   j["seconds"] = report.seconds;
   return j;
 }

@@ -28,6 +28,7 @@
 #include "safeset/io/spec.hpp"
 #include "safeset/io/synth_job.hpp"
 #include "safeset/reach/sampled_model.hpp"
+#include "safeset/reach/simulation.hpp"
 
 namespace safeset {
 
@@ -45,6 +46,8 @@ struct SimulateJobOptions {
   double parameter_tolerance = 1e-7;
   DiscretizationOptions discretization;  ///< must reproduce the result's A_D, B_D
   std::size_t max_reported_runs = 20;    ///< per-run first violations listed in the report
+  /// Keep the trajectories of runs 0..keep_trajectories-1 in the report (for plots).
+  int keep_trajectories = 0;
 };
 
 struct RunViolation {
@@ -65,6 +68,7 @@ struct SimulateJobReport {
   int runs_with_violation = 0;
   double worst_state_margin = 0.0, worst_input_margin = 0.0;
   std::vector<RunViolation> first_violations;  ///< first violation of each failing run (capped)
+  std::vector<Trajectory> trajectories;        ///< runs 0..keep_trajectories-1, in run order
   double seconds = 0.0;
   [[nodiscard]] long long totalViolations() const {
     return state_violations + input_violations + controller_violations;
@@ -81,7 +85,8 @@ struct SimulateJobReport {
 /// The report file: safeset_version, command "simulate", spec, result, method, runs, steps,
 /// substeps, seed, violations {state, input, controller, total}, runs_with_violation,
 /// worst_state_margin, worst_input_margin, seconds, first_violations [{run, step, substep,
-/// kind, margin, message}], tolerance, constraints_at.
+/// kind, margin, message}], tolerance, constraints_at; if trajectories were kept also
+/// trajectories [{run, states, inputs, substates}] (lists of vectors, Trajectory's fields).
 [[nodiscard]] nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& result_source,
                                                   const SynthResultFile& result, const SimulateJobReport& report);
 

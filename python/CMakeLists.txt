@@ -1,0 +1,49 @@
+# The `safeset` Python package: python/safeset/*.py plus the pybind11 extension `_safeset`
+# (python/src/*.cpp). Built into ${CMAKE_CURRENT_BINARY_DIR}/safeset, so the build tree is
+# importable with PYTHONPATH=<build>/python; `cmake --install` copies the same package into
+# SAFESET_PYTHON_INSTALL_DIR (install component `python`).
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the module is built for")
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 2.10 CONFIG REQUIRED)
+
+# Relative to the install prefix. Debian's python3 searches <prefix>/lib/python3.X/dist-packages
+# for the prefixes /usr/local and /usr (not the multiarch CMAKE_INSTALL_LIBDIR).
+set(SAFESET_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Directory (relative to the install prefix, or absolute) that receives the safeset package")
+
+set(_package_dir ${CMAKE_CURRENT_BINARY_DIR}/safeset)
+file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# NO_EXTRAS: no LTO (the layer libraries are not LTO objects; it only slows the link).
+pybind11_add_module(safeset_python MODULE NO_EXTRAS ${_src})
+set_target_properties(safeset_python PROPERTIES OUTPUT_NAME _safeset LIBRARY_OUTPUT_DIRECTORY ${_package_dir})
+target_link_libraries(safeset_python PRIVATE safeset nlohmann_json::nlohmann_json)
+target_compile_options(safeset_python PRIVATE ${SAFESET_WARNINGS})
+
+# The pure-Python part, copied next to the extension (re-copied whenever a file changes).
+file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/safeset/*.py)
+foreach(f ${_py})
+  get_filename_component(_name ${f} NAME)
+  configure_file(${f} ${_package_dir}/${_name} COPYONLY)
+endforeach()
+
+install(TARGETS safeset_python LIBRARY DESTINATION ${SAFESET_PYTHON_INSTALL_DIR}/safeset COMPONENT python)
+install(FILES ${_py} DESTINATION ${SAFESET_PYTHON_INSTALL_DIR}/safeset COMPONENT python)
+
+if(IS_ABSOLUTE "${SAFESET_PYTHON_INSTALL_DIR}")
+  set(_install_dir "${SAFESET_PYTHON_INSTALL_DIR}")
+else()
+  set(_install_dir "${CMAKE_INSTALL_PREFIX}/${SAFESET_PYTHON_INSTALL_DIR}")
+endif()
+
+if(SAFESET_BUILD_TESTS)
+  add_test(NAME python.pytest
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pytest PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};OPENBLAS_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1;SAFESET_CLI=$<TARGET_FILE:safeset_cli>")
+  # `cmake --install --component python` into a temporary DESTDIR, then import from there.
+  add_test(NAME python.install
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${Python3_EXECUTABLE}
+      ${_install_dir})
+  set_tests_properties(python.install PROPERTIES LABELS python ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
+endif()

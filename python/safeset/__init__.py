@@ -1,0 +1,65 @@
+"""safeset: reachable sets and safe sets of linear sampled-data systems.
+
+Sets are classes with numpy arrays (``Zonotope(c, G)`` with one generator per column of ``G``);
+``reach``, ``synthesize`` and ``simulate`` run the jobs of the ``safeset`` CLI and return the
+dicts the CLI writes as JSON result files. Errors are raised as :class:`Error` subclasses
+(see :mod:`safeset.errors`) with the CLI's messages.
+"""
+
+from .errors import (
+    Error,
+    InfeasibleError,
+    InternalError,
+    InvalidInputError,
+    IoError,
+    NotCertifiedError,
+    SolverError,
+)
+from ._safeset import (
+    Ellipsoid,
+    HPolytope,
+    Interval,
+    Spec,
+    Zonotope,
+    __version__,
+    contained_in,
+    containment_margin,
+    containment_slack,
+    convex_hull_over,
+    hausdorff_distance,
+    hausdorff_distance_upper_bound,
+    is_contained,
+    load_spec,
+    reach,
+    reduce,
+    simulate,
+    synthesize,
+)
+
+__all__ = [
+    "Ellipsoid",
+    "Error",
+    "HPolytope",
+    "InfeasibleError",
+    "InternalError",
+    "Interval",
+    "InvalidInputError",
+    "IoError",
+    "NotCertifiedError",
+    "SolverError",
+    "Spec",
+    "Zonotope",
+    "__version__",
+    "contained_in",
+    "containment_margin",
+    "containment_slack",
+    "convex_hull_over",
+    "hausdorff_distance",
+    "hausdorff_distance_upper_bound",
+    "is_contained",
+    "load_spec",
+    "reach",
+    "reduce",
+    "simulate",
+    "synthesize",
+]
