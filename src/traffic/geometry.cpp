@@ -205,6 +205,63 @@ Polygon clipConvex(const Polygon& subject, const Polygon& clip) {
   return Polygon{std::move(cur), true};
 }
 
+Polygon minkowskiSum(const Polygon& a, const Polygon& b) {
+  const auto& p = a.vertices;
+  const auto& q = b.vertices;
+  if (p.empty() || q.empty()) return Polygon{{}, true};
+  if (p.size() < 3 || q.size() < 3) {  // degenerate summand: hull of all pairwise sums
+    std::vector<Point> sums;
+    sums.reserve(p.size() * q.size());
+    for (const Point& x : p)
+      for (const Point& y : q) sums.push_back(x + y);
+    return convexHull(std::move(sums));
+  }
+  // Counter-clockwise copies starting at the lowest (then leftmost) vertex.
+  const auto prepare = [](const std::vector<Point>& v) {
+    std::vector<Point> out = v;
+    if (signedArea(out) < 0.0) std::reverse(out.begin(), out.end());
+    const auto lowest = std::min_element(out.begin(), out.end(), [](const Point& x, const Point& y) {
+      return x.y() < y.y() || (x.y() == y.y() && x.x() < y.x());
+    });
+    std::rotate(out.begin(), lowest, out.end());
+    return out;
+  };
+  const std::vector<Point> pa = prepare(p), qa = prepare(q);
+  const std::size_t n = pa.size(), m = qa.size();
+  Polygon sum;
+  sum.convex = true;
+  sum.vertices.reserve(n + m);
+  std::size_t i = 0, j = 0;
+  while (i < n || j < m) {
+    sum.vertices.push_back(pa[i % n] + qa[j % m]);
+    const Point ep = pa[(i + 1) % n] - pa[i % n];
+    const Point eq = qa[(j + 1) % m] - qa[j % m];
+    const double c = ep.x() * eq.y() - ep.y() * eq.x();
+    if (j >= m || (i < n && c > 0.0)) {
+      ++i;
+    } else if (i >= n || c < 0.0) {
+      ++j;
+    } else {
+      ++i;
+      ++j;
+    }
+  }
+  return sum;
+}
+
+Polygon circumscribedOctagon(const Point& center, double radius) {
+  constexpr double kPi = 3.14159265358979323846;
+  const double r = radius / std::cos(kPi / 8.0);
+  Polygon o;
+  o.convex = true;
+  o.vertices.reserve(8);
+  for (int k = 0; k < 8; ++k) {
+    const double angle = kPi / 8.0 + k * kPi / 4.0;
+    o.vertices.emplace_back(center.x() + r * std::cos(angle), center.y() + r * std::sin(angle));
+  }
+  return o;
+}
+
 bool overlap(const Polygon& a, const Polygon& b) {
   if (a.vertices.size() < 3 || b.vertices.size() < 3) return false;
   if (!boundingBox(a).overlaps(boundingBox(b))) return false;

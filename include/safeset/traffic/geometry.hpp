@@ -61,6 +61,12 @@ struct Box {
 /// The part of a convex polygon with normal·x <= offset.
 [[nodiscard]] Polygon clipHalfPlane(const Polygon& subject, const Point& normal, double offset);
 
+/// Minkowski sum of two convex polygons (edge merge, O(n + m)); convex = true.
+[[nodiscard]] Polygon minkowskiSum(const Polygon& a, const Polygon& b);
+
+/// Regular octagon circumscribing the disc <center, radius> (its edges touch the circle).
+[[nodiscard]] Polygon circumscribedOctagon(const Point& center, double radius);
+
 /// Overlap test of any two simple polygons (touching overlaps): SAT if both are convex,
 /// Boost.Geometry `intersects` otherwise.
 [[nodiscard]] bool overlap(const Polygon& a, const Polygon& b);

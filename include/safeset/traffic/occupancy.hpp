@@ -46,6 +46,91 @@ enum class OccupancyModelKind { InfiniteAcceleration /*M1*/, AccelerationBased /
 
 [[nodiscard]] std::string modelName(OccupancyModelKind kind);  ///< "M1", "M2", "M3"
 
+/// Furthest distance (m) a participant starting at speed v0 >= 0 can travel along any path in
+/// time t >= 0 (M3 of TRAFFIC.md, three phases): full acceleration a_max up to
+/// min(v_switch, v_limit), then the power limit a = a_max v_switch / v (C2) up to v_limit (C1),
+/// then constant speed. A v0 above v_limit is kept (the participant cannot be slower than
+/// braking allows, but the bound must still cover it).
+[[nodiscard]] double furthestReach(double v0, double v_limit, double a_max, double v_switch, double t);
+
+/// Smallest progress (m) in time t >= 0 from speed v0 >= 0 braking with a_max and stopping
+/// (C3): v0 t1 - a_max t1^2 / 2, t1 = min(v0 / a_max, t).
+[[nodiscard]] double closestReach(double v0, double a_max, double t);
+
+/// M1 (Example 6.3) for [t_begin, t_end): the square of half-width t_end v_max + body_radius
+/// centred at the position (any heading: the body enters by its circumradius).
+[[nodiscard]] Polygon infiniteAccelerationOccupancy(const Point& position, double v_max, double body_radius,
+                                                    double t_end);
+
+/// M2 for [t_begin, t_end): positions reachable with a total acceleration |a| <= a_max from
+/// `position` at speed v0 along `heading` lie in the discs <p + v0 t e, a_max t^2 / 2>; their
+/// union over the interval lies in the convex hull of the two end discs (the radius is convex
+/// in t), each over-approximated by a circumscribed octagon. The body (length x width,
+/// centred) is added by Minkowski sum with its swept footprint: it is oriented along the
+/// velocity, whose direction deviates from the heading by at most asin(a_max t_end / v0), or
+/// freely (circumradius octagon) once the speed may reach zero. Sound without C3.
+[[nodiscard]] Polygon accelerationBasedOccupancy(const Point& position, double heading, double v0, double length,
+                                                 double width, double a_max, double t_begin, double t_end);
+
+/// Cross-section geometry of one lane for M3: cross-sections C_i = [left_i, right_i] between
+/// the equally long borders, convex pieces hull(C_i, C_{i+1}) ("quads"), the centre-line
+/// coordinate s_i and gap_i, a lower bound on the length of any path from C_i to C_{i+1}
+/// (their segment distance).
+struct LaneTrack {
+  std::vector<Point> left, right;
+  std::vector<double> s;       ///< centre-line length at cross-section i
+  std::vector<double> gap;     ///< n-1 entries
+  std::vector<Point> normal;   ///< unit normal of the line through C_i, pointing forward
+  std::vector<Polygon> quads;  ///< n-1 convex pieces
+  /// Maximal runs of consecutive quads whose union is convex: [first, last] and their hull.
+  struct Run {
+    std::size_t first = 0, last = 0;
+    Polygon hull;
+  };
+  std::vector<Run> runs;
+  std::vector<std::size_t> run_of;  ///< run index of each quad
+  double speed_limit = kNoSpeedLimit;
+  std::vector<int> lanelet_ids;
+};
+
+/// InvalidInput unless both borders have the same number (>= 2) of finite points.
+[[nodiscard]] LaneTrack makeLaneTrack(const Lane& lane);
+
+/// Where a reference point lies relative to one lane (computed once per observation).
+struct LaneStart {
+  bool contains = false;  ///< the point lies in one of the quads
+  std::size_t quad = 0;   ///< first quad containing it
+  double s_lo = 0.0;      ///< its smallest centre-line coordinate
+  /// contains: lower bound on the path length from the point to cross-section i (0 for
+  /// i <= quad); otherwise: Euclidean distance from the point to quad i.
+  std::vector<double> cost;
+  /// Centre-line coordinate gained per metre moved along the heading (contains; >= 0).
+  double progress_rate = 0.0;
+};
+[[nodiscard]] LaneStart locateOnLane(const LaneTrack& lane, const Point& p, double heading);
+
+/// M3 pieces (convex) on one lane for one interval, sound for every motion whose body stays
+/// in the lane (C5), whose reference point travels a path of length <= reach_max (from
+/// furthestReach at the interval end) and, if `progress_min` is finite, advances its
+/// centre-line coordinate by at least progress_min (closestReach at the interval begin).
+/// The body enters by `body_radius` (circumradius) along the lane: the section extends
+/// behind the lower cut and beyond the reach by path distance body_radius. If the lane does
+/// not contain the start, only the Euclidean bound reach_max + body_radius applies.
+[[nodiscard]] std::vector<Polygon> laneFollowingOccupancy(const LaneTrack& lane, const LaneStart& start,
+                                                          const Point& position, double body_radius,
+                                                          double progress_min, double reach_max);
+
+/// M3 of one participant for [t_begin, t_end) on its reachable lanes (one LaneStart per
+/// track, for `state`): on every lane containing the reference point the centre-line
+/// progress is at least closestReach(v0 progress_rate, a_max, t_begin) (SPOT's lane-following
+/// abstraction: the progress along the lane starts at the observed rate and decelerates by at
+/// most a_max), and on every lane the path length is at most furthestReach with the lane's
+/// v' = min(v_max, speed limit (1 + speeding factor)) at t_end. The plane if C5 or C3 was
+/// relaxed.
+[[nodiscard]] OccupancySet laneFollowingSet(const std::vector<LaneTrack>& tracks, const std::vector<LaneStart>& starts,
+                                            const ObstacleState& state, double body_radius,
+                                            const ParticipantConstraints& constraints, double t_begin, double t_end);
+
 /// Prediction of one participant of a scenario. Not thread-safe per object; distinct objects
 /// may be used from different threads (the scenario is read-only).
 class ParticipantPredictor {
@@ -81,6 +166,10 @@ class ParticipantPredictor {
   bool observed_ = false;
   ObstacleState state_;
   std::vector<Lane> lanes_;
+  std::vector<LaneTrack> tracks_;   ///< one per reachable lane
+  std::vector<LaneStart> starts_;   ///< the last observation on each track
+  bool lanes_incomplete_ = false;   ///< lanes could not be extended beyond the reach: M3 = plane
+  void computeLanes();
 };
 
 }  // namespace safeset::traffic
