@@ -7,6 +7,9 @@
 // Boost.Geometry 1.74 trips -Wmaybe-uninitialized in its rescale policy (a false positive
 // in inlined library code); silenced for this file only, where the calls are instantiated.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+// No integer rescaling of coordinates (it moves intersection points by ~1e-7 relative; later
+// Boost versions dropped it): plain floating point, as in the convex routines.
+#define BOOST_GEOMETRY_NO_ROBUSTNESS
 #include <boost/geometry/algorithms/correct.hpp>
 #include <boost/geometry/algorithms/intersection.hpp>
 #include <boost/geometry/algorithms/intersects.hpp>
