@@ -1,0 +1,329 @@
+#include "safeset/traffic/verification.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <thread>
+
+#include "safeset/core/error.hpp"
+
+namespace safeset::traffic {
+
+namespace {
+
+double secondsBetween(VerificationClock::time_point a, VerificationClock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+void requireSizes(const std::vector<Polygon>& ego, const std::vector<OccupancyModelKind>& models, const char* algorithm) {
+  require(!models.empty(), std::string(algorithm) + ": at least one occupancy model is needed");
+  require(!ego.empty(), std::string(algorithm) + ": the ego occupancy vector T_k is empty");
+}
+
+void finishVerdict(ParticipantVerdict& verdict, const std::vector<bool>& collision) {
+  verdict.collision = false;
+  verdict.first_colliding_interval = 0;
+  for (std::size_t j = 0; j < collision.size(); ++j) {
+    if (collision[j]) {
+      verdict.collision = true;
+      verdict.first_colliding_interval = static_cast<int>(j) + 1;
+      break;
+    }
+  }
+}
+
+Point rotate(const Point& p, double theta) {
+  const double c = std::cos(theta), s = std::sin(theta);
+  return {c * p.x() - s * p.y(), s * p.x() + c * p.y()};
+}
+
+}  // namespace
+
+OccupancyVector lazyUpdate(OccupancyVector previous) {
+  if (!previous.empty()) std::rotate(previous.begin(), previous.begin() + 1, previous.end());
+  return previous;
+}
+
+std::vector<OccupancyModelKind> defaultModels(VerificationAlgorithm algorithm) {
+  if (algorithm == VerificationAlgorithm::Traditional) {
+    return {OccupancyModelKind::AccelerationBased, OccupancyModelKind::LaneFollowing};
+  }
+  return {OccupancyModelKind::InfiniteAcceleration, OccupancyModelKind::AccelerationBased,
+          OccupancyModelKind::LaneFollowing};
+}
+
+ParticipantVerdict traditionalVerification(ParticipantPredictor& predictor, const ObstacleState& observed,
+                                           const std::vector<Polygon>& ego,
+                                           const std::vector<OccupancyModelKind>& models) {
+  requireSizes(ego, models, "Alg. 6.1");
+  const auto start = VerificationClock::now();
+  ParticipantVerdict verdict;
+  verdict.participant_id = predictor.participantId();
+  verdict.parameters_changed = predictor.updateModelParameters(observed);  // line 1
+  const std::size_t n = ego.size();
+  std::vector<bool> collision(n, false);
+  verdict.occupancy.resize(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const int interval = static_cast<int>(j) + 1;
+    OccupancySet o = predictor.occupancy(models.front(), interval);  // line 3
+    for (std::size_t i = 1; i < models.size(); ++i) o = intersect(o, predictor.occupancy(models[i], interval));
+    collision[j] = intersects(o, ego[j]);  // line 4
+    ++verdict.collision_checks;
+    verdict.occupancy[j] = std::move(o);
+  }
+  finishVerdict(verdict, collision);  // line 6
+  verdict.models_used.assign(n, static_cast<int>(models.size()));
+  verdict.models_refined = verdict.models_used;
+  verdict.total_seconds = verdict.verdict_seconds = secondsBetween(start, VerificationClock::now());
+  return verdict;
+}
+
+ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const ObstacleState& observed,
+                                       const std::vector<Polygon>& ego,
+                                       const std::vector<OccupancyModelKind>& models, AnytimeMemory& memory,
+                                       const AnytimeOptions& options) {
+  requireSizes(ego, models, "Alg. 6.2");
+  const auto start = VerificationClock::now();
+  auto expired = [&options] { return options.deadline && VerificationClock::now() >= *options.deadline; };
+  const std::size_t n = ego.size();
+  const int n_models = static_cast<int>(models.size());
+  ParticipantVerdict verdict;
+  verdict.participant_id = predictor.participantId();
+
+  // Lines 1-8. The parameters must be updated even if the deadline has passed: the memory
+  // passed to the next step has to match the predictor's parameters.
+  verdict.parameters_changed = predictor.updateModelParameters(observed);
+  const bool reuse = !verdict.parameters_changed && memory.occupancy.size() == n;
+  std::vector<bool> reused_free(n, false);  // c^(j) known false without a check
+  if (reuse) {
+    verdict.occupancy = lazyUpdate(std::move(memory.occupancy));
+    if (options.ego_unchanged && memory.collision_free.size() == n) {
+      for (std::size_t j = 0; j + 1 < n; ++j) reused_free[j] = memory.collision_free[j + 1];
+    }
+  } else {
+    verdict.occupancy.assign(n, OccupancySet::plane());
+  }
+  verdict.occupancy[n - 1] = OccupancySet::plane();
+  reused_free[n - 1] = false;
+
+  // Lines 9-17: fast verification, cheapest models first, a check after every refinement.
+  std::vector<bool> collision(n, true);
+  verdict.models_used.assign(n, 0);
+  for (std::size_t j = 0; j < n && !verdict.deadline_reached; ++j) {
+    const int interval = static_cast<int>(j) + 1;
+    int& m = verdict.models_used[j];
+    if (reused_free[j]) {
+      collision[j] = false;
+      continue;
+    }
+    if (expired()) {
+      verdict.deadline_reached = true;
+      break;
+    }
+    collision[j] = !verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]);  // line 11
+    ++verdict.collision_checks;
+    while (collision[j] && m < n_models) {  // line 12
+      if (expired()) {
+        verdict.deadline_reached = true;
+        break;
+      }
+      verdict.occupancy[j] = intersect(verdict.occupancy[j], predictor.occupancy(models[static_cast<std::size_t>(m)], interval));  // line 14
+      ++m;
+      collision[j] = !verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]);  // line 15
+      ++verdict.collision_checks;
+    }
+  }
+  finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
+  verdict.verdict_seconds = secondsBetween(start, VerificationClock::now());
+
+  // Lines 19-23: refine with the remaining models while time is left.
+  verdict.models_refined = verdict.models_used;
+  if (options.refine) {
+    for (std::size_t j = 0; j < n && !verdict.deadline_reached; ++j) {
+      for (int& i = verdict.models_refined[j]; i < n_models; ++i) {
+        if (expired()) {
+          verdict.deadline_reached = true;
+          break;
+        }
+        verdict.occupancy[j] =
+            intersect(verdict.occupancy[j], predictor.occupancy(models[static_cast<std::size_t>(i)], static_cast<int>(j) + 1));
+      }
+    }
+  }
+  memory.occupancy = verdict.occupancy;
+  memory.collision_free.assign(n, false);
+  for (std::size_t j = 0; j < n; ++j) memory.collision_free[j] = !collision[j];
+  verdict.total_seconds = secondsBetween(start, VerificationClock::now());
+  return verdict;
+}
+
+std::vector<Polygon> obstacleBody(const Obstacle& obstacle, const ObstacleState& state) {
+  std::vector<Polygon> body;
+  auto place = [&](const Point& local) { return Point(state.position + rotate(local, state.orientation)); };
+  for (const Rectangle& r : obstacle.shape.rectangles) {
+    Polygon p{{}, true};
+    for (const auto& [sl, sw] : {std::pair{1.0, -1.0}, {1.0, 1.0}, {-1.0, 1.0}, {-1.0, -1.0}}) {
+      p.vertices.push_back(place(r.center + rotate(Point(sl * 0.5 * r.length, sw * 0.5 * r.width), r.orientation)));
+    }
+    body.push_back(std::move(p));
+  }
+  for (const Circle& c : obstacle.shape.circles) {
+    // Circumscribed regular octagon: apothem = radius.
+    const double R = c.radius / std::cos(std::numbers::pi / 8.0);
+    Polygon p{{}, true};
+    for (int i = 0; i < 8; ++i) {
+      const double a = (2 * i + 1) * std::numbers::pi / 8.0;
+      p.vertices.push_back(place(c.center + R * Point(std::cos(a), std::sin(a))));
+    }
+    body.push_back(std::move(p));
+  }
+  for (const Polygon& poly : obstacle.shape.polygons) {
+    Polygon p{{}, poly.convex};
+    for (const Point& v : poly.vertices) p.vertices.push_back(place(v));
+    body.push_back(std::move(p));
+  }
+  return body;
+}
+
+ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajectory& trajectory,
+                                    const ScenarioVerificationOptions& options) {
+  require(options.steps >= 1, "verification: steps must be >= 1");
+  require(options.horizon >= 1, "verification: horizon must be >= 1");
+  require(!options.budget || options.budget->count() >= 0, "verification: the time budget must be >= 0");
+  const std::vector<OccupancyModelKind> models =
+      options.models.empty() ? defaultModels(options.algorithm) : options.models;
+  const double dt = scenario.dt;
+  const double t_first = options.first_time_step * dt;
+  const double t_last = (options.first_time_step + options.steps - 1 + options.horizon) * dt;
+  const double eps = 1e-9 * std::max(1.0, std::abs(t_last));
+  require(trajectory.startTime() <= t_first + eps && trajectory.endTime() >= t_last - eps,
+          "verification: the trajectory covers [" + std::to_string(trajectory.startTime()) + ", " +
+              std::to_string(trajectory.endTime()) + "] s, but steps " + std::to_string(options.steps) +
+              " with horizon " + std::to_string(options.horizon) + " need [" + std::to_string(t_first) + ", " +
+              std::to_string(t_last) + "] s");
+
+  ScenarioVerification result;
+  struct Participant {
+    const Obstacle* obstacle;
+    std::unique_ptr<ParticipantPredictor> predictor;
+    AnytimeMemory memory;
+    bool present_before = false;
+  };
+  std::vector<Participant> participants;
+  std::vector<std::pair<int, std::vector<Polygon>>> statics;
+  std::vector<const Obstacle*> sorted;
+  for (const Obstacle& o : scenario.obstacles) sorted.push_back(&o);
+  std::sort(sorted.begin(), sorted.end(), [](const Obstacle* a, const Obstacle* b) { return a->id < b->id; });
+  for (const Obstacle* o : sorted) {
+    if (o->role == ObstacleRole::Static) {
+      result.static_obstacle_ids.push_back(o->id);
+      statics.emplace_back(o->id, obstacleBody(*o, o->initial));
+    } else {
+      result.participant_ids.push_back(o->id);
+      participants.push_back({o, nullptr, {}, false});
+    }
+  }
+
+  for (int k = 0; k < options.steps; ++k) {
+    StepVerification step;
+    step.k = k;
+    step.time_step = options.first_time_step + k;
+    step.t = step.time_step * dt;
+    const auto ego_start = VerificationClock::now();
+    step.ego = egoOccupancies(trajectory, step.t, options.horizon, dt, options.ego);
+    const auto start = VerificationClock::now();
+    step.ego_seconds = secondsBetween(ego_start, start);
+    AnytimeOptions anytime;
+    anytime.refine = options.refine;
+    anytime.ego_unchanged = k > 0;  // one fixed plan: T_k^(j) = T_{k-1}^(j+1)
+    if (options.budget) anytime.deadline = start + *options.budget;
+
+    std::vector<std::size_t> present;
+    std::vector<ObstacleState> observed(participants.size());
+    for (std::size_t p = 0; p < participants.size(); ++p) {
+      const std::optional<ObstacleState> state = participants[p].obstacle->stateAt(step.time_step);
+      if (!state) {
+        participants[p].present_before = false;
+        continue;
+      }
+      observed[p] = *state;
+      if (!participants[p].present_before || !participants[p].predictor) {
+        // First observation (or back after an absence): a fresh predictor, no reuse.
+        participants[p].predictor = std::make_unique<ParticipantPredictor>(
+            scenario, *participants[p].obstacle, options.constraints, dt, options.horizon);
+        participants[p].memory = {};
+      }
+      participants[p].present_before = true;
+      present.push_back(p);
+    }
+    std::vector<ParticipantVerdict> verdicts(present.size());
+    std::vector<VerificationClock::time_point> verdict_end(present.size());
+    auto run = [&](std::size_t i) {
+      Participant& p = participants[present[i]];
+      verdicts[i] = options.algorithm == VerificationAlgorithm::Traditional
+                        ? traditionalVerification(*p.predictor, observed[present[i]], step.ego, models)
+                        : anytimeVerification(*p.predictor, observed[present[i]], step.ego, models, p.memory, anytime);
+    };
+    if (options.parallel && present.size() > 1) {
+      std::vector<std::exception_ptr> errors(present.size());
+      std::vector<std::thread> threads;
+      threads.reserve(present.size());
+      for (std::size_t i = 0; i < present.size(); ++i) {
+        threads.emplace_back([&, i] {
+          try {
+            run(i);
+          } catch (...) {
+            errors[i] = std::current_exception();
+          }
+        });
+      }
+      for (std::thread& t : threads) t.join();
+      for (const std::exception_ptr& e : errors) {
+        if (e) std::rethrow_exception(e);
+      }
+    } else {
+      for (std::size_t i = 0; i < present.size(); ++i) run(i);
+    }
+    // Static obstacles: fixed polygons against every interval.
+    const auto static_start = VerificationClock::now();
+    for (const auto& [id, body] : statics) {
+      const OccupancySet fixed{false, body};
+      for (std::size_t j = 0; j < step.ego.size(); ++j) {
+        if (intersects(fixed, step.ego[j])) {
+          step.static_collisions.push_back(id);
+          if (step.first_colliding_interval == 0 || static_cast<int>(j) + 1 < step.first_colliding_interval) {
+            step.first_colliding_interval = static_cast<int>(j) + 1;
+            step.colliding_participant = id;
+          }
+          break;
+        }
+      }
+    }
+    const auto end = VerificationClock::now();
+    step.total_seconds = secondsBetween(start, end);
+    // Verdict time: sequential runs add up, parallel ones take the slowest participant
+    // (thread start-up is then only in total_seconds).
+    double verdict_sum = 0.0, verdict_max = 0.0;
+    for (const ParticipantVerdict& v : verdicts) {
+      verdict_sum += v.verdict_seconds;
+      verdict_max = std::max(verdict_max, v.verdict_seconds);
+    }
+    step.verdict_seconds = (options.parallel && verdicts.size() > 1 ? verdict_max : verdict_sum) +
+                           secondsBetween(static_start, end);
+    for (const ParticipantVerdict& v : verdicts) {
+      if (v.collision && (step.first_colliding_interval == 0 || v.first_colliding_interval < step.first_colliding_interval)) {
+        step.first_colliding_interval = v.first_colliding_interval;
+        step.colliding_participant = v.participant_id;
+      }
+    }
+    step.safe = step.first_colliding_interval == 0;
+    step.participants = std::move(verdicts);
+    result.steps.push_back(std::move(step));
+  }
+  return result;
+}
+
+}  // namespace safeset::traffic
