@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <map>
@@ -163,11 +164,12 @@ class Reader {
   // ---- values ------------------------------------------------------------------------
   [[nodiscard]] double parseNumber(std::string_view s, const xml_node& node, const std::string& what) const {
     std::string_view digits = trim(s);
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);  // xs:decimal allows '+'
+    const bool plus = !digits.empty() && digits.front() == '+';  // xs:decimal allows '+'
+    if (plus) digits.remove_prefix(1);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (digits.empty() || digits.front() == '+' || ec == std::errc::invalid_argument ||
-        end != digits.data() + digits.size())
+    if (digits.empty() || (plus && (digits.front() == '+' || digits.front() == '-')) ||
+        ec == std::errc::invalid_argument || end != digits.data() + digits.size())
       fail(node, what + " is not a number: " + quote(s));
     if (ec == std::errc::result_out_of_range) fail(node, what + " is out of range: " + quote(s));
     if (!std::isfinite(v)) fail(node, what + " is not finite: " + quote(s));
@@ -175,11 +177,12 @@ class Reader {
   }
   [[nodiscard]] int parseInt(std::string_view s, const xml_node& node, const std::string& what) const {
     std::string_view digits = trim(s);
-    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    const bool plus = !digits.empty() && digits.front() == '+';
+    if (plus) digits.remove_prefix(1);
     long long v = 0;
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
-    if (digits.empty() || digits.front() == '+' || ec == std::errc::invalid_argument ||
-        end != digits.data() + digits.size())
+    if (digits.empty() || (plus && (digits.front() == '+' || digits.front() == '-')) ||
+        ec == std::errc::invalid_argument || end != digits.data() + digits.size())
       fail(node, what + " is not an integer: " + quote(s));
     if (ec == std::errc::result_out_of_range || v < std::numeric_limits<int>::min() ||
         v > std::numeric_limits<int>::max())
@@ -587,6 +590,8 @@ Scenario parseCommonRoad(std::string_view xml_text, std::string_view source_name
 }
 
 Scenario readCommonRoad(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(ErrorCode::IoError, "'" + path + "' is a directory");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::IoError, "cannot open CommonRoad file '" + path + "'");
   std::ostringstream buffer;

@@ -285,12 +285,13 @@ TEST(CommonRoadReader, MissingAttributeNamesElementAndLine) {
 
 TEST(CommonRoadReader, BadNumbersNameElementAndLine) {
   const std::size_t line = lineOf(kScenario2018b, "<x>15</x>");
-  for (const char* bad : {"abc", "nan", "inf", "-Inf", "1e999", "", "1.5.5", "0x10", "1,5"}) {
+  for (const char* bad : {"abc", "nan", "inf", "-Inf", "1e999", "", "1.5.5", "0x10", "1,5", "+-1", "++1", "- 1"}) {
     SCOPED_TRACE(bad);
     const std::string message = errorOf(replaced(kScenario2018b, "<x>15</x>", std::string("<x>") + bad + "</x>"));
     expectLocated(message, line, "x");
   }
   EXPECT_NO_THROW((void)parseCommonRoad(replaced(kScenario2018b, "<x>15</x>", "<x> +15.0e0 </x>"), "mini.xml"));
+  EXPECT_NO_THROW((void)parseCommonRoad(replaced(kScenario2018b, "<x>15</x>", "<x>1.5e+1</x>"), "mini.xml"));
   const std::string negative = errorOf(replaced(kScenario2018b, "<length>4.5</length>", "<length>-4.5</length>"));
   expectLocated(negative, lineOf(kScenario2018b, "<length>4.5</length>"), "length");
   const std::string time = errorOf(replaced(kScenario2018b, "<exact>2</exact>", "<exact>2.5</exact>"));
@@ -353,6 +354,27 @@ TEST(CommonRoadReader, UnsupportedOrInconsistentContentIsRejected) {
   expectLocated(max_speed, lineOf(kScenario2020a, "<trafficSignID>R2-1</trafficSignID>") - 1, "trafficSignElement");
 }
 
+TEST(CommonRoadReader, WindowsLineEndingsKeepLineNumbers) {
+  std::string crlf;
+  for (const char c : replaced(kScenario2018b, "<successor ref=\"2\"/>", "<successor ref=\"99\"/>")) {
+    if (c == '\n') crlf += '\r';
+    crlf += c;
+  }
+  expectLocated(errorOf(crlf), lineOf(kScenario2018b, "<successor ref=\"2\"/>"), "successor");
+}
+
+TEST(CommonRoadReader, DeepNestingIsRejectedWithoutRecursion) {
+  std::string deep(kScenario2018b.substr(0, kScenario2018b.find("<x>15</x>")));
+  for (int i = 0; i < 100000; ++i) deep += "<a>";
+  EXPECT_NE(errorOf(deep).find("XML syntax error"), std::string::npos);
+  std::string closed(kScenario2018b);
+  std::string inner;
+  for (int i = 0; i < 100000; ++i) inner += "<a>";
+  for (int i = 0; i < 100000; ++i) inner += "</a>";
+  closed.insert(closed.find("15</x>"), inner);
+  expectLocated(errorOf(closed), lineOf(kScenario2018b, "<x>15</x>"), "a");
+}
+
 TEST(CommonRoadReader, MissingFileIsAnIoError) {
   try {
     (void)readCommonRoad((kDataDir / "no_such_file.xml").string());
@@ -360,6 +382,12 @@ TEST(CommonRoadReader, MissingFileIsAnIoError) {
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::IoError);
     EXPECT_NE(std::string(e.what()).find("no_such_file.xml"), std::string::npos);
+  }
+  try {
+    (void)readCommonRoad(kDataDir.string());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::IoError);
   }
 }
 
