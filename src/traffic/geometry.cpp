@@ -65,13 +65,12 @@ bool separatedByEdgesOf(const std::vector<Point>& edges_of, const std::vector<Po
   const std::size_t n = edges_of.size();
   for (std::size_t i = 0; i < n; ++i) {
     const Point e = edges_of[(i + 1) % n] - edges_of[i];
-    const double len = e.norm();
-    if (len == 0.0) continue;
-    const Point axis(-e.y() / len, e.x() / len);
+    const Point axis(-e.y(), e.x());  // not normalized: the tolerance is scaled instead
     double alo = 0, ahi = 0, blo = 0, bhi = 0;
     project(a, axis, alo, ahi);
     project(b, axis, blo, bhi);
-    if (alo - bhi > kTouchTolerance || blo - ahi > kTouchTolerance) return true;
+    const double tol = kTouchTolerance * std::abs(e.x()) + kTouchTolerance * std::abs(e.y());
+    if (alo - bhi > tol || blo - ahi > tol) return true;
   }
   return false;
 }

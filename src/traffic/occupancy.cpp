@@ -14,8 +14,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Largest angle between sampled body orientations of M2's swept footprint.
 constexpr double kFootprintStep = std::numbers::pi / 8.0;
-/// Relative slack in the convexity test of merged quads (the hull is a superset either way).
-constexpr double kRunAreaSlack = 1e-9;
+/// Relative slack in the convexity test of merged quads: the hull is a superset either way, a
+/// small slack merges gently curved runs into one piece (fewer pieces, at most 1% more area).
+constexpr double kRunAreaSlack = 1e-2;
 /// Lanes are extended at most this many times (doubling) to cover the furthest reach.
 constexpr int kMaxLaneExtensions = 5;
 /// At most this many start lanelets (containing + adjacent) per participant.
@@ -554,19 +555,24 @@ void ParticipantPredictor::computeLanes() {
       for (std::size_t i = 1; i < cl.size(); ++i) total += (cl[i] - cl[i - 1]).norm();
       return total;
     }();
-    double min_length = first_length + 2.0 * budget + 10.0;
+    CachedLanes& cached = lane_cache_[starts[k]];
+    double min_length = std::max(first_length + 2.0 * budget + 10.0, cached.min_length);
     for (int attempt = 0;; ++attempt) {
-      std::vector<Lane> lanes = lanesFrom(*scenario_, starts[k], min_length);
+      if (cached.tracks.empty() || cached.min_length < min_length) {
+        cached.lanes = lanesFrom(*scenario_, starts[k], min_length);
+        cached.tracks.clear();
+        for (const Lane& lane : cached.lanes) cached.tracks.push_back(makeLaneTrack(lane));
+        cached.min_length = min_length;
+      }
+      const std::vector<Lane>& lanes = cached.lanes;
+      const std::vector<LaneTrack>& tracks = cached.tracks;
       bool short_lane = false;
-      std::vector<LaneTrack> tracks;
       std::vector<LaneStart> located;
-      for (const Lane& lane : lanes) {
-        tracks.push_back(makeLaneTrack(lane));
-        located.push_back(locateOnLane(tracks.back(), state_.position, state_.orientation));
-        const LaneStart& st = located.back();
-        const Lanelet* last = scenario_->lanelet(lane.lanelet_ids.back());
+      for (std::size_t i = 0; i < lanes.size(); ++i) {
+        located.push_back(locateOnLane(tracks[i], state_.position, state_.orientation));
+        const Lanelet* last = scenario_->lanelet(lanes[i].lanelet_ids.back());
         const bool truncated = last != nullptr && !last->successors.empty();
-        if (truncated && st.cost.back() <= budget) short_lane = true;
+        if (truncated && located.back().cost.back() <= budget) short_lane = true;
       }
       if (short_lane && attempt < kMaxLaneExtensions) {
         min_length *= 2.0;
@@ -581,8 +587,8 @@ void ParticipantPredictor::computeLanes() {
           if (l->adjacent_left.same_direction) addStart(l->adjacent_left.id);
           if (l->adjacent_right.same_direction) addStart(l->adjacent_right.id);
         }
-        lanes_.push_back(std::move(lanes[i]));
-        tracks_.push_back(std::move(tracks[i]));
+        lanes_.push_back(lanes[i]);
+        tracks_.push_back(tracks[i]);
         starts_.push_back(std::move(located[i]));
       }
       break;

@@ -6,6 +6,7 @@
 /// the last observation. Over-approximation is the contract: every motion of the participant
 /// that satisfies the constraints keeps its body inside each model's occupancy, hence inside
 /// their intersection (6.3).
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -82,7 +83,8 @@ struct LaneTrack {
   std::vector<double> gap;     ///< n-1 entries
   std::vector<Point> normal;   ///< unit normal of the line through C_i, pointing forward
   std::vector<Polygon> quads;  ///< n-1 convex pieces
-  /// Maximal runs of consecutive quads whose union is convex: [first, last] and their hull.
+  /// Maximal runs of consecutive quads whose hull exceeds the sum of their areas by at most
+  /// 1% (convex or nearly convex unions; the hull is a superset): [first, last] and the hull.
   struct Run {
     std::size_t first = 0, last = 0;
     Polygon hull;
@@ -169,6 +171,14 @@ class ParticipantPredictor {
   std::vector<LaneTrack> tracks_;   ///< one per reachable lane
   std::vector<LaneStart> starts_;   ///< the last observation on each track
   bool lanes_incomplete_ = false;   ///< lanes could not be extended beyond the reach: M3 = plane
+  /// Lanes from each start lanelet, built for at least `min_length` metres (reused while long
+  /// enough: the road network does not change).
+  struct CachedLanes {
+    double min_length = 0.0;
+    std::vector<Lane> lanes;
+    std::vector<LaneTrack> tracks;
+  };
+  std::map<int, CachedLanes> lane_cache_;
   void computeLanes();
 };
 
