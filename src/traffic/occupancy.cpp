@@ -507,6 +507,16 @@ bool ParticipantPredictor::updateModelParameters(const ObstacleState& observed) 
       inside = true;
       tightest_limit = std::min(tightest_limit, tracks_[i].speed_limit);
     }
+    // M3 assumes the whole body within the lanes (SPOT's C5): every corner in some quad.
+    const auto inLanes = [&](const Point& q) {
+      const Box pt{q, q};
+      for (const LaneTrack& t : tracks_)
+        for (const Polygon& quad : t.quads)
+          if (boundingBox(quad).overlaps(pt) && contains(quad, q)) return true;
+      return false;
+    };
+    for (const Point& corner : orientedRectangle(state_.position, length_, width_, state_.orientation).vertices)
+      inside = inside && inLanes(corner);
     if (!inside) {  // C5 violated: off every lane
       c.lane_following = false;
       tracks_.clear();
@@ -594,6 +604,28 @@ void ParticipantPredictor::computeLanes() {
       break;
     }
   }
+  // Drop lanes whose lanelet chain is a contiguous part of another lane's chain: the longer
+  // lane's region contains theirs (same quads, same reach, a longer rear).
+  const auto within = [](const std::vector<int>& part, const std::vector<int>& whole) {
+    return part.size() < whole.size() && std::search(whole.begin(), whole.end(), part.begin(), part.end()) != whole.end();
+  };
+  std::vector<bool> keep(lanes_.size(), true);
+  for (std::size_t i = 0; i < lanes_.size(); ++i)
+    for (std::size_t k = 0; k < lanes_.size() && keep[i]; ++k)
+      if (k != i && within(lanes_[i].lanelet_ids, lanes_[k].lanelet_ids)) keep[i] = false;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < lanes_.size(); ++i) {
+    if (!keep[i]) continue;
+    if (n != i) {
+      lanes_[n] = std::move(lanes_[i]);
+      tracks_[n] = std::move(tracks_[i]);
+      starts_[n] = std::move(starts_[i]);
+    }
+    ++n;
+  }
+  lanes_.resize(n);
+  tracks_.resize(n);
+  starts_.resize(n);
 }
 
 OccupancySet ParticipantPredictor::occupancy(OccupancyModelKind model, int j) const {
