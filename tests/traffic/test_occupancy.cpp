@@ -12,6 +12,7 @@
 #include <set>
 
 #include "safeset/core/error.hpp"
+#include "safeset/traffic/commonroad_reader.hpp"
 
 namespace safeset::traffic {
 namespace {
@@ -330,6 +331,48 @@ TEST(Occupancy, M3IsTighterThanTheLane) {
   EXPECT_FALSE(inSet(last, {50.0 + 9.6 - r - 0.1, 0.0}));
   EXPECT_TRUE(inSet(last, {50.0 + 9.6 - 2.2, 0.0}));
   EXPECT_FALSE(inSet(last, {50.0 + furthestReach(10.0, 12.0, 5.0, 30.0, 1.7) + r + 0.1, 0.0}));
+}
+
+
+// The dissertation's benchmarks with their recorded trajectories: predicting at every 5th step
+// (all states observed in order), every recorded body of the next N steps lies in M1, M2, M3
+// and their intersection, and M3 stays a lane set (no constraint is relaxed).
+TEST(OccupancyProperty, RecordedTrajectoriesOfTheDissertationScenarios) {
+  for (const char* file : {"2018b/DEU_Muc-3_1_T-1.xml", "2018b/DEU_A9-2_1_T-1.xml"}) {
+    const Scenario sc = readCommonRoad(std::string(SAFESET_SOURCE_DIR) + "/data/commonroad/" + file);
+    std::size_t checked = 0;
+    for (const Obstacle& o : sc.obstacles) {
+      if (o.role != ObstacleRole::Dynamic || o.trajectory.empty()) continue;
+      ASSERT_FALSE(o.shape.rectangles.empty());
+      const double length = o.shape.rectangles.front().length, width = o.shape.rectangles.front().width;
+      ParticipantPredictor p(sc, o, {}, sc.dt, kHorizon);
+      std::vector<ObstacleState> states{o.initial};
+      states.insert(states.end(), o.trajectory.begin(), o.trajectory.end());
+      for (std::size_t k = 0; k < states.size(); ++k) {
+        p.updateModelParameters(states[k]);
+        if (k % 5 != 0) continue;
+        for (std::size_t j = 0; j < static_cast<std::size_t>(kHorizon) && k + j < states.size(); ++j) {
+          // The state at t_j lies in the interval [t_j, t_{j+1}) of occupancy j + 1.
+          const int interval = static_cast<int>(j) + 1;
+          const OccupancySet m1 = p.occupancy(OccupancyModelKind::InfiniteAcceleration, interval);
+          const OccupancySet m2 = p.occupancy(OccupancyModelKind::AccelerationBased, interval);
+          const OccupancySet m3 = p.occupancy(OccupancyModelKind::LaneFollowing, interval);
+          ASSERT_FALSE(m3.whole_plane) << file << " obstacle " << o.id;
+          const OccupancySet all = intersect(intersect(m1, m2), m3);
+          const ObstacleState& s = states[k + j];
+          for (const Point& c : bodyCorners(s.position, s.orientation, length, width)) {
+            ASSERT_TRUE(inSet(m1, c)) << file << " obstacle " << o.id << " k " << k << " j " << j;
+            ASSERT_TRUE(inSet(m2, c)) << file << " obstacle " << o.id << " k " << k << " j " << j;
+            ASSERT_TRUE(inSet(m3, c)) << file << " obstacle " << o.id << " k " << k << " j " << j;
+            ASSERT_TRUE(inSet(all, c)) << file << " obstacle " << o.id << " k " << k << " j " << j;
+            ++checked;
+          }
+        }
+      }
+      EXPECT_TRUE(p.constraints().lane_following && p.constraints().no_backward) << file << " obstacle " << o.id;
+    }
+    EXPECT_GT(checked, 1000U) << file;
+  }
 }
 
 // ---------------------------------------------------------------------------------------
