@@ -1,92 +1,20 @@
 #include "safeset/control/safe_set_controller.hpp"
 
-#include <Eigen/LU>
-#include <cmath>
+#include <utility>
 #include <cstdio>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "safeset/core/error.hpp"
-#include "safeset/opt/linear_program.hpp"
-#include "safeset/opt/lp_solver.hpp"
+#include "safeset/sets/parameter_fit.hpp"
 
 namespace safeset {
 
 namespace {
 
 std::string dims(Index rows, Index cols) { return std::to_string(rows) + "x" + std::to_string(cols); }
-
-/// Square generator matrices with a condition number below this are inverted directly (2.2);
-/// the others go through the LP.
-constexpr double kMaxDirectCondition = 1e10;
-
-/// (2.1) with J = ||λ||_∞ (NOTES §4) without the bound |λ| <= 1: λ* and t* = ||λ*||_∞, the
-/// smallest scaling of the generators about the centre whose zonotope contains the point.
-/// The point lies in <c, G> iff t* <= 1 (up to the caller's tolerance). `found` is false if
-/// p - c is not in the range of G at all.
-struct ParameterFit {
-  bool found = false;
-  Vector lambda;
-  double scaling = kInf;  ///< t* = ||λ*||_∞
-};
-
-ParameterFit fitParameters(const Zonotope& z, const Vector& point) {
-  const Index n = z.dim(), m = z.numGenerators();
-  const Vector offset = point - z.center();
-  ParameterFit fit;
-  if (m == 0) {
-    // A point set: the state must coincide with it (relative rounding slack).
-    const double scale = 1.0 + z.center().cwiseAbs().maxCoeff();
-    fit.found = offset.cwiseAbs().maxCoeff() <= 1e-9 * scale;
-    fit.lambda = Vector::Zero(0);
-    fit.scaling = fit.found ? 0.0 : kInf;
-    return fit;
-  }
-  const Matrix& G = z.generators();
-  if (m == n) {
-    // (2.2): a parallelotope has the unique λ = G^{-1} (p - c).
-    const Eigen::FullPivLU<Matrix> lu(G);
-    if (lu.isInvertible()) {
-      const double condition = G.norm() * lu.inverse().norm();
-      if (std::isfinite(condition) && condition < kMaxDirectCondition) {
-        fit.found = true;
-        fit.lambda = lu.solve(offset);
-        fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
-        return fit;
-      }
-    }
-  }
-  // minimise t  s.t.  G λ = p - c,  -t <= λ_i <= t   (2.1) with J = ||λ||_∞.
-  LinearProgram lp;
-  const VariableBlock lambda = lp.addVariables(m);
-  const Index t = lp.addVariable(0.0, kInf, 1.0);
-  std::vector<Index> vars(static_cast<std::size_t>(m));
-  for (Index j = 0; j < m; ++j) vars[static_cast<std::size_t>(j)] = lambda[j];
-  lp.addDenseRows(G, vars, offset, offset);
-  for (Index j = 0; j < m; ++j) {
-    lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
-    lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
-  }
-  // Tighter than the defaults: a state on the boundary (a vertex λ) must come back with
-  // ||λ||_∞ within about 1e-9 of 1, not within Clp's default 1e-7 feasibility tolerance.
-  LpOptions options;
-  options.algorithm = LpAlgorithm::DualSimplex;
-  options.primal_tolerance = 1e-10;
-  options.residual_tolerance = 1e-10;
-  LpSolution solution = solveLp(lp, options);
-  if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
-    solution = solveLp(lp);  // the tight tolerances were not reachable: Clp's defaults
-  }
-  if (solution.info.status == SolveStatus::Infeasible) return fit;
-  if (!solution.info.optimal()) {
-    throw Error(ErrorCode::SolverFailure, std::string("parameter vector (2.1): LP ended with status ") +
-                                              toString(solution.info.status) + " (" + solution.info.message + ")");
-  }
-  fit.found = true;
-  fit.lambda = solution.x.head(m);
-  fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
-  return fit;
-}
 
 /// One safe set of the chain (the result itself, its terminal, ...) with its running state.
 struct Stage {
@@ -142,11 +70,21 @@ struct SafeSetControllerRuntime::State {
   const SafeSetResult* root = nullptr;
   std::vector<Stage> stages;  ///< stages[0..active]; the active one is the last
   bool started = false;
+  /// The sets λ is fitted in (safe sets, Π_x W~), prepared on first use and keyed by the
+  /// address of the set in the result, which outlives the runtime.
+  mutable std::map<const Zonotope*, std::shared_ptr<const ZonotopeParameterFitter>> fitters;
 
-  /// λ for x in `set`; throws `code` with a message naming the distance if x is outside.
-  Vector parameters(const Zonotope& set, const Vector& x, double tolerance, ErrorCode code,
+  const ZonotopeParameterFitter& fitterFor(const Zonotope* key, const Zonotope& set) const {
+    auto it = fitters.find(key);
+    if (it == fitters.end()) it = fitters.emplace(key, std::make_shared<const ZonotopeParameterFitter>(set)).first;
+    return *it->second;
+  }
+
+  /// λ by (2.1) with J = ||λ||_∞ for x in `set` (identified by `key`); throws `code` with a
+  /// message naming the distance if x is outside.
+  Vector parameters(const Zonotope* key, const Zonotope& set, const Vector& x, double tolerance, ErrorCode code,
                     const std::string& what) const {
-    const ParameterFit fit = fitParameters(set, x);
+    const ParameterFit fit = fitterFor(key, set).fit(x);
     if (!fit.found) {
       throw Error(code, what + " is not in the safe set (not even in the affine hull of its generators)");
     }
@@ -163,7 +101,7 @@ struct SafeSetControllerRuntime::State {
   }
 
   void startSequence(Stage& stage, const Vector& x, double tolerance, ErrorCode code, const std::string& what) const {
-    stage.lambda_x0 = parameters(stage.result->safe_set, x, tolerance, code, what);
+    stage.lambda_x0 = parameters(&stage.result->safe_set, stage.result->safe_set, x, tolerance, code, what);
     stage.lambda_w.clear();
     stage.step = 0;
   }
@@ -181,9 +119,9 @@ struct SafeSetControllerRuntime::State {
                                    w.center().tail(nu).cwiseAbs().maxCoeff() == 0.0);
     const std::string what = "the disturbance over step " + std::to_string(stage.step - 1) + " (2.24)";
     if (input_rows_zero) {
-      return parameters(w.project(0, nx), residual.head(nx), tolerance, ErrorCode::NotCertified, what);
+      return parameters(&w, w.project(0, nx), residual.head(nx), tolerance, ErrorCode::NotCertified, what);
     }
-    return parameters(w, residual, tolerance, ErrorCode::NotCertified, what);
+    return parameters(&w, w, residual, tolerance, ErrorCode::NotCertified, what);
   }
 };
 

@@ -1,0 +1,44 @@
+#pragma once
+/// Repeated parameter-vector queries on one zonotope: (2.1) with J = ||λ||_∞ (NOTES §4) but
+/// without the bound |λ| <= 1, i.e. λ* and t* = ||λ*||_∞, the smallest scaling of the
+/// generators about the centre whose zonotope contains the point (its gauge). The point lies
+/// in <c, G> iff t* <= 1. Used by the controllers of safe sets at every (re)start.
+///
+/// Three exact paths, cheapest first: a parallelotope (square G, condition < 1e10) has the
+/// unique λ = G^{-1}(p - c) (2.2); for n <= 3 the facets a_i^T y <= b_i of <0, G> are built
+/// once (sets/vertices.hpp) and t* = max_i a_i^T (p - c) / b_i, with λ_j = t* sign(a^T g_j) on
+/// the generators not parallel to the maximising facet and the parallel ones solved for (used
+/// only when that reconstruction is exact to 1e-10 relative); otherwise an LP (Clp, dual
+/// simplex, tolerance 1e-10).
+#include <memory>
+
+#include "safeset/sets/zonotope.hpp"
+
+namespace safeset {
+
+struct ParameterFit {
+  bool found = false;    ///< false if p - c is not in the range of G (the point is outside)
+  Vector lambda;         ///< λ* with c + G λ* = p (up to 1e-10 relative)
+  double scaling = 0.0;  ///< t* = ||λ*||_∞ (+inf if !found)
+};
+
+class ZonotopeParameterFitter {
+ public:
+  /// Precondition: finite centre and generators (InvalidInput otherwise).
+  explicit ZonotopeParameterFitter(const Zonotope& z);
+
+  /// Precondition: point.size() == dim (InvalidInput otherwise), finite. Throws SolverFailure
+  /// if the LP path fails.
+  [[nodiscard]] ParameterFit fit(const Vector& point) const;
+
+  [[nodiscard]] const Zonotope& zonotope() const { return z_; }
+
+ private:
+  struct Facets;
+  struct Parallelotope;
+  Zonotope z_;
+  std::shared_ptr<const Parallelotope> parallelotope_;  ///< null: not a well-conditioned parallelotope
+  std::shared_ptr<const Facets> facets_;                ///< null: no facet path
+};
+
+}  // namespace safeset

@@ -1,0 +1,168 @@
+#include "safeset/sets/parameter_fit.hpp"
+
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/opt/linear_program.hpp"
+#include "safeset/opt/lp_solver.hpp"
+#include "safeset/sets/vertices.hpp"
+
+namespace safeset {
+
+namespace {
+
+/// Square generator matrices with a condition number below this are inverted directly (2.2).
+constexpr double kMaxDirectCondition = 1e10;
+/// The facet path is built for n <= 3 and at most this many (n-1)-subsets of generators.
+constexpr long long kMaxFacetSubsets = 5000;
+/// Relative accuracy the LP-free answers must reach, else the LP decides.
+constexpr double kFitTolerance = 1e-10;
+
+}  // namespace
+
+struct ZonotopeParameterFitter::Parallelotope {
+  Eigen::FullPivLU<Matrix> lu;
+};
+
+struct ZonotopeParameterFitter::Facets {
+  Matrix A;  ///< unit facet normals of <0, G>, one per row
+  Vector b;  ///< support values, > 0
+};
+
+ZonotopeParameterFitter::ZonotopeParameterFitter(const Zonotope& z) : z_(z) {
+  requireFinite(z.center(), "zonotope centre");
+  requireFinite(z.generators(), "zonotope generators");
+  const Index n = z.dim(), m = z.numGenerators();
+  if (m == n && m > 0) {
+    Eigen::FullPivLU<Matrix> lu(z.generators());
+    if (lu.isInvertible()) {
+      const double condition = z.generators().norm() * lu.inverse().norm();
+      if (std::isfinite(condition) && condition < kMaxDirectCondition) {
+        parallelotope_ = std::make_shared<const Parallelotope>(Parallelotope{std::move(lu)});
+      }
+    }
+  }
+  const long long subsets = n == 2 ? m : m * (m - 1) / 2;
+  if (!parallelotope_ && (n == 2 || n == 3) && m >= n && subsets <= kMaxFacetSubsets) {
+    try {
+      const HPolytope h = toHPolytope(Zonotope(Vector::Zero(n), z.generators()));
+      if (h.numHalfspaces() > 0 && (h.h().array() > 0.0).all()) {
+        facets_ = std::make_shared<const Facets>(Facets{h.H(), h.h()});
+      }
+    } catch (const Error&) {
+      // lower-dimensional zonotope: the LP decides
+    }
+  }
+}
+
+namespace {
+
+/// The facet path of the header comment; nullopt when it is not exact.
+std::optional<ParameterFit> fitByFacets(const Matrix& A, const Vector& b, const Matrix& G, const Vector& d) {
+  const Vector ratios = (A * d).cwiseQuotient(b);
+  Index facet = 0;
+  const double t = ratios.maxCoeff(&facet);
+  const double scale = 1.0 + d.cwiseAbs().maxCoeff();
+  ParameterFit fit;
+  fit.found = true;
+  fit.lambda = Vector::Zero(G.cols());
+  if (!(t > 1e-14)) {
+    if (d.cwiseAbs().maxCoeff() > 1e-12 * scale) return std::nullopt;
+    return fit;
+  }
+  const Vector s = G.transpose() * A.row(facet).transpose();
+  std::vector<Index> parallel;
+  for (Index j = 0; j < G.cols(); ++j) {
+    if (std::abs(s(j)) <= 1e-12 * G.col(j).norm()) {
+      parallel.push_back(j);
+    } else {
+      fit.lambda(j) = s(j) > 0.0 ? t : -t;
+    }
+  }
+  if (!parallel.empty()) {
+    const Vector rest = d - G * fit.lambda;
+    Matrix Gp(G.rows(), static_cast<Index>(parallel.size()));
+    for (std::size_t k = 0; k < parallel.size(); ++k) Gp.col(static_cast<Index>(k)) = G.col(parallel[k]);
+    const Vector lp = Gp.colPivHouseholderQr().solve(rest);
+    for (std::size_t k = 0; k < parallel.size(); ++k) fit.lambda(parallel[k]) = lp(static_cast<Index>(k));
+  }
+  if ((G * fit.lambda - d).cwiseAbs().maxCoeff() > kFitTolerance * scale) return std::nullopt;
+  fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
+  if (fit.scaling > t * (1.0 + kFitTolerance) + 1e-14) return std::nullopt;
+  return fit;
+}
+
+ParameterFit fitByLp(const Matrix& G, const Vector& d) {
+  const Index m = G.cols();
+  // minimise t  s.t.  G λ = d,  -t <= λ_i <= t   (2.1) with J = ||λ||_∞.
+  LinearProgram lp;
+  const VariableBlock lambda = lp.addVariables(m);
+  const Index t = lp.addVariable(0.0, kInf, 1.0);
+  std::vector<Index> vars(static_cast<std::size_t>(m));
+  for (Index j = 0; j < m; ++j) vars[static_cast<std::size_t>(j)] = lambda[j];
+  lp.addDenseRows(G, vars, d, d);
+  for (Index j = 0; j < m; ++j) {
+    lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
+    lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
+  }
+  // Tighter than the defaults: a point on the boundary (a vertex λ) must come back with
+  // ||λ||_∞ within about 1e-9 of 1, not within Clp's default 1e-7 feasibility tolerance.
+  LpOptions options;
+  options.algorithm = LpAlgorithm::DualSimplex;
+  options.primal_tolerance = kFitTolerance;
+  options.residual_tolerance = kFitTolerance;
+  LpSolution solution = solveLp(lp, options);
+  if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
+    solution = solveLp(lp);  // the tight tolerances were not reachable: Clp's defaults
+  }
+  ParameterFit fit;
+  if (solution.info.status == SolveStatus::Infeasible) {
+    fit.scaling = kInf;
+    return fit;
+  }
+  if (!solution.info.optimal()) {
+    throw Error(ErrorCode::SolverFailure, std::string("parameter vector (2.1): LP ended with status ") +
+                                              toString(solution.info.status) + " (" + solution.info.message + ")");
+  }
+  fit.found = true;
+  fit.lambda = solution.x.head(m);
+  fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
+  return fit;
+}
+
+}  // namespace
+
+ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
+  require(point.size() == z_.dim(), "parameter vector (2.1): point has " + std::to_string(point.size()) +
+                                        " entries, the zonotope dimension " + std::to_string(z_.dim()));
+  requireFinite(point, "parameter vector (2.1): point");
+  const Vector d = point - z_.center();
+  const Matrix& G = z_.generators();
+  ParameterFit fit;
+  if (z_.numGenerators() == 0) {
+    // A point set: the point must coincide with it (relative rounding slack).
+    const double scale = 1.0 + z_.center().cwiseAbs().maxCoeff();
+    fit.found = d.cwiseAbs().maxCoeff() <= 1e-9 * scale;
+    fit.lambda = Vector::Zero(0);
+    fit.scaling = fit.found ? 0.0 : kInf;
+    return fit;
+  }
+  if (parallelotope_) {
+    fit.found = true;
+    fit.lambda = parallelotope_->lu.solve(d);
+    fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
+    return fit;
+  }
+  if (facets_) {
+    if (std::optional<ParameterFit> direct = fitByFacets(facets_->A, facets_->b, G, d)) return *direct;
+  }
+  return fitByLp(G, d);
+}
+
+}  // namespace safeset
