@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <set>
+#include <tuple>
 
 #include "safeset/core/error.hpp"
 
@@ -403,6 +404,16 @@ OccupancySet laneFollowingSet(const std::vector<LaneTrack>& tracks, const std::v
         laneFollowingOccupancy(tracks[i], starts[i], state.position, body_radius, progress_min, reach);
     for (Polygon& p : pieces) out.parts.push_back(std::move(p));
   }
+  // Lanes branching from shared lanelets give identical pieces for the shared part: keep one.
+  auto& parts = out.parts;
+  const auto key = [](const Polygon& p) {
+    return std::make_tuple(p.vertices.size(), p.vertices.front().x(), p.vertices.front().y(), p.vertices.back().x(),
+                           p.vertices.back().y());
+  };
+  std::sort(parts.begin(), parts.end(), [&](const Polygon& a, const Polygon& b) { return key(a) < key(b); });
+  parts.erase(std::unique(parts.begin(), parts.end(),
+                          [](const Polygon& a, const Polygon& b) { return a.vertices == b.vertices; }),
+              parts.end());
   return out;
 }
 
