@@ -29,5 +29,6 @@ int printError(const std::string& message, int code);
 Command addReachCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addSimulateCommand(CLI::App& app);
+Command addPlotCommand(CLI::App& app);
 
 }  // namespace safeset::cli

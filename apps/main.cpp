@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
       safeset::cli::addReachCommand(app),
       safeset::cli::addSynthCommand(app),
       safeset::cli::addSimulateCommand(app),
+      safeset::cli::addPlotCommand(app),
   };
 
   // CLI11 would report an unknown command as "A subcommand is required".

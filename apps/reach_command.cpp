@@ -8,7 +8,9 @@
 #include <string>
 
 #include "cli.hpp"
+#include "plot_args.hpp"
 #include "safeset/io/json_format.hpp"
+#include "safeset/io/plot.hpp"
 #include "safeset/io/reach_job.hpp"
 #include "safeset/io/spec.hpp"
 
@@ -22,6 +24,7 @@ struct ReachArgs {
   int taylor_order = 0;
   int max_generators = 0;
   Verbosity verbosity = Verbosity::Normal;
+  PlotArgs plot;
 };
 
 std::string formatMatrix(const Matrix& m) {
@@ -49,6 +52,8 @@ int runReach(const ReachArgs& args) {
   const auto start = Clock::now();
   const ProblemSpec spec = loadSpec(args.spec_path);
   const double parse_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const PlotOptions plot_options = plotOptionsFromArgs(args.plot);
+  requirePlotDims(plot_options, spec.system.nx());
 
   ReachJobOptions options;
   options.steps = args.steps;
@@ -59,6 +64,10 @@ int runReach(const ReachArgs& args) {
   j["timing"]["parse_s"] = parse_seconds;
   j["timing"]["total_s"] = std::chrono::duration<double>(Clock::now() - start).count();
   writeJsonFile(j, args.out_path);
+  if (!args.plot.out_path.empty()) {
+    writeSvgFile(plotResultSvg(j, plot_options, &spec, args.out_path == "-" ? "reach" : args.out_path),
+                 args.plot.out_path);
+  }
 
   if (args.verbosity == Verbosity::Verbose) {
     std::cerr << "safeset: model: n_x = " << result.model.nx() << ", n_u = " << result.model.nu()
@@ -99,6 +108,8 @@ Command addReachCommand(CLI::App& app) {
                     "grow by gen(W~) generators per step)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  reach->add_option("--plot", args->plot.out_path, "also draw the sets (and X) into this SVG file");
+  addDimsOption(*reach, args->plot);
   addVerbosityFlags(*reach, args->verbosity, "print model, gain and constraint summary");
   return {reach, [args] { return runReach(*args); }};
 }

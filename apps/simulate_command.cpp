@@ -2,14 +2,18 @@
 // synth result's controller (io/simulate_job.hpp); exit 5 on any violation.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "cli.hpp"
+#include "plot_args.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/io/json_format.hpp"
+#include "safeset/io/plot.hpp"
 #include "safeset/io/simulate_job.hpp"
 #include "safeset/io/spec.hpp"
 #include "safeset/io/synth_job.hpp"
@@ -26,21 +30,34 @@ struct SimulateArgs {
   int substeps = 10;
   std::uint64_t seed = 1;
   int taylor_order = 0;
+  int trajectories = -1;  ///< -1: not given (0, or min(R, 50) with --plot)
   Verbosity verbosity = Verbosity::Normal;
+  PlotArgs plot;
 };
 
 int runSimulate(const SimulateArgs& args) {
   const ProblemSpec spec = loadSpec(args.spec_path);
   const SynthResultFile result = readSynthResultFile(args.result_path);
+  PlotOptions plot_options = plotOptionsFromArgs(args.plot);
+  plot_options.discretization.taylor_order = args.taylor_order;
+  requirePlotDims(plot_options, spec.system.nx());
   SimulateJobOptions options;
   options.runs = args.runs;
   options.steps = args.steps;
   options.substeps = args.substeps;
   options.seed = args.seed;
   options.discretization.taylor_order = args.taylor_order;
+  const bool plotting = !args.plot.out_path.empty();
+  options.keep_trajectories = args.trajectories >= 0 ? args.trajectories : (plotting ? std::min(args.runs, 50) : 0);
   const SimulateJobReport report = runSimulateJob(spec, result, options);
-  if (!args.out_path.empty()) {
-    writeJsonFile(simulateReportToJson(spec, args.result_path, result, report), args.out_path);
+  if (!args.out_path.empty() || plotting) {
+    const nlohmann::json j = simulateReportToJson(spec, args.result_path, result, report);
+    if (!args.out_path.empty()) writeJsonFile(j, args.out_path);
+    if (plotting) {
+      const std::vector<nlohmann::json> files = {readJsonFile(args.result_path), j};
+      writeSvgFile(plotResultsSvg(files, plot_options, &spec, {args.result_path, "simulate report"}),
+                   args.plot.out_path);
+    }
   }
   // The summary goes to stdout unless the report itself does.
   std::ostream& summary = args.out_path == "-" ? std::cerr : std::cout;
@@ -85,6 +102,12 @@ Command addSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(0, 40))
       ->capture_default_str();
   simulate->add_option("--out,-o", args->out_path, "report JSON file ('-' for stdout)");
+  simulate->add_option("--trajectories", args->trajectories,
+                       "keep the states of the first K runs in the report (default 0; min(R, 50) with --plot)")
+      ->check(CLI::Range(0, 10000000));
+  simulate->add_option("--plot", args->plot.out_path,
+                       "also draw X, the safe set, its reachable sets and the kept trajectories into this SVG file");
+  addDimsOption(*simulate, args->plot);
   addVerbosityFlags(*simulate, args->verbosity, "also print the worst state and input margins");
   return {simulate, [args] { return runSimulate(*args); }};
 }

@@ -7,7 +7,9 @@
 #include <string>
 
 #include "cli.hpp"
+#include "plot_args.hpp"
 #include "safeset/io/json_format.hpp"
+#include "safeset/io/plot.hpp"
 #include "safeset/io/spec.hpp"
 #include "safeset/io/synth_job.hpp"
 
@@ -19,12 +21,16 @@ struct SynthArgs {
   std::string out_path;
   int taylor_order = 0;
   Verbosity verbosity = Verbosity::Normal;
+  PlotArgs plot;
 };
 
 int runSynth(const SynthArgs& args) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const ProblemSpec spec = loadSpec(args.spec_path);
+  PlotOptions plot_options = plotOptionsFromArgs(args.plot);
+  plot_options.discretization.taylor_order = args.taylor_order;
+  requirePlotDims(plot_options, spec.system.nx());
 
   SynthJobOptions options;
   options.discretization.taylor_order = args.taylor_order;
@@ -36,6 +42,10 @@ int runSynth(const SynthArgs& args) {
   nlohmann::json j = synthResultToJson(spec, job);
   j["timing"]["total_s"] = std::chrono::duration<double>(Clock::now() - start).count();
   writeJsonFile(j, args.out_path);
+  if (!args.plot.out_path.empty()) {
+    writeSvgFile(plotResultSvg(j, plot_options, &spec, args.out_path == "-" ? "synth" : args.out_path),
+                 args.plot.out_path);
+  }
 
   if (args.verbosity == Verbosity::Quiet) return 0;
   const std::string target = args.out_path == "-" ? "stdout" : args.out_path;
@@ -71,6 +81,9 @@ Command addSynthCommand(CLI::App& app) {
   synth->add_option("--taylor-order", args->taylor_order, "Taylor order eta (0 = adaptive)")
       ->check(CLI::Range(0, 40))
       ->capture_default_str();
+  synth->add_option("--plot", args->plot.out_path,
+                    "also draw X, the safe set and the controller's reachable sets into this SVG file");
+  addDimsOption(*synth, args->plot);
   addVerbosityFlags(*synth, args->verbosity, "also print every certificate check");
   return {synth, [args] { return runSynth(*args); }};
 }

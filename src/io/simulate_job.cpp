@@ -214,18 +214,24 @@ nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& 
   }
   j["first_violations"] = std::move(first);
   if (!report.trajectories.empty()) {
-    const auto vectors = [](const std::vector<Vector>& vs) {
+    // Every stride-th vector and the last one.
+    const auto vectors = [](const std::vector<Vector>& vs, std::size_t stride) {
       nlohmann::json list = nlohmann::json::array();
-      for (const Vector& v : vs) list.push_back(vectorToJson(v));
+      for (std::size_t i = 0; i < vs.size(); i += stride) list.push_back(vectorToJson(vs[i]));
+      if (!vs.empty() && (vs.size() - 1) % stride != 0) list.push_back(vectorToJson(vs.back()));
       return list;
     };
     nlohmann::json trajectories = nlohmann::json::array();
     for (std::size_t r = 0; r < report.trajectories.size(); ++r) {
       const Trajectory& t = report.trajectories[r];
+      const std::size_t n = t.substates.size();
+      const std::size_t stride =
+          n > kMaxReportedSubstates ? (n - 1 + kMaxReportedSubstates - 2) / (kMaxReportedSubstates - 1) : 1;
       trajectories.push_back({{"run", r},
-                              {"states", vectors(t.states)},
-                              {"inputs", vectors(t.inputs)},
-                              {"substates", vectors(t.substates)}});
+                              {"states", vectors(t.states, 1)},
+                              {"inputs", vectors(t.inputs, 1)},
+                              {"substates", vectors(t.substates, stride)},
+                              {"substate_stride", stride}});
     }
     j["trajectories"] = std::move(trajectories);
   }

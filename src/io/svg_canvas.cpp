@@ -198,7 +198,15 @@ void SvgFigure::addLegendEntry(const std::string& label, const Style& style) {
   legend_.push_back(LegendEntry{label, style});
 }
 
-double SvgFigure::width() const { return cols_ * panel_width_ + (hasLegend() ? legend_width_ : 0.0); }
+double SvgFigure::legendWidth() const {
+  if (!hasLegend()) return 0.0;
+  // Wide enough for the longest label at about 7 px per character of the 12 px font.
+  std::size_t longest = 0;
+  for (const LegendEntry& e : legend_) longest = std::max(longest, e.label.size());
+  return std::max(legend_width_, 40.0 + 7.0 * static_cast<double>(longest));
+}
+
+double SvgFigure::width() const { return cols_ * panel_width_ + legendWidth(); }
 double SvgFigure::height() const { return titleHeight() + rows_ * panel_height_; }
 
 PanelTransform SvgFigure::transform(int row, int col) const {

@@ -32,6 +32,9 @@
 
 namespace safeset {
 
+/// Most sub-step states written per kept trajectory (longer runs are thinned evenly).
+inline constexpr std::size_t kMaxReportedSubstates = 20000;
+
 /// Relative tolerance of the X / U half-space tests (see above).
 inline constexpr double kSimulationConstraintTolerance = 1e-9;
 
@@ -86,7 +89,9 @@ struct SimulateJobReport {
 /// substeps, seed, violations {state, input, controller, total}, runs_with_violation,
 /// worst_state_margin, worst_input_margin, seconds, first_violations [{run, step, substep,
 /// kind, margin, message}], tolerance, constraints_at; if trajectories were kept also
-/// trajectories [{run, states, inputs, substates}] (lists of vectors, Trajectory's fields).
+/// trajectories [{run, states, inputs, substates, substate_stride}] (lists of vectors,
+/// Trajectory's fields; substates thinned to every substate_stride-th one plus the last when a
+/// run has more than kMaxReportedSubstates).
 [[nodiscard]] nlohmann::json simulateReportToJson(const ProblemSpec& spec, const std::string& result_source,
                                                   const SynthResultFile& result, const SimulateJobReport& report);
 

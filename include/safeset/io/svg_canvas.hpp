@@ -115,8 +115,8 @@ class SvgPanel {
 class SvgFigure {
  public:
   /// `rows` × `cols` panels (each ≥ 1, at most 100 panels) of `panel_width` × `panel_height`
-  /// pixels (each in [100, 10000]); the legend, if any, is a column of `legend_width` pixels on
-  /// the right.
+  /// pixels (each in [100, 10000]); the legend, if any, is a column on the right, at least
+  /// `legend_width` pixels wide and wider if its longest label needs it.
   SvgFigure(int rows, int cols, double panel_width = 480.0, double panel_height = 420.0,
             double legend_width = 190.0);
 
@@ -145,6 +145,7 @@ class SvgFigure {
     Style style;
   };
   [[nodiscard]] bool hasLegend() const { return !legend_.empty(); }
+  [[nodiscard]] double legendWidth() const;
   [[nodiscard]] double titleHeight() const { return title_.empty() ? 0.0 : 30.0; }
   int rows_, cols_;
   double panel_width_, panel_height_, legend_width_;

@@ -1,0 +1,62 @@
+// `safeset plot FILE.. --out fig.svg [--dims i,j]..`: 2-D projections of reach / synth results
+// and simulate reports as SVG (io/plot.hpp).
+#include <nlohmann/json.hpp>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "plot_args.hpp"
+#include "safeset/io/plot.hpp"
+#include "safeset/io/svg_canvas.hpp"
+
+namespace safeset::cli {
+namespace {
+
+struct PlotCommandArgs {
+  std::vector<std::string> files;
+  std::string spec_path;
+  PlotArgs plot;
+  Verbosity verbosity = Verbosity::Normal;
+};
+
+int runPlot(const PlotCommandArgs& args) {
+  const PlotOptions options = plotOptionsFromArgs(args.plot);
+  const PlotInputs in =
+      loadPlotInputs(args.files, args.spec_path.empty() ? std::nullopt : std::optional<std::string>(args.spec_path));
+  if (args.verbosity != Verbosity::Quiet) {
+    for (const std::string& note : in.notes) std::cerr << "safeset: plot: note: " << note << "\n";
+  }
+  if (args.verbosity == Verbosity::Verbose) {
+    for (const std::string& source : in.sources) std::cerr << "safeset: plot: read " << source << "\n";
+  }
+  const std::string svg = plotResultsSvg(in.files, options, in.spec ? &*in.spec : nullptr, in.sources);
+  writeSvgFile(svg, args.plot.out_path);
+  if (args.verbosity != Verbosity::Quiet) {
+    std::cerr << "safeset: plot: " << in.files.size() << " file(s)" << (in.spec ? ", spec " + in.spec->source : "")
+              << " -> " << (args.plot.out_path == "-" ? "stdout" : args.plot.out_path) << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addPlotCommand(CLI::App& app) {
+  auto args = std::make_shared<PlotCommandArgs>();
+  CLI::App* plot = app.add_subcommand(
+      "plot", "SVG figure of reach/synth results and simulate reports: 2-D projections of the sets and trajectories");
+  plot->add_option("FILE", args->files, "result files of reach, synth or simulate (overlaid in one figure)")
+      ->required();
+  plot->add_option("--out,-o", args->plot.out_path, "SVG file ('-' for stdout)")->required();
+  plot->add_option("--spec", args->spec_path,
+                   "problem spec (X, state names, the controller's reachable sets); default: the file's \"spec\"");
+  addDimsOption(*plot, args->plot);
+  addFigureOptions(*plot, args->plot);
+  addVerbosityFlags(*plot, args->verbosity, "also list the files read");
+  return {plot, [args] { return runPlot(*args); }};
+}
+
+}  // namespace safeset::cli
