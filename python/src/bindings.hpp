@@ -5,7 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <string>
+
+#include "safeset/io/spec.hpp"
+#include "safeset/reach/sampled_model.hpp"
 
 namespace safeset::python {
 
@@ -17,6 +21,15 @@ void bindErrors(py::module_& m);
 void bindSets(py::module_& m);
 /// Spec, reach, synthesize, simulate (the CLI's jobs; results as dicts).
 void bindJobs(py::module_& m);
+
+using SpecPtr = std::shared_ptr<ProblemSpec>;
+/// A str or an os.PathLike (taken as a file name).
+[[nodiscard]] bool isPathLike(const py::handle& object);
+[[nodiscard]] std::string fsPath(const py::handle& object);
+/// A Spec as is, a dict parsed as a spec (messages prefixed "spec"), or a path loaded.
+[[nodiscard]] SpecPtr toSpec(const py::object& spec);
+/// The CLI's --taylor-order (0 = adaptive), checked.
+[[nodiscard]] DiscretizationOptions discretization(int taylor_order);
 
 /// JSON-compatible Python object (dict/list/str/number/bool/None; numpy arrays and scalars are
 /// converted by their tolist()) -> nlohmann::json. Raises TypeError for anything else;

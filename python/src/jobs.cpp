@@ -20,10 +20,10 @@
 namespace safeset::python {
 namespace {
 
-using SpecPtr = std::shared_ptr<ProblemSpec>;
-
 /// Name of dict specs in messages when load_spec is not given one (files use their path).
 constexpr const char* kDictSpecSource = "spec";
+
+}  // namespace
 
 bool isPathLike(const py::handle& object) {
   return py::isinstance<py::str>(object) || py::hasattr(object, "__fspath__");
@@ -32,6 +32,8 @@ bool isPathLike(const py::handle& object) {
 std::string fsPath(const py::handle& object) {
   return py::module_::import("os").attr("fspath")(object).cast<std::string>();
 }
+
+namespace {
 
 SpecPtr loadSpecObject(const py::object& spec, const std::string& source) {
   if (py::isinstance<ProblemSpec>(spec)) return spec.cast<SpecPtr>();
@@ -43,7 +45,18 @@ SpecPtr loadSpecObject(const py::object& spec, const std::string& source) {
   throw py::type_error("spec: expected a dict, a path or a safeset.Spec");
 }
 
+}  // namespace
+
 SpecPtr toSpec(const py::object& spec) { return loadSpecObject(spec, kDictSpecSource); }
+
+DiscretizationOptions discretization(int taylor_order) {
+  require(taylor_order >= 0 && taylor_order <= 40, "taylor_order: must be between 0 and 40 (0 = adaptive)");
+  DiscretizationOptions options;
+  options.taylor_order = taylor_order;
+  return options;
+}
+
+namespace {
 
 /// Forwards progress lines to a Python callable (or drops them) and turns a pending Ctrl-C into
 /// KeyboardInterrupt. The callable is held by the caller's argument for the whole job, so the
@@ -55,13 +68,6 @@ ProgressSink progressSink(const py::object& progress) {
     if (PyErr_CheckSignals() != 0) throw py::error_already_set();
     if (callable != nullptr) py::handle{callable}(line);
   };
-}
-
-DiscretizationOptions discretization(int taylor_order) {
-  require(taylor_order >= 0 && taylor_order <= 40, "taylor_order: must be between 0 and 40 (0 = adaptive)");
-  DiscretizationOptions options;
-  options.taylor_order = taylor_order;
-  return options;
 }
 
 py::object reach(const py::object& spec_object, int steps, int taylor_order, int max_generators) {

@@ -41,12 +41,7 @@ ParameterCost parseParameterCost(std::string_view name) {
 
 const Vector* optionalWeights(const std::optional<Vector>& weights) { return weights ? &*weights : nullptr; }
 
-void bindZonotope(py::module_& m) {
-  py::class_<Zonotope> z(m, "Zonotope", R"doc(
-Zonotope <c, G> = {c + G l : |l|_inf <= 1} (Definition 2.6).
-
-Zonotope(center, generators): center a length-n vector, generators an n x m array with one
-generator per column (m may be 0: a point). Value type: every operation returns a new set.)doc");
+void bindZonotope(py::class_<Zonotope>& z) {
   // numpy defers `M @ Z`, `a * Z` and `v + Z` to Zonotope's reflected operators.
   z.attr("__array_ufunc__") = py::none();
   z.def(py::init([](const Vector& center, const std::optional<Matrix>& generators) {
@@ -113,8 +108,7 @@ generator per column (m may be 0: a point). Value type: every operation returns 
       });
 }
 
-void bindInterval(py::module_& m) {
-  py::class_<Interval> box(m, "Interval", "Axis-aligned box [lower, upper] (Definition 2.7).");
+void bindInterval(py::class_<Interval>& box) {
   box.attr("__array_ufunc__") = py::none();
   box.def(py::init<Vector, Vector>(), py::arg("lower"), py::arg("upper"))
       .def_static("symmetric", &Interval::symmetric, py::arg("radius"), "The box [-radius, radius].")
@@ -135,8 +129,7 @@ void bindInterval(py::module_& m) {
       .def("__repr__", [](const Interval& self) { return "Interval(dim=" + std::to_string(self.dim()) + ")"; });
 }
 
-void bindPolytope(py::module_& m) {
-  py::class_<HPolytope> p(m, "HPolytope", "Polytope {x : H x <= h} (Definition 2.5).");
+void bindPolytope(py::class_<HPolytope>& p) {
   p.def(py::init<Matrix, Vector>(), py::arg("H"), py::arg("h"))
       .def_static(
           "from_dict", [](const py::dict& d) { return polytopeFromJson(toJson(d, "polytope"), "polytope"); },
@@ -171,8 +164,7 @@ void bindPolytope(py::module_& m) {
       });
 }
 
-void bindEllipsoid(py::module_& m) {
-  py::class_<Ellipsoid> e(m, "Ellipsoid", "Ellipsoid {x : (x - c)^T S^-1 (x - c) <= 1} (Definition 2.4).");
+void bindEllipsoid(py::class_<Ellipsoid>& e) {
   e.def(py::init<Vector, Matrix>(), py::arg("center"), py::arg("shape"))
       .def_property_readonly("center", [](const Ellipsoid& self) -> Vector { return self.center(); })
       .def_property_readonly("shape", [](const Ellipsoid& self) -> Matrix { return self.shape(); })
@@ -252,10 +244,19 @@ void bindContainment(py::module_& m) {
 }  // namespace
 
 void bindSets(py::module_& m) {
-  bindZonotope(m);
-  bindInterval(m);
-  bindPolytope(m);
-  bindEllipsoid(m);
+  // All classes are registered before any method, so signatures show their Python names.
+  py::class_<Zonotope> zonotope(m, "Zonotope", R"doc(
+Zonotope <c, G> = {c + G l : |l|_inf <= 1} (Definition 2.6).
+
+Zonotope(center, generators): center a length-n vector, generators an n x m array with one
+generator per column (m may be 0: a point). Value type: every operation returns a new set.)doc");
+  py::class_<Interval> interval(m, "Interval", "Axis-aligned box [lower, upper] (Definition 2.7).");
+  py::class_<HPolytope> polytope(m, "HPolytope", "Polytope {x : H x <= h} (Definition 2.5).");
+  py::class_<Ellipsoid> ellipsoid(m, "Ellipsoid", "Ellipsoid {x : (x - c)^T S^-1 (x - c) <= 1} (Definition 2.4).");
+  bindZonotope(zonotope);
+  bindInterval(interval);
+  bindPolytope(polytope);
+  bindEllipsoid(ellipsoid);
   bindContainment(m);
 }
 

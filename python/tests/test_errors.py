@@ -51,7 +51,7 @@ def test_spec_messages_name_the_field():
         safeset.reach(double_integrator_ct())
 
 
-@pytest.mark.skipif("SAFESET_CLI" not in os.environ, reason="SAFESET_CLI (the CLI binary) not set")
+@pytest.mark.skipif(not os.path.isfile(os.environ.get("SAFESET_CLI", "")), reason="SAFESET_CLI (the CLI binary) not built")
 def test_messages_equal_the_cli(tmp_path):
     spec = tmp_path / "bad.yaml"
     spec.write_text("system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]]}\n")

@@ -39,7 +39,7 @@ def test_zonotope_operations():
     p = z.cartesian_product(Zonotope([5.0], [[1.0]]))
     assert (p.dim, p.num_generators) == (3, 3)
     np.testing.assert_allclose(p.project(2, 1).center, [5.0])
-    assert z.contains([2.9, 0.0]) and not z.contains([3.1, 0.0])
+    assert z.contains([1.9, 0.0]) and not z.contains([2.1, 0.0])  # on y = 0: x in [0, 2]
     lam = z.parameter_vector([1.0, 0.0])
     np.testing.assert_allclose(z.point_at(lam), [1.0, 0.0], atol=1e-9)
 
