@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
 
 #include "safeset/core/error.hpp"
@@ -86,19 +87,23 @@ std::vector<Lane> lanesFrom(const Scenario& scenario, int start_id, double min_l
     std::size_t i = 0;
   };
   std::vector<Frame> stack;
+  std::set<int> on_path;  ///< ids of the lanelets on the stack
   std::vector<Lane> lanes;
   const auto push = [&](const Lanelet& l, double length_before) {
     Frame f{&l, length_before + length(l.centerLine()), {}, 0};
+    on_path.insert(l.id);
     if (f.length < min_length) {
       for (const int s : l.successors) {
         const Lanelet& next = checkedLanelet(scenario, s, context + ": successor of " + std::to_string(l.id));
-        const bool on_path = next.id == l.id || std::any_of(stack.begin(), stack.end(), [&](const Frame& g) {
-                               return g.lanelet->id == next.id;
-                             });
-        if (!on_path) f.next.push_back(&next);
+        if (on_path.count(next.id) == 0 && std::find(f.next.begin(), f.next.end(), &next) == f.next.end())
+          f.next.push_back(&next);
       }
     }
     stack.push_back(std::move(f));
+  };
+  const auto pop = [&] {
+    on_path.erase(stack.back().lanelet->id);
+    stack.pop_back();
   };
   push(checkedLanelet(scenario, start_id, context), 0.0);
   while (!stack.empty()) {
@@ -110,12 +115,12 @@ std::vector<Lane> lanesFrom(const Scenario& scenario, int start_id, double min_l
       lanes.push_back(makeLane(path));
       require(lanes.size() <= kMaxLanes, context + ": more than " + std::to_string(kMaxLanes) +
                                              " lanes within " + std::to_string(min_length) + " m");
-      stack.pop_back();
+      pop();
     } else if (top.i < top.next.size()) {
       const Lanelet& next = *top.next[top.i++];
       push(next, top.length);  // invalidates `top`
     } else {
-      stack.pop_back();
+      pop();
     }
   }
   return lanes;

@@ -74,6 +74,8 @@ TEST(Lanes, BranchesGiveOneLaneEachAndCyclesEnd) {
   EXPECT_EQ(lanes[0].lanelet_ids, (std::vector<int>{1, 2, 4}));  // 4 -> 2 already on the lane
   EXPECT_EQ(lanes[1].lanelet_ids, (std::vector<int>{1, 3}));     // 3 -> 1 already on the lane
   EXPECT_EQ(lanes[0].speed_limit, kNoSpeedLimit);
+  const Scenario twice = network({straight(1, 0, 10, {2, 2, 1}), straight(2, 10, 20, {})});
+  EXPECT_EQ(lanesFrom(twice, 1, 1000.0).size(), 1u);
 }
 
 TEST(Lanes, NoSpeedLimitAnywhereOnTheLaneMeansNone) {
