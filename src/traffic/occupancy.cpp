@@ -561,10 +561,15 @@ void ParticipantPredictor::computeLanes() {
   for (int id : laneletsContaining(*scenario_, state_.position)) addStart(id);
   for (const Point& corner : orientedRectangle(state_.position, length_, width_, state_.orientation).vertices)
     for (int id : laneletsContaining(*scenario_, corner)) addStart(id);
-  const auto nearParticipant = [&](const Lanelet& l) {
-    const Box b = boundingBox(laneletPolygon(l));
-    const Point lo = b.lo - Point(budget, budget), hi = b.hi + Point(budget, budget);
-    return (state_.position.array() >= lo.array()).all() && (state_.position.array() <= hi.array()).all();
+  const auto nearParticipant = [&](const Lanelet& l) {  // bounding box within the reach
+    const Point& p = state_.position;
+    Box b{Point(kInf, kInf), Point(-kInf, -kInf)};
+    for (const Polyline* border : {&l.left_border, &l.right_border})
+      for (const Point& q : *border) {
+        b.lo = b.lo.cwiseMin(q);
+        b.hi = b.hi.cwiseMax(q);
+      }
+    return b.overlaps(Box{p - Point(budget, budget), p + Point(budget, budget)});
   };
   std::set<std::vector<int>> lane_ids;
   for (std::size_t k = 0; k < starts.size(); ++k) {
