@@ -144,9 +144,14 @@ class ParticipantPredictor {
                        double dt, int horizon);
 
   /// updateModelParameters() of Alg. 6.1/6.2: takes the observed state at the current time,
-  /// relaxes every constraint the observation violates (speed above the bound, acceleration
-  /// above a_max, backward driving, position outside the reachable lanes) and recomputes the
-  /// reachable lanes. Returns true if a parameter changed or this is the first observation.
+  /// relaxes every constraint the observation violates and recomputes the reachable lanes:
+  /// speed above v_max raises v_max; speed above speed limit (1 + factor) of the lanes
+  /// containing the position raises the factor; |acceleration| (given, or estimated from the
+  /// previous observation) above a_max raises a_max, above the C2 bound raises v_switch;
+  /// negative speed or a displacement against the heading turns C3 off; a body corner outside
+  /// every reachable lane turns C5 off (M3 is then the plane). Relaxations are permanent.
+  /// Returns true if a parameter changed or this is the first observation. InvalidInput for
+  /// a state that is not finite.
   bool updateModelParameters(const ObstacleState& observed);
 
   /// Q_k^(j)(M): occupancy of the body during [t_{j-1}, t_j), j = 1..N, for the last
