@@ -8,7 +8,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libpugixml-dev          # traffic: polygon clipping (Boost.Geometry), CommonRoad XML
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
-  librsvg2-bin                          # rendering test of the SVG plots (rsvg-convert)
+  librsvg2-bin python3-pil              # rendering test of the SVG plots (rsvg-convert, pixel checks)
   python3   # CLI end-to-end tests check the JSON output with the standard library
 )
 missing=()

@@ -323,6 +323,7 @@ std::string SvgFigure::render() const {
   for (int row = 0; row < rows_; ++row) {
     for (int col = 0; col < cols_; ++col) {
       const SvgPanel& p = panel(row, col);
+      if (p.unused()) continue;  // e.g. the tail of the last row
       const PanelTransform t = transform(row, col);
       const std::string id = "panel" + std::to_string(row * cols_ + col);
       s += "<g id=\"" + id + "\" data-view=\"" + exact(t.view.x_min) + " " + exact(t.view.x_max) + " " +

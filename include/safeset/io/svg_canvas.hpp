@@ -19,7 +19,9 @@
 /// (the same one render() uses), so callers and tests can locate any world point in pixels.
 /// Each panel is a <g id="panel<r * cols + c>"> with data-view="x_min x_max y_min y_max" and
 /// data-plot-area="left top width height" (pixels), so tools reading the SVG can map world
-/// points to pixels too. Empty panels get the view [-1, 1]^2. Degenerate (zero-width) ranges are widened to ±0.5
+/// points to pixels too. Panels without any content, title, labels or limits are left out
+/// (e.g. the empty tail of the last grid row); other empty panels get the view [-1, 1]^2.
+/// Degenerate (zero-width) ranges are widened to ±0.5
 /// (or ±5 % of |value|) around their value. Non-finite coordinates throw InvalidInput.
 #include <cstdint>
 #include <optional>
@@ -94,6 +96,10 @@ class SvgPanel {
 
   /// The bounding box of everything drawn (empty if nothing).
   [[nodiscard]] const WorldBox& contentBox() const { return content_; }
+  /// Nothing drawn, no title, labels or limits: render() leaves the panel out.
+  [[nodiscard]] bool unused() const {
+    return items_.empty() && title_.empty() && x_label_.empty() && y_label_.empty() && !limits_;
+  }
 
  private:
   friend class SvgFigure;
