@@ -21,6 +21,8 @@ void bindErrors(py::module_& m);
 void bindSets(py::module_& m);
 /// Spec, reach, synthesize, simulate (the CLI's jobs; results as dicts).
 void bindJobs(py::module_& m);
+/// plot (io/plot.hpp): result dicts -> SVG.
+void bindPlot(py::module_& m);
 
 using SpecPtr = std::shared_ptr<ProblemSpec>;
 /// A str or an os.PathLike (taken as a file name).

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_safeset, m) {
   safeset::python::bindErrors(m);
   safeset::python::bindSets(m);
   safeset::python::bindJobs(m);
+  safeset::python::bindPlot(m);
 }
