@@ -11,6 +11,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/lp_solver.hpp"
+#include "safeset/sets/containment.hpp"
 #include "safeset/sets/vertices.hpp"
 
 namespace safeset {
@@ -23,6 +24,8 @@ constexpr double kMaxDirectCondition = 1e10;
 constexpr long long kMaxFacetSubsets = 5000;
 /// Relative accuracy the LP-free answers must reach, else the LP decides.
 constexpr double kFitTolerance = 1e-10;
+/// LP answers with 1 < t* <= 1 + this are re-decided with |λ| <= 1 as bounds.
+constexpr double kBoundaryRetry = 1e-5;
 
 }  // namespace
 
@@ -162,7 +165,19 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
   if (facets_) {
     if (std::optional<ParameterFit> direct = fitByFacets(facets_->A, facets_->b, G, d)) return *direct;
   }
-  return fitByLp(G, d);
+  fit = fitByLp(G, d);
+  if (fit.found && fit.scaling > 1.0 && fit.scaling <= 1.0 + kBoundaryRetry) {
+    // A point on the boundary whose LP answer overshoots by the solver's accuracy (seen: 1.1e-7
+    // for ill-conditioned platoon generators): the LP with |λ| <= 1 as column bounds, which the
+    // simplex meets exactly, decides whether it is inside.
+    try {
+      fit.lambda = parameterVector(z_, point, ParameterCost::InfNorm);
+      fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
+    } catch (const Error& e) {
+      if (e.code() != ErrorCode::Infeasible) throw;
+    }
+  }
+  return fit;
 }
 
 }  // namespace safeset
