@@ -1,5 +1,6 @@
 // Set classes of include/safeset/sets/ with numpy arrays: vectors are 1-D arrays, matrices 2-D
 // arrays, generators the columns of an n × m array (as in C++ and CORA). Getters return copies.
+// The classes pickle (and so copy.deepcopy and multiprocessing work) by their defining arrays.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/operators.h>
@@ -102,6 +103,8 @@ void bindZonotope(py::class_<Zonotope>& z) {
           "vertices", [](const Zonotope& self) { return pointsAsRows(vertices(self), self.dim()); },
           "Vertices as a k x n array (n = 2: counter-clockwise; n = 2 or 3 only).")
       .def("to_hpolytope", &toHPolytope, "Exact half-space representation (small zonotopes only).")
+      .def(py::pickle([](const Zonotope& self) { return py::make_tuple(self.center(), self.generators()); },
+                      [](const py::tuple& t) { return Zonotope(t[0].cast<Vector>(), t[1].cast<Matrix>()); }))
       .def("__repr__", [](const Zonotope& self) {
         return "Zonotope(dim=" + std::to_string(self.dim()) + ", generators=" + std::to_string(self.numGenerators()) +
                ")";
@@ -126,6 +129,8 @@ void bindInterval(py::class_<Interval>& box) {
       .def("to_polytope", &Interval::toPolytope, "<[I; -I], [upper; -lower]> (2.6).")
       .def("__add__", [](const Interval& self, const Interval& other) { return self + other; }, py::is_operator())
       .def("hull", &Interval::hull, py::arg("other"), "Smallest box containing both.")
+      .def(py::pickle([](const Interval& self) { return py::make_tuple(self.lower(), self.upper()); },
+                      [](const py::tuple& t) { return Interval(t[0].cast<Vector>(), t[1].cast<Vector>()); }))
       .def("__repr__", [](const Interval& self) { return "Interval(dim=" + std::to_string(self.dim()) + ")"; });
 }
 
@@ -158,6 +163,8 @@ void bindPolytope(py::class_<HPolytope>& p) {
       .def(
           "vertices", [](const HPolytope& self) { return pointsAsRows(vertices(self), self.dim()); },
           "Vertices as a k x n array (n <= 3; n = 2: counter-clockwise).")
+      .def(py::pickle([](const HPolytope& self) { return py::make_tuple(self.H(), self.h()); },
+                      [](const py::tuple& t) { return HPolytope(t[0].cast<Matrix>(), t[1].cast<Vector>()); }))
       .def("__repr__", [](const HPolytope& self) {
         return "HPolytope(dim=" + std::to_string(self.dim()) + ", halfspaces=" + std::to_string(self.numHalfspaces()) +
                ")";
@@ -175,6 +182,8 @@ void bindEllipsoid(py::class_<Ellipsoid>& e) {
       .def("support", &Ellipsoid::support, py::arg("direction"))
       .def("interval_hull", &Ellipsoid::intervalHull)
       .def("volume", &Ellipsoid::volume)
+      .def(py::pickle([](const Ellipsoid& self) { return py::make_tuple(self.center(), self.shape()); },
+                      [](const py::tuple& t) { return Ellipsoid(t[0].cast<Vector>(), t[1].cast<Matrix>()); }))
       .def("__repr__", [](const Ellipsoid& self) { return "Ellipsoid(dim=" + std::to_string(self.dim()) + ")"; });
 }
 

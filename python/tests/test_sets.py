@@ -119,3 +119,15 @@ def test_invalid_sets_raise_value_errors():
         Zonotope([math.nan], [[1.0]])
     with pytest.raises(safeset.InfeasibleError):
         Zonotope(np.zeros(2), np.eye(2)).parameter_vector([2.0, 0.0])
+
+
+def test_sets_pickle_and_copy():
+    import copy
+    import pickle
+
+    z = Zonotope([1.0, 2.0], [[1.0, 0.5], [0.0, 1.0]])
+    for s in (z, z.interval_hull(), z.interval_hull().to_polytope(), safeset.Ellipsoid([0.0], [[4.0]])):
+        back = pickle.loads(pickle.dumps(s))
+        assert type(back) is type(s) and repr(back) == repr(s)
+    np.testing.assert_array_equal(copy.deepcopy(z).generators, z.generators)
+    np.testing.assert_array_equal(pickle.loads(pickle.dumps(z)).center, z.center)
