@@ -2,6 +2,12 @@
 # (python/src/*.cpp). Built into ${CMAKE_CURRENT_BINARY_DIR}/safeset, so the build tree is
 # importable with PYTHONPATH=<build>/python; `cmake --install` copies the same package into
 # SAFESET_PYTHON_INSTALL_DIR (install component `python`).
+if(SAFESET_SANITIZE)
+  # An ASan-instrumented extension cannot be loaded by an uninstrumented interpreter.
+  message(STATUS "safeset: Python module not built under SAFESET_SANITIZE")
+  return()
+endif()
+
 set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter the module is built for")
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
 find_package(pybind11 2.10 CONFIG REQUIRED)
