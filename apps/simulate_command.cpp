@@ -54,7 +54,8 @@ int runSimulate(const SimulateArgs& args) {
     const nlohmann::json j = simulateReportToJson(spec, args.result_path, result, report);
     if (!args.out_path.empty()) writeJsonFile(j, args.out_path);
     if (plotting) {
-      const std::vector<nlohmann::json> files = {readJsonFile(args.result_path), j};
+      std::vector<nlohmann::json> files = {readJsonFile(args.result_path)};
+      if (options.keep_trajectories > 0) files.push_back(j);  // --trajectories 0: the sets only
       writeSvgFile(plotResultsSvg(files, plot_options, &spec, {args.result_path, "simulate report"}),
                    args.plot.out_path);
     }
