@@ -14,8 +14,12 @@
 #include <unistd.h>
 
 #include "safeset/core/error.hpp"
+#include "safeset/io/json_format.hpp"
 #include "safeset/io/reach_job.hpp"
+#include "safeset/io/simulate_job.hpp"
 #include "safeset/io/spec.hpp"
+#include "safeset/io/synth_job.hpp"
+#include "source_dir.hpp"
 
 namespace safeset {
 namespace {
@@ -234,6 +238,30 @@ TEST(Plot, FindsReferencedFilesBesideTheResult) {
   EXPECT_FALSE(findReferencedFile(result, "spec", "/nonexistent/r.json").has_value());
   EXPECT_FALSE(findReferencedFile(result, "result", (dir / "r.json").string()).has_value());
   fs::remove_all(dir);
+}
+
+TEST(Plot, SimulateReportThinsLongTrajectoriesAndPlotsThem) {
+  const ProblemSpec spec = loadSpec(test::sourceDir() + "/examples/double_integrator_ct/alg3.3.yaml");
+  const nlohmann::json synth = synthResultToJson(spec, computeSynthJob(spec, {}));
+  const SynthResultFile file = synthResultFromJson(synth, "r.json");
+  SimulateJobOptions options;
+  options.runs = 1;
+  options.steps = 2100;
+  options.substeps = 10;  // 21001 sub-step states > kMaxReportedSubstates
+  options.keep_trajectories = 1;
+  const SimulateJobReport report = runSimulateJob(spec, file, options);
+  const nlohmann::json j = simulateReportToJson(spec, "r.json", file, report);
+  const nlohmann::json& t = j["trajectories"][0];
+  EXPECT_EQ(t["substate_stride"], 2);
+  EXPECT_EQ(t["substates"].size(), 10501u);  // every 2nd of 21001, the last included
+  EXPECT_EQ(t["substates"].back(), vectorToJson(report.trajectories[0].substates.back()));
+  EXPECT_EQ(t["states"].size(), 2101u);
+  PlotOptions plot;
+  plot.max_steps = 0;
+  const std::string svg = plotResultsSvg({synth, j}, plot, &spec, {"r.json", "s.json"});
+  EXPECT_NE(svg.find("1 simulated trajectories"), std::string::npos);
+  EXPECT_NE(svg.find("safe set S"), std::string::npos);
+  EXPECT_NE(svg.find(">position</text>"), std::string::npos);
 }
 
 }  // namespace
