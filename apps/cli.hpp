@@ -30,5 +30,6 @@ Command addReachCommand(CLI::App& app);
 Command addSynthCommand(CLI::App& app);
 Command addSimulateCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
+Command addTrafficCommand(CLI::App& app);
 
 }  // namespace safeset::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
       safeset::cli::addSynthCommand(app),
       safeset::cli::addSimulateCommand(app),
       safeset::cli::addPlotCommand(app),
+      safeset::cli::addTrafficCommand(app),
   };
 
   // CLI11 would report an unknown command as "A subcommand is required".

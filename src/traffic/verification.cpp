@@ -98,8 +98,10 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   verdict.parameters_changed = predictor.updateModelParameters(observed);
   const bool reuse = !verdict.parameters_changed && memory.occupancy.size() == n;
   std::vector<bool> reused_free(n, false);  // c^(j) known false without a check
+  std::vector<bool> has_reused(n, false);   // O_k^(j) contains a reused set
   if (reuse) {
     verdict.occupancy = lazyUpdate(std::move(memory.occupancy));
+    for (std::size_t j = 0; j + 1 < n; ++j) has_reused[j] = !verdict.occupancy[j].whole_plane;
     if (options.ego_unchanged && memory.collision_free.size() == n) {
       for (std::size_t j = 0; j + 1 < n; ++j) reused_free[j] = memory.collision_free[j + 1];
     }
@@ -108,12 +110,24 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   }
   verdict.occupancy[n - 1] = OccupancySet::plane();
   reused_free[n - 1] = false;
+  // The intersection of this step's models alone. Stored for the next step instead of
+  // O_k^(j) once it holds all models: it is then the set of Alg. 6.1, and the reused sets do
+  // not pile up intersections (vertices) over up to N steps.
+  std::vector<OccupancySet> fresh(n, OccupancySet::plane());
+  auto refineWith = [&](std::size_t j, int model_index) {
+    const OccupancySet q = predictor.occupancy(models[static_cast<std::size_t>(model_index)], static_cast<int>(j) + 1);
+    if (has_reused[j]) {
+      verdict.occupancy[j] = intersect(verdict.occupancy[j], q);
+      fresh[j] = model_index == 0 ? q : intersect(fresh[j], q);
+    } else {
+      verdict.occupancy[j] = model_index == 0 ? q : intersect(verdict.occupancy[j], q);
+    }
+  };
 
   // Lines 9-17: fast verification, cheapest models first, a check after every refinement.
   std::vector<bool> collision(n, true);
   verdict.models_used.assign(n, 0);
   for (std::size_t j = 0; j < n && !verdict.deadline_reached; ++j) {
-    const int interval = static_cast<int>(j) + 1;
     int& m = verdict.models_used[j];
     if (reused_free[j]) {
       collision[j] = false;
@@ -130,8 +144,7 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
         verdict.deadline_reached = true;
         break;
       }
-      verdict.occupancy[j] = intersect(verdict.occupancy[j], predictor.occupancy(models[static_cast<std::size_t>(m)], interval));  // line 14
-      ++m;
+      refineWith(j, m++);  // line 14
       collision[j] = !verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]);  // line 15
       ++verdict.collision_checks;
     }
@@ -148,11 +161,15 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
           verdict.deadline_reached = true;
           break;
         }
-        verdict.occupancy[j] =
-            intersect(verdict.occupancy[j], predictor.occupancy(models[static_cast<std::size_t>(i)], static_cast<int>(j) + 1));
+        refineWith(j, i);
       }
     }
   }
+  for (std::size_t j = 0; j < n; ++j) {
+    if (has_reused[j] && verdict.models_refined[j] == n_models) verdict.occupancy[j] = std::move(fresh[j]);
+  }
+  // A verified interval stays verified for the next step (same absolute interval, same plan):
+  // its exact occupancy from the next state is part of the one proven collision-free here.
   memory.occupancy = verdict.occupancy;
   memory.collision_free.assign(n, false);
   for (std::size_t j = 0; j < n; ++j) memory.collision_free[j] = !collision[j];

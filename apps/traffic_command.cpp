@@ -1,0 +1,134 @@
+// `safeset traffic SCENARIO.xml --out FILE`: anytime safety verification of the ego vehicle's
+// trajectory in a CommonRoad scenario (Chapter 6, io/traffic_job.hpp).
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/io/json_format.hpp"
+#include "safeset/io/traffic_job.hpp"
+
+namespace safeset::cli {
+namespace {
+
+struct TrafficArgs {
+  TrafficJobOptions job;
+  std::string out_path;
+  std::string plot_path;
+  std::string trajectory_out_path;
+  int plot_step = 0;
+  std::string algorithm = "anytime";
+  std::string anytime_models, traditional_models;
+  double deadline_ms = -1.0;
+  bool no_refine = false;
+  Verbosity verbosity = Verbosity::Normal;
+};
+
+void writeTextFile(const std::string& text, const std::string& path, const char* what) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw Error(ErrorCode::IoError, path + ": cannot write the " + what);
+}
+
+void printSummary(const char* name, const nlohmann::json& v) {
+  const auto& totals = v["totals"];
+  std::cerr << "safeset: " << name << ": " << totals["safe_steps"].get<int>() << " safe, "
+            << totals["unsafe_steps"].get<int>() << " unsafe steps; " << totals["mean_verdict_us_per_step"].get<double>()
+            << " us per step until the verdict, " << totals["mean_total_us_per_step"].get<double>() << " us in all\n";
+}
+
+int runTraffic(TrafficArgs& args) {
+  args.job.algorithm = parseTrafficAlgorithm(args.algorithm);
+  if (!args.anytime_models.empty()) args.job.anytime_models = parseModelList(args.anytime_models, "--models");
+  if (!args.traditional_models.empty()) args.job.traditional_models = parseModelList(args.traditional_models, "--traditional-models");
+  if (args.deadline_ms >= 0.0) args.job.deadline_ms = args.deadline_ms;
+  args.job.refine = !args.no_refine;
+  require(args.plot_step >= 0 && args.plot_step < args.job.steps,
+          "--plot-step: " + std::to_string(args.plot_step) + " is not in [0, --steps)");
+
+  const TrafficJobResult result = runTrafficJob(args.job);
+  const nlohmann::json j = trafficResultToJson(args.job, result);
+  writeJsonFile(j, args.out_path);
+  if (!args.plot_path.empty()) writeTextFile(trafficResultToSvg(result, args.plot_step), args.plot_path, "figure");
+  if (!args.trajectory_out_path.empty()) {
+    writeTextFile(traffic::trajectoryToCsv(*result.trajectory), args.trajectory_out_path, "trajectory");
+  }
+
+  if (args.verbosity == Verbosity::Verbose) {
+    for (const char* name : {"traditional", "anytime"}) {
+      if (!j.contains(name)) continue;
+      for (const auto& step : j[name]["steps"]) {
+        std::cerr << "safeset: " << name << " k = " << step["k"].get<int>() << ": " << step["verdict"].get<std::string>();
+        if (!step["first_colliding_interval"].is_null()) {
+          std::cerr << " (interval " << step["first_colliding_interval"].get<int>() << ", participant "
+                    << step["colliding_participant"].get<int>() << ")";
+        }
+        std::cerr << ", " << step["verdict_us"].get<double>() << " us\n";
+      }
+    }
+  }
+  if (args.verbosity != Verbosity::Quiet) {
+    if (j.contains("traditional")) printSummary("Alg. 6.1", j["traditional"]);
+    if (j.contains("anytime")) printSummary("Alg. 6.2", j["anytime"]);
+    if (j.contains("comparison")) {
+      const auto& c = j["comparison"];
+      std::cerr << "safeset: verdicts " << (c["verdicts_agree"].get<bool>() ? "agree" : "DISAGREE") << " on "
+                << c["compared_steps"].get<int>() << " steps; speed-up of Alg. 6.2 over Alg. 6.1: "
+                << c["speedup"]["overall"].dump() << "\n";
+    }
+    std::cerr << "safeset: traffic -> " << (args.out_path == "-" ? "stdout" : args.out_path) << std::endl;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Command addTrafficCommand(CLI::App& app) {
+  auto args = std::make_shared<TrafficArgs>();
+  CLI::App* traffic = app.add_subcommand(
+      "traffic", "Verify the ego trajectory of a CommonRoad scenario against the other participants (Alg. 6.1/6.2)");
+  TrafficJobOptions& job = args->job;
+  traffic->add_option("SCENARIO", job.scenario_path, "CommonRoad scenario (XML, 2018b or 2020a)")->required();
+  traffic->add_option("--trajectory", job.trajectory_path,
+                      "ego trajectory CSV t,x,y,theta[,v] (default: plan along the lanelet centre lines)");
+  traffic->add_option("--steps,-n", job.steps, "verify time steps k = 0..N-1")
+      ->check(CLI::Range(1, kMaxTrafficSteps))
+      ->capture_default_str();
+  traffic->add_option("--horizon", job.horizon, "prediction intervals N")
+      ->check(CLI::Range(1, kMaxTrafficHorizon))
+      ->capture_default_str();
+  traffic->add_option("--algorithm", args->algorithm, "anytime (Alg. 6.2), traditional (Alg. 6.1) or both")
+      ->check(CLI::IsMember({"anytime", "traditional", "both"}))
+      ->capture_default_str();
+  traffic->add_option("--deadline-ms", args->deadline_ms,
+                      "Alg. 6.2 time budget per step in ms; when it passes, unverified intervals count as unsafe "
+                      "(default: none)")
+      ->check(CLI::Range(0.0, 1e9));
+  traffic->add_option("--models", args->anytime_models, "Alg. 6.2 models, cheapest first (default M1,M2,M3)");
+  traffic->add_option("--traditional-models", args->traditional_models, "Alg. 6.1 models (default M2,M3 as SPOT)");
+  traffic->add_flag("--no-refine", args->no_refine,
+                    "Alg. 6.2 returns at the verdict (no refinement, lines 19-23; as timed in Section 6.5)");
+  traffic->add_flag("--parallel", job.parallel, "one thread per participant and step");
+  traffic->add_option("--planning-problem", job.planning_problem_id, "planning problem id (default: the first)");
+  traffic->add_option("--ego-length", job.ego.length, "ego body length, m")->check(CLI::PositiveNumber)->capture_default_str();
+  traffic->add_option("--ego-width", job.ego.width, "ego body width, m")->check(CLI::PositiveNumber)->capture_default_str();
+  traffic->add_option("--tracking-margin", job.ego.tracking_margin, "tracking error bound added to the ego body, m")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  traffic->add_option("--lane-change-s", job.planner.lane_change_duration, "planner: duration of a lane change, s")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  traffic->add_option("--out,-o", args->out_path, "result JSON file ('-' for stdout)")->required();
+  traffic->add_option("--plot", args->plot_path, "SVG figure of one step (Figs. 6.2, 6.8, 6.9)");
+  traffic->add_option("--plot-step", args->plot_step, "the step k drawn by --plot")->capture_default_str();
+  traffic->add_option("--write-trajectory", args->trajectory_out_path, "write the ego trajectory used as CSV");
+  addVerbosityFlags(*traffic, args->verbosity, "print the verdict of every step");
+  return {traffic, [args] { return runTraffic(*args); }};
+}
+
+}  // namespace safeset::cli
