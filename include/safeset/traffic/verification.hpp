@@ -42,7 +42,11 @@ struct ParticipantVerdict {
   int collision_checks = 0;          ///< number of O ∩ T tests
   double verdict_seconds = 0.0;      ///< until a_c was known (Alg. 6.2 line 18)
   double total_seconds = 0.0;        ///< including the refinement
-  OccupancyVector occupancy;         ///< O_k, the input O_{k-1} of the next Alg. 6.2 call
+  /// O_k, the input O_{k-1} of the next Alg. 6.2 call. Alg. 6.2: an interval refined with all
+  /// models holds the intersection of this step's models alone (= Alg. 6.1's set; intersecting
+  /// it with the reused set too would pile up vertices over N steps), any other interval the
+  /// reused set intersected with the models computed so far. Both over-approximate (6.3).
+  OccupancyVector occupancy;
 };
 
 /// Alg. 6.1: updateModelParameters(), then O_k^(j) = ∩ of all `models` (in the given order)
@@ -71,8 +75,10 @@ struct AnytimeMemory {
 };
 
 /// Alg. 6.2 with `models` sorted by cost (cheapest first; the caller's order is kept).
-/// `memory` holds O_{k-1} on entry (empty: first step) and O_k on return. InvalidInput if
-/// `models` is empty or the sizes do not match.
+/// `memory` holds O_{k-1} on entry (empty: first step) and O_k on return. The verdict of an
+/// interval uses the reused set intersected with this step's models; an interval verified at
+/// k - 1 needs no check at k when options.ego_unchanged (its exact occupancy from the new state
+/// is part of the one proven collision-free). InvalidInput if `models` or `ego` is empty.
 [[nodiscard]] ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const ObstacleState& observed,
                                                      const std::vector<Polygon>& ego,
                                                      const std::vector<OccupancyModelKind>& models,
