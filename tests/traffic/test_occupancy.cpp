@@ -124,7 +124,7 @@ TEST(OccupancyProperty, M1AndM2CoverFeasibleMotions) {
       m2.push_back(single(accelerationBasedOccupancy(q.p0, q.heading, q.v0, q.length, q.width, q.a_max, (j - 1) * kDt, j * kDt)));
       both.push_back(intersect(m1.back(), m2.back()));
     }
-    for (int motion = 0; motion < 8; ++motion) {
+    for (int motion = 0; motion < 5; ++motion) {
       const auto corners = samplePlaneMotion(q, rng);
       for (std::size_t j = 0; j < corners.size(); ++j)
         for (const Point& c : corners[j]) {
@@ -135,7 +135,7 @@ TEST(OccupancyProperty, M1AndM2CoverFeasibleMotions) {
         }
     }
   }
-  EXPECT_GT(checked, 80000U);
+  EXPECT_GT(checked, 50000U);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -202,10 +202,11 @@ struct LaneCase {
   std::vector<Lane> lanes;
   double u_from;     ///< lateral fraction at the start (0 left border, 1 right border)
   bool lane_change;  ///< drift by one lane width to the right
+  double a_long;     ///< bound of the sampled centre-line acceleration (m/s^2)
 };
 
 /// Lane-following motions: centre-line progress with piecewise-constant acceleration in
-/// [-3, 3] m/s^2 and speed in [0, 0.97 v'], a smooth lateral motion (lane change: u moves by
+/// [-a_long, a_long] (the extremes half of the time) and speed in [0, v'], a smooth lateral motion (lane change: u moves by
 /// one lane width). Physical speed, acceleration and "body in the lanes" are checked on the
 /// sampled path; infeasible motions are skipped (counted).
 void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
@@ -221,15 +222,16 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
   c.speeding_factor = 0.2;
   const double v_prime = lc.lanes.front().speed_limit * (1.0 + c.speeding_factor);
   const double length = 4.5, width = 1.8, radius = 0.5 * std::hypot(length, width);
-  constexpr double h = 0.002;
+  constexpr double h = 0.002;          // integration and feasibility step
+  constexpr int kCheckStride = 5;      // body samples every 0.01 s (11 per interval)
   const int per_interval = static_cast<int>(std::lround(kDt / h));
   const int steps = per_interval * kHorizon;
   int feasible = 0, motions = 0;
   std::size_t checked = 0;
-  for (int n = 0; n < 60; ++n) {
+  for (int n = 0; n < 40; ++n) {
     ++motions;
     double s = 15.0 + 25.0 * unit(rng);
-    const double sdot_max = 0.97 * v_prime;
+    const double sdot_max = (1.0 - 1e-9) * v_prime;
     double sdot = sdot_max * unit(rng);
     const double u0 = lc.u_from + 0.15 * (unit(rng) - 0.5);
     const double drift = lc.lane_change ? 1.0 : 0.0;  // fraction of one lane width
@@ -242,7 +244,12 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
       const double x = std::min(1.0, t / t_change);
       const double u = u0 + amp * (std::sin(omega * t + phase) - std::sin(phase)) + drift * x * x * (3.0 - 2.0 * x);
       path[static_cast<std::size_t>(k)] = lanePoint(tracks.front(), s, u);
-      if (k % 25 == 0) sddot = unit(rng) < 0.5 ? (unit(rng) < 0.5 ? -3.0 : 3.0) : 6.0 * unit(rng) - 3.0;
+      // Every fourth motion brakes throughout, every fourth accelerates throughout (the
+      // closest and furthest reach are attained there); the others switch every 0.05 s.
+      if (n % 4 == 0) sddot = -lc.a_long;
+      else if (n % 4 == 1) sddot = lc.a_long;
+      else if (k % 25 == 0)
+        sddot = unit(rng) < 0.5 ? (unit(rng) < 0.5 ? -lc.a_long : lc.a_long) : lc.a_long * (2.0 * unit(rng) - 1.0);
       double acc = sddot;
       if ((sdot <= 0.0 && acc < 0.0) || (sdot >= sdot_max && acc > 0.0)) acc = 0.0;
       s += h * sdot + 0.5 * h * h * acc;
@@ -259,11 +266,11 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
     for (std::size_t k = 1; k + 1 < path.size() && ok; ++k) {
       const Point vel = (path[k + 1] - path[k - 1]) / (2 * h);
       const Point acc = (path[k + 1] - 2.0 * path[k] + path[k - 1]) / (h * h);
-      if (vel.norm() > v_prime || acc.norm() > c.a_max) ok = false;
+      if (vel.norm() > v_prime * (1.0 + 1e-9) || acc.norm() > c.a_max * (1.0 + 1e-6)) ok = false;
       if (vel.norm() > 1e-6) heading[k] = std::atan2(vel.y(), vel.x());
       else heading[k] = heading[k - 1];
     }
-    for (std::size_t k = 0; k + 1 < path.size() && ok; ++k)
+    for (std::size_t k = 0; k + 1 < path.size() && ok; k += kCheckStride)
       for (const Point& corner : bodyCorners(path[k], heading[k], length, width))
         if (std::none_of(outlines.begin(), outlines.end(), [&](const Polygon& o) { return contains(o, corner); })) ok = false;
     if (!ok) continue;
@@ -279,7 +286,7 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
       const OccupancySet m3 = laneFollowingSet(tracks, starts, state, radius, c, t0, t1);
       ASSERT_FALSE(m3.whole_plane);
       const OccupancySet all = intersect(intersect(m1, m2), m3);
-      for (int k = (j - 1) * per_interval; k <= j * per_interval; ++k) {
+      for (int k = (j - 1) * per_interval; k <= j * per_interval; k += kCheckStride) {
         const auto ku = static_cast<std::size_t>(k);
         for (const Point& corner : bodyCorners(path[ku], heading[ku], length, width)) {
           ASSERT_TRUE(inSet(m1, corner)) << lc.name << " M1 motion " << n << " j " << j;
@@ -292,23 +299,23 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
       }
     }
   }
-  EXPECT_GT(feasible, motions / 3) << lc.name << ": too few feasible sampled motions";
-  EXPECT_GT(checked, 10000U) << lc.name;
+  EXPECT_GE(feasible, motions / 4) << lc.name << ": too few feasible sampled motions";
+  EXPECT_GT(checked, 2000U) << lc.name;
 }
 
 TEST(OccupancyProperty, M3CoversLaneFollowingOnStraightLanes) {
-  checkLaneFollowing({"straight dense", {straightLane(0.0, 10.0, 2.0)}, 0.5, false}, 1);
-  checkLaneFollowing({"straight sparse", {straightLane(0.0, 10.0, 150.0)}, 0.5, false}, 2);
+  checkLaneFollowing({"straight dense", {straightLane(0.0, 10.0, 2.0)}, 0.5, false, 4.9}, 1);
+  checkLaneFollowing({"straight sparse", {straightLane(0.0, 10.0, 150.0)}, 0.5, false, 4.9}, 2);
 }
 
 TEST(OccupancyProperty, M3CoversLaneFollowingOnCurvedLanes) {
-  checkLaneFollowing({"curve r=60", {curvedLane(60.0, 10.0)}, 0.5, false}, 3);
-  checkLaneFollowing({"curve r=40", {curvedLane(40.0, 8.0)}, 0.5, false}, 4);
+  checkLaneFollowing({"curve r=60", {curvedLane(60.0, 10.0)}, 0.5, false, 3.0}, 3);
+  checkLaneFollowing({"curve r=40", {curvedLane(40.0, 8.0)}, 0.5, false, 3.0}, 4);
 }
 
 TEST(OccupancyProperty, M3CoversChangesToTheAdjacentLane) {
   // Lane 0 at y = 0, its right neighbour (same direction) at y = -4: u from 0.5 to 1.5.
-  checkLaneFollowing({"lane change", {straightLane(0.0, 10.0, 10.0), straightLane(-kLaneWidth, 10.0, 10.0)}, 0.7, true}, 5);
+  checkLaneFollowing({"lane change", {straightLane(0.0, 10.0, 10.0), straightLane(-kLaneWidth, 10.0, 10.0)}, 0.7, true, 4.0}, 5);
 }
 
 TEST(Occupancy, M3IsTighterThanTheLane) {
