@@ -155,7 +155,7 @@ void addReachResult(Figure& fig, const nlohmann::json& j, const PlotOptions& opt
   const ReachResultSets sets = reachResultFromJson(j, source);
   fig.noteDimension(sets.initial_set.dim(), source);
   const std::size_t n = sets.time_interval.size();
-  if (sets.time == TimeDomain::Continuous) {
+  if (sets.time == TimeDomain::Continuous && n > 0) {
     addReachSets(fig, sets.time_interval, true, options, "R([t_k, t_k+1]), k = 0.." + std::to_string(n - 1));
     addReachSets(fig, sets.time_point, false, options, "R(t_k), k = 0.." + std::to_string(n));
   } else {
