@@ -83,7 +83,6 @@ struct PendingRef {
 
 struct LaneletEntry {
   Lanelet lanelet;
-  xml_node node;
   std::vector<std::pair<int, xml_node>> sign_refs;
 };
 
@@ -360,7 +359,6 @@ class Reader {
                            {"userOneWay", true}, {"userBidirectional", true}, {"trafficSignRef", true},
                            {"trafficLightRef", true}});
     LaneletEntry entry;
-    entry.node = node;
     Lanelet& l = entry.lanelet;
     l.id = idAttribute(node);
     if (l.id < 0) fail(node, "lanelet ids must be >= 0 (-1 marks 'no neighbour')");
