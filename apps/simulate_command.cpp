@@ -48,6 +48,9 @@ int runSimulate(const SimulateArgs& args) {
   options.seed = args.seed;
   options.discretization.taylor_order = args.taylor_order;
   const bool plotting = !args.plot.out_path.empty();
+  if (args.verbosity != Verbosity::Quiet) {
+    options.progress = [](const std::string& line) { std::cerr << "safeset: simulate: " << line << std::endl; };
+  }
   options.keep_trajectories = args.trajectories >= 0 ? args.trajectories : (plotting ? std::min(args.runs, 50) : 0);
   const SimulateJobReport report = runSimulateJob(spec, result, options);
   if (!args.out_path.empty() || plotting) {

@@ -91,6 +91,7 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
   const Zonotope& S = result.safe_set;
   const Index m = S.numGenerators();
 
+  auto next_progress = start + std::chrono::seconds(1);
   for (int r = 0; r < options.runs; ++r) {
     // Own random streams per run: (seed, r) -> initial state and disturbance seeds.
     std::seed_seq seq{static_cast<std::uint32_t>(options.seed), static_cast<std::uint32_t>(options.seed >> 32),
@@ -176,6 +177,11 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
       if (report.first_violations.size() < options.max_reported_runs) report.first_violations.push_back(*first);
     }
     if (r < options.keep_trajectories) report.trajectories.push_back(std::move(traj));
+    if (options.progress && Clock::now() >= next_progress && r + 1 < options.runs) {
+      next_progress = Clock::now() + std::chrono::seconds(1);
+      reportProgress(options.progress, "runs " + std::to_string(r + 1) + "/" + std::to_string(options.runs) +
+                                           " done, " + std::to_string(report.totalViolations()) + " violations");
+    }
   }
   report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return report;

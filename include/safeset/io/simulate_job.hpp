@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "safeset/core/progress.hpp"
 #include "safeset/io/spec.hpp"
 #include "safeset/io/synth_job.hpp"
 #include "safeset/reach/sampled_model.hpp"
@@ -51,6 +52,8 @@ struct SimulateJobOptions {
   std::size_t max_reported_runs = 20;    ///< per-run first violations listed in the report
   /// Keep the trajectories of runs 0..keep_trajectories-1 in the report (for plots).
   int keep_trajectories = 0;
+  /// "runs r/R done, V violations" at most once per second (first after one second).
+  ProgressSink progress;
 };
 
 struct RunViolation {
