@@ -123,6 +123,8 @@ Command addTrafficCommand(CLI::App& app) {
   traffic->add_option("--lane-change-s", job.planner.lane_change_duration, "planner: duration of a lane change, s")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  traffic->add_option("--ego-speed", job.planner.speed, "planner: speed, m/s (default: the initial speed)")
+      ->check(CLI::PositiveNumber);
   traffic->add_option("--out,-o", args->out_path, "result JSON file ('-' for stdout)")->required();
   traffic->add_option("--plot", args->plot_path, "SVG figure of one step (Figs. 6.2, 6.8, 6.9)");
   traffic->add_option("--plot-step", args->plot_step, "the step k drawn by --plot")->capture_default_str();

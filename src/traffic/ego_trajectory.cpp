@@ -334,7 +334,8 @@ EgoTrajectory planCenterLineTrajectory(const Scenario& scenario, const PlanningP
   const double t_start = problem.initial.time_step * scenario.dt;
   const double duration = (steps + extra_steps) * scenario.dt;
 
-  double speed = std::max(0.0, problem.initial.velocity);
+  require(std::isfinite(options.speed) && options.speed >= 0.0, "planner: speed must be >= 0");
+  double speed = options.speed > 0.0 ? options.speed : std::max(0.0, problem.initial.velocity);
   for (const int id : route.lanelet_ids) speed = std::min(speed, laneletOf(scenario, id).speed_limit);
   const double needed_length = speed * duration + 10.0;
   constexpr double kSpacing = 0.25;  // m between points of the dense path

@@ -78,6 +78,7 @@ struct CenterLinePlannerOptions {
   double lane_change_duration = 3.0;  ///< s, duration of the lateral blend onto the adjacent lane
   double lane_change_cost = 20.0;     ///< m, route-search penalty of one lane change (fewer lane changes first)
   double sample_dt = 0.0;             ///< s between samples; 0 = the scenario's dt
+  double speed = 0.0;                 ///< m/s; 0 = the initial speed (capped by the speed limits either way)
 };
 
 /// A route of lanelets and the kind of each transition.
@@ -97,7 +98,7 @@ struct LaneletRoute {
 
 /// A trajectory of `steps` sampling intervals of the scenario's dt (plus samples to cover the
 /// whole last prediction horizon if `extra_steps` > 0) that drives the route's centre lines at
-/// the initial speed, capped by the smallest speed limit along the route, starting at the
+/// the initial speed (or options.speed), capped by the smallest speed limit along the route, starting at the
 /// initial position (its offset from the centre line fades out over the first 10 m), with a
 /// smooth lateral blend (quintic smoothstep over lane_change_duration) for each lane change.
 /// Past the end of the route it follows first successors, and past the end of the road it
