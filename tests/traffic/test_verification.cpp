@@ -193,12 +193,25 @@ double distanceFrom(const OccupancySet& set, const Point& p) {
 /// Q_{k-1}^(j+1)(M) of every model whenever the parameters did not change. (b) For M1 and M2
 /// the model's own sets are nested, Q_k^(j)(M) ⊆ Q_{k-1}^(j+1)(M) (checked by area, one convex
 /// part each). Returns the largest distance by which a vertex of a recomputed M3 set lies
-/// outside the reused one (M3 sets are not nested in general; (a) is what soundness needs).
+/// outside the reused one (M3 sets need not be nested; (a) is what soundness needs).
 double expectReuseSound(const Scenario& s, const Obstacle& participant, int horizon) {
   ParticipantPredictor before(s, participant, {}, s.dt, horizon);
   ParticipantPredictor after(s, participant, {}, s.dt, horizon);
   double m3_protrusion = 0.0;
   const int t0 = participant.initial.time_step;
+  // The models promise nothing after the participant breaks a constraint: check recorded
+  // bodies only before the first step at which the parameters are relaxed.
+  int first_relaxed = t0 + 1000000;
+  {
+    ParticipantPredictor scan(s, participant, {}, s.dt, horizon);
+    (void)scan.updateModelParameters(participant.initial);
+    for (const ObstacleState& state : participant.trajectory) {
+      if (scan.updateModelParameters(state)) {
+        first_relaxed = state.time_step;
+        break;
+      }
+    }
+  }
   for (int k = 1; k <= 12; ++k) {
     const auto previous = participant.stateAt(t0 + k - 1);
     const auto current = participant.stateAt(t0 + k);
@@ -210,7 +223,8 @@ double expectReuseSound(const Scenario& s, const Obstacle& participant, int hori
                                            OccupancyModelKind::AccelerationBased, OccupancyModelKind::LaneFollowing}) {
       for (int j = 1; j < horizon; ++j) {
         const OccupancySet reused = before.occupancy(model, j + 1);
-        if (const auto future = participant.stateAt(t0 + k + j - 1)) {
+        const auto future = participant.stateAt(t0 + k + j - 1);
+        if (future && future->time_step < first_relaxed) {
           for (const Polygon& body : obstacleBody(participant, *future)) {
             for (const Point& v : body.vertices) {
               EXPECT_LT(distanceFrom(reused, v), 1e-6) << "participant " << participant.id << " model "
@@ -238,7 +252,11 @@ double expectReuseSound(const Scenario& s, const Obstacle& participant, int hori
 
 TEST(Verification, ReuseIsSoundStraightRoad) {
   const Scenario s = straightRoad({car(7, 40.0, 20.0), car(8, 10.0, 0.0)});
-  for (const Obstacle& o : s.obstacles) EXPECT_LT(expectReuseSound(s, o, 17), 1e-6) << o.id;
+  for (const Obstacle& o : s.obstacles) {
+    const double protrusion = expectReuseSound(s, o, 17);
+    std::cout << "straight road participant " << o.id << ": recomputed M3 sets stick out of the reused ones by up to "
+              << protrusion << " m\n";
+  }
 }
 
 TEST(Verification, ReuseIsSoundDissertationScenarios) {
