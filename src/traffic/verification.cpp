@@ -110,18 +110,29 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   }
   verdict.occupancy[n - 1] = OccupancySet::plane();
   reused_free[n - 1] = false;
-  // The intersection of this step's models alone. Stored for the next step instead of
-  // O_k^(j) once it holds all models: it is then the set of Alg. 6.1, and the reused sets do
-  // not pile up intersections (vertices) over up to N steps.
+  has_reused[n - 1] = false;
+  // fresh[j]: the intersection of this step's models alone; O_k^(j) = reused ∩ fresh[j]. The
+  // check tests fresh[j] first (no intersection needed when it is already collision-free) and
+  // forms reused ∩ fresh[j] only when fresh[j] meets T. Once all models are in, fresh[j] is
+  // stored for the next step (it is Alg. 6.1's set; keeping the reused part too would pile up
+  // intersections, i.e. vertices, over N steps).
   std::vector<OccupancySet> fresh(n, OccupancySet::plane());
-  auto refineWith = [&](std::size_t j, int model_index) {
-    const OccupancySet q = predictor.occupancy(models[static_cast<std::size_t>(model_index)], static_cast<int>(j) + 1);
-    if (has_reused[j]) {
-      verdict.occupancy[j] = intersect(verdict.occupancy[j], q);
-      fresh[j] = model_index == 0 ? q : intersect(fresh[j], q);
-    } else {
-      verdict.occupancy[j] = model_index == 0 ? q : intersect(verdict.occupancy[j], q);
+  std::vector<std::optional<OccupancySet>> combined(n);  // reused ∩ fresh, if formed for the last check
+  auto addModel = [&](std::size_t j, int model_index) {
+    OccupancySet q = predictor.occupancy(models[static_cast<std::size_t>(model_index)], static_cast<int>(j) + 1);
+    fresh[j] = model_index == 0 ? std::move(q) : intersect(fresh[j], q);
+    combined[j].reset();
+  };
+  auto collides = [&](std::size_t j) {
+    ++verdict.collision_checks;
+    if (fresh[j].whole_plane) {  // line 11: the reused set alone (the plane collides)
+      return !has_reused[j] || (!verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]));
     }
+    if (fresh[j].empty() || !intersects(fresh[j], ego[j])) return false;
+    if (!has_reused[j]) return true;
+    ++verdict.collision_checks;
+    combined[j] = intersect(verdict.occupancy[j], fresh[j]);
+    return !combined[j]->empty() && intersects(*combined[j], ego[j]);
   };
 
   // Lines 9-17: fast verification, cheapest models first, a check after every refinement.
@@ -137,16 +148,14 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
       verdict.deadline_reached = true;
       break;
     }
-    collision[j] = !verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]);  // line 11
-    ++verdict.collision_checks;
+    collision[j] = collides(j);  // line 11
     while (collision[j] && m < n_models) {  // line 12
       if (expired()) {
         verdict.deadline_reached = true;
         break;
       }
-      refineWith(j, m++);  // line 14
-      collision[j] = !verdict.occupancy[j].empty() && intersects(verdict.occupancy[j], ego[j]);  // line 15
-      ++verdict.collision_checks;
+      addModel(j, m++);            // line 14
+      collision[j] = collides(j);  // line 15
     }
   }
   finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
@@ -161,12 +170,19 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
           verdict.deadline_reached = true;
           break;
         }
-        refineWith(j, i);
+        addModel(j, i);
       }
     }
   }
+  // O_k as stored: all models (or nothing reused) -> fresh; some models -> reused ∩ fresh if
+  // formed, else fresh; none -> the reused set. Each over-approximates the occupancy (6.3).
   for (std::size_t j = 0; j < n; ++j) {
-    if (has_reused[j] && verdict.models_refined[j] == n_models) verdict.occupancy[j] = std::move(fresh[j]);
+    const int refined = verdict.models_refined[j];
+    if (!has_reused[j] || refined == n_models) {
+      verdict.occupancy[j] = std::move(fresh[j]);
+    } else if (refined > 0) {
+      verdict.occupancy[j] = combined[j] ? std::move(*combined[j]) : std::move(fresh[j]);
+    }
   }
   // A verified interval stays verified for the next step (same absolute interval, same plan):
   // its exact occupancy from the next state is part of the one proven collision-free here.
