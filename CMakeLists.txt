@@ -37,7 +37,12 @@ if(SAFESET_WERROR)
 endif()
 
 if(SAFESET_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # UBSan without its alignment, null and pointer-overflow checks: on Eigen-heavy files they
+  # doubled the compile time (reach/lqr.cpp at -O1 -g0: 78 s with, 41 s without; CI must stay
+  # well under 20 min), while ASan itself reports null dereferences and Eigen asserts its own
+  # alignment. Every other UBSan check stays on and aborts the test.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment,null,pointer-overflow
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
