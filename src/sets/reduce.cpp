@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -57,8 +58,13 @@ Zonotope keepAndBox(const Zonotope& z, const Vector& score, Index keep, bool pca
   const Matrix rest = columns(g, idx, k, idx.size());
   const Matrix u = pca ? principalAxes(rest) : Matrix::Identity(z.dim(), z.dim());
   // (2.7) in the frame U; for U = I the product U^T G is skipped (it dominates for large n).
-  const Vector radius = pca ? Vector((u.transpose() * rest).cwiseAbs().rowwise().sum())
-                            : Vector(rest.cwiseAbs().rowwise().sum());
+  // The sums are rounded outward by (1 + 4 (m + n) eps), which bounds the floating-point error of
+  // U^T G and of summing m terms, so that Z_red ⊇ Z holds for the computed numbers too (a
+  // certificate checks W~ in its reduction with (2.15), where a one-ulp deficit shows).
+  const double outward =
+      1.0 + 4.0 * static_cast<double>(rest.cols() + z.dim()) * std::numeric_limits<double>::epsilon();
+  const Vector radius = outward * (pca ? Vector((u.transpose() * rest).cwiseAbs().rowwise().sum())
+                                       : Vector(rest.cwiseAbs().rowwise().sum()));
   const Matrix boxed = orientedBox(u, radius);
   Matrix out(z.dim(), kept.cols() + boxed.cols());
   out << kept, boxed;
