@@ -135,8 +135,10 @@ PLATOON = dict(name="vehicle platoon (3 followers)", time="continuous", A=A, B=B
 pl = "platoon/"
 pl_head = "Vehicle platoon, dissertation Section 3.6.3: Table 3.1 bounds, T_i = 0.5 s, dt = 0.1 s, K from (3.26),\nleader acceleration a^(0) in [-2, 2] m/s^2 as the disturbance.\n"
 write(pl + "alg3.1.yaml", pl_head + "Alg. 3.1, eps = 0.01 (Fig. 3.13).", PLATOON, "method: alg3.1\nepsilon: 0.01")
-write(pl + "alg3.2.yaml", pl_head + "Alg. 3.2, o_x0 = 1, scaling point centre(X) (Fig. 3.13).", PLATOON,
-      "method: alg3.2\norder: 1\nsteps: 3\nscaling_point: [0, 0, 0, 0, 0, 0, 0, 0, 0]")
+write(pl + "alg3.2.yaml", pl_head + "Alg. 3.2, o_x0 = 1, scaling point centre(X) (Fig. 3.13). The dissertation does not state k_x0;\n"
+      "(3.16) stays infeasible for k_x0 <= 10 (the closed loop contracts slowly: |A_K^k| has spectral\n"
+      "radius > 1 up to k ~ 25), k_x0 = 15 is feasible with the first G_fixed.", PLATOON,
+      "method: alg3.2\norder: 1\nsteps: 15\nscaling_point: [0, 0, 0, 0, 0, 0, 0, 0, 0]")
 write(pl + "cop3.15.yaml", pl_head + "(3.15) small RCI set (Fig. 3.13; the dissertation needs 26 generators).", PLATOON,
       "method: cop3.15\nscaling_point: [0, 0, 0, 0, 0, 0, 0, 0, 0]")
 write(pl + "alg3.3.yaml", pl_head + "Alg. 3.3, eps = 0.01 (Fig. 3.14).", PLATOON, "method: alg3.3\nepsilon: 0.01\n" + SMALL)
