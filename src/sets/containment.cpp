@@ -230,6 +230,40 @@ double hausdorffDistanceUpperBound(const Zonotope& inner, const Zonotope& outer,
 
 // ---- (2.1), (2.2) ------------------------------------------------------------------------
 
+LinearProgram parameterProgram(const Matrix& g, const Vector& d, ParameterCost cost, double bound) {
+  require(g.rows() == d.size(), "parameter program (2.1): G has " + std::to_string(g.rows()) + " rows, d has " +
+                                    std::to_string(d.size()) + " entries");
+  require(bound > 0.0, "parameter program (2.1): bound must be > 0");
+  const Index m = g.cols();
+  LinearProgram lp;
+  const VariableBlock lambda = lp.addVariables(m, -bound, bound);  // (2.1c)
+  std::vector<Index> vars(static_cast<size_t>(m));
+  for (Index j = 0; j < m; ++j) vars[static_cast<size_t>(j)] = lambda[j];
+  lp.addDenseRows(g, vars, d, d);  // (2.1b)
+  switch (cost) {  // (2.1a)
+    case ParameterCost::InfNorm: {
+      const Index t = lp.addVariable(0.0, kInf, 1.0);
+      for (Index j = 0; j < m; ++j) {
+        lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
+        lp.addRow({{lambda[j], -1.0}, {t, -1.0}}, -kInf, 0.0);
+      }
+      break;
+    }
+    case ParameterCost::OneNorm: {
+      const VariableBlock e = lp.addVariables(m, 0.0, kInf);
+      for (Index j = 0; j < m; ++j) {
+        lp.setCost(e[j], 1.0);
+        lp.addRow({{lambda[j], 1.0}, {e[j], -1.0}}, -kInf, 0.0);
+        lp.addRow({{lambda[j], -1.0}, {e[j], -1.0}}, -kInf, 0.0);
+      }
+      break;
+    }
+    case ParameterCost::Feasibility:
+      break;
+  }
+  return lp;
+}
+
 Vector parameterVector(const Zonotope& z, const Vector& point, ParameterCost cost,
                        const LpOptions& lp_options) {
   require(point.size() == z.dim(), "parameter vector: point has " + std::to_string(point.size()) +
@@ -260,32 +294,7 @@ Vector parameterVector(const Zonotope& z, const Vector& point, ParameterCost cos
     }
   }
 
-  LinearProgram lp;
-  const VariableBlock lambda = lp.addVariables(m, -1.0, 1.0);  // (2.1c)
-  std::vector<Index> vars(static_cast<size_t>(m));
-  for (Index j = 0; j < m; ++j) vars[static_cast<size_t>(j)] = lambda[j];
-  lp.addDenseRows(g, vars, offset, offset);  // (2.1b)
-  switch (cost) {  // (2.1a)
-    case ParameterCost::InfNorm: {
-      const Index t = lp.addVariable(0.0, kInf, 1.0);
-      for (Index j = 0; j < m; ++j) {
-        lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
-        lp.addRow({{lambda[j], -1.0}, {t, -1.0}}, -kInf, 0.0);
-      }
-      break;
-    }
-    case ParameterCost::OneNorm: {
-      const VariableBlock e = lp.addVariables(m, 0.0, kInf);
-      for (Index j = 0; j < m; ++j) {
-        lp.setCost(e[j], 1.0);
-        lp.addRow({{lambda[j], 1.0}, {e[j], -1.0}}, -kInf, 0.0);
-        lp.addRow({{lambda[j], -1.0}, {e[j], -1.0}}, -kInf, 0.0);
-      }
-      break;
-    }
-    case ParameterCost::Feasibility:
-      break;
-  }
+  const LinearProgram lp = parameterProgram(g, offset, cost);
   const LpSolution sol = solveLp(lp, lp_options);
   if (sol.info.status == SolveStatus::Infeasible) throw notInZ();
   if (!sol.info.optimal()) throwSolverFailure("parameter vector (2.1)", sol.info);

@@ -103,17 +103,8 @@ std::optional<ParameterFit> fitByFacets(const Matrix& A, const Vector& b, const 
 
 ParameterFit fitByLp(const Matrix& G, const Vector& d) {
   const Index m = G.cols();
-  // minimise t  s.t.  G λ = d,  -t <= λ_i <= t   (2.1) with J = ||λ||_∞.
-  LinearProgram lp;
-  const VariableBlock lambda = lp.addVariables(m);
-  const Index t = lp.addVariable(0.0, kInf, 1.0);
-  std::vector<Index> vars(static_cast<std::size_t>(m));
-  for (Index j = 0; j < m; ++j) vars[static_cast<std::size_t>(j)] = lambda[j];
-  lp.addDenseRows(G, vars, d, d);
-  for (Index j = 0; j < m; ++j) {
-    lp.addRow({{lambda[j], 1.0}, {t, -1.0}}, -kInf, 0.0);
-    lp.addRow({{lambda[j], 1.0}, {t, 1.0}}, 0.0, kInf);
-  }
+  // minimise t  s.t.  G λ = d,  -t <= λ_i <= t   (2.1) with J = ||λ||_∞, λ unbounded.
+  const LinearProgram lp = parameterProgram(G, d, ParameterCost::InfNorm, kInf);
   // Tighter than the defaults: a point on the boundary (a vertex λ) must come back with
   // ||λ||_∞ within about 1e-9 of 1, not within Clp's default 1e-7 feasibility tolerance.
   LpOptions options;

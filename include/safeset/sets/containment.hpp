@@ -5,6 +5,7 @@
 /// (2.14) is exact (necessary and sufficient) but needs the half-space representation of the
 /// outer set; (2.15) works on generator representations via a linear program and is
 /// sufficient only: "contained" from (2.15) is a proof, "not contained" is not.
+#include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/sets/hpolytope.hpp"
 #include "safeset/sets/interval.hpp"
@@ -94,6 +95,12 @@ enum class ParameterCost {
 [[nodiscard]] Vector parameterVector(const Zonotope& z, const Vector& point,
                                      ParameterCost cost = ParameterCost::InfNorm,
                                      const LpOptions& lp_options = {});
+
+/// The LP of (2.1) for G λ = d: variables λ first (m columns with bounds [-bound, bound];
+/// kInf for the unbounded form that also measures how far outside Z the point lies), then the
+/// auxiliary variables of J (InfNorm: one t with |λ_j| <= t; OneNorm: e_j >= |λ_j|).
+[[nodiscard]] LinearProgram parameterProgram(const Matrix& g, const Vector& d, ParameterCost cost,
+                                             double bound = 1.0);
 
 /// Point membership p ∈ Z by (2.1) with J = 0 (same tolerances as parameterVector).
 [[nodiscard]] bool containsPoint(const Zonotope& z, const Vector& point,
