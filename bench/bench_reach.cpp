@@ -4,9 +4,9 @@
 // Run with OPENBLAS_NUM_THREADS=1.
 #include <benchmark/benchmark.h>
 
-#include <Eigen/Eigenvalues>
 #include <random>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/reach/reachable_set.hpp"
 #include "safeset/sets/interval.hpp"
 

@@ -175,6 +175,7 @@ const std::vector<T37> kTable37 = {{2, 1, 0.122, 0.817}, {3, 1, 0.140, 0.841}, {
 struct Context {
   fs::path examples;
   int max_n = 7;
+  double time_limit = kInf;  // seconds per solver call of the scaling table (--time-limit)
   std::set<std::string> tables;
   std::map<int, SafeSetProblem> msd;                 // by N
   std::map<std::pair<int, double>, Run> small_sets;  // alg3.1 by (N, eps)
@@ -434,6 +435,8 @@ Table scaling(Context& c) {
         o.steps = 10;
         o.cost = cost;
         o.fixed_generators = reduce(scaled.result.safe_set, 1, ReductionMethod::Pca).generators();
+        o.solver.lp.time_limit_seconds = c.time_limit;
+        o.solver.log_sum.time_limit_seconds = c.time_limit;
         progress("cop3.20 N=" + std::to_string(N) + " k=10 cost=" + toString(cost));
         r = attempt([&] { return largeSafeSetZeroTerminal(p, small.result, o); });
       } else {
@@ -497,10 +500,11 @@ int main(int argc, char** argv) {
     if (a == "--out") out = next();
     else if (a == "--tables") tables = next();
     else if (a == "--max-n") c.max_n = std::stoi(next());
+    else if (a == "--time-limit") c.time_limit = std::stod(next());
     else if (a == "--examples") c.examples = next();
     else {
       std::cerr << "usage: table_report [--out DIR] [--tables 3.2,3.3,3.4,3.5,3.6,3.7,fig3.11,scaling|all] "
-                   "[--max-n N] [--examples DIR]\n";
+                   "[--max-n N] [--examples DIR] [--time-limit S]\n";
       return a == "--help" ? 0 : 2;
     }
   }

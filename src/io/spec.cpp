@@ -1,10 +1,10 @@
 #include "safeset/io/spec.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"

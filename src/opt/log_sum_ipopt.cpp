@@ -3,7 +3,6 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
-#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +14,7 @@
 
 #include "ipopt_mutex.hpp"
 #include "residual.hpp"
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/lp_solver.hpp"

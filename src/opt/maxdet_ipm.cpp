@@ -11,8 +11,6 @@
 // with Mehrotra's predictor-corrector choice of the centring target in r_c. B(z) stays
 // positive definite by backtracking. The Hessian of -log det B in the upper-triangle
 // coordinates is tr(W E_k W E_l), W = B^-1 (see hessianLogDet).
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +18,7 @@
 #include <vector>
 
 #include "residual.hpp"
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/opt/maxdet.hpp"

@@ -1,12 +1,10 @@
 #include "safeset/reach/lqr.hpp"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <cmath>
 #include <complex>
 #include <string>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 
 namespace safeset {

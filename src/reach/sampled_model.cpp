@@ -6,6 +6,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"

@@ -4,6 +4,7 @@
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 
 namespace safeset {

@@ -1,11 +1,11 @@
 #include "safeset/sets/containment.hpp"
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 
 namespace safeset {
@@ -285,7 +285,7 @@ Vector parameterVector(const Zonotope& z, const Vector& point, ParameterCost cos
   }
   if (m == n) {
     // Parallelotope: the unique λ = G^{-1} (s - c), (2.2), if G is well conditioned.
-    const Eigen::BDCSVD<Matrix> svd(g, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::JacobiSVD<Matrix> svd(g, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Vector& sv = svd.singularValues();
     if (sv(n - 1) > 1e-10 * sv(0)) {
       const Vector lambda = svd.solve(offset);

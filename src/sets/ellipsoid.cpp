@@ -1,10 +1,9 @@
 #include "safeset/sets/ellipsoid.hpp"
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <numbers>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/sets/interval.hpp"
 

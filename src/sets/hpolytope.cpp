@@ -1,11 +1,10 @@
 #include "safeset/sets/hpolytope.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/sets/interval.hpp"

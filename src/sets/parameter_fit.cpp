@@ -1,13 +1,12 @@
 #include "safeset/sets/parameter_fit.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/QR>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/lp_solver.hpp"

@@ -1,12 +1,12 @@
 #include "safeset/sets/reduce.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 
 namespace safeset {

@@ -1,12 +1,11 @@
 #include "safeset/sets/vertices.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 
 namespace safeset {

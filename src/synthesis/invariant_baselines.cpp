@@ -1,13 +1,12 @@
 #include "safeset/synthesis/invariant_baselines.hpp"
 
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"

@@ -57,12 +57,22 @@ void classifyInfeasible(const LinearProgram& lp, const LpOptions& lp_options, So
 
 VolumeCostSolution solveSum(LinearProgram lp, const ScaledZonotopeVariables& set, const VolumeCostOptions& options) {
   for (Index i = 0; i < set.scaling.rows; ++i) lp.addCost(set.scaling(i, 0), 1.0);  // 1^T s
-  LpOptions lp_options = options.lp;
-  lp_options.maximize = true;
-  LpSolution sol = solveLp(lp, lp_options);
   VolumeCostSolution out;
-  out.info = sol.info;
-  out.x = std::move(sol.x);
+  if (lp.numNonzeros() > options.sparse_ipm_min_nonzeros) {
+    // Clp's barrier factorises the normal equations A D A^T, which the dense reachable-set
+    // columns of large (3.20) programs fill in; Ipopt factorises the sparse KKT system instead.
+    const LinearProgram feasibility_copy = lp;
+    LogSumSolution sol = maximizeLogSum(lp, {}, options.log_sum);
+    out.info = sol.info;
+    out.x = std::move(sol.x);
+    if (!out.info.optimal()) classifyInfeasible(feasibility_copy, options.lp, out.info);
+  } else {
+    LpOptions lp_options = options.lp;
+    lp_options.maximize = true;
+    LpSolution sol = solveLp(lp, lp_options);
+    out.info = sol.info;
+    out.x = std::move(sol.x);
+  }
   if (out.info.optimal()) out.cost = out.info.objective;
   return out;
 }

@@ -4,11 +4,11 @@
 // product), so checking d^T (p - c) <= ||G^T d||_1 for the normals of all (n-1)-subsets of the
 // generators is necessary and sufficient. Test-only helper (cost grows like C(m, n-1)).
 #include <Eigen/Geometry>
-#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/sets/zonotope.hpp"
 
 namespace safeset::test {

@@ -2,9 +2,9 @@
 
 #include <random>
 
-#include <Eigen/LU>
 #include <unsupported/Eigen/KroneckerProduct>
 
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/reach/lqr.hpp"
 

@@ -1,8 +1,8 @@
+#include "safeset/core/decompositions.hpp"
 #include "safeset/sets/containment.hpp"
 
 #include <gtest/gtest.h>
 
-#include <Eigen/LU>
 
 #include <cmath>
 #include <functional>

@@ -42,6 +42,10 @@ struct VolumeCostOptions {
   /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
   /// small ellipsoid programs of NOTES §5 favour it by 10–40×.
   Index dense_max_det_limit = 400;
+  /// Sum: programs with more nonzeros than this are solved by Ipopt (log_sum options) instead
+  /// of Clp. On the (3.20) program of the MSD chain N = 10, k_x0 = 10 (1M nonzeros) Clp's
+  /// barrier spent more than 10 minutes in its normal-equation Cholesky.
+  Index sparse_ipm_min_nonzeros = 300000;
   double backoff = 1e-6;  ///< for the rows this module adds (SynthesisTolerances)
 };
 
