@@ -10,7 +10,6 @@
 namespace safeset {
 namespace {
 
-using ComplexMatrix = Eigen::MatrixXcd;
 
 double relativeAsymmetry(const Matrix& m) {
   const double scale = m.cwiseAbs().maxCoeff();
@@ -74,13 +73,19 @@ bool isStabilizable(const Matrix& A, const Matrix& B, double tol) {
   for (Index i = 0; i < n; ++i) {
     const std::complex<double> lambda = eig.eigenvalues()(i);
     if (std::abs(lambda) < 1.0 - tol) continue;
-    // PBH: rank [A - λ I, B] = n for every |λ| >= 1.
-    ComplexMatrix pbh(n, n + B.cols());
-    pbh.leftCols(n) = A.cast<std::complex<double>>();
-    pbh.leftCols(n).diagonal().array() -= lambda;
-    pbh.rightCols(B.cols()) = B.cast<std::complex<double>>();
-    const Eigen::JacobiSVD<ComplexMatrix> svd(pbh);
-    if (svd.singularValues()(n - 1) <= std::max(tol, 1e-12) * scale * static_cast<double>(n))
+    // PBH: rank [A - λ I, B] = n for every |λ| >= 1. The complex M = [A - λ I, B] is tested
+    // through its real form [Re M, -Im M; Im M, Re M], which has every singular value of M
+    // twice (a real SVD is instantiated once for the whole library, a complex one is not).
+    const Index m = n + B.cols();
+    Matrix real_form = Matrix::Zero(2 * n, 2 * m);
+    real_form.topLeftCorner(n, n) = A;
+    real_form.topLeftCorner(n, n).diagonal().array() -= lambda.real();
+    real_form.block(0, n, n, B.cols()) = B;
+    real_form.bottomRightCorner(n, m) = real_form.topLeftCorner(n, m);
+    real_form.block(0, m, n, n).diagonal().array() += lambda.imag();   // -Im M = +Im(λ) I
+    real_form.block(n, 0, n, n).diagonal().array() -= lambda.imag();   //  Im M = -Im(λ) I
+    const Eigen::JacobiSVD<Matrix> svd(real_form);
+    if (svd.singularValues()(2 * n - 1) <= std::max(tol, 1e-12) * scale * static_cast<double>(n))
       return false;
   }
   return true;

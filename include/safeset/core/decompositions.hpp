@@ -17,3 +17,12 @@ extern template class Eigen::LLT<safeset::Matrix>;
 extern template class Eigen::LDLT<safeset::Matrix>;
 extern template class Eigen::SelfAdjointEigenSolver<safeset::Matrix>;
 extern template class Eigen::EigenSolver<safeset::Matrix>;
+// Where Eigen's compute() is a member template, the class declaration above does not cover it.
+extern template Eigen::LLT<safeset::Matrix>& Eigen::LLT<safeset::Matrix>::compute<safeset::Matrix>(
+    const Eigen::EigenBase<safeset::Matrix>&);
+extern template Eigen::LDLT<safeset::Matrix>& Eigen::LDLT<safeset::Matrix>::compute<safeset::Matrix>(
+    const Eigen::EigenBase<safeset::Matrix>&);
+extern template Eigen::SelfAdjointEigenSolver<safeset::Matrix>&
+Eigen::SelfAdjointEigenSolver<safeset::Matrix>::compute<safeset::Matrix>(const Eigen::EigenBase<safeset::Matrix>&, int);
+extern template Eigen::EigenSolver<safeset::Matrix>& Eigen::EigenSolver<safeset::Matrix>::compute<safeset::Matrix>(
+    const Eigen::EigenBase<safeset::Matrix>&, bool);
