@@ -230,16 +230,26 @@ double hausdorffDistanceUpperBound(const Zonotope& inner, const Zonotope& outer,
 
 // ---- (2.1), (2.2) ------------------------------------------------------------------------
 
-LinearProgram parameterProgram(const Matrix& g, const Vector& d, ParameterCost cost, double bound) {
+LinearProgram parameterProgram(const Matrix& g, const Vector& d, ParameterCost cost, double bound, double slack) {
   require(g.rows() == d.size(), "parameter program (2.1): G has " + std::to_string(g.rows()) + " rows, d has " +
                                     std::to_string(d.size()) + " entries");
   require(bound > 0.0, "parameter program (2.1): bound must be > 0");
+  require(std::isfinite(slack) && slack >= 0.0, "parameter program (2.1): slack must be finite and >= 0");
   const Index m = g.cols();
+  const Index n = g.rows();
   LinearProgram lp;
   const VariableBlock lambda = lp.addVariables(m, -bound, bound);  // (2.1c)
   std::vector<Index> vars(static_cast<size_t>(m));
   for (Index j = 0; j < m; ++j) vars[static_cast<size_t>(j)] = lambda[j];
-  lp.addDenseRows(g, vars, d, d);  // (2.1b)
+  if (slack > 0.0) {
+    const VariableBlock e = lp.addVariables(n, -slack, slack);
+    for (Index i = 0; i < n; ++i) vars.push_back(e[i]);
+    Matrix with_slack(n, m + n);
+    with_slack << g, Matrix::Identity(n, n);
+    lp.addDenseRows(with_slack, vars, d, d);  // (2.1b) up to the slack
+  } else {
+    lp.addDenseRows(g, vars, d, d);  // (2.1b)
+  }
   switch (cost) {  // (2.1a)
     case ParameterCost::InfNorm: {
       const Index t = lp.addVariable(0.0, kInf, 1.0);

@@ -23,8 +23,9 @@ constexpr double kMaxDirectCondition = 1e10;
 constexpr long long kMaxFacetSubsets = 5000;
 /// Relative accuracy the LP-free answers must reach, else the LP decides.
 constexpr double kFitTolerance = 1e-10;
-/// LP answers with 1 < t* <= 1 + this are re-decided with |λ| <= 1 as bounds.
-constexpr double kBoundaryRetry = 1e-5;
+/// Points within this ∞-distance of Z, relative to 1 + max(|p|, |c|), are inside (membership
+/// tolerance of the runtime, see the header).
+constexpr double kMembershipSlack = 1e-9;
 
 }  // namespace
 
@@ -114,6 +115,15 @@ ParameterFit fitByLp(const Matrix& G, const Vector& d) {
   if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
     solution = solveLp(lp);  // the tight tolerances were not reachable: Clp's defaults
   }
+  if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
+    // Generators of very different lengths (a platoon RCI set spans < 1e-3 in some directions
+    // and ~1 in others) can make the simplex fail on the presolved model: the primal simplex on
+    // the original one.
+    LpOptions plain;
+    plain.algorithm = LpAlgorithm::PrimalSimplex;
+    plain.presolve = false;
+    solution = solveLp(lp, plain);
+  }
   ParameterFit fit;
   if (solution.info.status == SolveStatus::Infeasible) {
     fit.scaling = kInf;
@@ -155,18 +165,29 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
   if (facets_) {
     if (std::optional<ParameterFit> direct = fitByFacets(facets_->A, facets_->b, G, d)) return *direct;
   }
-  fit = fitByLp(G, d);
-  if (fit.found && fit.scaling > 1.0 && fit.scaling <= 1.0 + kBoundaryRetry) {
-    // A point on the boundary whose LP answer overshoots by the solver's accuracy (seen: 1.1e-7
-    // for ill-conditioned platoon generators): the LP with |λ| <= 1 as column bounds, which the
-    // simplex meets exactly, decides whether it is inside.
-    try {
-      fit.lambda = parameterVector(z_, point, ParameterCost::InfNorm);
-      fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
-    } catch (const Error& e) {
-      if (e.code() != ErrorCode::Infeasible) throw;
-    }
+  try {
+    fit = fitByLp(G, d);
+  } catch (const Error& e) {
+    if (e.code() != ErrorCode::SolverFailure) throw;
+    fit = ParameterFit{};  // the unbounded form failed numerically: decided below
   }
+  if (fit.found && fit.scaling <= 1.0) return fit;
+  // Outside, beyond the boundary by the solver's accuracy (seen: 1 + 1.1e-7 for ill-conditioned
+  // platoon generators), or undecided: the LP with |λ| <= 1 as column bounds, which the simplex
+  // meets exactly, and the membership slack decides; its λ describes the nearest point c + G λ.
+  const double slack =
+      kMembershipSlack * (1.0 + std::max(point.cwiseAbs().maxCoeff(), z_.center().cwiseAbs().maxCoeff()));
+  const LpSolution near = solveLp(parameterProgram(G, d, ParameterCost::InfNorm, 1.0, slack));
+  if (near.info.optimal()) {
+    fit.found = true;
+    fit.lambda = near.x.head(G.cols()).cwiseMax(-1.0).cwiseMin(1.0);
+    fit.scaling = fit.lambda.cwiseAbs().maxCoeff();
+    return fit;
+  }
+  if (near.info.status != SolveStatus::Infeasible)
+    throw Error(ErrorCode::SolverFailure, std::string("parameter vector (2.1): LP ended with status ") +
+                                              toString(near.info.status) + " (" + near.info.message + ")");
+  if (!fit.found) fit.scaling = kInf;
   return fit;
 }
 

@@ -99,8 +99,10 @@ enum class ParameterCost {
 /// The LP of (2.1) for G λ = d: variables λ first (m columns with bounds [-bound, bound];
 /// kInf for the unbounded form that also measures how far outside Z the point lies), then the
 /// auxiliary variables of J (InfNorm: one t with |λ_j| <= t; OneNorm: e_j >= |λ_j|).
+/// slack > 0 relaxes the rows to |G λ - d| <= slack (n slack columns after λ): the points
+/// within that ∞-distance of Z.
 [[nodiscard]] LinearProgram parameterProgram(const Matrix& g, const Vector& d, ParameterCost cost,
-                                             double bound = 1.0);
+                                             double bound = 1.0, double slack = 0.0);
 
 /// Point membership p ∈ Z by (2.1) with J = 0 (same tolerances as parameterVector).
 [[nodiscard]] bool containsPoint(const Zonotope& z, const Vector& point,

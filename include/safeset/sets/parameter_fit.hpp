@@ -9,9 +9,13 @@
 /// once (sets/vertices.hpp) and t* = max_i a_i^T (p - c) / b_i, with λ_j = t* sign(a^T g_j) on
 /// the generators not parallel to the maximising facet and the parallel ones solved for (used
 /// only when that reconstruction is exact to 1e-10 relative); otherwise an LP (Clp, dual
-/// simplex, tolerance 1e-10; an answer 1 < t* <= 1 + 1e-5 is re-decided by the LP of
-/// parameterVector, whose bounds |λ| <= 1 the simplex meets exactly, so boundary points of
-/// ill-conditioned zonotopes are not rejected for the solver's rounding).
+/// simplex, tolerance 1e-10). On the LP path every answer t* > 1 is re-decided by the LP with
+/// |λ| <= 1 as column bounds (met exactly by the simplex) and |G λ - (p - c)| <= 1e-9 (1 +
+/// max(|p|, |c|)): points within that ∞-distance of Z count as inside, with the λ of their
+/// nearest point (t* <= 1). This is the runtime's membership tolerance: boundary points of
+/// ill-conditioned zonotopes are not rejected for the solver's rounding, and a flat set (a
+/// platoon RCI set spans 1e-17 in four directions) accepts states that the plant's rounding
+/// moved 1e-16 off its subspace.
 #include <memory>
 
 #include "safeset/sets/zonotope.hpp"
@@ -20,7 +24,7 @@ namespace safeset {
 
 struct ParameterFit {
   bool found = false;    ///< false if p - c is not in the range of G (the point is outside)
-  Vector lambda;         ///< λ* with c + G λ* = p (up to 1e-10 relative; 1e-7 after a boundary re-decision)
+  Vector lambda;         ///< λ* with c + G λ* = p (up to 1e-10 relative; the membership slack after a re-decision)
   double scaling = 0.0;  ///< t* = ||λ*||_∞ (+inf if !found)
 };
 
