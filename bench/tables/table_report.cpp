@@ -124,6 +124,12 @@ double value(const Run& r, const std::string& key) {
 
 void progress(const std::string& line) { std::cerr << "table_report: " << line << std::endl; }
 
+void logRow(const std::vector<std::string>& row) {
+  std::string line = "row:";
+  for (const std::string& cell : row) line += " | " + cell;
+  progress(line);
+}
+
 // ---- dissertation numbers ------------------------------------------------------------------
 
 struct T32 { int N; double eps, time; int order, k; };
@@ -424,10 +430,12 @@ Table scaling(Context& c) {
                       small.ok ? "order " + num(value(small, "order"), 0) + ", k_Kx " +
                                      std::to_string(small.result.return_step)
                                : ""});
+    logRow(t.rows.back());  // the log keeps the row if a later run is killed
     const Run& scaled = scaledSet(c, N, 1e-2);
     t.rows.push_back({std::to_string(N), std::to_string(2 * N), "alg3.3 ε=1e-2",
                       scaled.ok ? timeCell(scaled) : "error: " + scaled.error, "no program",
                       scaled.ok && scaled.result.scaling ? "min(I) " + num(*scaled.result.scaling) : ""});
+    logRow(t.rows.back());  // the log keeps the row if a later run is killed
     for (const VolumeCost cost : {VolumeCost::Sum, VolumeCost::LogDet}) {
       Run r;
       if (scaled.ok && small.ok) {
@@ -449,6 +457,7 @@ Table scaling(Context& c) {
                                    std::to_string(s.num_nonzeros)
                              : "",
                         r.ok ? "cost " + num(r.result.cost) : ""});
+      logRow(t.rows.back());  // the log keeps the row if a later run is killed
     }
   }
   return t;
