@@ -182,6 +182,7 @@ struct Context {
   fs::path examples;
   int max_n = 7;
   double time_limit = kInf;  // seconds per solver call of the scaling table (--time-limit)
+  std::vector<int> scaling_sizes{10, 20, 50};  // N of the scaling table (--scaling-sizes)
   std::set<std::string> tables;
   std::map<int, SafeSetProblem> msd;                 // by N
   std::map<std::pair<int, double>, Run> small_sets;  // alg3.1 by (N, eps)
@@ -422,7 +423,7 @@ Table figure311(Context& c) {
 Table scaling(Context& c) {
   Table t{"scaling", "Beyond the dissertation: MSD chain N = 10, 20, 50",
           {"N", "n_x", "method", "time [s] total (model / solve / certify)", "program (vars / rows / nonzeros)", "result"}, {}, {}};
-  for (const int N : {10, 20, 50}) {
+  for (const int N : c.scaling_sizes) {
     const SafeSetProblem& p = msdProblem(c, N);
     const Run& small = smallSet(c, N, 1e-2);
     t.rows.push_back({std::to_string(N), std::to_string(2 * N), "alg3.1 ε=1e-2",
@@ -510,10 +511,15 @@ int main(int argc, char** argv) {
     else if (a == "--tables") tables = next();
     else if (a == "--max-n") c.max_n = std::stoi(next());
     else if (a == "--time-limit") c.time_limit = std::stod(next());
+    else if (a == "--scaling-sizes") {
+      c.scaling_sizes.clear();
+      std::stringstream sizes(next());
+      for (std::string n; std::getline(sizes, n, ',');) c.scaling_sizes.push_back(std::stoi(n));
+    }
     else if (a == "--examples") c.examples = next();
     else {
       std::cerr << "usage: table_report [--out DIR] [--tables 3.2,3.3,3.4,3.5,3.6,3.7,fig3.11,scaling|all] "
-                   "[--max-n N] [--examples DIR] [--time-limit S]\n";
+                   "[--max-n N] [--examples DIR] [--time-limit S] [--scaling-sizes 10,20,50]\n";
       return a == "--help" ? 0 : 2;
     }
   }

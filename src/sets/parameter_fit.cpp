@@ -26,11 +26,20 @@ constexpr double kFitTolerance = 1e-10;
 /// Points within this ∞-distance of Z, relative to 1 + max(|p|, |c|), are inside (membership
 /// tolerance of the runtime, see the header).
 constexpr double kMembershipSlack = 1e-9;
+/// Relative singular value below which a direction of G counts as absent (flat zonotopes).
+constexpr double kFlatRank = 1e-12;
 
 }  // namespace
 
 struct ZonotopeParameterFitter::Parallelotope {
   Eigen::FullPivLU<Matrix> lu;
+};
+
+/// A flat zonotope (rank r < n): fitted in the coordinates U_r of its range, where it is
+/// full-dimensional (the facet path applies for r <= 3).
+struct ZonotopeParameterFitter::Flat {
+  Matrix range;  ///< U_r, n × r, orthonormal
+  std::shared_ptr<const ZonotopeParameterFitter> in_range;  ///< for <0, U_r^T G>
 };
 
 struct ZonotopeParameterFitter::Facets {
@@ -49,6 +58,21 @@ ZonotopeParameterFitter::ZonotopeParameterFitter(const Zonotope& z) : z_(z) {
       if (std::isfinite(condition) && condition < kMaxDirectCondition) {
         parallelotope_ = std::make_shared<const Parallelotope>(Parallelotope{std::move(lu)});
       }
+    }
+  }
+  if (!parallelotope_ && m > 0 && n > 1) {
+    // Directions with singular values below 1e-12 of the largest carry only rounding (a platoon
+    // RCI set spans 1e-17 in four of nine); the LP on them is degenerate and slow.
+    const Eigen::JacobiSVD<Matrix> svd(z.generators(), Eigen::ComputeThinU);
+    const Vector& sigma = svd.singularValues();
+    Index rank = 0;
+    while (rank < sigma.size() && sigma(rank) > kFlatRank * sigma(0)) ++rank;
+    if (rank > 0 && rank < n) {
+      const Matrix range = svd.matrixU().leftCols(rank);
+      flat_ = std::make_shared<const Flat>(
+          Flat{range, std::make_shared<const ZonotopeParameterFitter>(
+                          Zonotope(Vector::Zero(rank), range.transpose() * z.generators()))});
+      return;
     }
   }
   const long long subsets = n == 2 ? m : m * (m - 1) / 2;
@@ -115,15 +139,6 @@ ParameterFit fitByLp(const Matrix& G, const Vector& d) {
   if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
     solution = solveLp(lp);  // the tight tolerances were not reachable: Clp's defaults
   }
-  if (!solution.info.optimal() && solution.info.status != SolveStatus::Infeasible) {
-    // Generators of very different lengths (a platoon RCI set spans < 1e-3 in some directions
-    // and ~1 in others) can make the simplex fail on the presolved model: the primal simplex on
-    // the original one.
-    LpOptions plain;
-    plain.algorithm = LpAlgorithm::PrimalSimplex;
-    plain.presolve = false;
-    solution = solveLp(lp, plain);
-  }
   ParameterFit fit;
   if (solution.info.status == SolveStatus::Infeasible) {
     fit.scaling = kInf;
@@ -155,6 +170,20 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
     fit.lambda = Vector::Zero(0);
     fit.scaling = fit.found ? 0.0 : kInf;
     return fit;
+  }
+  if (flat_) {
+    // The part of p - c outside the range must be within the membership slack; the rest is
+    // fitted in range coordinates (same λ: U_r^T G λ = U_r^T (p - c)).
+    const Vector inside = flat_->range.transpose() * d;
+    const double off = (d - flat_->range * inside).cwiseAbs().maxCoeff();
+    const double slack =
+        kMembershipSlack * (1.0 + std::max(point.cwiseAbs().maxCoeff(), z_.center().cwiseAbs().maxCoeff()));
+    if (off > slack) {
+      fit.found = false;
+      fit.scaling = kInf;
+      return fit;
+    }
+    return flat_->in_range->fit(inside);
   }
   if (parallelotope_) {
     fit.found = true;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "random_sets.hpp"
+#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/sets/containment.hpp"
 
@@ -67,6 +68,27 @@ TEST(ZonotopeParameterFitter, HigherDimensionsUseTheLp) {
   const ZonotopeParameterFitter fitter(z);
   const Vector p = z.center() + z.generators() * test::randomLambda(rng, 9);
   expectGauge(z, p, fitter.fit(p));
+}
+
+TEST(ZonotopeParameterFitter, FlatZonotopesAreFittedInTheirRangeWithTheMembershipSlack) {
+  // A 3-D zonotope with 12 generators embedded in R^6 by an orthonormal Q: rank 3 < n.
+  std::mt19937 rng(13);
+  const Zonotope low = test::randomZonotope(rng, 3, 12);
+  const Matrix q = Eigen::HouseholderQR<Matrix>(Matrix::Random(6, 6)).householderQ() * Matrix::Identity(6, 3);
+  const Vector c = Vector::LinSpaced(6, -1.0, 1.0);
+  const Zonotope flat(c + q * low.center(), q * low.generators());
+  const ZonotopeParameterFitter fitter(flat);
+  const Vector lambda = test::randomLambda(rng, 12) * 0.999;
+  const Vector p = flat.center() + flat.generators() * lambda;
+  expectGauge(flat, p, fitter.fit(p));
+  // 1e-13 off the subspace (rounding of a simulated plant): inside, with |λ| <= 1 ...
+  const Vector normal = (Matrix::Identity(6, 6) - q * q.transpose()) * Vector::Ones(6);
+  const ParameterFit near = fitter.fit(p + 1e-13 * normal.normalized());
+  ASSERT_TRUE(near.found);
+  EXPECT_LE(near.scaling, 1.0);
+  EXPECT_LE((flat.center() + flat.generators() * near.lambda - p).cwiseAbs().maxCoeff(), 1e-9);
+  // ... 1e-6 off: outside.
+  EXPECT_FALSE(fitter.fit(p + 1e-6 * normal.normalized()).found);
 }
 
 TEST(ZonotopeParameterFitter, OutsideTheRangeAndBadInput) {

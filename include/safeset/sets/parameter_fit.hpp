@@ -15,7 +15,9 @@
 /// nearest point (t* <= 1). This is the runtime's membership tolerance: boundary points of
 /// ill-conditioned zonotopes are not rejected for the solver's rounding, and a flat set (a
 /// platoon RCI set spans 1e-17 in four directions) accepts states that the plant's rounding
-/// moved 1e-16 off its subspace.
+/// moved 1e-16 off its subspace. A flat zonotope (rank r < n, singular values below 1e-12 of the
+/// largest count as zero) is fitted in the coordinates of its range by the same paths (facets
+/// for r <= 3); the part of p - c outside the range must be within the membership slack.
 #include <memory>
 
 #include "safeset/sets/zonotope.hpp"
@@ -42,9 +44,11 @@ class ZonotopeParameterFitter {
  private:
   struct Facets;
   struct Parallelotope;
+  struct Flat;
   Zonotope z_;
   std::shared_ptr<const Parallelotope> parallelotope_;  ///< null: not a well-conditioned parallelotope
   std::shared_ptr<const Facets> facets_;                ///< null: no facet path
+  std::shared_ptr<const Flat> flat_;                    ///< null: G has full row rank
 };
 
 }  // namespace safeset
