@@ -507,14 +507,29 @@ int main(int argc, char** argv) {
       }
       return argv[++i];
     };
+    // Numbers must parse completely and be positive; anything else is a usage error (exit 2).
+    const auto number = [&](const std::string& text) {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size() || !(v > 0.0)) {
+        std::cerr << "table_report: " << a << ": expected a positive number, got '" << text << "'\n";
+        std::exit(2);
+      }
+      return v;
+    };
     if (a == "--out") out = next();
     else if (a == "--tables") tables = next();
-    else if (a == "--max-n") c.max_n = std::stoi(next());
-    else if (a == "--time-limit") c.time_limit = std::stod(next());
+    else if (a == "--max-n") c.max_n = static_cast<int>(number(next()));
+    else if (a == "--time-limit") c.time_limit = number(next());
     else if (a == "--scaling-sizes") {
       c.scaling_sizes.clear();
       std::stringstream sizes(next());
-      for (std::string n; std::getline(sizes, n, ',');) c.scaling_sizes.push_back(std::stoi(n));
+      for (std::string n; std::getline(sizes, n, ',');) c.scaling_sizes.push_back(static_cast<int>(number(n)));
     }
     else if (a == "--examples") c.examples = next();
     else {
