@@ -61,11 +61,10 @@ VolumeCostSolution solveSum(LinearProgram lp, const ScaledZonotopeVariables& set
   if (lp.numNonzeros() > options.sparse_ipm_min_nonzeros) {
     // Clp's barrier factorises the normal equations A D A^T, which the dense reachable-set
     // columns of large (3.20) programs fill in; Ipopt factorises the sparse KKT system instead.
-    const LinearProgram feasibility_copy = lp;
     LogSumSolution sol = maximizeLogSum(lp, {}, options.log_sum);
     out.info = sol.info;
     out.x = std::move(sol.x);
-    if (!out.info.optimal()) classifyInfeasible(feasibility_copy, options.lp, out.info);
+    if (!out.info.optimal()) classifyInfeasible(lp, options.lp, out.info);
   } else {
     LpOptions lp_options = options.lp;
     lp_options.maximize = true;
