@@ -29,6 +29,10 @@ constexpr double kMembershipSlack = 1e-9;
 /// Relative singular value below which a direction of G counts as absent (flat zonotopes).
 constexpr double kFlatRank = 1e-12;
 
+double membershipSlack(const Vector& point, const Vector& center) {
+  return kMembershipSlack * (1.0 + std::max(point.cwiseAbs().maxCoeff(), center.cwiseAbs().maxCoeff()));
+}
+
 }  // namespace
 
 struct ZonotopeParameterFitter::Parallelotope {
@@ -176,9 +180,7 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
     // fitted in range coordinates (same λ: U_r^T G λ = U_r^T (p - c)).
     const Vector inside = flat_->range.transpose() * d;
     const double off = (d - flat_->range * inside).cwiseAbs().maxCoeff();
-    const double slack =
-        kMembershipSlack * (1.0 + std::max(point.cwiseAbs().maxCoeff(), z_.center().cwiseAbs().maxCoeff()));
-    if (off > slack) {
+    if (off > membershipSlack(point, z_.center())) {
       fit.found = false;
       fit.scaling = kInf;
       return fit;
@@ -204,9 +206,8 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
   // Outside, beyond the boundary by the solver's accuracy (seen: 1 + 1.1e-7 for ill-conditioned
   // platoon generators), or undecided: the LP with |λ| <= 1 as column bounds, which the simplex
   // meets exactly, and the membership slack decides; its λ describes the nearest point c + G λ.
-  const double slack =
-      kMembershipSlack * (1.0 + std::max(point.cwiseAbs().maxCoeff(), z_.center().cwiseAbs().maxCoeff()));
-  const LpSolution near = solveLp(parameterProgram(G, d, ParameterCost::InfNorm, 1.0, slack));
+  const LpSolution near =
+      solveLp(parameterProgram(G, d, ParameterCost::InfNorm, 1.0, membershipSlack(point, z_.center())));
   if (near.info.optimal()) {
     fit.found = true;
     fit.lambda = near.x.head(G.cols()).cwiseMax(-1.0).cwiseMin(1.0);
