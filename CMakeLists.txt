@@ -2,8 +2,10 @@ cmake_minimum_required(VERSION 3.25)
 project(safeset VERSION 0.1.0 LANGUAGES CXX)
 
 # Safe sets with safety-preserving controllers for linear sampled-data systems.
-# Layers (lower never includes higher): core < opt < sets < reach < synthesis < control
-# (< filter, Ch. 5); traffic (Ch. 6) needs only core; io sits above all of them and apps/ holds the CLI.
+# Layers (lower never includes higher; tests/layering_check.py enforces it on every include):
+#   core < opt < sets < reach < synthesis < control (< filter, Ch. 5); traffic (Ch. 6) needs only core;
+#   formats (spec and result files) above both; jobs (one per command, the method registry) and
+#   plot (figures from result files) above formats, beside each other; apps/ (CLI) and python/ on top.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -70,13 +72,17 @@ safeset_layer(synthesis DEPS safeset_reach)
 safeset_layer(control DEPS safeset_synthesis)
 # Chapter 6 needs only core: occupancy polygons and CommonRoad scenarios are their own world.
 safeset_layer(traffic DEPS safeset_core Boost::headers PRIVATE_DEPS pugixml::pugixml)
-# yaml-cpp and nlohmann_json are PUBLIC: io/spec_node.hpp exposes YAML::Node and io/*.hpp nlohmann::json.
-safeset_layer(io DEPS safeset_control safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json PRIVATE_DEPS fmt::fmt)
-target_compile_definitions(safeset_io PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
+# yaml-cpp and nlohmann_json are PUBLIC: formats/spec_node.hpp exposes YAML::Node and the result
+# headers nlohmann::json.
+safeset_layer(formats DEPS safeset_control safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json
+  PRIVATE_DEPS fmt::fmt)
+target_compile_definitions(safeset_formats PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
+safeset_layer(jobs DEPS safeset_formats PRIVATE_DEPS fmt::fmt)
+safeset_layer(plot DEPS safeset_formats PRIVATE_DEPS fmt::fmt)
 
 add_library(safeset INTERFACE)
 add_library(safeset::safeset ALIAS safeset)
-target_link_libraries(safeset INTERFACE safeset_io)
+target_link_libraries(safeset INTERFACE safeset_jobs safeset_plot)
 
 file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(safeset_cli ${_cli_src})
@@ -98,7 +104,7 @@ endif()
 # Installed package: headers, the layer libraries, the CLI and a CMake config, so that
 # find_package(safeset) + target_link_libraries(app safeset::safeset) works (tests/package/).
 install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control
-                safeset_traffic safeset_io safeset_cli
+                safeset_traffic safeset_formats safeset_jobs safeset_plot safeset_cli
   EXPORT safesetTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -13,7 +13,7 @@
 
 #include "cli.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/version.hpp"
+#include "safeset/formats/version.hpp"
 
 int main(int argc, char** argv) {
   using safeset::ErrorCode;

@@ -1,12 +1,12 @@
 #pragma once
 // The figure options shared by `safeset plot` and the `--plot FILE` option of reach, synth and
-// simulate (io/plot.hpp draws).
+// simulate (plot/plot.hpp draws).
 #include <CLI/CLI.hpp>
 
 #include <string>
 #include <vector>
 
-#include "safeset/io/plot.hpp"
+#include "safeset/plot/plot.hpp"
 
 namespace safeset::cli {
 

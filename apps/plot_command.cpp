@@ -1,5 +1,5 @@
 // `safeset plot FILE.. --out fig.svg [--dims i,j]..`: 2-D projections of reach / synth results
-// and simulate reports as SVG (io/plot.hpp).
+// and simulate reports as SVG (plot/plot.hpp).
 #include <nlohmann/json.hpp>
 
 #include <iostream>
@@ -10,8 +10,8 @@
 
 #include "cli.hpp"
 #include "plot_args.hpp"
-#include "safeset/io/plot.hpp"
-#include "safeset/io/svg_canvas.hpp"
+#include "safeset/plot/plot.hpp"
+#include "safeset/plot/svg_canvas.hpp"
 
 namespace safeset::cli {
 namespace {

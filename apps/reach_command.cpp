@@ -1,4 +1,4 @@
-// `safeset reach SPEC --out FILE`: closed-loop reachable sets (io/reach_job.hpp).
+// `safeset reach SPEC --out FILE`: closed-loop reachable sets (jobs/reach_job.hpp).
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -9,10 +9,10 @@
 
 #include "cli.hpp"
 #include "plot_args.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/plot.hpp"
-#include "safeset/io/reach_job.hpp"
-#include "safeset/io/spec.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/plot/plot.hpp"
+#include "safeset/jobs/reach_job.hpp"
+#include "safeset/formats/spec.hpp"
 
 namespace safeset::cli {
 namespace {

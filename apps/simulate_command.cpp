@@ -1,5 +1,5 @@
 // `safeset simulate SPEC RESULT --runs R --steps T`: Monte-Carlo runs of the true plant under a
-// synth result's controller (io/simulate_job.hpp); exit 5 on any violation.
+// synth result's controller (jobs/simulate_job.hpp); exit 5 on any violation.
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -12,11 +12,11 @@
 #include "cli.hpp"
 #include "plot_args.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/plot.hpp"
-#include "safeset/io/simulate_job.hpp"
-#include "safeset/io/spec.hpp"
-#include "safeset/io/synth_job.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/plot/plot.hpp"
+#include "safeset/jobs/simulate_job.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/jobs/synth_job.hpp"
 
 namespace safeset::cli {
 namespace {

@@ -1,4 +1,4 @@
-// `safeset synth SPEC --out FILE`: certified safe set with its controller (io/synth_job.hpp).
+// `safeset synth SPEC --out FILE`: certified safe set with its controller (jobs/synth_job.hpp).
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -8,10 +8,10 @@
 
 #include "cli.hpp"
 #include "plot_args.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/plot.hpp"
-#include "safeset/io/spec.hpp"
-#include "safeset/io/synth_job.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/plot/plot.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/jobs/synth_job.hpp"
 
 namespace safeset::cli {
 namespace {

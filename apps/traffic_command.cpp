@@ -1,5 +1,5 @@
 // `safeset traffic SCENARIO.xml --out FILE`: anytime safety verification of the ego vehicle's
-// trajectory in a CommonRoad scenario (Chapter 6, io/traffic_job.hpp).
+// trajectory in a CommonRoad scenario (Chapter 6, jobs/traffic_job.hpp).
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -9,8 +9,9 @@
 
 #include "cli.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/traffic_job.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/jobs/traffic_job.hpp"
+#include "safeset/plot/traffic_figure.hpp"
 
 namespace safeset::cli {
 namespace {

@@ -7,16 +7,17 @@
 #include <map>
 #include <string>
 
-#include "safeset/io/reach_job.hpp"
-#include "safeset/io/spec.hpp"
-#include "safeset/io/synth_job.hpp"
+#include "safeset/jobs/reach_job.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/formats/spec_problem.hpp"
+#include "safeset/jobs/synth_job.hpp"
 #include "safeset/sets/reduce.hpp"
-#include "safeset/synthesis/disturbance_feedback_safe_set.hpp"
+#include "safeset/synthesis/small_disturbance_feedback.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
 #include "safeset/synthesis/large_safe_set.hpp"
-#include "safeset/synthesis/safe_set_scaling.hpp"
-#include "safeset/synthesis/small_rci_set.hpp"
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/scaled_state_feedback.hpp"
+#include "safeset/synthesis/small_rci.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 
 namespace {
 
@@ -44,42 +45,42 @@ void report(benchmark::State& state, const SafeSetResult& r) {
 void BM_Alg31_Msd(benchmark::State& state) {
   const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = smallSafeSetStateFeedback(p));
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallStateFeedback(p));
   report(state, r);
 }
 BENCHMARK(BM_Alg31_Msd)->Arg(2)->Arg(4)->Arg(7)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Alg33_Msd(benchmark::State& state) {
   const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
-  const SafeSetResult small = smallSafeSetStateFeedback(p);
+  const SafeSetResult small = smallStateFeedback(p);
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = scaleSafeSet(p, small));
+  for (auto _ : state) benchmark::DoNotOptimize(r = scaledStateFeedback(p, small));
   report(state, r);
 }
 BENCHMARK(BM_Alg33_Msd)->Arg(2)->Arg(4)->Arg(7)->Arg(10)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Cop320_DoubleIntegrator(benchmark::State& state) {
   const SafeSetProblem& p = problem(kDiCt);
-  const SafeSetResult small = smallSafeSetStateFeedback(p);
+  const SafeSetResult small = smallStateFeedback(p);
   LargeSafeSetOptions o;
   o.steps = static_cast<int>(state.range(0));
   o.fixed_generators = halfCircleGenerators(10);
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetZeroTerminal(p, small, o));
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeZeroTerminal(p, small, o));
   report(state, r);
 }
 BENCHMARK(BM_Cop320_DoubleIntegrator)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Cop320_Msd(benchmark::State& state) {
   const SafeSetProblem& p = problem(msd(static_cast<int>(state.range(0))));
-  const SafeSetResult small = smallSafeSetStateFeedback(p);
-  const SafeSetResult scaled = scaleSafeSet(p, small);
+  const SafeSetResult small = smallStateFeedback(p);
+  const SafeSetResult scaled = scaledStateFeedback(p, small);
   LargeSafeSetOptions o;
   o.steps = 10;
   o.cost = state.range(1) == 0 ? VolumeCost::Sum : VolumeCost::LogDet;
   o.fixed_generators = reduce(scaled.safe_set, 1, ReductionMethod::Pca).generators();
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetZeroTerminal(p, small, o));
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeZeroTerminal(p, small, o));
   report(state, r);
 }
 BENCHMARK(BM_Cop320_Msd)->Args({2, 0})->Args({2, 1})->Args({7, 0})->Args({7, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -91,7 +92,7 @@ void BM_Cop323_DoubleIntegrator(benchmark::State& state) {
   o.cost = static_cast<VolumeCost>(state.range(0));
   o.fixed_generators = halfCircleGenerators(10);
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = largeSafeSetSelfReturning(p, o));
+  for (auto _ : state) benchmark::DoNotOptimize(r = largeSelfReturning(p, o));
   report(state, r);
 }
 BENCHMARK(BM_Cop323_DoubleIntegrator)->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -103,7 +104,7 @@ void BM_Cop315_Msd(benchmark::State& state) {
   o.generators = 100;
   o.scaling_point = Vector::Zero(2 * N);
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = smallRciSet(p, o));
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallRci(p, o));
   report(state, r);
 }
 BENCHMARK(BM_Cop315_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -111,12 +112,12 @@ BENCHMARK(BM_Cop315_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)-
 void BM_Alg32_Msd(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
   const SafeSetProblem& p = problem(msd(N));
-  DisturbanceFeedbackSafeSetOptions o;
+  SmallDisturbanceFeedbackOptions o;
   o.steps = 3;
   o.order = 1;
   o.scaling_point = Vector::Zero(2 * N);
   SafeSetResult r;
-  for (auto _ : state) benchmark::DoNotOptimize(r = smallSafeSetDisturbanceFeedback(p, o));
+  for (auto _ : state) benchmark::DoNotOptimize(r = smallDisturbanceFeedback(p, o));
   report(state, r);
 }
 BENCHMARK(BM_Alg32_Msd)->Arg(2)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->UseRealTime();

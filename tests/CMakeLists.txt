@@ -24,7 +24,10 @@ safeset_layer_tests(reach)
 safeset_layer_tests(synthesis)
 safeset_layer_tests(control)
 safeset_layer_tests(traffic)
-safeset_layer_tests(io nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
+safeset_layer_tests(formats nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
+safeset_layer_tests(jobs nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
+# The figures are tested on results the jobs compute (the plot library itself needs only formats).
+safeset_layer_tests(plot safeset_jobs nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
 
 # End-to-end tests of the CLI binary (tests/apps/*.sh), run through CTest.
 file(GLOB _cli_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.sh)
@@ -41,3 +44,8 @@ if(NOT SAFESET_SANITIZE)
     ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(package.consumer PROPERTIES LABELS package ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endif()
+
+# No header or source includes a higher layer; the check also proves it fails on a planted include.
+add_test(NAME architecture.layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_check_test.sh
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(architecture.layering PROPERTIES LABELS architecture)

@@ -26,18 +26,19 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
-#include "safeset/io/reach_job.hpp"
-#include "safeset/io/spec.hpp"
-#include "safeset/io/synth_job.hpp"
+#include "safeset/jobs/reach_job.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/formats/spec_problem.hpp"
+#include "safeset/jobs/synth_job.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/sets/vertices.hpp"
-#include "safeset/synthesis/disturbance_feedback_safe_set.hpp"
+#include "safeset/synthesis/small_disturbance_feedback.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
 #include "safeset/synthesis/invariant_baselines.hpp"
 #include "safeset/synthesis/large_safe_set.hpp"
-#include "safeset/synthesis/safe_set_scaling.hpp"
-#include "safeset/synthesis/small_rci_set.hpp"
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/scaled_state_feedback.hpp"
+#include "safeset/synthesis/small_rci.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 
 namespace fs = std::filesystem;
 using namespace safeset;
@@ -204,10 +205,10 @@ const Run& smallSet(Context& c, int N, double eps) {
   auto it = c.small_sets.find({N, eps});
   if (it != c.small_sets.end()) return it->second;
   const SafeSetProblem& p = msdProblem(c, N);
-  SmallSafeSetOptions o;
+  SmallStateFeedbackOptions o;
   o.epsilon = eps;
   progress("alg3.1 N=" + std::to_string(N) + " eps=" + numg(eps));
-  return c.small_sets.emplace(std::make_pair(N, eps), attempt([&] { return smallSafeSetStateFeedback(p, o); }))
+  return c.small_sets.emplace(std::make_pair(N, eps), attempt([&] { return smallStateFeedback(p, o); }))
       .first->second;
 }
 
@@ -219,10 +220,10 @@ const Run& scaledSet(Context& c, int N, double eps) {
   if (!small.ok) {
     r.error = "no alg3.1 set: " + small.error;
   } else {
-    SafeSetScalingOptions o;
+    ScaledStateFeedbackOptions o;
     o.epsilon = eps;
     progress("alg3.3 N=" + std::to_string(N) + " eps=" + numg(eps));
-    r = attempt([&] { return scaleSafeSet(msdProblem(c, N), small.result, o); });
+    r = attempt([&] { return scaledStateFeedback(msdProblem(c, N), small.result, o); });
   }
   return c.scaled_sets.emplace(std::make_pair(N, eps), r).first->second;
 }
@@ -234,7 +235,7 @@ const Run& rci100(Context& c, int N) {
   o.generators = 100;
   o.scaling_point = Vector::Zero(2 * N);
   progress("cop3.15 N=" + std::to_string(N) + " gen=100");
-  return c.rci100.emplace(N, attempt([&] { return smallRciSet(msdProblem(c, N), o); })).first->second;
+  return c.rci100.emplace(N, attempt([&] { return smallRci(msdProblem(c, N), o); })).first->second;
 }
 
 // ---- the tables ----------------------------------------------------------------------------
@@ -277,7 +278,7 @@ Table table33(Context& c) {
     SmallRciOptions o;
     o.scaling_point = Vector::Zero(2 * d.N);
     progress("cop3.15 N=" + std::to_string(d.N) + " generator search");
-    const Run search = attempt([&] { return smallRciSet(msdProblem(c, d.N), o); });
+    const Run search = attempt([&] { return smallRci(msdProblem(c, d.N), o); });
     const Run& r = rci100(c, d.N);
     const double gen = value(search, "generators");
     const double s_x = r.ok ? r.result.cost : NAN;
@@ -293,12 +294,12 @@ Table table34(Context& c) {
           {"N", "o_x0", "time [s] total (model / solve / certify)", "diss. [s]", "ratio", "s_X*", "diss.", "flag"}, {}, {}};
   for (const T34& d : kTable34) {
     if (d.N > c.max_n) continue;
-    DisturbanceFeedbackSafeSetOptions o;
+    SmallDisturbanceFeedbackOptions o;
     o.order = d.order;
     o.steps = 3;
     o.scaling_point = Vector::Zero(2 * d.N);
     progress("alg3.2 N=" + std::to_string(d.N) + " order=" + std::to_string(d.order));
-    const Run r = attempt([&] { return smallSafeSetDisturbanceFeedback(msdProblem(c, d.N), o); });
+    const Run r = attempt([&] { return smallDisturbanceFeedback(msdProblem(c, d.N), o); });
     const double s_x = r.ok ? r.result.cost : NAN;
     t.rows.push_back({std::to_string(d.N), std::to_string(d.order), r.ok ? timeCell(r) : "error: " + r.error,
                       num(d.time), ratioCell(r, d.time), num(s_x), num(d.s_x), differs(s_x, d.s_x) ? "≠" : ""});
@@ -325,7 +326,7 @@ Table table36(Context& c) {
       o.cost = VolumeCost::LogDet;
       o.fixed_generators = reduce(source.result.safe_set, 1, ReductionMethod::Pca).generators();
       progress("cop3.20 N=" + std::to_string(d.N) + " k=" + std::to_string(d.k) + " " + label);
-      return attempt([&] { return largeSafeSetZeroTerminal(p, recurrent.result, o); });
+      return attempt([&] { return largeZeroTerminal(p, recurrent.result, o); });
     };
     const Run a = solve(scaled, "G from alg3.3");
     const Run b = solve(rci, "G from (3.15)");
@@ -358,7 +359,7 @@ Table table37(Context& c) {
       o.cost = VolumeCost::LogDet;
       o.fixed_generators = reduce(rci.result.safe_set, order, ReductionMethod::Pca).withoutZeroGenerators().generators();
       progress("cop3.23 N=" + std::to_string(d.N) + " order=" + std::to_string(order));
-      return attempt([&] { return largeSafeSetSelfReturning(p, o); });
+      return attempt([&] { return largeSelfReturning(p, o); });
     };
     int min_order = -1;
     for (Index o = 1; o <= 3 && min_order < 0; ++o) {
@@ -396,7 +397,7 @@ Table figure311(Context& c) {
   try {
     RciInnerOptions o;
     o.epsilon = 1e-10;
-    reference = rciInnerApproximation(p, o).volume;
+    reference = rciInner(p, o).volume;
     t.notes.push_back("Alg. 2.2 (ε = 1e-10) area " + num(reference, 4) + ".");
   } catch (const std::exception& e) {
     t.notes.push_back(std::string("Alg. 2.2 failed: ") + e.what());
@@ -409,7 +410,7 @@ Table figure311(Context& c) {
       o.cost = cost;
       o.fixed_generators = count == 2 ? Matrix(Matrix::Identity(2, 2)) : halfCircleGenerators(count);
       progress("cop3.23 DT generators=" + std::to_string(count) + " cost=" + toString(cost));
-      const Run r = attempt([&] { return largeSafeSetSelfReturning(p, o); });
+      const Run r = attempt([&] { return largeSelfReturning(p, o); });
       row.push_back(r.ok ? num(zonotopeArea(r.result.safe_set) / reference, 3) : "0 (infeasible)");
     }
     t.rows.push_back(row);
@@ -447,7 +448,7 @@ Table scaling(Context& c) {
         o.solver.lp.time_limit_seconds = c.time_limit;
         o.solver.log_sum.time_limit_seconds = c.time_limit;
         progress("cop3.20 N=" + std::to_string(N) + " k=10 cost=" + toString(cost));
-        r = attempt([&] { return largeSafeSetZeroTerminal(p, small.result, o); });
+        r = attempt([&] { return largeZeroTerminal(p, small.result, o); });
       } else {
         r.error = "no alg3.1/alg3.3 set";
       }

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "safeset/io/spec.hpp"
+#include "safeset/formats/spec.hpp"
 #include "safeset/reach/sampled_model.hpp"
 
 namespace safeset::python {
@@ -21,7 +21,7 @@ void bindErrors(py::module_& m);
 void bindSets(py::module_& m);
 /// Spec, reach, synthesize, simulate (the CLI's jobs; results as dicts).
 void bindJobs(py::module_& m);
-/// plot (io/plot.hpp): result dicts -> SVG.
+/// plot (plot/plot.hpp): result dicts -> SVG.
 void bindPlot(py::module_& m);
 
 using SpecPtr = std::shared_ptr<ProblemSpec>;

@@ -11,11 +11,11 @@
 
 #include "bindings.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/reach_job.hpp"
-#include "safeset/io/simulate_job.hpp"
-#include "safeset/io/spec.hpp"
-#include "safeset/io/synth_job.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/jobs/reach_job.hpp"
+#include "safeset/jobs/simulate_job.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/jobs/synth_job.hpp"
 
 namespace safeset::python {
 namespace {

@@ -3,7 +3,7 @@
 #include <pybind11/pybind11.h>
 
 #include "bindings.hpp"
-#include "safeset/io/json_format.hpp"
+#include "safeset/formats/json_format.hpp"
 
 namespace safeset::python {
 

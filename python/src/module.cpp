@@ -1,7 +1,7 @@
 // The `_safeset` extension module; the package python/safeset/__init__.py re-exports it.
 #include "bindings.hpp"
 
-#include "safeset/io/version.hpp"
+#include "safeset/formats/version.hpp"
 
 PYBIND11_MODULE(_safeset, m) {
   m.doc() = "safeset: reachable sets and safe sets of linear sampled-data systems (C++ core)";

@@ -1,4 +1,4 @@
-// io/plot.hpp for Python: result dicts (or files) -> an SVG figure, optionally written to a file.
+// plot/plot.hpp for Python: result dicts (or files) -> an SVG figure, optionally written to a file.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -8,9 +8,9 @@
 
 #include "bindings.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/json_format.hpp"
-#include "safeset/io/plot.hpp"
-#include "safeset/io/svg_canvas.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/plot/plot.hpp"
+#include "safeset/plot/svg_canvas.hpp"
 
 namespace safeset::python {
 namespace {

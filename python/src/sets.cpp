@@ -13,7 +13,7 @@
 
 #include "bindings.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/io/json_format.hpp"
+#include "safeset/formats/json_format.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/ellipsoid.hpp"
 #include "safeset/sets/hpolytope.hpp"

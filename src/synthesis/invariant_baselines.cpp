@@ -262,7 +262,7 @@ double measure(const SmallPolytope& S, Index n) {
 
 }  // namespace
 
-SafeSetResult rpiOuterApproximation(const SafeSetProblem& problem, const RpiOuterOptions& options) {
+SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& options) {
   const Clock::time_point start = Clock::now();
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
@@ -340,7 +340,7 @@ SafeSetResult rpiOuterApproximation(const SafeSetProblem& problem, const RpiOute
   return result;
 }
 
-PolytopicRciResult rciInnerApproximation(const SafeSetProblem& problem, const RciInnerOptions& options) {
+PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions& options) {
   const Clock::time_point start = Clock::now();
   const SampledModel& model = problem.model;
   const Index nx = model.nx();

@@ -273,7 +273,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
 
 }  // namespace
 
-SafeSetResult largeSafeSetZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
+SafeSetResult largeZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
                                        const LargeSafeSetOptions& options) {
   require(recurrent.safe_set.dim() == problem.model.nx(),
           "cop3.20: the recurrent safe set S_Kx must have dimension n_x");
@@ -286,12 +286,12 @@ SafeSetResult largeSafeSetZeroTerminal(const SafeSetProblem& problem, const Safe
   return run(problem, options, {"cop3.20", Terminal::Zero}, &recurrent, nullptr);
 }
 
-SafeSetResult largeSafeSetIntoTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
+SafeSetResult largeTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
                                        const LargeSafeSetOptions& options) {
   return run(problem, options, {"cop3.22", Terminal::IntoSet, &terminal.safe_set}, nullptr, &terminal);
 }
 
-SafeSetResult largeSafeSetSelfReturning(const SafeSetProblem& problem, const LargeSafeSetOptions& options) {
+SafeSetResult largeSelfReturning(const SafeSetProblem& problem, const LargeSafeSetOptions& options) {
   return run(problem, options, {"cop3.23", Terminal::SelfReturn}, nullptr, nullptr);
 }
 

@@ -6,7 +6,7 @@
 #include <mutex>
 #include <utility>
 
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
 
 namespace safeset::test {
@@ -21,7 +21,7 @@ inline const SafeSetProblem& msdChainProblem(int N) {
   return *slot;
 }
 
-/// smallSafeSetStateFeedback(msdChainProblem(N)) with default options and this epsilon.
+/// smallStateFeedback(msdChainProblem(N)) with default options and this epsilon.
 inline const SafeSetResult& msdSmallSafeSet(int N, double epsilon) {
   static std::mutex mutex;
   static std::map<std::pair<int, double>, std::unique_ptr<SafeSetResult>> cache;
@@ -29,9 +29,9 @@ inline const SafeSetResult& msdSmallSafeSet(int N, double epsilon) {
   const std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[{N, epsilon}];
   if (!slot) {
-    SmallSafeSetOptions options;
+    SmallStateFeedbackOptions options;
     options.epsilon = epsilon;
-    slot = std::make_unique<SafeSetResult>(smallSafeSetStateFeedback(problem, options));
+    slot = std::make_unique<SafeSetResult>(smallStateFeedback(problem, options));
   }
   return *slot;
 }

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "safeset/core/error.hpp"
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
 #include "test_support.hpp"
 
@@ -19,7 +19,7 @@ const SafeSetProblem& doubleIntegratorProblem() {
 }
 
 const SafeSetResult& doubleIntegratorSafeSet() {
-  static const SafeSetResult result = smallSafeSetStateFeedback(doubleIntegratorProblem());
+  static const SafeSetResult result = smallStateFeedback(doubleIntegratorProblem());
   return result;
 }
 

@@ -51,7 +51,7 @@ TEST(RpiOuter, ContinuousDoubleIntegrator) {
   const SafeSetProblem problem = test::safeSetProblem(test::doubleIntegratorPlant());
   RpiOuterOptions options;
   options.epsilon = 0.1;  // fewer iterations keep the (2.15) check of the certificate small
-  const SafeSetResult r = rpiOuterApproximation(problem, options);
+  const SafeSetResult r = rpiOuter(problem, options);
   EXPECT_EQ(r.method, "alg2.1");
   EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
   const double alpha = r.values.at("alpha");
@@ -71,7 +71,7 @@ TEST(RpiOuter, ContinuousDoubleIntegrator) {
 
 TEST(RpiOuter, BoxDisturbanceUsesTheExactScaling) {
   const SafeSetProblem problem = test::safeSetProblem(boxDisturbedDiscretePlant());
-  const SafeSetResult r = rpiOuterApproximation(problem);
+  const SafeSetResult r = rpiOuter(problem);
   EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
   // Line 7 in closed form equals the (2.15) LP value for a parallelotope outer set.
   const Matrix closed_loop = problem.model.A_D + problem.model.B_D * problem.K;
@@ -88,22 +88,22 @@ TEST(RpiOuter, InvalidInputsAndFailures) {
   const SafeSetProblem base = test::safeSetProblem(test::doubleIntegratorPlant());
   SafeSetProblem p = base;
   p.K = Matrix();
-  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuter(p); }), ErrorCode::InvalidInput);
   p.K = Matrix::Zero(1, 2);
-  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuter(p); }), ErrorCode::InvalidInput);
   // A segment W_D (E = [1; 1]) has no interior: line 7 is undefined.
   test::PlantWithSets segment = boxDisturbedDiscretePlant();
   segment.system.E = Matrix{{1.0}, {1.0}};
   segment.disturbance = Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope();
-  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(test::safeSetProblem(segment)); }),
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuter(test::safeSetProblem(segment)); }),
             ErrorCode::InvalidInput);
   RpiOuterOptions options;
   options.max_iterations = 2;
-  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(base, options); }), ErrorCode::NotCertified);
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuter(base, options); }), ErrorCode::NotCertified);
   // Tight input bounds: the RPI set violates U.
   p = test::safeSetProblem(boxDisturbedDiscretePlant());
   p.input_constraints = Interval::symmetric(Vector::Constant(1, 0.01)).toPolytope();
-  EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::NotCertified);
+  EXPECT_EQ(test::codeOf([&] { (void)rpiOuter(p); }), ErrorCode::NotCertified);
 }
 
 /// The DT double integrator of Section 3.6.2 (NOTES §4): W_D = [1; 1] [-0.1, 0.1],
@@ -118,7 +118,7 @@ SafeSetProblem discreteDoubleIntegrator() {
 
 TEST(RciInner, DiscreteDoubleIntegrator) {
   const SafeSetProblem problem = discreteDoubleIntegrator();
-  const PolytopicRciResult r = rciInnerApproximation(problem);
+  const PolytopicRciResult r = rciInner(problem);
   EXPECT_TRUE(r.certified);
   EXPECT_GT(r.iterations, 1);
   EXPECT_GT(r.volume, 0.5);
@@ -157,7 +157,7 @@ TEST(RciInner, ScalarSystemConvergesToTheKnownMrciSet) {
   p.model = discretize(s, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope());
   p.state_constraints = Interval::symmetric(Vector::Constant(1, 10.0)).toPolytope();
   p.input_constraints = Interval::symmetric(Vector::Constant(1, 1.0)).toPolytope();
-  const PolytopicRciResult r = rciInnerApproximation(p);
+  const PolytopicRciResult r = rciInner(p);
   EXPECT_TRUE(r.certified);
   EXPECT_NEAR(r.volume, 9.0, 1e-7);
   EXPECT_LE(r.volume, 9.0);
@@ -165,14 +165,14 @@ TEST(RciInner, ScalarSystemConvergesToTheKnownMrciSet) {
 
 TEST(RciInner, InvalidInputsAndEmptySets) {
   SafeSetProblem p = test::safeSetProblem(test::msdChain(2));
-  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)rciInner(p); }), ErrorCode::InvalidInput);
   p = discreteDoubleIntegrator();
   RciInnerOptions options;
   options.epsilon = 0.0;
-  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p, options); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)rciInner(p, options); }), ErrorCode::InvalidInput);
   // W_D too large for U: no RCI set.
   p.model = discretize(test::doubleIntegratorDT(), Interval::symmetric(Vector::Constant(1, 0.9)).toZonotope());
-  EXPECT_EQ(test::codeOf([&] { (void)rciInnerApproximation(p); }), ErrorCode::Infeasible);
+  EXPECT_EQ(test::codeOf([&] { (void)rciInner(p); }), ErrorCode::Infeasible);
 }
 
 }  // namespace

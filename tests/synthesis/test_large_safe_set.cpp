@@ -8,7 +8,7 @@
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
 #include "test_support.hpp"
 
@@ -26,7 +26,7 @@ const DoubleIntegrator& doubleIntegrator() {
     DoubleIntegrator out;
     out.plant = test::doubleIntegratorPlant();
     out.problem = test::safeSetProblem(out.plant);
-    out.recurrent = smallSafeSetStateFeedback(out.problem);
+    out.recurrent = smallStateFeedback(out.problem);
     return out;
   }();
   return d;
@@ -120,7 +120,7 @@ TEST(LargeSafeSet, ZeroTerminalCostIsNondecreasingInSteps) {
   o.max_steps = 10;
   std::vector<std::string> lines;
   o.progress = [&](const std::string& line) { lines.push_back(line); };
-  const SafeSetResult r = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  const SafeSetResult r = largeZeroTerminal(d.problem, d.recurrent, o);
   EXPECT_EQ(r.method, "cop3.20");
   ASSERT_EQ(r.series.at("cost").size(), 10u);
   ASSERT_EQ(lines.size(), 10u);
@@ -145,10 +145,10 @@ TEST(LargeSafeSet, ZeroTerminalAutoStepsConverges) {
   // test: 33 programs of up to 33 steps).
   const test::PlantWithSets plant = discreteDoubleIntegrator();
   const SafeSetProblem problem = test::safeSetProblem(plant);
-  const SafeSetResult recurrent = smallSafeSetStateFeedback(problem);
+  const SafeSetResult recurrent = smallStateFeedback(problem);
   LargeSafeSetOptions o = baseOptions(1);
   o.auto_steps = true;
-  const SafeSetResult r = largeSafeSetZeroTerminal(problem, recurrent, o);
+  const SafeSetResult r = largeZeroTerminal(problem, recurrent, o);
   EXPECT_EQ(r.notes.at("auto_steps"), "converged");
   const std::vector<double>& cost = r.series.at("cost");
   ASSERT_GE(cost.size(), 2u);
@@ -163,9 +163,9 @@ TEST(LargeSafeSet, ZeroTerminalAutoStepsConverges) {
 TEST(LargeSafeSet, SamplingTimesOnlyGivesALargerSet) {
   const DoubleIntegrator& d = doubleIntegrator();
   LargeSafeSetOptions o = baseOptions(6);
-  const SafeSetResult ct = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  const SafeSetResult ct = largeZeroTerminal(d.problem, d.recurrent, o);
   o.sampling_times_only = true;
-  const SafeSetResult dt = largeSafeSetZeroTerminal(d.problem, d.recurrent, o);
+  const SafeSetResult dt = largeZeroTerminal(d.problem, d.recurrent, o);
   EXPECT_TRUE(dt.certificate.holds) << dt.certificate.summary;
   EXPECT_EQ(dt.notes.at("constraints"), "sampling-times");
   EXPECT_GE(dt.cost, ct.cost - 1e-7);
@@ -176,7 +176,7 @@ TEST(LargeSafeSet, IntoTerminalBothControllers) {
   for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
     LargeSafeSetOptions o = baseOptions(5);
     o.controller = kind;
-    const SafeSetResult r = largeSafeSetIntoTerminal(d.problem, d.recurrent, o);
+    const SafeSetResult r = largeTerminal(d.problem, d.recurrent, o);
     EXPECT_EQ(r.method, "cop3.22");
     EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
     EXPECT_EQ(r.controller.after, AfterSequence::Terminal);
@@ -193,7 +193,7 @@ TEST(LargeSafeSet, SelfReturningRciSetBothControllers) {
   for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
     LargeSafeSetOptions o = baseOptions(1);  // k_x0 = 1: an RCI set (Prop. 3.15)
     o.controller = kind;
-    const SafeSetResult r = largeSafeSetSelfReturning(d.problem, o);
+    const SafeSetResult r = largeSelfReturning(d.problem, o);
     EXPECT_EQ(r.method, "cop3.23");
     EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
     EXPECT_EQ(r.controller.after, AfterSequence::Restart);
@@ -211,7 +211,7 @@ TEST(LargeSafeSet, DiscreteTimeModel) {
   for (const ControllerKind kind : {ControllerKind::StateFeedback, ControllerKind::DisturbanceFeedback}) {
     LargeSafeSetOptions o = baseOptions(2);
     o.controller = kind;
-    const SafeSetResult r = largeSafeSetSelfReturning(problem, o);
+    const SafeSetResult r = largeSelfReturning(problem, o);
     EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
     monteCarlo(plant, problem, r, 3, 12);
   }
@@ -221,19 +221,19 @@ TEST(LargeSafeSet, InvalidInputAndInfeasible) {
   const DoubleIntegrator& d = doubleIntegrator();
   LargeSafeSetOptions o = baseOptions(1);
   o.fixed_generators = Matrix::Zero(2, 3);
-  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
   o = baseOptions(0);
-  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
   o = baseOptions(1);
   o.min_scaling = 0.0;
-  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSelfReturning(d.problem, o); }), ErrorCode::InvalidInput);
   o = baseOptions(1);
   o.controller = ControllerKind::DisturbanceFeedback;
-  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetZeroTerminal(d.problem, d.recurrent, o); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { (void)largeZeroTerminal(d.problem, d.recurrent, o); }), ErrorCode::InvalidInput);
   // One generator direction cannot return into itself under a 2-D disturbance.
   o = baseOptions(1);
   o.fixed_generators = Matrix{{1.0}, {0.0}};
-  EXPECT_EQ(test::codeOf([&] { (void)largeSafeSetSelfReturning(d.problem, o); }), ErrorCode::Infeasible);
+  EXPECT_EQ(test::codeOf([&] { (void)largeSelfReturning(d.problem, o); }), ErrorCode::Infeasible);
 }
 
 }  // namespace

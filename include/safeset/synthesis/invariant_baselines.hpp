@@ -22,7 +22,7 @@ struct RpiOuterOptions {
 /// 1 / (1 - α), values {"iterations", "alpha", "beta"}. The certificate checks the RPI
 /// condition (A_D + B_D K) S ⊕ W_D ⊆ S by (2.15) and R~([0, dt], S) ⊆ X × U by (2.14) (so the
 /// set is safe for the sampled-data plant too), NotCertified if either fails.
-[[nodiscard]] SafeSetResult rpiOuterApproximation(const SafeSetProblem& problem,
+[[nodiscard]] SafeSetResult rpiOuter(const SafeSetProblem& problem,
                                                   const RpiOuterOptions& options = {});
 
 struct RciInnerOptions {
@@ -42,7 +42,7 @@ struct PolytopicRciResult {
 };
 
 /// Alg. 2.2. Throws InvalidInput if n_x + n_u > 3 (where it stops scaling; see README).
-[[nodiscard]] PolytopicRciResult rciInnerApproximation(const SafeSetProblem& problem,
+[[nodiscard]] PolytopicRciResult rciInner(const SafeSetProblem& problem,
                                                        const RciInnerOptions& options = {});
 
 }  // namespace safeset

@@ -40,17 +40,17 @@ struct LargeSafeSetOptions {
 /// result.values/notes and must have been computed for the same problem. Result: method
 /// "cop3.20", controller StateFeedback with k_{x,0} corrections, after StateFeedback,
 /// return_step = k_{x,0}, cost = J*, series {"steps", "cost"} when auto_steps.
-[[nodiscard]] SafeSetResult largeSafeSetZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
+[[nodiscard]] SafeSetResult largeZeroTerminal(const SafeSetProblem& problem, const SafeSetResult& recurrent,
                                                      const LargeSafeSetOptions& options);
 
 /// (3.22) into `terminal` (a certified safe set with its controller). Result: method
 /// "cop3.22", after Terminal with controller.terminal = terminal, return_step = k_{x,0}.
-[[nodiscard]] SafeSetResult largeSafeSetIntoTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
+[[nodiscard]] SafeSetResult largeTerminal(const SafeSetProblem& problem, const SafeSetResult& terminal,
                                                      const LargeSafeSetOptions& options);
 
 /// (3.23). Result: method "cop3.23", after Restart, return_step = k_{x,0}. Infeasible
 /// programs throw Infeasible (message: add generators / raise steps, Prop. 3.15).
-[[nodiscard]] SafeSetResult largeSafeSetSelfReturning(const SafeSetProblem& problem,
+[[nodiscard]] SafeSetResult largeSelfReturning(const SafeSetProblem& problem,
                                                       const LargeSafeSetOptions& options);
 
 }  // namespace safeset

@@ -80,6 +80,9 @@ struct SynthesisTiming {
 
 struct SafeSetResult {
   std::string method;           ///< canonical id: "alg3.1", "cop3.20", ...
+  /// Descriptive name ("small_state_feedback"), stamped by the method registry
+  /// (jobs/synthesis_methods.hpp); empty when a synthesis function is called directly.
+  std::string method_name;
   Zonotope safe_set;            ///< S ⊂ R^{n_x}
   SafeSetController controller;
   /// W~ as used by the method (augmented, n~ = n_x + n_u; possibly reduced, which is sound),

@@ -4,8 +4,8 @@
 #include "safeset/reach/lqr.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
-#include "safeset/synthesis/safe_set_scaling.hpp"
-#include "safeset/synthesis/small_safe_set.hpp"
+#include "safeset/synthesis/scaled_state_feedback.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
 
 int main() {
   using namespace safeset;
@@ -14,8 +14,8 @@ int main() {
   SafeSetProblem problem{discretize(plant, W), Interval::symmetric(Vector::Ones(2)).toPolytope(),
                          Interval::symmetric(Vector::Ones(1)).toPolytope(), Matrix()};
   problem.K = dlqr(problem.model.A_D, problem.model.B_D, Matrix::Identity(2, 2), Matrix::Identity(1, 1));
-  const SafeSetResult small = smallSafeSetStateFeedback(problem);  // Alg. 3.1
-  const SafeSetResult large = scaleSafeSet(problem, small);        // Alg. 3.3
+  const SafeSetResult small = smallStateFeedback(problem);  // Alg. 3.1
+  const SafeSetResult large = scaledStateFeedback(problem, small);        // Alg. 3.3
   std::cout << "safe set: " << large.safe_set.numGenerators() << " generators, scaling " << large.scaling.value_or(1.0)
             << ", certificate: " << large.certificate.summary << "\n";
   return large.certificate.holds ? 0 : 1;

@@ -1,0 +1,86 @@
+#pragma once
+/// The traffic result file (docs/results.md "traffic"): the verdicts of `safeset traffic`
+/// (Chapter 6) with the options they were computed with.
+///
+/// Result file:
+/// Result file:
+///   safeset_version, command ("traffic"),
+///   scenario {path, benchmark_id, version, dt}, planning_problem (id),
+///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel,
+///            models {anytime, traditional}, ego {length, width, tracking_margin}},
+///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
+///               route [lanelet ids] and lane_changes [bool] (planner only)},
+///   participants [dynamic obstacle ids], static_obstacles [ids],
+///   traditional / anytime (each if run) {
+///     steps [{k, time_step, t, verdict ("safe" | "unsafe"), first_colliding_interval (j, null
+///             if safe), colliding_participant (id, null if safe), verdict_us, total_us, ego_us,
+///             static_collisions [ids],
+///             participants [{id, verdict, first_colliding_interval, deadline_reached,
+///                            parameters_changed, models_used [m^(j), j = 1..N],
+///                            models_refined [..], collision_checks, verdict_us, total_us}]}],
+///     totals {safe_steps, unsafe_steps, verdict_us, total_us, mean_verdict_us_per_step,
+///             mean_total_us_per_step, participants {"<id>": {verdict_us, total_us}}}},
+///   comparison (algorithm "both") {verdicts_agree (over the steps where Alg. 6.2 finished
+///             without reaching its deadline), compared_steps, disagreeing_steps [k],
+///             speedup_steps [first k, last k] (k >= 1 when steps > 1: k = 0 has nothing to
+///             reuse; Section 6.5 measures from t_1), speedup {overall, participants {"<id>"}}
+///             (sum of Alg. 6.1 time / sum of Alg. 6.2 time until the verdict),
+///             speedup_with_refinement {overall, participants}},
+///   timing {read_s, plan_s, total_s}
+/// Times are wall-clock microseconds of one run (benchmarks: bench/bench_traffic.cpp).
+#include <nlohmann/json_fwd.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "safeset/traffic/ego_trajectory.hpp"
+#include "safeset/traffic/scenario.hpp"
+#include "safeset/traffic/verification.hpp"
+
+namespace safeset {
+
+enum class TrafficAlgorithm { Anytime, Traditional, Both };
+
+/// "anytime", "traditional", "both"; parse: InvalidInput naming the value otherwise.
+[[nodiscard]] std::string trafficAlgorithmName(TrafficAlgorithm algorithm);
+[[nodiscard]] TrafficAlgorithm parseTrafficAlgorithm(const std::string& name);
+
+inline constexpr int kMaxTrafficSteps = 100000;
+inline constexpr int kMaxTrafficHorizon = 1000;
+
+struct TrafficJobOptions {
+  std::string scenario_path;
+  std::string trajectory_path;  ///< empty: the centre-line planner
+  int planning_problem_id = -1; ///< -1: the first planning problem
+  int steps = 10;               ///< k = 0..steps-1
+  int horizon = 17;             ///< N
+  TrafficAlgorithm algorithm = TrafficAlgorithm::Anytime;
+  std::optional<double> deadline_ms;  ///< Alg. 6.2 time budget per step (nullopt: none)
+  bool refine = true;                 ///< Alg. 6.2 lines 19-23
+  bool parallel = false;              ///< one thread per participant and step
+  std::vector<traffic::OccupancyModelKind> anytime_models;      ///< empty: M1, M2, M3
+  std::vector<traffic::OccupancyModelKind> traditional_models;  ///< empty: M2, M3 (SPOT)
+  traffic::ParticipantConstraints constraints;
+  traffic::EgoBody ego;
+  traffic::CenterLinePlannerOptions planner;
+};
+
+struct TrafficJobResult {
+  traffic::Scenario scenario;
+  const traffic::PlanningProblem* problem = nullptr;  ///< into scenario
+  std::optional<traffic::EgoTrajectory> trajectory;
+  std::optional<traffic::LaneletRoute> route;         ///< planner only
+  traffic::EgoBody ego;                               ///< as in the options (for the figure)
+  std::optional<traffic::ScenarioVerification> traditional, anytime;
+  double read_seconds = 0.0, plan_seconds = 0.0, total_seconds = 0.0;
+};
+
+/// The models a verification uses: `models`, or the algorithm's default if empty.
+[[nodiscard]] std::vector<traffic::OccupancyModelKind> trafficModels(const std::vector<traffic::OccupancyModelKind>& models,
+                                                                   traffic::VerificationAlgorithm algorithm);
+
+/// The result file of the format above; `options` are the job's.
+[[nodiscard]] nlohmann::json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResult& result);
+
+}  // namespace safeset

@@ -1,0 +1,110 @@
+// The `safeset synth` code path with real methods (spec -> job -> JSON -> read back ->
+// simulate): alg3.1, alg3.3 and cop3.20 on the CT double integrator of Section 3.6.1.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "safeset/core/error.hpp"
+#include "safeset/jobs/simulate_job.hpp"
+#include "safeset/formats/spec.hpp"
+#include "safeset/jobs/synth_job.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+const char* kDoubleIntegrator =
+    "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"
+    "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
+    "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
+    "feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}\n";
+
+ProblemSpec spec(const std::string& synthesis) {
+  return parseSpec(std::string(kDoubleIntegrator) + "synthesis: " + synthesis + "\n", "di.yaml");
+}
+
+/// Job -> JSON -> read back; the simulation of the read-back controller has no violations.
+SynthResultFile roundTripAndSimulate(const ProblemSpec& s, const SynthJobResult& job) {
+  const nlohmann::json j = synthResultToJson(s, job);
+  EXPECT_TRUE(j["certificate"]["holds"].get<bool>());
+  const SynthResultFile file = synthResultFromJson(j, "result.json");
+  SimulateJobOptions options;
+  options.runs = 12;
+  options.steps = 80;
+  options.substeps = 4;
+  const SimulateJobReport report = runSimulateJob(s, file, options);
+  EXPECT_EQ(report.totalViolations(), 0) << (report.first_violations.empty() ? "" : report.first_violations[0].message);
+  EXPECT_GE(report.worst_state_margin, 0.0);
+  EXPECT_GE(report.worst_input_margin, 0.0);
+  return file;
+}
+
+TEST(SynthJob, SmallSafeSetStateFeedback) {
+  const ProblemSpec s = spec("{method: alg3.1, epsilon: 0.01}");
+  std::vector<std::string> progress;
+  SynthJobOptions options;
+  options.progress = [&](const std::string& line) { progress.push_back(line); };
+  const SynthJobResult job = computeSynthJob(s, options);
+  ASSERT_TRUE(job.result);
+  EXPECT_EQ(job.result->method, "alg3.1");
+  EXPECT_TRUE(job.result->certificate.holds);
+  EXPECT_TRUE(job.K_from_lqr);
+  EXPECT_FALSE(progress.empty());
+  EXPECT_EQ(progress.front(), "alg3.1: started");
+  const SynthResultFile file = roundTripAndSimulate(s, job);
+  EXPECT_EQ(file.result.return_step, job.result->return_step);
+  EXPECT_EQ(file.result.controller.after, AfterSequence::StateFeedback);
+  EXPECT_TRUE(file.result.controller.K.isApprox(job.problem.K));
+}
+
+TEST(SynthJob, ScaledSafeSetWithNestedSmall) {
+  const ProblemSpec s = spec("{method: scaled_state_feedback, epsilon: 0.01, small: {method: alg3.1, epsilon: 0.01}}");
+  std::vector<std::string> progress;
+  SynthJobOptions options;
+  options.progress = [&](const std::string& line) { progress.push_back(line); };
+  const SynthJobResult job = computeSynthJob(s, options);
+  ASSERT_TRUE(job.result);
+  EXPECT_EQ(job.result->method, "alg3.3");
+  ASSERT_TRUE(job.result->scaling);
+  EXPECT_GT(*job.result->scaling, 1.0);
+  // The nested run reports with its field path.
+  bool nested = false;
+  for (const std::string& line : progress) nested |= line.rfind("synthesis.small: alg3.1", 0) == 0;
+  EXPECT_TRUE(nested);
+  roundTripAndSimulate(s, job);
+}
+
+TEST(SynthJob, LargeZeroTerminalWithRecurrentSet) {
+  const ProblemSpec s =
+      spec("{method: cop3.20, steps: 5, cost: sum, generators: {rule: half_circle, count: 6}, small: {method: alg3.1}}");
+  const SynthJobResult job = computeSynthJob(s, {});
+  ASSERT_TRUE(job.result);
+  ASSERT_TRUE(job.recurrent);
+  EXPECT_EQ(job.recurrent->method, "alg3.1");
+  EXPECT_EQ(job.result->controller.correction.size(), 5u);
+  EXPECT_EQ(job.result->safe_set.numGenerators(), 6);
+  const nlohmann::json j = synthResultToJson(s, job);
+  EXPECT_EQ(j["recurrent"]["method"], "alg3.1");
+  EXPECT_EQ(j["controller"]["correction"].size(), 5u);
+  roundTripAndSimulate(s, job);
+}
+
+TEST(SynthJob, MissingConstraintsAndFilesAreErrors) {
+  const ProblemSpec no_input = parseSpec(
+      "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"
+      "constraints: {state: {lower: [-1, -1], upper: [1, 1]}}\n"
+      "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
+      "feedback: {K: [[-1, -1]]}\n"
+      "synthesis: {method: alg3.1}\n",
+      "s.yaml");
+  EXPECT_EQ(test::codeOf([&] { (void)computeSynthJob(no_input, {}); }), ErrorCode::InvalidInput);
+  // A generator file that does not exist: IoError naming it.
+  const ProblemSpec missing_file = spec("{method: cop3.23, generators: {file: missing.json}}");
+  EXPECT_EQ(test::codeOf([&] { (void)computeSynthJob(missing_file, {}); }), ErrorCode::IoError);
+}
+
+}  // namespace
+}  // namespace safeset
