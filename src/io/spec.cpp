@@ -165,7 +165,7 @@ ProblemSpec parseSpec(const std::string& text, std::string_view source_name) {
   const SpecNode w = root.at("disturbance");
   spec.disturbance = parseZonotope(w, nw);
   if (spec.system.time == TimeDomain::Continuous && !zonotopeContainsOrigin(spec.disturbance)) {
-    // The reachable disturbance set W~ of NOTES §1 is valid only for 0 ∈ W (Section 2.3).
+    // The reachable disturbance set W~ of docs/numerics.md §1.3 is valid only for 0 ∈ W (Section 2.3).
     w.fail("must contain the origin for a continuous-time system");
   }
 

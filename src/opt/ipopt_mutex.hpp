@@ -1,5 +1,5 @@
 #pragma once
-// Internal to safeset_opt: the process-wide lock around every Ipopt solve (NOTES §6: the
+// Internal to safeset_opt: the process-wide lock around every Ipopt solve (docs/numerics.md §6.3: the
 // Debian build of Ipopt/MUMPS aborts the process when two solves run in two threads).
 #include <mutex>
 

@@ -1,4 +1,4 @@
-// Sum-of-logs back-end: Ipopt 3.11 with MUMPS (NOTES §5, §6).
+// Sum-of-logs back-end: Ipopt 3.11 with MUMPS (docs/numerics.md §5.3, §6.3).
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -390,7 +390,7 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
     o.SetStringValue("hessian_approximation", "exact");
     o.SetNumericValue("tol", options.tolerance);
     o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-    o.SetNumericValue("bound_relax_factor", 0.0);  // NOTES §5: else rows are violated by ~5e-6
+    o.SetNumericValue("bound_relax_factor", 0.0);  // docs/numerics.md §5.3: else rows are violated by ~5e-6
     o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
     o.SetIntegerValue("max_iter", options.max_iterations);
     if (std::isfinite(options.time_limit_seconds)) {

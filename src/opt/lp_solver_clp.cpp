@@ -1,4 +1,4 @@
-// LP back-end: COIN-OR Clp 1.17 (NOTES §5). One ClpSimplex per call, no shared state.
+// LP back-end: COIN-OR Clp 1.17 (docs/numerics.md §5.1). One ClpSimplex per call, no shared state.
 #include <ClpSimplex.hpp>
 #include <ClpSolve.hpp>
 #include <CoinError.hpp>
@@ -290,7 +290,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
       message += " (rejected, primal residual " + detail::formatNumber(primal.max_abs) + ")";
     }
   } else if (!accepted_first && status == SolveStatus::Optimal) {
-    // NOTES §6: Clp can declare optimality at a point that violates the unscaled rows, and
+    // docs/numerics.md §6.2: Clp can declare optimality at a point that violates the unscaled rows, and
     // its barrier declares unbounded programs optimal. Retry once from that point with a
     // simplex method on the unscaled model; it either repairs the point or finds the status.
     message += "; rejected (primal residual " + detail::formatNumber(primal.max_abs) + ", dual " +

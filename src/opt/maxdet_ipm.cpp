@@ -1,4 +1,4 @@
-// Dense primal-dual interior point method for max-det programs (NOTES §5).
+// Dense primal-dual interior point method for max-det programs (docs/numerics.md §5.4).
 //
 // Minimise f(z) = -log det B(z) - c^T z  subject to  G z <= h,  E z = e,
 // where G, h collect the finite sides of the rows and bounds and E, e the equalities. KKT
@@ -246,7 +246,7 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   it.lambda = Vector::Ones(p);
   it.nu = Vector::Zero(q);
 
-  // Workspaces, allocated once (NOTES §6: allocation in hot loops is slow).
+  // Workspaces, allocated once (docs/numerics.md §6.4: allocation in hot loops is slow).
   Matrix b(n, n), w(n, n), kkt(nz + q, nz + q), hess(nz, nz), work;
   Vector residual(nz + q), grad(nz), r_d(nz), r_pi(p), r_pe(q), r_c(p), rhs(nz + q),
       sol_vec(nz + q);

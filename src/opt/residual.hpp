@@ -1,6 +1,6 @@
 #pragma once
 // Internal to safeset_opt: primal residual of a point on the unscaled data of a LinearProgram,
-// shared by every back-end (NOTES §6: never trust a back-end's own feasibility claim).
+// shared by every back-end (docs/numerics.md §6.2: never trust a back-end's own feasibility claim).
 #include <string>
 
 #include "safeset/opt/linear_program.hpp"

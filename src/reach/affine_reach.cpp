@@ -235,7 +235,7 @@ Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPoly
         if (mapped_centers[b](i, l) != 0.0) row.push_back({z.center[b].vars(l, 0), mapped_centers[b](i, l)});
     // Box weights below the row's floating-point resolution (the remainder part of F is
     // ~1e-16) are dropped: they change the row by less than its rounding error but upset the
-    // solver's scaling (Clp's barrier failed on them, NOTES §3 "Conditioning").
+    // solver's scaling (Clp's barrier failed on them, docs/numerics.md §3.7 "Conditioning").
     double largest = H.row(i).cwiseAbs().maxCoeff();
     for (const Term& t : row) largest = std::max(largest, std::abs(t.coefficient));
     if (box_part.cols() > 0) largest = std::max(largest, box_part.row(i).maxCoeff());

@@ -22,7 +22,7 @@ double maxAbs(const Vector& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCo
 /// Solution of the (2.15) program for inner <c1, G1> and outer generators G2:
 /// G1 = G2 Γ, c2 - c1 = G2 γ, (|[Γ γ]| 1)_k <= t for the rows k flagged `scaled`,
 /// <= 1 for the others; minimise t. |[Γ γ]| is split as P + N with [Γ γ] = P - N, P, N >= 0
-/// (NOTES §5: better conditioned for Clp than an epigraph of free variables).
+/// (docs/numerics.md §5.2: better conditioned for Clp than an epigraph of free variables).
 struct CertificateSolution {
   bool feasible = false;
   Matrix gamma;  // [Γ γ], gen(outer) × (gen(inner) + 1)
@@ -168,7 +168,7 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   if (!cert.feasible) return result;
   result.gamma_matrix = cert.gamma.leftCols(g1.cols());
   result.gamma_vector = cert.gamma.col(g1.cols());
-  // Check the certificate on the unscaled data (NOTES §6), not Clp's objective.
+  // Check the certificate on the unscaled data (docs/numerics.md §6.2), not Clp's objective.
   result.generator_residual = maxAbs(Matrix(g1 - g2 * result.gamma_matrix));
   result.center_residual = maxAbs(Vector(offset - g2 * result.gamma_vector));
   result.scaling = cert.gamma.cwiseAbs().rowwise().sum().maxCoeff();

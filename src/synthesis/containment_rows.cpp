@@ -54,7 +54,7 @@ VariableMatrix addZonotopeContainmentRows(LinearProgram& lp, const AffineZonotop
   requireFinite(outer.center_offset, "addZonotopeContainmentRows: outer centre");
   require(backoff >= 0.0 && backoff < 1.0, "addZonotopeContainmentRows: backoff must be in [0, 1)");
 
-  // [Γ' γ'] = P - N with P, N >= 0 (NOTES §5: the split beats the epigraph form), stored as
+  // [Γ' γ'] = P - N with P, N >= 0 (docs/numerics.md §5.2: the split beats the epigraph form), stored as
   // one m × 2(g + 1) block [P N]; column g of each half is γ'.
   const Index g = generatorCount(inner);
   const VariableMatrix split = addVariableMatrix(lp, m, 2 * (g + 1), 0.0, kInf);

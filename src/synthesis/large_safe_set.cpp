@@ -179,7 +179,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     series_cost.push_back(cost);
     best.emplace(std::move(solved));
     best_steps = k;
-    // Theorem 3.13 ((3.20): nondecreasing); (3.22): absolute difference (NOTES §4).
+    // Theorem 3.13 ((3.20): nondecreasing); (3.22): absolute difference (docs/numerics.md §4.7).
     if (previous_cost && std::abs(cost - *previous_cost) < options.cost_tolerance) {
       converged = true;
       break;

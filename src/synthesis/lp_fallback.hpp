@@ -2,7 +2,7 @@
 /// Internal helper of the synthesis programs: an LP answer that failed safeset's acceptance
 /// test (NumericalFailure; Clp's barrier without crossover and large degenerate programs do
 /// this occasionally) is retried with the primal, then the dual simplex method (the primal
-/// one is the faster of the two on these programs, NOTES §5) before the caller gives up.
+/// one is the faster of the two on these programs, docs/numerics.md §5.1) before the caller gives up.
 #include "safeset/opt/lp_solver.hpp"
 
 namespace safeset::detail {

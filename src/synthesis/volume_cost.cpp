@@ -97,7 +97,7 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
   // centre is the zonotope's centre c_E = c: with a free c_E the program is unbounded (c_E
   // moving along -1 while B grows by t 1 1^T keeps every point c_E + B e_i fixed). Since Z is
   // symmetric about c, c + B e_i ∈ Z also gives c - B e_i ∈ Z. Each point is
-  // c + B e_i = c + G μ_i with |μ_i| <= (1 - backoff) s (NOTES §3), i.e. B e_i = G μ_i.
+  // c + B e_i = c + G μ_i with |μ_i| <= (1 - backoff) s (docs/numerics.md §3.4, §3.8), i.e. B e_i = G μ_i.
   const Matrix& G = set.generators;
   const Index n = G.rows(), m = G.cols();
   const LinearProgram feasibility_copy = lp;

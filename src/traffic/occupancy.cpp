@@ -127,7 +127,7 @@ bool finiteState(const ObstacleState& s) {
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
-// Reach bounds (TRAFFIC.md, M3)
+// Reach bounds (M3, docs/numerics.md §7.5)
 
 double furthestReach(double v0, double v_limit, double a_max, double v_switch, double t) {
   if (t <= 0.0) return 0.0;

@@ -1,6 +1,6 @@
 #pragma once
 /// Runs the controller of a SafeSetResult online (semantics in synthesis/safe_set_result.hpp):
-/// λ_{x,0} by (2.1) with J = ||λ||_∞ (NOTES §4) at t_0 and at every restart, λ_{w,k} from the
+/// λ_{x,0} by (2.1) with J = ||λ||_∞ (docs/numerics.md §4.1) at t_0 and at every restart, λ_{w,k} from the
 /// measured states by (2.24), the correction sequence, then the `after` rule. One object per
 /// simulated plant; not thread-safe (holds the running state). Copies are independent: a copy
 /// carries the running state over and then evolves on its own.

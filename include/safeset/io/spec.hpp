@@ -23,7 +23,7 @@
 /// Zonotope generators are a list of vectors (each one generator of the set's dimension; an
 /// empty list is a single point). Every number must be a finite plain number (no quoted
 /// strings, no .nan/.inf). Unknown keys are errors. lqr: K = dlqr(A_D, B_D, Q, R) of the
-/// sampled pair (NOTES §4), Q symmetric PSD (n_x × n_x), R symmetric PD (n_u × n_u).
+/// sampled pair (docs/numerics.md §4.2), Q symmetric PSD (n_x × n_x), R symmetric PD (n_u × n_u).
 #include <map>
 #include <optional>
 #include <string>

@@ -2,7 +2,7 @@
 /// Sparse linear-program builder, solved by a back-end (COIN-OR Clp, see lp_solver.hpp).
 ///   minimize   c^T x + c0
 ///   subject to row_lower <= A x <= row_upper,   col_lower <= x <= col_upper.
-/// Rows are built directly as sparse triplets (no modelling layer; NOTES §3). The builder is a
+/// Rows are built directly as sparse triplets (no modelling layer; docs/numerics.md §3.6). The builder is a
 /// value type; it holds no solver state and is safe to use from several threads on separate
 /// instances.
 #include <limits>

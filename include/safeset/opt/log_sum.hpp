@@ -1,11 +1,11 @@
 #pragma once
 /// Concave program: a weighted sum of logarithms plus a linear term under linear constraints
-/// (NOTES §4 "geometric mean of s", §5), solved with Ipopt (exact Hessian).
+/// (docs/numerics.md §3.8 "geometric mean", §5.3), solved with Ipopt (exact Hessian).
 ///   maximize   sum_k w_k log(x[v_k]) + c^T x + c0
 ///   subject to the rows and bounds of a LinearProgram (whose cost c, c0 is read here in the
 ///   MAXIMISATION sense).
 /// Ipopt's Debian build is not thread-safe (two solves in two threads abort the process in
-/// MUMPS, NOTES §6): every solve holds one process-wide mutex, so concurrent calls are safe
+/// MUMPS, docs/numerics.md §6.3): every solve holds one process-wide mutex, so concurrent calls are safe
 /// but run one after another.
 #include <span>
 
@@ -17,7 +17,7 @@ namespace safeset {
 struct LogSumOptions {
   /// Ipopt's (scaled) optimality tolerance `tol`.
   double tolerance = 1e-8;
-  /// Ipopt's absolute `constr_viol_tol` (NOTES §5: the default left 5e-6 violations).
+  /// Ipopt's absolute `constr_viol_tol` (docs/numerics.md §5.3: the default left 5e-6 violations).
   double constraint_tolerance = 1e-10;
   int max_iterations = 3000;
   /// Ipopt's `max_cpu_time`, seconds; kInf = none.
@@ -25,7 +25,7 @@ struct LogSumOptions {
   /// MUMPS fill-reducing ordering (Ipopt's `mumps_pivot_order`): 0 AMD, 2 AMF, 3 SCOTCH,
   /// 4 PORD, 5 METIS, 6 QAMD, 7 automatic. Measured on the inner-box program of
   /// bench/bench_opt.cpp (1.6k variables, 34k nonzeros): 7 and 2 take 0.25–0.3 s CPU, 0 and 6
-  /// 2.8–2.9 s, 3 and 4 3.5–5 s, so the default is 7; NOTES §6 saw 7 stall on a max-det
+  /// 2.8–2.9 s, 3 and 4 3.5–5 s, so the default is 7; docs/numerics.md §6.3: 7 stalled on a max-det
   /// identification problem where 0 or 6 worked — switch if a solve stalls.
   int mumps_pivot_order = 7;
   /// Acceptance of the recomputed residual, as LpOptions::residual_tolerance.

@@ -1,10 +1,10 @@
 #pragma once
-/// Solving a LinearProgram with COIN-OR Clp (NOTES §5).
+/// Solving a LinearProgram with COIN-OR Clp (docs/numerics.md §5.1).
 ///
 /// Every call builds its own ClpSimplex from the program's column-major arrays; there is no
 /// shared state, so separate calls may run in parallel threads. Clp's log is silenced.
 ///
-/// The answer is never trusted blindly (NOTES §6: Clp may report "optimal" at an infeasible
+/// The answer is never trusted blindly (docs/numerics.md §6.2: Clp may report "optimal" at an infeasible
 /// point; measured here, its barrier also reports "optimal" for unbounded programs): the row
 /// activity A x, the bound violations, the dual feasibility of Clp's row duals and the duality
 /// gap are recomputed on the unscaled data. If Clp says optimal but the certificate fails the
@@ -30,7 +30,7 @@ struct LpOptions {
   /// Barrier only: follow the interior point by a crossover to a vertex (basic) solution.
   /// Without crossover the answer is an interior (possibly non-vertex) optimum and slightly
   /// less accurate (row violations ~1e-10 instead of ~1e-13), but 20–35% faster on large
-  /// programs (NOTES §5, bench/README.md).
+  /// programs (docs/numerics.md §5.1, bench/README.md).
   bool crossover = true;
   /// Let Clp presolve the program (recommended; the answer is always mapped back).
   bool presolve = true;

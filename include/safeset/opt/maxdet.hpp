@@ -1,5 +1,5 @@
 #pragma once
-/// Max-det program (NOTES §4 "log det of the ellipsoid root", §5):
+/// Max-det program (docs/numerics.md §3.8 "log det", §5.4):
 ///   maximize   log det B + c^T z + c0
 ///   subject to the rows and bounds of a LinearProgram over all variables z,
 /// where B (n × n, symmetric, implicitly positive definite) is stored in a block of z as its
@@ -7,7 +7,7 @@
 /// (see symmetricIndex). The LinearProgram's cost c, c0 is read in the MAXIMISATION sense.
 ///
 /// Solved by a dense primal-dual interior point method on Eigen (Mehrotra predictor-corrector
-/// on the KKT conditions, infeasible start); NOTES §5 measured this 10–40× faster than the
+/// on the KKT conditions, infeasible start); docs/numerics.md §5.4 measured this 10–40× faster than the
 /// SDP solvers in Debian. Every dense matrix is (numVariables + numEqualities)², so it is meant
 /// for up to a few thousand variables (rows may be many more). No shared state: thread-safe.
 #include "safeset/opt/linear_program.hpp"

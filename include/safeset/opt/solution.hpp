@@ -18,7 +18,7 @@ enum class SolveStatus {
 [[nodiscard]] const char* toString(SolveStatus status);
 
 /// Diagnostics of one solve. Residuals are recomputed by safeset on the unscaled data
-/// (NOTES §6: a back-end may report success at an infeasible point).
+/// (docs/numerics.md §6.2: a back-end may report success at an infeasible point).
 struct SolveInfo {
   SolveStatus status = SolveStatus::NumericalFailure;
   std::string solver;               ///< e.g. "clp-barrier", "maxdet-ipm"

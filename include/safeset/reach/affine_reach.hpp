@@ -1,6 +1,6 @@
 #pragma once
 /// Reachable sets as affine functions of decision variables, for the synthesis programs of
-/// Sections 3.4-3.5 built with the sparse LinearProgram builder (NOTES §3).
+/// Sections 3.4-3.5 built with the sparse LinearProgram builder (docs/numerics.md §3.6).
 ///
 /// Design (sparse, not condensed). Every sampling step k gets its own variables for the
 /// homogeneous part of the augmented set (Theorem 3.6)
@@ -19,7 +19,7 @@
 /// generator only enlarges the set (3.9b), replace |[a H]| 1 by epigraph variables
 /// s >= |a| + |H| 1 (addAbsRowSumBound): the set for any feasible s contains the exact one.
 /// In a polytope constraint (2.14) that block contributes |h_i^T| R_F s per row, which is linear
-/// (NOTES §3); addContainmentRows does this, with epigraph variables for |h_i^T G_j| of every
+/// (docs/numerics.md §3.1, §3.2); addContainmentRows does this, with epigraph variables for |h_i^T G_j| of every
 /// variable generator column.
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The sampled-data model of Section 2.3 (NOTES §1): augmented system (2.21), its matrix
+/// The sampled-data model of Section 2.3 (docs/numerics.md §1): augmented system (2.21), its matrix
 /// exponential (2.26), the DT matrices (2.27), the augmented reachable disturbance set W~ and
 /// the correction interval matrix F used by (2.22). Computed once per (plant, W, dt) and shared
 /// read-only by reachability, synthesis, MPC and the safety filter.
@@ -11,13 +11,13 @@ namespace safeset {
 
 struct DiscretizationOptions {
   /// Taylor order η; 0 chooses the smallest η whose remainder bound ||Φ||_∞ is below
-  /// `remainder_tolerance` (NOTES §1), capped at `max_taylor_order`.
+  /// `remainder_tolerance` (docs/numerics.md §1.2), capped at `max_taylor_order`.
   int taylor_order = 0;
   double remainder_tolerance = 1e-12;
   int max_taylor_order = 40;
   /// Generators of W~ whose ∞-norm is at most this (relative to the largest) are merged into
   /// one box together with the remainder term E(dt) ⊗ dt W_aug (sound: it only enlarges W~;
-  /// NOTES §3 "Conditioning"). 0 keeps every nonzero generator.
+  /// docs/numerics.md §3.7 "Conditioning"). 0 keeps every nonzero generator.
   ///
   /// W~ is not reduced further here: with the separation of Theorem 3.6 its generators enter
   /// only the disturbance part, which is computed once (reach/reachable_set.hpp,
@@ -33,8 +33,8 @@ struct SampledModel {
   Matrix exp_A_aug;            ///< e^{Ã dt} = [[A_D, B_D], [0, I]] (2.26)
   Matrix A_D;                  ///< (2.27a)
   Matrix B_D;                  ///< (2.27b)
-  Zonotope W_aug;              ///< W~ ⊂ R^{n~} (NOTES §1); for DT models [E W; 0]
-  IntervalMatrix F;            ///< correction matrix for [0, dt] (NOTES §1); zero for DT
+  Zonotope W_aug;              ///< W~ ⊂ R^{n~} (docs/numerics.md §1.3); for DT models [E W; 0]
+  IntervalMatrix F;            ///< correction matrix for [0, dt] (docs/numerics.md §1.4); zero for DT
   int taylor_order = 0;        ///< η actually used
   double remainder_norm = 0.0; ///< ||Φ||_∞ of the truncated series at η
 

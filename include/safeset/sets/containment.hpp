@@ -54,7 +54,7 @@ struct ZonotopeContainment {
   SolveInfo info;
 };
 
-/// (2.15) with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0 (NOTES §5), minimising the
+/// (2.15) with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0 (docs/numerics.md §5.2), minimising the
 /// scalar t with (P + N) 1 <= t 1. Throws InvalidInput on a dimension mismatch and
 /// SolverFailure if the LP back-end fails (an infeasible LP is a regular "not contained").
 [[nodiscard]] ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
@@ -80,7 +80,7 @@ struct ZonotopeContainment {
 // ---- parameter vector (2.1), (2.2) --------------------------------------------------------
 
 enum class ParameterCost {
-  InfNorm,      ///< J = ||λ||_inf (used for random trajectories, NOTES §4)
+  InfNorm,      ///< J = ||λ||_inf (used for random trajectories, docs/numerics.md §4.1)
   OneNorm,      ///< J = ||λ||_1
   Feasibility,  ///< J = 0: any λ with |λ| <= 1
 };

@@ -1,5 +1,5 @@
 #pragma once
-/// Repeated parameter-vector queries on one zonotope: (2.1) with J = ||λ||_∞ (NOTES §4) but
+/// Repeated parameter-vector queries on one zonotope: (2.1) with J = ||λ||_∞ (docs/numerics.md §4.1) but
 /// without the bound |λ| <= 1, i.e. λ* and t* = ||λ*||_∞, the smallest scaling of the
 /// generators about the centre whose zonotope contains the point (its gauge). The point lies
 /// in <c, G> iff t* <= 1. Used by the controllers of safe sets at every (re)start.

@@ -1,6 +1,6 @@
 #pragma once
 /// Zonotope order reduction reduce(Z, order), Section 2.2.3: an enclosing zonotope with at most
-/// floor(order · n) generators. Every method returns Z_red ⊇ Z (NOTES §2).
+/// floor(order · n) generators. Every method returns Z_red ⊇ Z (docs/numerics.md §2).
 #include <string>
 #include <string_view>
 

@@ -1,6 +1,6 @@
 #pragma once
 /// Containment conditions with a variable outer set, as rows of a sparse LinearProgram
-/// (NOTES §3), for the synthesis programs. The polytope case with a constant polytope is
+/// (docs/numerics.md §3.1-§3.4), for the synthesis programs. The polytope case with a constant polytope is
 /// addContainmentRows (reach/affine_reach.hpp).
 #include "safeset/reach/affine_reach.hpp"
 #include "safeset/sets/zonotope.hpp"
@@ -19,8 +19,8 @@ struct ScaledZonotopeVariables {
   VariableMatrix scaling;   ///< rows == 0: s = 1
 };
 
-/// (2.15) for inner ⊆ outer with the substitution Γ' = diag(s) Γ, γ' = diag(s) γ (NOTES §3,
-/// "point in a generator-scaled zonotope"), which keeps it linear:
+/// (2.15) for inner ⊆ outer with the substitution Γ' = diag(s) Γ, γ' = diag(s) γ (docs/numerics.md
+/// §3.4 "point in a generator-scaled zonotope"), which keeps it linear:
 ///   G_o Γ' = G_inner,  G_o γ' = c_o - c_inner,  Σ_j |Γ'_ij| + |γ'_i| <= (1 - backoff) s_i,
 /// with |.| split into nonnegative parts. Sufficient for containment (exact if G_o is square
 /// and invertible). `inner` may have constant generators and a box block (each a column).

@@ -8,7 +8,7 @@
 namespace safeset {
 
 /// `count` unit vectors at angles π i / count, i = 0..count-1, on the upper half of the unit
-/// circle (NOTES §4: "10 points uniformly distributed on the upper half unit circle"). 2 × count.
+/// circle (docs/numerics.md §4.3: "10 points uniformly distributed on the upper half unit circle"). 2 × count.
 [[nodiscard]] Matrix halfCircleGenerators(Index count);
 
 /// `count` unit vectors of R^n on the half sphere {v : v_1 >= 0} (n = 2: halfCircleGenerators;

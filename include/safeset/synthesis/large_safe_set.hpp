@@ -6,7 +6,7 @@
 ///   cop3.23  (3.23) back into Z_x(t_0) itself (either controller; RCI for steps = 1)
 /// Cost: VolumeCost (Subsection 3.5.4). `auto_steps` increments k_{x,0} from `steps` until two
 /// consecutive optimal costs differ by less than cost_tolerance (Theorem 3.13 makes the (3.20)
-/// cost nondecreasing; for (3.22) the absolute difference is used, NOTES §4).
+/// cost nondecreasing; for (3.22) the absolute difference is used, docs/numerics.md §4.7).
 #include "safeset/core/progress.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/synthesis/certificate.hpp"

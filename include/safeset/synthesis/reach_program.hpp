@@ -1,7 +1,7 @@
 #pragma once
 /// The controlled reachable sets (3.5)/(3.8) (state feedback (3.4)) or (3.11) (disturbance
 /// feedback (3.10)) from a variable initial set Z_x(t_0), as variables and equality rows of a
-/// sparse LinearProgram (NOTES §3 "sparse, not condensed"). One implementation shared by every
+/// sparse LinearProgram (docs/numerics.md §3.6 "sparse, not condensed"). One implementation shared by every
 /// synthesis program: (3.15), (3.16), (3.17), (3.20), (3.22), (3.23) differ only in the rows
 /// added on top (containment in X × U, terminal conditions, costs).
 ///

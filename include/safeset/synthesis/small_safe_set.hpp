@@ -15,7 +15,7 @@ struct SmallSafeSetOptions {
   double epsilon = 0.01;  ///< convergence tolerance ε of line 5 (box-norm distance)
   int max_steps = 5000;   ///< give up (NotCertified) if line 5 has not converged by then
   /// Lines 13–21: at each order o = 1, 2, .. every method listed is tried in this order and
-  /// the first S_Kx = reduce(Z_X,k, o) passing (3.14b,c) is returned (NOTES §4: methods differ
+  /// the first S_Kx = reduce(Z_X,k, o) passing (3.14b,c) is returned (docs/numerics.md §4.6: methods differ
   /// sharply, so try each). Must not be empty.
   std::vector<ReductionMethod> reduction_methods{ReductionMethod::Pca, ReductionMethod::Girard,
                                                  ReductionMethod::Combastel};

@@ -40,7 +40,7 @@ struct VolumeCostOptions {
   /// IPM (solveMaxDet), larger ones the sparse Ipopt form (maximizeLogDetLogSum, log_sum
   /// options). The dense method is cubic in that size: on the (3.20) program of the MSD chain
   /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
-  /// small ellipsoid programs of NOTES §5 favour it by 10–40×.
+  /// small ellipsoid programs of docs/numerics.md §5.4 favour it by 10–40×.
   Index dense_max_det_limit = 400;
   /// Sum: programs with more nonzeros than this are solved by Ipopt (log_sum options) instead
   /// of Clp. On the (3.20) program of the MSD chain N = 10, k_x0 = 10 (1M nonzeros) Clp's

@@ -2,7 +2,7 @@
 /// 2-D geometry of the traffic layer: points, polylines and polygons in the road plane
 /// (metres, CommonRoad's global X-Y frame). Convex polygons are handled directly (separating
 /// axes, convex clipping); general, possibly non-convex polygons (lane sections of M3) with
-/// Boost.Geometry (TRAFFIC.md, "Geometry cost").
+/// Boost.Geometry (docs/numerics.md §7.8, "Geometry cost").
 #include <Eigen/Core>
 
 #include <vector>

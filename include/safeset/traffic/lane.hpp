@@ -1,7 +1,7 @@
 #pragma once
 /// Lanes: chains of successor lanelets (a vehicle following the road passes through them in
 /// order), with their merged borders, their length coordinate and the polygon of a section
-/// between two path lengths (M3 of TRAFFIC.md).
+/// between two path lengths (M3, docs/numerics.md §7.5).
 #include <vector>
 
 #include "safeset/traffic/geometry.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-/// Set-based occupancy prediction of one other traffic participant (Section 6.2, TRAFFIC.md):
+/// Set-based occupancy prediction of one other traffic participant (Section 6.2, docs/numerics.md §7):
 /// the models M1 (infinite acceleration, Example 6.3), M2 (acceleration-based, SPOT's M_1) and
 /// M3 (lane-following per reachable lane, SPOT's M_2) under the constraints C1-C5, for the
 /// prediction intervals [t_{j-1}, t_j) = [(j-1) dt, j dt), j = 1..N, relative to the time of
@@ -33,7 +33,7 @@ struct OccupancySet {
 /// Alg. 6.1 line 4 / Alg. 6.2 lines 11, 15). Touching boundaries count as a collision.
 [[nodiscard]] bool intersects(const OccupancySet& occupancy, const Polygon& ego);
 
-/// Model parameters, the constraints C1-C5 (TRAFFIC.md); defaults as in SPOT.
+/// Model parameters, the constraints C1-C5 (docs/numerics.md §7.2); defaults as in SPOT.
 struct ParticipantConstraints {
   double v_max = 50.0;           ///< C1 absolute maximum speed, m/s
   double speeding_factor = 0.2;  ///< C1 speed limit times (1 + factor)
@@ -48,7 +48,7 @@ enum class OccupancyModelKind { InfiniteAcceleration /*M1*/, AccelerationBased /
 [[nodiscard]] std::string modelName(OccupancyModelKind kind);  ///< "M1", "M2", "M3"
 
 /// Furthest distance (m) a participant starting at speed v0 >= 0 can travel along any path in
-/// time t >= 0 (M3 of TRAFFIC.md, three phases): full acceleration a_max up to
+/// time t >= 0 (M3, docs/numerics.md §7.5, three phases): full acceleration a_max up to
 /// min(v_switch, v_limit), then the power limit a = a_max v_switch / v (C2) up to v_limit (C1),
 /// then constant speed. A v0 above v_limit is kept (the participant cannot be slower than
 /// braking allows, but the bound must still cover it).
