@@ -1,6 +1,6 @@
 // Benchmarks of the opt layer: the Clp LP algorithms on a zonotope containment LP of the (2.15)
 // shape, a sum-of-logs program of the same shape (largest inner box), and the max-det IPM. Medians
-// are recorded in bench/README.md ("## opt"). Run with OPENBLAS_NUM_THREADS=1 (NOTES §6).
+// are recorded in bench/README.md ("## opt"). Run with OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -18,7 +18,7 @@ using namespace safeset;
 
 // Z1 = <c1, G1> (n x m1) in <c2, G2 diag(s)> (n x m2), sufficient condition (2.15):
 //   G1 = G2 Gamma,  c2 - c1 = G2 gamma,  |[Gamma gamma]| 1 <= s,
-// with the split Gamma = P - N, gamma = p - q (P, N, p, q >= 0; NOTES §5: faster than an
+// with the split Gamma = P - N, gamma = p - q (P, N, p, q >= 0; docs/numerics.md §5.2: faster than an
 // epigraph). Cost 1^T s. m1 = n, m2 = 2n; G2 has full row rank, so the LP is feasible.
 struct ContainmentLp {
   LinearProgram lp;
@@ -125,7 +125,7 @@ BENCHMARK(BM_ContainmentLp)
     ->UseRealTime();
 
 // Largest box <c, diag(r)> inside a zonotope <c, G2> (n x 2n) by (2.15), volume through the
-// geometric mean of r (NOTES §4): diag(r) = G2 Gamma, |Gamma| 1 <= 1 with Gamma = P - N.
+// geometric mean of r (docs/numerics.md §3.8): diag(r) = G2 Gamma, |Gamma| 1 <= 1 with Gamma = P - N.
 void BM_InnerBoxLogSum(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int m2 = 2 * n;

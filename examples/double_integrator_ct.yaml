@@ -1,4 +1,4 @@
-# Continuous-time double integrator (dissertation Section 3.6.1; NOTES §4):
+# Continuous-time double integrator (dissertation Section 3.6.1; docs/numerics.md §4.3):
 #   x' = A x + B u + w,  u = K x(t_k) held over each sampling period dt = 0.1 s,
 #   K = dlqr(A_D, B_D, Q = I, R = 1) of the sampled pair.
 # Quick start:

@@ -1,4 +1,4 @@
-# Discrete-time double integrator (dissertation Section 3.6.2; NOTES §4):
+# Discrete-time double integrator (dissertation Section 3.6.2; docs/numerics.md §4.3):
 #   x_{k+1} = A x_k + B u_k + E w_k,  w_k in W = [-0.1, 0.1] (one disturbance, entering both
 #   states through E = [1; 1]),  u_k = K x_k with K = dlqr(A, B, Q = I, R = 1).
 # Constraints of a DT model hold at the sampling times only.

@@ -1,4 +1,4 @@
-# Chain of N = 2 mass-spring-damper systems (dissertation Section 3.6.4; NOTES §4), k = d = 3,
+# Chain of N = 2 mass-spring-damper systems (dissertation Section 3.6.4; docs/numerics.md §4.5), k = d = 3,
 # unit masses. States are interleaved per mass, x = [p1, v1, p2, v2] (position, velocity), as in
 # the dissertation: neighbouring masses are coupled by a spring k and a damper d, the chain is
 # free at both ends (no wall), and each mass has its own force input u_i:

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the safe-set example specs of dissertation Section 3.6 into examples/ (NOTES §4).
+"""Writes the safe-set example specs of dissertation Section 3.6 into examples/ (docs/numerics.md §4).
 
 The systems are defined once here and every method's spec is generated from them, so a change
 to a model is made in one place. Run from the repository root: python3 scripts/make_examples.py
@@ -169,7 +169,8 @@ def msd(N, k=3.0, d=3.0):
                 lqr=(identity(n), identity(N)), names=(names, [f"u{i + 1}" for i in range(N)]))
 
 
-msd_head = "Chain of N mass-spring-damper systems, dissertation Section 3.6.4: k = d = 3, dt = 0.1 s,\nW = [-0.1,0.1]^2N, X = [-1,1]^2N, U = [-10,10]^N, K = dlqr(A_D, B_D, I, I) (NOTES §4).\n"
+msd_head = ("Chain of N mass-spring-damper systems, dissertation Section 3.6.4: k = d = 3, dt = 0.1 s,\n"
+            "W = [-0.1,0.1]^2N, X = [-1,1]^2N, U = [-10,10]^N, K = dlqr(A_D, B_D, I, I) (docs/numerics.md §4.5).\n")
 for N in [2, 3, 4, 5, 6, 7, 10, 20, 50]:
     write(f"msd_chain/msd_{N}_alg3.3.yaml", msd_head + f"N = {N}: Alg. 3.3 on the Alg. 3.1 set, eps = 1e-2 (Tables 3.2, 3.5).", msd(N),
           "method: alg3.3\nepsilon: 0.01\nsmall: {method: alg3.1, epsilon: 0.01}")

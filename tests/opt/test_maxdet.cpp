@@ -161,7 +161,7 @@ class CsdpProblem {
 };
 
 // ---- the test problem: the largest ellipsoid {c + B u : |u| <= 1} whose 2n points c +- B e_j
-// lie in the polytope {x : a_k^T x <= b_k} (NOTES §4: c + B e_i in Z, max-det) ----
+// lie in the polytope {x : a_k^T x <= b_k} (docs/numerics.md §3.8: c + B e_i in Z, max-det) ----
 
 struct Polytope {
   Matrix a;

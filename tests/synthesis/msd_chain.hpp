@@ -18,7 +18,7 @@ struct PlantWithSets {
   HPolytope input_constraints;   ///< U
 };
 
-/// Chain of N mass-spring-damper systems (Section 3.6.4, NOTES §4; examples/msd_chain_2.yaml):
+/// Chain of N mass-spring-damper systems (Section 3.6.4, docs/numerics.md §4.5; examples/msd_chain_2.yaml):
 /// unit masses, k = d = 3 between neighbours, free ends, states interleaved per mass
 /// x = [p1, v1, .., pN, vN], one force input per mass, E = I, dt = 0.1 s,
 /// W = [-0.1, 0.1]^{2N}, X = [-1, 1]^{2N}, U = [-10, 10]^N.
@@ -50,7 +50,7 @@ inline PlantWithSets msdChain(int N) {
   return p;
 }
 
-/// CT double integrator of Section 3.6.1 (NOTES §4): W = [-0.1, 0.1]^2, X = [-1, 1]^2,
+/// CT double integrator of Section 3.6.1 (docs/numerics.md §4.3): W = [-0.1, 0.1]^2, X = [-1, 1]^2,
 /// U = [-1, 1], dt = 0.1 s.
 inline PlantWithSets doubleIntegratorPlant() {
   PlantWithSets p;
@@ -62,7 +62,7 @@ inline PlantWithSets doubleIntegratorPlant() {
 }
 
 /// The safe-set problem of a plant: sampled model (default discretisation) and the discrete
-/// LQR K = dlqr(A_D, B_D, I, r I) of the sampled pair (NOTES §4).
+/// LQR K = dlqr(A_D, B_D, I, r I) of the sampled pair (docs/numerics.md §4.2).
 inline SafeSetProblem safeSetProblem(const PlantWithSets& plant, double r = 1.0) {
   SafeSetProblem problem;
   problem.model = discretize(plant.system, plant.disturbance);

@@ -106,7 +106,7 @@ TEST(RpiOuter, InvalidInputsAndFailures) {
   EXPECT_EQ(test::codeOf([&] { (void)rpiOuterApproximation(p); }), ErrorCode::NotCertified);
 }
 
-/// The DT double integrator of Section 3.6.2 (NOTES §4): W_D = [1; 1] [-0.1, 0.1],
+/// The DT double integrator of Section 3.6.2 (docs/numerics.md §4.3): W_D = [1; 1] [-0.1, 0.1],
 /// X = [-1, 1]^2, U = [-1, 1].
 SafeSetProblem discreteDoubleIntegrator() {
   SafeSetProblem p;

@@ -18,7 +18,7 @@ namespace {
 
 struct ScalingCase {
   int N;
-  double min_I;  ///< NOTES §4 (Table 3.5: 1.826 and 1.420)
+  double min_I;  ///< docs/numerics.md §4.5 (Table 3.5: 1.826 and 1.420)
 };
 
 class SafeSetScalingMsd : public ::testing::TestWithParam<ScalingCase> {};

@@ -132,7 +132,7 @@ struct MsdCase {
 
 class SmallSafeSetMsd : public ::testing::TestWithParam<MsdCase> {};
 
-// Table 3.2 (NOTES §4: the discrete LQR reproduces k_Kx exactly; order 1 for N = 2, 3).
+// Table 3.2 (docs/numerics.md §4.5: the discrete LQR reproduces k_Kx exactly; order 1 for N = 2, 3).
 TEST_P(SmallSafeSetMsd, ReproducesTable32) {
   const MsdCase c = GetParam();
   const SafeSetResult& r = test::msdSmallSafeSet(c.N, c.epsilon);
