@@ -12,6 +12,7 @@
 #include "safeset/plot/plot.hpp"
 #include "safeset/formats/spec.hpp"
 #include "safeset/jobs/synth_job.hpp"
+#include "safeset/jobs/synthesis_methods.hpp"
 
 namespace safeset::cli {
 namespace {
@@ -85,6 +86,25 @@ Command addSynthCommand(CLI::App& app) {
                     "also draw X, the safe set and the controller's reachable sets into this SVG file");
   addDimsOption(*synth, args->plot);
   addVerbosityFlags(*synth, args->verbosity, "also print every certificate check");
+  synth
+      ->add_flag_callback(
+          "--list-methods",
+          [] {
+            std::cout << synthesisMethodsMarkdown();
+            throw CLI::Success();
+          },
+          "print every method with its keys (markdown, as in docs/methods.md) and exit")
+      ->trigger_on_parse();
+  // The methods the spec's `method:` accepts, from the registry.
+  std::string footer = "Methods (synthesis.method: id or name; keys: --list-methods):";
+  for (const SynthesisMethod& m : synthesisMethods()) {
+    std::string row = "\n  " + std::string(m.id);
+    row.resize(11, ' ');
+    row += std::string(m.name);
+    row.resize(40, ' ');
+    footer += row + std::string(m.reference) + ": " + std::string(m.summary);
+  }
+  synth->footer(footer);
   return {synth, [args] { return runSynth(*args); }};
 }
 
