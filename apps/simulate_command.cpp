@@ -102,7 +102,7 @@ Command addSimulateCommand(CLI::App& app) {
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
   simulate->add_option("--seed", args->seed, "random seed (initial states, disturbances)")->capture_default_str();
-  simulate->add_option("--taylor-order", args->taylor_order, "Taylor order eta used by synth (0 = adaptive)")
+  simulate->add_option("--taylor-order", args->taylor_order, "Taylor order eta used by synth (0 = the one the result records; results without system.taylor_order: 0 = adaptive)")
       ->check(CLI::Range(0, 40))
       ->capture_default_str();
   simulate->add_option("--out,-o", args->out_path, "report JSON file ('-' for stdout)");

@@ -146,6 +146,21 @@ if [[ $rc -ne 0 ]] || [[ "$(cat "$tmp/stdout")" != "violations: 0 (state 0, inpu
   failures=$((failures + 1))
 fi
 
+# A CT result records its Taylor order: simulate takes it (no --taylor-order needed) and rejects
+# another explicit one.
+spec ct 'system: {time: continuous, A: [[0, 1], [-1, -1]], B: [[0], [1]], dt: 0.1}
+constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}
+disturbance: {lower: [-0.05, -0.05], upper: [0.05, 0.05]}
+feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}
+synthesis: {method: alg3.1}'
+if ! "$safeset" synth "$tmp/ct.yaml" --out "$tmp/ct.json" --taylor-order 3 --quiet \
+   || ! "$safeset" simulate "$tmp/ct.yaml" "$tmp/ct.json" --runs 4 --steps 10 > /dev/null 2>&1; then
+  echo "FAIL: simulate of a --taylor-order 3 result without the option"
+  failures=$((failures + 1))
+fi
+expect 2 "--taylor-order: the result was computed with Taylor order 3, not 4" \
+  simulate "$tmp/ct.yaml" "$tmp/ct.json" --runs 4 --steps 10 --taylor-order 4
+
 "$safeset" synth --help > /dev/null || { echo "FAIL: synth --help"; failures=$((failures + 1)); }
 "$safeset" simulate --help > /dev/null || { echo "FAIL: simulate --help"; failures=$((failures + 1)); }
 

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
+#include "safeset/formats/json_format.hpp"
+#include "safeset/formats/spec_problem.hpp"
 #include "safeset/jobs/simulate_job.hpp"
 #include "safeset/formats/spec.hpp"
 #include "safeset/jobs/synth_job.hpp"
@@ -90,6 +92,76 @@ TEST(SynthJob, LargeZeroTerminalWithRecurrentSet) {
   EXPECT_EQ(j["recurrent"]["method"], "alg3.1");
   EXPECT_EQ(j["controller"]["correction"].size(), 5u);
   roundTripAndSimulate(s, job);
+}
+
+TEST(SynthJob, ResultRecordsItsModelAndSimulateTakesTheTaylorOrderFromIt) {
+  // A fixed, low Taylor order (A_D, B_D are exact exponentials; η shapes W~ and F): simulate
+  // and plot must rebuild the same model without being told the order.
+  const ProblemSpec s = parseSpec(
+      "system: {time: continuous, A: [[0, 1], [-1, -1]], B: [[0], [1]], dt: 0.1}\n"
+      "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
+      "disturbance: {lower: [-0.05, -0.05], upper: [0.05, 0.05]}\n"
+      "feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}\n"
+      "synthesis: {method: alg3.1, epsilon: 0.01}\n",
+      "oscillator.yaml");
+  SynthJobOptions options;
+  options.discretization.taylor_order = 3;
+  const SynthJobResult job = computeSynthJob(s, options);
+  const nlohmann::json j = synthResultToJson(s, job);
+  EXPECT_EQ(j["system"]["taylor_order"], 3);
+  EXPECT_TRUE(j["system"]["remainder_norm"].is_number());
+  EXPECT_TRUE(j["controller"]["K"].is_array());
+  EXPECT_TRUE(j["disturbance_set_dt"].is_object());
+  const SynthResultFile file = synthResultFromJson(j, "r.json");
+  ASSERT_TRUE(file.taylor_order);
+  EXPECT_EQ(*file.taylor_order, 3);
+
+  SimulateJobOptions simulate;
+  simulate.runs = 4;
+  simulate.steps = 20;
+  EXPECT_EQ(runSimulateJob(s, file, simulate).totalViolations(), 0);  // order 0 = the result's
+  simulate.discretization.taylor_order = 3;
+  EXPECT_EQ(runSimulateJob(s, file, simulate).totalViolations(), 0);  // the same order, given
+  simulate.discretization.taylor_order = 5;
+  EXPECT_EQ(test::codeOf([&] { (void)runSimulateJob(s, file, simulate); }), ErrorCode::InvalidInput);
+
+  const SampledModel rebuilt = sampledModelOfResult(s, file, {}, "r.json");
+  EXPECT_EQ(rebuilt.taylor_order, 3);
+  EXPECT_TRUE(rebuilt.W_aug.generators().isApprox(job.problem.model.W_aug.generators()));
+  EXPECT_NE(discretize(s.system, s.disturbance).taylor_order, 3);  // adaptive would differ
+
+  // A file written before the order was recorded: accepted, the option decides as before.
+  nlohmann::json old = j;
+  old["system"].erase("taylor_order");
+  old["system"].erase("remainder_norm");
+  const SynthResultFile old_file = synthResultFromJson(old, "old.json");
+  EXPECT_FALSE(old_file.taylor_order);
+  EXPECT_EQ(runSimulateJob(s, old_file, simulate).totalViolations(), 0);
+  EXPECT_EQ(sampledModelOfResult(s, old_file, {}, "old.json").taylor_order,
+            discretize(s.system, s.disturbance).taylor_order);
+}
+
+TEST(SynthJob, NestedResultFilesAreCheckedAgainstTheModel) {
+  // A terminal set computed for another dt is rejected with the file named.
+  const ProblemSpec other = parseSpec(
+      "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.2}\n"
+      "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
+      "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
+      "feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}\n"
+      "synthesis: {method: alg3.1}\n",
+      "other.yaml");
+  const std::string path = testing::TempDir() + "/safeset_other_dt.json";
+  writeJsonFile(synthResultToJson(other, computeSynthJob(other, {})), path);
+  const ProblemSpec s = spec("{method: cop3.22, steps: 2, generators: {rule: identity}, terminal: {file: " + path + "}}");
+  try {
+    (void)computeSynthJob(s, {});
+    ADD_FAILURE() << "accepted a terminal set of another system";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+    EXPECT_NE(std::string(e.what()).find("synthesis.terminal.file: " + path + " was computed for another system"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SynthJob, MissingConstraintsAndFilesAreErrors) {
