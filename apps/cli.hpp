@@ -2,7 +2,7 @@
 // Shared pieces of the `safeset` command-line tool. Each subcommand lives in its own
 // apps/<name>_command.cpp: `add<Name>Command` registers its options on the top-level app and
 // returns the function that runs it once parsed. The commands stay thin: their logic is a job
-// of the io layer (include/safeset/io/), tested there.
+// (include/safeset/jobs/, tested in tests/jobs/) and their figures come from plot/.
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -10,7 +10,7 @@
 
 namespace safeset::cli {
 
-/// Runs a parsed subcommand; returns the process exit code (README "Exit codes").
+/// Runs a parsed subcommand; returns the process exit code (docs/cli.md "Exit codes").
 using CommandRunner = std::function<int()>;
 
 struct Command {

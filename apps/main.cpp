@@ -1,6 +1,6 @@
 // The `safeset` command-line tool: one subcommand per apps/<name>_command.cpp (see cli.hpp).
 //
-// Exit codes (README "Exit codes"): 0 success; otherwise the safeset::ErrorCode of the failure
+// Exit codes (docs/cli.md "Exit codes"): 0 success; otherwise the safeset::ErrorCode of the failure
 // (2 invalid input, including command-line errors; 3 infeasible; 4 solver failure; 5 not
 // certified or a simulated violation; 6 I/O; 70 internal). Errors are one line on stderr:
 // "safeset: error: <message>".

@@ -1,4 +1,4 @@
-// The CLI's jobs (include/safeset/io/*_job.hpp) for Python. A spec is a dict (the YAML/JSON
+// The CLI's jobs (include/safeset/jobs/*_job.hpp) for Python. A spec is a dict (the YAML/JSON
 // structure of a spec file), a path, or a Spec from load_spec; results are the dicts the CLI
 // writes as JSON files (json.dump(result) writes the same file). The GIL is released while a
 // job runs; progress lines and Ctrl-C are handled whenever the job reports progress.
@@ -152,7 +152,7 @@ py::object simulate(const py::object& spec_object, const py::object& result_obje
 
 void bindSpec(py::module_& m) {
   py::class_<ProblemSpec, std::shared_ptr<ProblemSpec>>(m, "Spec", R"doc(
-A parsed, validated problem spec (the format of a spec file, README "Spec format").
+A parsed, validated problem spec (the format of a spec file, docs/spec.md).
 Create it with load_spec(); reach(), synthesize() and simulate() also accept the dict or path
 directly.)doc")
       .def_property_readonly("source", [](const ProblemSpec& s) { return s.source; })

@@ -1,4 +1,4 @@
-"""plot: the figure of the README (safe set, its reachable sets, simulated trajectories)."""
+"""plot: the figure of the quick start (safe set, its reachable sets, simulated trajectories)."""
 import pytest
 
 import safeset

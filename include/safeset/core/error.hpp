@@ -1,7 +1,7 @@
 #pragma once
 /// Error types of safeset. Every failure the library can diagnose is thrown as a
 /// safeset::Error carrying an ErrorCode; the CLI maps the code to its exit status
-/// (see README, "Exit codes"). Messages are one line and name the offending field.
+/// (see docs/cli.md, "Exit codes"). Messages are one line and name the offending field.
 #include <stdexcept>
 #include <string>
 

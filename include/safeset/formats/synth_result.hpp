@@ -31,7 +31,7 @@ struct SynthJobResult {
   double discretize_seconds = 0.0, total_seconds = 0.0;
 };
 
-/// The result file (README "Result format (synth)"):
+/// The result file (docs/results.md "synth"):
 ///   safeset_version, command "synth", spec, name, method, method_name,
 ///   system {time, dt, A_D, B_D, taylor_order, remainder_norm},
 ///   names, feedback ("lqr" | "given" | "none"), constraints_at ("continuous" | "sampling": where

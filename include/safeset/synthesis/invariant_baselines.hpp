@@ -41,7 +41,7 @@ struct PolytopicRciResult {
   double seconds = 0.0;
 };
 
-/// Alg. 2.2. Throws InvalidInput if n_x + n_u > 3 (where it stops scaling; see README).
+/// Alg. 2.2. Throws InvalidInput if n_x + n_u > 3 (its polytope operations stop scaling there).
 [[nodiscard]] PolytopicRciResult rciInner(const SafeSetProblem& problem,
                                                        const RciInnerOptions& options = {});
 

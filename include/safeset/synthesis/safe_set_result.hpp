@@ -113,7 +113,7 @@ struct SafeSetProblem {
   Matrix K;                     ///< may be empty (0 × 0) for methods that do not use it
 };
 
-/// Numerical safety margins of the synthesis programs (documented in README "Numerics").
+/// Numerical safety margins of the synthesis programs (docs/numerics.md §8 "Tolerances").
 struct SynthesisTolerances {
   /// Every constraint row of a synthesis program is tightened by backoff · (1 + |rhs|), so a
   /// solver answer that violates rows by up to its feasibility tolerance (~1e-7 relative, see

@@ -1,4 +1,4 @@
-# A tiny project that uses an installed safeset, as a user's would (README "C++ API tour").
+# A tiny project that uses an installed safeset, as a user's would (docs/cpp.md "API tour").
 cmake_minimum_required(VERSION 3.25)
 project(safeset_consumer LANGUAGES CXX)
 find_package(safeset 0.1 REQUIRED)

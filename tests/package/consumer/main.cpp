@@ -1,4 +1,4 @@
-// README "C++ API tour": a certified safe set of the CT double integrator (Section 3.6.1).
+// docs/cpp.md "API tour": a certified safe set of the CT double integrator (Section 3.6.1).
 #include <iostream>
 
 #include "safeset/reach/lqr.hpp"
