@@ -9,6 +9,7 @@
 #include <string>
 #include <unistd.h>
 
+#include "double_integrator_spec.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/jobs/simulate_job.hpp"
@@ -19,11 +20,7 @@
 namespace safeset {
 namespace {
 
-const char* kDoubleIntegrator =
-    "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"
-    "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
-    "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
-    "feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}\n";
+const char* const kDoubleIntegrator = test::kDoubleIntegratorSpec;
 
 ProblemSpec specWithSynthesis(const std::string& synthesis, const char* base = kDoubleIntegrator) {
   return parseSpec(std::string(base) + "synthesis: " + synthesis + "\n", "dir/spec.yaml");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "double_integrator_spec.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/formats/spec_problem.hpp"
@@ -18,11 +19,7 @@
 namespace safeset {
 namespace {
 
-const char* kDoubleIntegrator =
-    "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"
-    "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
-    "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
-    "feedback: {lqr: {Q: [[1, 0], [0, 1]], R: [[1]]}}\n";
+const char* const kDoubleIntegrator = test::kDoubleIntegratorSpec;
 
 ProblemSpec spec(const std::string& synthesis) {
   return parseSpec(std::string(kDoubleIntegrator) + "synthesis: " + synthesis + "\n", "di.yaml");

@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "double_integrator_spec.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/spec.hpp"
 #include "source_dir.hpp"
@@ -15,11 +16,7 @@
 namespace safeset {
 namespace {
 
-const char* kDoubleIntegrator =
-    "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"
-    "constraints: {state: {lower: [-1, -1], upper: [1, 1]}, input: {lower: [-1], upper: [1]}}\n"
-    "disturbance: {lower: [-0.1, -0.1], upper: [0.1, 0.1]}\n"
-    "feedback: {K: [[-1, -1]]}\n";
+const char* const kDoubleIntegrator = test::kDoubleIntegratorSpec;
 
 std::string parseMessage(const std::string& synthesis) {
   try {
