@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <map>
 
@@ -24,7 +25,50 @@ json modelsToJson(const std::vector<OccupancyModelKind>& models) {
   return out;
 }
 
-json verificationToJson(const traffic::ScenarioVerification& v) {
+json pointsToJson(const std::vector<traffic::Point>& points) {
+  json out = json::array();
+  for (const traffic::Point& p : points) out.push_back(json::array({p.x(), p.y()}));
+  return out;
+}
+
+json polygonsToJson(const std::vector<traffic::Polygon>& polygons) {
+  json out = json::array();
+  for (const traffic::Polygon& p : polygons) out.push_back(pointsToJson(p.vertices));
+  return out;
+}
+
+json occupancyToJson(const traffic::OccupancyVector& occupancy) {
+  json out = json::array();
+  for (const traffic::OccupancySet& o : occupancy) {
+    out.push_back({{"whole_plane", o.whole_plane}, {"parts", polygonsToJson(o.parts)}});
+  }
+  return out;
+}
+
+/// What the figure of step `s` needs besides the lanelets: the bodies of the obstacles recorded
+/// at t_k (static and dynamic, in the scenario's order) and the ego body at t_k.
+void addFigureData(json& step, const traffic::StepVerification& s, const TrafficJobResult& result) {
+  step["ego_occupancy"] = polygonsToJson(s.ego);
+  json bodies = json::array();
+  for (const traffic::Obstacle& o : result.scenario.obstacles) {
+    const auto state = o.stateAt(s.time_step);
+    if (!state) continue;
+    bodies.push_back({{"id", o.id},
+                      {"position", json::array({state->position.x(), state->position.y()})},
+                      {"parts", polygonsToJson(traffic::obstacleBody(o, *state))}});
+  }
+  step["obstacle_bodies"] = std::move(bodies);
+  if (result.trajectory) {
+    const traffic::EgoTrajectory& tr = *result.trajectory;
+    const traffic::TrajectorySample e = tr.at(std::clamp(s.t, tr.startTime(), tr.endTime()));
+    step["ego_body"] =
+        pointsToJson(traffic::orientedRectangle(e.position, result.ego.length, result.ego.width, e.theta).vertices);
+  } else {
+    step["ego_body"] = nullptr;
+  }
+}
+
+json verificationToJson(const traffic::ScenarioVerification& v, const TrafficJobResult& result, bool figure_data) {
   json steps = json::array();
   int safe = 0;
   double verdict = 0.0, total = 0.0;
@@ -32,7 +76,7 @@ json verificationToJson(const traffic::ScenarioVerification& v) {
   for (const traffic::StepVerification& s : v.steps) {
     json participants = json::array();
     for (const traffic::ParticipantVerdict& p : s.participants) {
-      participants.push_back({{"id", p.participant_id},
+      json entry = {{"id", p.participant_id},
                               {"verdict", p.collision ? "unsafe" : "safe"},
                               {"first_colliding_interval", p.collision ? json(p.first_colliding_interval) : json(nullptr)},
                               {"deadline_reached", p.deadline_reached},
@@ -41,11 +85,13 @@ json verificationToJson(const traffic::ScenarioVerification& v) {
                               {"models_refined", p.models_refined},
                               {"collision_checks", p.collision_checks},
                               {"verdict_us", us(p.verdict_seconds)},
-                              {"total_us", us(p.total_seconds)}});
+                              {"total_us", us(p.total_seconds)}};
+      if (figure_data) entry["occupancy"] = occupancyToJson(p.occupancy);
+      participants.push_back(std::move(entry));
       per_participant[p.participant_id].first += p.verdict_seconds;
       per_participant[p.participant_id].second += p.total_seconds;
     }
-    steps.push_back({{"k", s.k},
+    json step = {{"k", s.k},
                      {"time_step", s.time_step},
                      {"t", s.t},
                      {"verdict", s.safe ? "safe" : "unsafe"},
@@ -55,7 +101,9 @@ json verificationToJson(const traffic::ScenarioVerification& v) {
                      {"total_us", us(s.total_seconds)},
                      {"ego_us", us(s.ego_seconds)},
                      {"static_collisions", s.static_collisions},
-                     {"participants", std::move(participants)}});
+                     {"participants", std::move(participants)}};
+    if (figure_data) addFigureData(step, s, result);
+    steps.push_back(std::move(step));
     safe += s.safe ? 1 : 0;
     verdict += s.verdict_seconds;
     total += s.total_seconds;
@@ -143,6 +191,14 @@ TrafficAlgorithm parseTrafficAlgorithm(const std::string& name) {
   throw Error(ErrorCode::InvalidInput, "--algorithm: '" + name + "' is not one of anytime, traditional, both");
 }
 
+std::string trafficFigureDataName(TrafficFigureData data) { return data == TrafficFigureData::None ? "none" : "all"; }
+
+TrafficFigureData parseTrafficFigureData(const std::string& name) {
+  if (name == "all") return TrafficFigureData::All;
+  if (name == "none") return TrafficFigureData::None;
+  throw Error(ErrorCode::InvalidInput, "--figure-data: '" + name + "' is not one of all, none");
+}
+
 json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResult& result) {
   json j;
   j["safeset_version"] = safesetVersion();
@@ -159,6 +215,7 @@ json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResul
       {"deadline_ms", options.deadline_ms ? json(*options.deadline_ms) : json(nullptr)},
       {"refine", options.refine},
       {"parallel", options.parallel},
+      {"figure_data", trafficFigureDataName(options.figure_data)},
       {"models",
        {{"anytime", modelsToJson(trafficModels(options.anytime_models, traffic::VerificationAlgorithm::Anytime))},
         {"traditional",
@@ -179,8 +236,9 @@ json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResul
   const traffic::ScenarioVerification* any_result = result.anytime ? &*result.anytime : (result.traditional ? &*result.traditional : nullptr);
   j["participants"] = any_result ? json(any_result->participant_ids) : json::array();
   j["static_obstacles"] = any_result ? json(any_result->static_obstacle_ids) : json::array();
-  if (result.traditional) j["traditional"] = verificationToJson(*result.traditional);
-  if (result.anytime) j["anytime"] = verificationToJson(*result.anytime);
+  const bool figure_data = options.figure_data == TrafficFigureData::All;
+  if (result.traditional) j["traditional"] = verificationToJson(*result.traditional, result, figure_data);
+  if (result.anytime) j["anytime"] = verificationToJson(*result.anytime, result, figure_data);
   if (result.traditional && result.anytime) j["comparison"] = comparisonToJson(*result.traditional, *result.anytime);
   j["timing"] = {{"read_s", result.read_seconds}, {"plan_s", result.plan_seconds}, {"total_s", result.total_seconds}};
   return j;

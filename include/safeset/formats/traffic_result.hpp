@@ -3,11 +3,11 @@
 /// (Chapter 6) with the options they were computed with.
 ///
 /// Result file:
-/// Result file:
 ///   safeset_version, command ("traffic"),
 ///   scenario {path, benchmark_id, version, dt}, planning_problem (id),
 ///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel,
-///            models {anytime, traditional}, ego {length, width, tracking_margin}},
+///            figure_data ("all" | "none"), models {anytime, traditional},
+///            ego {length, width, tracking_margin}},
 ///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
 ///               route [lanelet ids] and lane_changes [bool] (planner only)},
 ///   participants [dynamic obstacle ids], static_obstacles [ids],
@@ -17,7 +17,9 @@
 ///             static_collisions [ids],
 ///             participants [{id, verdict, first_colliding_interval, deadline_reached,
 ///                            parameters_changed, models_used [m^(j), j = 1..N],
-///                            models_refined [..], collision_checks, verdict_us, total_us}]}],
+///                            models_refined [..], collision_checks, verdict_us, total_us,
+///                            occupancy (figure data)}],
+///             ego_occupancy, obstacle_bodies, ego_body (figure data)}],
 ///     totals {safe_steps, unsafe_steps, verdict_us, total_us, mean_verdict_us_per_step,
 ///             mean_total_us_per_step, participants {"<id>": {verdict_us, total_us}}}},
 ///   comparison (algorithm "both") {verdicts_agree (over the steps where Alg. 6.2 finished
@@ -28,6 +30,26 @@
 ///             speedup_with_refinement {overall, participants}},
 ///   timing {read_s, plan_s, total_s}
 /// Times are wall-clock microseconds of one run (benchmarks: bench/bench_traffic.cpp).
+///
+/// Figure data (options.figure_data "all", `safeset traffic --figure-data all`; absent with the
+/// default "none"): what `safeset plot` needs to draw a step (plot/traffic_figure.hpp), in
+/// every step of traditional and anytime. A polygon is a list of vertices [[x, y], ..] in m
+/// (CommonRoad's global frame, first vertex not repeated), exact as computed.
+///   ego_occupancy  [polygon, j = 1..N]: T_k^(j), the ego occupancy of interval j;
+///   ego_body       polygon: the ego body (length x width, no margin) at t_k on the trajectory
+///                  (null without a trajectory);
+///   obstacle_bodies [{id, position [x, y], parts [polygon]}]: the body of every obstacle
+///                  (static or dynamic) with a recorded state at time_step, circles as
+///                  circumscribed octagons, in the scenario's order;
+///   participants[i].occupancy [{whole_plane (bool), parts [polygon]}, j = 1..N]: O_k^(j) of
+///                  the participant as the algorithm returned it (Alg. 6.2: what the next step
+///                  reuses), the whole plane or the union of the parts (none: empty).
+/// The lanelets are not stored: `safeset plot` reads them from scenario.path (as written, else
+/// relative to the result file's directory). The figure data makes a file 50-200 times larger
+/// (measured with the default Alg. 6.2 and models, --steps 3 / 10: DEU_Muc-3_1_T-1 7 KB -> 0.40 MB / 19 KB -> 1.6 MB,
+/// DEU_A9-2_1_T-1 5 KB -> 0.26 MB / 14 KB -> 0.83 MB, USA_US101-3_3_T-1 21 KB -> 3.7 MB /
+/// 63 KB -> 12 MB; --algorithm both about twice that; the occupancies O_k^(j) are over 90 %
+/// of it), hence the default "none".
 #include <nlohmann/json_fwd.hpp>
 
 #include <optional>
@@ -41,6 +63,14 @@
 namespace safeset {
 
 enum class TrafficAlgorithm { Anytime, Traditional, Both };
+
+/// What a result file records for figures (`--figure-data`): All: the figure fields of every
+/// step (see above); None: none of them (the file then cannot be plotted).
+enum class TrafficFigureData { All, None };
+
+/// "all", "none"; parse: InvalidInput naming --figure-data otherwise.
+[[nodiscard]] std::string trafficFigureDataName(TrafficFigureData data);
+[[nodiscard]] TrafficFigureData parseTrafficFigureData(const std::string& name);
 
 /// "anytime", "traditional", "both"; parse: InvalidInput naming the value otherwise.
 [[nodiscard]] std::string trafficAlgorithmName(TrafficAlgorithm algorithm);
@@ -64,6 +94,7 @@ struct TrafficJobOptions {
   traffic::ParticipantConstraints constraints;
   traffic::EgoBody ego;
   traffic::CenterLinePlannerOptions planner;
+  TrafficFigureData figure_data = TrafficFigureData::None;  ///< what the result file records for figures (--figure-data)
 };
 
 struct TrafficJobResult {
