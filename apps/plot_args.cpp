@@ -28,6 +28,7 @@ void addFigureOptions(CLI::App& app, PlotArgs& args) {
       ->check(CLI::Range(0, 10000000))
       ->capture_default_str();
   app.add_flag("--equal-axes", args.equal_axes, "same scale on both axes");
+  app.add_option("--step", args.step, "traffic results: the verified step k drawn")->capture_default_str();
 }
 
 PlotOptions plotOptionsFromArgs(const PlotArgs& args) {
@@ -41,6 +42,7 @@ PlotOptions plotOptionsFromArgs(const PlotArgs& args) {
   options.max_steps = args.max_steps;
   options.max_trajectories = args.max_trajectories;
   options.aspect = args.equal_axes ? Aspect::Equal : Aspect::Free;
+  options.step = args.step;
   return options;
 }
 

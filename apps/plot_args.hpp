@@ -17,6 +17,7 @@ struct PlotArgs {
   int columns = 0;
   double panel_width = 480.0, panel_height = 420.0;
   int max_sets = 30, max_steps = 200, max_trajectories = 1000;
+  int step = 0;                    ///< traffic results: the step k drawn
   bool equal_axes = false;
 };
 
@@ -24,7 +25,7 @@ struct PlotArgs {
 /// others.
 void addDimsOption(CLI::App& app, PlotArgs& args);
 /// Adds the figure options of `safeset plot`: --title, --columns, --panel-width,
-/// --panel-height, --max-sets, --max-steps, --max-trajectories, --equal-axes.
+/// --panel-height, --max-sets, --max-steps, --max-trajectories, --equal-axes, --step.
 void addFigureOptions(CLI::App& app, PlotArgs& args);
 
 /// PlotOptions of parsed arguments (InvalidInput naming --dims for a malformed pair).

@@ -1,5 +1,6 @@
 // `safeset plot FILE.. --out fig.svg [--dims i,j]..`: 2-D projections of reach / synth results
-// and simulate reports as SVG (plot/plot.hpp).
+// and simulate reports as SVG (plot/plot.hpp); `safeset plot TRAFFIC.json --step K`: one step of
+// a traffic result in the road plane (plot/traffic_figure.hpp).
 #include <nlohmann/json.hpp>
 
 #include <iostream>
@@ -33,10 +34,12 @@ int runPlot(const PlotCommandArgs& args) {
   if (args.verbosity == Verbosity::Verbose) {
     for (const std::string& source : in.sources) std::cerr << "safeset: plot: read " << source << "\n";
   }
-  const std::string svg = plotResultsSvg(in.files, options, in.spec ? &*in.spec : nullptr, in.sources);
+  const std::string svg = plotResultsSvg(in.files, options, in.spec ? &*in.spec : nullptr, in.sources,
+                                         in.scenario ? &*in.scenario : nullptr);
   writeSvgFile(svg, args.plot.out_path);
   if (args.verbosity != Verbosity::Quiet) {
     std::cerr << "safeset: plot: " << in.files.size() << " file(s)" << (in.spec ? ", spec " + in.spec->source : "")
+              << (in.scenario ? ", scenario " + in.scenario->benchmark_id : "")
               << " -> " << (args.plot.out_path == "-" ? "stdout" : args.plot.out_path) << std::endl;
   }
   return 0;
@@ -47,8 +50,10 @@ int runPlot(const PlotCommandArgs& args) {
 Command addPlotCommand(CLI::App& app) {
   auto args = std::make_shared<PlotCommandArgs>();
   CLI::App* plot = app.add_subcommand(
-      "plot", "SVG figure of reach/synth results and simulate reports: 2-D projections of the sets and trajectories");
-  plot->add_option("FILE", args->files, "result files of reach, synth or simulate (overlaid in one figure)")
+      "plot", "SVG figure of reach/synth results and simulate reports: 2-D projections of the sets and trajectories; "
+      "or one step of a traffic result");
+  plot->add_option("FILE", args->files,
+                   "result files of reach, synth or simulate (overlaid in one figure), or one traffic result")
       ->required();
   plot->add_option("--out,-o", args->plot.out_path, "SVG file ('-' for stdout)")->required();
   plot->add_option("--spec", args->spec_path,

@@ -11,7 +11,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/jobs/traffic_job.hpp"
-#include "safeset/plot/traffic_figure.hpp"
+#include "safeset/plot/plot.hpp"
 
 namespace safeset::cli {
 namespace {
@@ -23,6 +23,7 @@ struct TrafficArgs {
   std::string trajectory_out_path;
   int plot_step = 0;
   std::string algorithm = "anytime";
+  std::string figure_data = "none";
   std::string anytime_models, traditional_models;
   double deadline_ms = -1.0;
   bool no_refine = false;
@@ -49,13 +50,27 @@ int runTraffic(TrafficArgs& args) {
   if (!args.traditional_models.empty()) args.job.traditional_models = parseModelList(args.traditional_models, "--traditional-models");
   if (args.deadline_ms >= 0.0) args.job.deadline_ms = args.deadline_ms;
   args.job.refine = !args.no_refine;
+  args.job.figure_data = parseTrafficFigureData(args.figure_data);
   require(args.plot_step >= 0 && args.plot_step < args.job.steps,
           "--plot-step: " + std::to_string(args.plot_step) + " is not in [0, --steps)");
 
   const TrafficJobResult result = runTrafficJob(args.job);
   const nlohmann::json j = trafficResultToJson(args.job, result);
   writeJsonFile(j, args.out_path);
-  if (!args.plot_path.empty()) writeTextFile(trafficResultToSvg(result, args.plot_step), args.plot_path, "figure");
+  if (!args.plot_path.empty()) {
+    // The figure is drawn from the result file's data, as `safeset plot` draws it.
+    nlohmann::json with_figure_data;
+    if (args.job.figure_data != TrafficFigureData::All) {
+      TrafficJobOptions all = args.job;
+      all.figure_data = TrafficFigureData::All;
+      with_figure_data = trafficResultToJson(all, result);
+    }
+    PlotOptions options;
+    options.step = args.plot_step;
+    const std::string svg = plotResultSvg(with_figure_data.is_null() ? j : with_figure_data, options, nullptr,
+                                          args.out_path, &result.scenario);
+    writeTextFile(svg, args.plot_path, "figure");
+  }
   if (!args.trajectory_out_path.empty()) {
     writeTextFile(traffic::trajectoryToCsv(*result.trajectory), args.trajectory_out_path, "trajectory");
   }
@@ -129,6 +144,11 @@ Command addTrafficCommand(CLI::App& app) {
   traffic->add_option("--out,-o", args->out_path, "result JSON file ('-' for stdout)")->required();
   traffic->add_option("--plot", args->plot_path, "SVG figure of one step (Figs. 6.2, 6.8, 6.9)");
   traffic->add_option("--plot-step", args->plot_step, "the step k drawn by --plot")->capture_default_str();
+  traffic->add_option("--figure-data", args->figure_data,
+                      "what the result file records for `safeset plot`: all (every step's occupancy sets and bodies; "
+                      "50-200 times larger) or none (--plot works either way)")
+      ->check(CLI::IsMember({"all", "none"}))
+      ->capture_default_str();
   traffic->add_option("--write-trajectory", args->trajectory_out_path, "write the ego trajectory used as CSV");
   addVerbosityFlags(*traffic, args->verbosity, "print the verdict of every step");
   return {traffic, [args] { return runTraffic(*args); }};

@@ -14,7 +14,9 @@
 #include "safeset/formats/synth_result.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/sets/vertices.hpp"
+#include "safeset/plot/traffic_figure.hpp"
 #include "safeset/synthesis/certificate.hpp"
+#include "safeset/traffic/commonroad_reader.hpp"
 
 namespace safeset {
 
@@ -386,7 +388,7 @@ void addFile(Figure& fig, const nlohmann::json& j, const PlotOptions& options, c
     addSimulateReport(fig, j, options, source);
   } else {
     throw Error(ErrorCode::InvalidInput,
-                source + ": command: '" + command + "' cannot be plotted (expected reach, synth or simulate)");
+                source + ": command: '" + command + "' cannot be plotted (expected reach, synth, simulate or traffic)");
   }
 }
 
@@ -464,9 +466,37 @@ std::pair<Index, Index> parseDimsPair(const std::string& text, const std::string
   return {i, j};
 }
 
+namespace {
+
+std::string stringEntry(const nlohmann::json& j, const char* key) {
+  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
+}
+
+bool isTrafficResult(const nlohmann::json& j) { return stringEntry(j, "command") == "traffic"; }
+
+/// A traffic result is a figure of its own (road plane, one step), not a state-space projection.
+void requireTrafficAlone(const std::vector<nlohmann::json>& files, const std::vector<std::string>& sources) {
+  if (files.size() < 2) return;
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    if (!isTrafficResult(files[f])) continue;
+    throw Error(ErrorCode::InvalidInput,
+                "plot: " + (f < sources.size() ? sources[f] : "file " + std::to_string(f + 1)) +
+                    " is a traffic result: it is drawn alone (one step in the road plane) and cannot be combined "
+                    "with other files (reach, synth, simulate or another traffic result)");
+  }
+}
+
+}  // namespace
+
 std::string plotResultsSvg(const std::vector<nlohmann::json>& files, const PlotOptions& options,
-                           const ProblemSpec* spec, const std::vector<std::string>& sources) {
+                           const ProblemSpec* spec, const std::vector<std::string>& sources,
+                           const traffic::Scenario* scenario) {
   require(!files.empty(), "plot: no file to plot");
+  requireTrafficAlone(files, sources);
+  if (isTrafficResult(files.front())) {
+    return trafficResultSvg(files.front(), options.step, sources.empty() ? "file 1" : sources.front(),
+                            scenario != nullptr ? &scenario->lanelets : nullptr, options.title);
+  }
   Figure fig;
   if (spec != nullptr) {
     fig.state_names = spec->state_names;
@@ -482,8 +512,8 @@ std::string plotResultsSvg(const std::vector<nlohmann::json>& files, const PlotO
 }
 
 std::string plotResultSvg(const nlohmann::json& result, const PlotOptions& options, const ProblemSpec* spec,
-                          const std::string& source) {
-  return plotResultsSvg({result}, options, spec, {source});
+                          const std::string& source, const traffic::Scenario* scenario) {
+  return plotResultsSvg({result}, options, spec, {source}, scenario);
 }
 
 void requirePlotDims(const PlotOptions& options, Index nx) {
@@ -505,11 +535,25 @@ std::optional<std::string> findReferencedFile(const nlohmann::json& file, const 
   return std::nullopt;
 }
 
-namespace {
-std::string stringEntry(const nlohmann::json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_string() ? j[key].get<std::string>() : std::string();
+std::optional<traffic::Scenario> findTrafficScenario(const nlohmann::json& result, const std::string& file_path,
+                                                     std::vector<std::string>& notes) {
+  const auto it = result.is_object() ? result.find("scenario") : result.end();
+  if (it == result.end() || !it->is_object()) return std::nullopt;  // the figure names the missing field
+  const std::string name = stringEntry(*it, "path");
+  const auto path = findReferencedFile(*it, "path", file_path);
+  if (!path) {
+    notes.push_back(file_path + ": its scenario file '" + name + "' was not found: the lanelets are not drawn");
+    return std::nullopt;
+  }
+  traffic::Scenario scenario = traffic::readCommonRoad(*path);
+  const std::string benchmark = stringEntry(*it, "benchmark_id");
+  if (!benchmark.empty() && scenario.benchmark_id != benchmark) {
+    notes.push_back(file_path + ": its scenario file '" + *path + "' holds " + scenario.benchmark_id + ", not " +
+                    benchmark + ": the lanelets are not drawn");
+    return std::nullopt;
+  }
+  return scenario;
 }
-}  // namespace
 
 PlotInputs loadPlotInputs(const std::vector<std::string>& paths, const std::optional<std::string>& spec_path) {
   require(!paths.empty(), "plot: no file to plot");
@@ -520,6 +564,11 @@ PlotInputs loadPlotInputs(const std::vector<std::string>& paths, const std::opti
     in.sources.push_back(path);
     const nlohmann::json& j = in.files.back();
     has_synth = has_synth || stringEntry(j, "command") == "synth";
+  }
+  requireTrafficAlone(in.files, in.sources);
+  if (isTrafficResult(in.files.front())) {  // no spec: the road comes from the scenario file
+    in.scenario = findTrafficScenario(in.files.front(), in.sources.front(), in.notes);
+    return in;
   }
   // A simulate report alone: its safe set comes from the synth result it names.
   if (!has_synth) {

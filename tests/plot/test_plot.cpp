@@ -185,7 +185,10 @@ TEST(Plot, MalformedFilesAreInvalidInputNamingTheField) {
                 .find("a.json: command: missing"),
             std::string::npos);
   EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "traffic"}}, options, nullptr, "a.json"); })
-                .find("'traffic' cannot be plotted"),
+                .find("a.json: anytime: missing"),
+            std::string::npos);
+  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "filter"}}, options, nullptr, "a.json"); })
+                .find("'filter' cannot be plotted"),
             std::string::npos);
   EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "simulate"}}, options, nullptr, "s.json"); })
                 .find("--trajectories"),

@@ -13,6 +13,9 @@
 ///   simulate  the recorded trajectories (simulate --trajectories K: thin dark lines, a marker
 ///             at x(t_0), red if the run violated the guarantee) and the safe set and X stored
 ///             with them.
+///   traffic   one step k (PlotOptions::step) in the road plane, drawn alone: the lanelets of
+///             the scenario the file names, the occupancies O_k^(j), T_k^(j) and the bodies at
+///             t_k (plot/traffic_figure.hpp trafficResultSvg); dims and panel sizes do not apply.
 ///   X (grey) from the spec when one is given, else from a simulate report.
 /// Every set is projected exactly: a zonotope by 2-D vertex enumeration of its projection
 /// (vertices2d, O(m log m)); a polytope P = {x : H x <= h} exactly when its rows split into rows
@@ -33,6 +36,7 @@
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/hpolytope.hpp"
 #include "safeset/sets/zonotope.hpp"
+#include "safeset/traffic/scenario.hpp"
 
 namespace safeset {
 
@@ -52,6 +56,8 @@ struct PlotOptions {
   /// Most trajectories drawn from a simulate report. >= 0.
   int max_trajectories = 1000;
   Aspect aspect = Aspect::Free;
+  /// Traffic results: the verified step k drawn (`--step`; InvalidInput if not verified).
+  int step = 0;
   /// Must reproduce the synth result's A_D, B_D when its reachable sets are computed.
   DiscretizationOptions discretization;
 };
@@ -60,14 +66,19 @@ struct PlotOptions {
 /// null) is the problem the file was computed for: its X and names are drawn and synth results
 /// get their controller's reachable sets. InvalidInput "<source>: <field>: <problem>" for a
 /// malformed file, an unknown "command", bad dims, or a result of another system.
+/// A traffic result draws step options.step; `scenario` (may be null: no lanelets) is the one
+/// it names (findTrafficScenario).
 [[nodiscard]] std::string plotResultSvg(const nlohmann::json& result, const PlotOptions& options,
-                                        const ProblemSpec* spec = nullptr, const std::string& source = "result");
+                                        const ProblemSpec* spec = nullptr, const std::string& source = "result",
+                                        const traffic::Scenario* scenario = nullptr);
 
 /// Several files overlaid in one figure (e.g. a synth result and a simulate report of it);
-/// sources[i] names files[i] in messages (may be shorter: "file i").
+/// sources[i] names files[i] in messages (may be shorter: "file i"). A traffic result must be
+/// the only file (InvalidInput "plot: <source> is a traffic result: it is drawn alone ..").
 [[nodiscard]] std::string plotResultsSvg(const std::vector<nlohmann::json>& files, const PlotOptions& options,
                                          const ProblemSpec* spec = nullptr,
-                                         const std::vector<std::string>& sources = {});
+                                         const std::vector<std::string>& sources = {},
+                                         const traffic::Scenario* scenario = nullptr);
 
 /// Parses "i,j" (state numbers counted from 1, as in x_1) into a 0-based pair. InvalidInput
 /// naming `what` (e.g. "--dims") if malformed or i == j; the upper bound is checked when plotting.
@@ -94,14 +105,25 @@ void requirePlotDims(const PlotOptions& options, Index nx);
 [[nodiscard]] std::optional<std::string> findReferencedFile(const nlohmann::json& file, const std::string& key,
                                                             const std::string& file_path);
 
+/// The scenario a traffic result names (scenario.path, found like findReferencedFile: as written,
+/// else relative to the directory of `file_path`), read. Nothing, with a note, if the file is
+/// not found or holds another benchmark than the result's scenario.benchmark_id; errors of the
+/// CommonRoad reader as they come.
+[[nodiscard]] std::optional<traffic::Scenario> findTrafficScenario(const nlohmann::json& result,
+                                                                   const std::string& file_path,
+                                                                   std::vector<std::string>& notes);
+
 /// The files of `safeset plot` read and completed: `paths` read as JSON; the spec from
 /// `spec_path` if given, else the first file's referenced "spec" (findReferencedFile); a
 /// simulate report without a synth result among `paths` gets its referenced "result" added
-/// before it. `notes` says what could not be found (and is therefore not drawn).
+/// before it. A traffic result (alone; InvalidInput with other files) gets the scenario it names
+/// (findTrafficScenario) instead of a spec. `notes` says what could not be found (and is
+/// therefore not drawn).
 struct PlotInputs {
   std::vector<nlohmann::json> files;
   std::vector<std::string> sources;
   std::optional<ProblemSpec> spec;
+  std::optional<traffic::Scenario> scenario;  ///< traffic results: the lanelets
   std::vector<std::string> notes;
 };
 [[nodiscard]] PlotInputs loadPlotInputs(const std::vector<std::string>& paths,
