@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,7 +25,7 @@ Aspect parseAspect(const std::string& name) {
 py::object plot(const py::object& results, const std::vector<std::pair<Index, Index>>& dims, const py::object& spec,
                 const py::object& out, const std::string& title, int columns, int max_sets, int max_steps,
                 int max_trajectories, const std::string& aspect, std::pair<double, double> panel_size,
-                int taylor_order) {
+                int taylor_order, int step) {
   // One result or a list of them; each a dict or the path of a result file.
   std::vector<py::object> items;
   if (py::isinstance<py::list>(results) || py::isinstance<py::tuple>(results)) {
@@ -44,6 +45,14 @@ py::object plot(const py::object& results, const std::vector<std::pair<Index, In
     }
   }
   const SpecPtr problem = spec.is_none() ? nullptr : toSpec(spec);
+  // A traffic result: the lanelets come from the scenario file it names (a warning if not found).
+  std::optional<traffic::Scenario> scenario;
+  const auto command = files.front().is_object() ? files.front().find("command") : files.front().end();
+  if (files.size() == 1 && command != files.front().end() && *command == "traffic") {
+    std::vector<std::string> notes;
+    scenario = findTrafficScenario(files.front(), sources.front(), notes);
+    for (const std::string& note : notes) py::module_::import("warnings").attr("warn")(note);
+  }
   PlotOptions options;
   options.dims = dims;
   options.title = title;
@@ -55,10 +64,11 @@ py::object plot(const py::object& results, const std::vector<std::pair<Index, In
   options.panel_width = panel_size.first;
   options.panel_height = panel_size.second;
   options.discretization = discretization(taylor_order);
+  options.step = step;
   std::string svg;
   {
     const py::gil_scoped_release release;
-    svg = plotResultsSvg(files, options, problem.get(), sources);
+    svg = plotResultsSvg(files, options, problem.get(), sources, scenario ? &*scenario : nullptr);
   }
   if (!out.is_none()) writeSvgFile(svg, fsPath(out));
   return py::str(svg);
@@ -71,11 +81,13 @@ void bindPlot(py::module_& m) {
         py::arg("spec") = py::none(), py::arg("out") = py::none(), py::arg("title") = "", py::arg("columns") = 0,
         py::arg("max_sets") = 30, py::arg("max_steps") = 200, py::arg("max_trajectories") = 1000,
         py::arg("aspect") = "free", py::arg("panel_size") = std::make_pair(480.0, 420.0), py::arg("taylor_order") = 0,
+        py::arg("step") = 0,
         "SVG figure (`safeset plot`) of one result or a list of them, overlaid: dicts returned by reach(), "
         "synthesize() or simulate(..., trajectories=k), or paths of result files. One panel per state pair in "
         "dims (0-based, default [(0, 1)]). With spec: X, the state names and the reachable sets of a "
         "synthesize() result's controller (up to max_steps). aspect 'free' or 'equal'; panel_size in pixels. "
-        "Returns the SVG text; out: also write it to this file.");
+        "A traffic result (`safeset traffic --figure-data all`, alone): step k = step in the road plane, the "
+        "lanelets from the scenario file it names. Returns the SVG text; out: also write it to this file.");
 }
 
 }  // namespace safeset::python
