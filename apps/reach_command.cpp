@@ -1,7 +1,6 @@
 // `safeset reach SPEC --out FILE`: closed-loop reachable sets (jobs/reach_job.hpp).
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,6 +8,7 @@
 
 #include "cli.hpp"
 #include "plot_args.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/plot/plot.hpp"
 #include "safeset/jobs/reach_job.hpp"
@@ -48,10 +48,9 @@ void printConstraintSummary(const nlohmann::json& constraints, const char* key, 
 }
 
 int runReach(const ReachArgs& args) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
+  const Stopwatch start;
   const ProblemSpec spec = loadSpec(args.spec_path);
-  const double parse_seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  const double parse_seconds = start.seconds();
   const PlotOptions plot_options = plotOptionsFromArgs(args.plot);
   requirePlotDims(plot_options, spec.system.nx());
 
@@ -62,7 +61,7 @@ int runReach(const ReachArgs& args) {
   const ReachJobResult result = computeReachJob(spec, options);
   nlohmann::json j = reachResultToJson(spec, result);
   j["timing"]["parse_s"] = parse_seconds;
-  j["timing"]["total_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+  j["timing"]["total_s"] = start.seconds();
   writeJsonFile(j, args.out_path);
   if (!args.plot.out_path.empty()) {
     writeSvgFile(plotResultSvg(j, plot_options, &spec, args.out_path == "-" ? "reach" : args.out_path),

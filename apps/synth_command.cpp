@@ -1,13 +1,13 @@
 // `safeset synth SPEC --out FILE`: certified safe set with its controller (jobs/synth_job.hpp).
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli.hpp"
 #include "plot_args.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/plot/plot.hpp"
 #include "safeset/formats/spec.hpp"
@@ -26,8 +26,7 @@ struct SynthArgs {
 };
 
 int runSynth(const SynthArgs& args) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
+  const Stopwatch start;
   const ProblemSpec spec = loadSpec(args.spec_path);
   PlotOptions plot_options = plotOptionsFromArgs(args.plot);
   plot_options.discretization.taylor_order = args.taylor_order;
@@ -41,7 +40,7 @@ int runSynth(const SynthArgs& args) {
   // Throws NotCertified (exit 5) rather than return an uncertified set: nothing is written then.
   const SynthJobResult job = computeSynthJob(spec, options);
   nlohmann::json j = synthResultToJson(spec, job);
-  j["timing"]["total_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+  j["timing"]["total_s"] = start.seconds();
   writeJsonFile(j, args.out_path);
   if (!args.plot.out_path.empty()) {
     writeSvgFile(plotResultSvg(j, plot_options, &spec, args.out_path == "-" ? "synth" : args.out_path),

@@ -5,7 +5,6 @@
 // the file given by --current.
 //
 //   fuzz_commonroad [--seconds S] [--seed N] [--data DIR] [--current FILE]
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/traffic/commonroad_reader.hpp"
 #include "safeset/traffic/lane.hpp"
 #include "traffic/commonroad_mutator.hpp"
@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
 
   safeset::traffic::testing::CommonRoadMutator mutator(seed);
   std::mt19937_64 pick(seed ^ 0x9e3779b97f4a7c15ULL);
-  const auto start = std::chrono::steady_clock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const safeset::Stopwatch clock;
+  const auto elapsed = [&] { return clock.seconds(); };
   long runs = 0, parsed = 0, rejected = 0;
   double slowest = 0.0;
   double next_report = 60.0;

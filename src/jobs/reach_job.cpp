@@ -3,23 +3,17 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cmath>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/spec_problem.hpp"
 #include "safeset/reach/lqr.hpp"
 
 namespace safeset {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string prefixed(const ProblemSpec& spec, const std::string& message) {
   return spec.source.empty() ? message : spec.source + ": " + message;
@@ -41,7 +35,7 @@ double estimateReachSetNumbers(int steps, Index n_aug, Index initial_generators,
 }
 
 ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& options) {
-  const auto start = Clock::now();
+  const Stopwatch start;
   require(options.steps >= 1 && options.steps <= kMaxReachSteps,
           "steps: must be between 1 and " + std::to_string(kMaxReachSteps) + ", got " + std::to_string(options.steps));
   require(options.max_generators >= 0, "max-generators: must be >= 0");
@@ -53,13 +47,13 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
 
   ReachJobResult result;
   result.initial_set = *spec.initial_set;
-  auto t = Clock::now();
+  Stopwatch t;
   try {
     result.model = discretize(spec.system, spec.disturbance, options.discretization);
   } catch (const Error& e) {
     throw Error(e.code(), prefixed(spec, e.what()));  // its messages name the spec field
   }
-  result.discretize_seconds = secondsSince(t);
+  result.discretize_seconds = t.seconds();
   const double numbers =
       estimateReachSetNumbers(options.steps, result.model.naug(), result.initial_set.numGenerators(),
                               result.model.W_aug.numGenerators(), options.max_generators);
@@ -74,13 +68,13 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
                     "(--max-generators)");
   }
 
-  t = Clock::now();
+  t.restart();
   result.K = resolveFeedback(spec, result.model);
   result.K_from_lqr = !spec.feedback.K.has_value();
   result.closed_loop_spectral_radius = spectralRadius(result.model.A_D + result.model.B_D * result.K);
-  result.feedback_seconds = secondsSince(t);
+  result.feedback_seconds = t.seconds();
 
-  t = Clock::now();
+  t.restart();
   DisturbanceReachOptions reach_options;
   reach_options.max_generators = options.max_generators;
   try {
@@ -95,20 +89,20 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
     }
     throw Error(e.code(), prefixed(spec, std::string("reach: ") + e.what() + hint));
   }
-  result.reach_seconds = secondsSince(t);
+  result.reach_seconds = t.seconds();
   const auto n_sets = static_cast<std::size_t>(options.steps);
   if (result.sets.time_point.size() != n_sets + 1 || result.sets.time_interval.size() != n_sets) {
     throw Error(ErrorCode::Internal, "reach: reachClosedLoop returned a sequence of the wrong length");
   }
-  result.total_seconds = secondsSince(start);
+  result.total_seconds = start.seconds();
   return result;
 }
 
 nlohmann::json runReachJob(const ProblemSpec& spec, const ReachJobOptions& options) {
-  const auto start = Clock::now();
+  const Stopwatch start;
   const ReachJobResult result = computeReachJob(spec, options);
   nlohmann::json j = reachResultToJson(spec, result);
-  j["timing"]["total_s"] = secondsSince(start);
+  j["timing"]["total_s"] = start.seconds();
   return j;
 }
 

@@ -2,7 +2,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -10,14 +9,13 @@
 
 #include "safeset/control/safe_set_controller.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/spec_problem.hpp"
 #include "safeset/reach/simulation.hpp"
 
 namespace safeset {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 /// min_i (h_i - H_i x) and whether some row is violated beyond the tolerance.
 struct RowTest {
@@ -39,7 +37,7 @@ RowTest testRows(const HPolytope& p, const Vector& x) {
 
 SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile& file,
                                  const SimulateJobOptions& options) {
-  const auto start = Clock::now();
+  const Stopwatch start;
   require(options.runs >= 1 && options.runs <= 10000000, "runs: must be between 1 and 10000000");
   require(options.steps >= 1 && options.steps <= 10000000, "steps: must be between 1 and 10000000");
   require(options.substeps >= 1 && options.substeps <= 100000, "substeps: must be between 1 and 100000");
@@ -70,7 +68,7 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
   const Zonotope& S = result.safe_set;
   const Index m = S.numGenerators();
 
-  auto next_progress = start + std::chrono::seconds(1);
+  double next_progress = 1.0;  // seconds since start
   for (int r = 0; r < options.runs; ++r) {
     // Own random streams per run: (seed, r) -> initial state and disturbance seeds.
     std::seed_seq seq{static_cast<std::uint32_t>(options.seed), static_cast<std::uint32_t>(options.seed >> 32),
@@ -156,13 +154,13 @@ SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile&
       if (report.first_violations.size() < options.max_reported_runs) report.first_violations.push_back(*first);
     }
     if (r < options.keep_trajectories) report.trajectories.push_back(std::move(traj));
-    if (options.progress && Clock::now() >= next_progress && r + 1 < options.runs) {
-      next_progress = Clock::now() + std::chrono::seconds(1);
+    if (options.progress && start.seconds() >= next_progress && r + 1 < options.runs) {
+      next_progress = start.seconds() + 1.0;
       reportProgress(options.progress, "runs " + std::to_string(r + 1) + "/" + std::to_string(options.runs) +
                                            " done, " + std::to_string(report.totalViolations()) + " violations");
     }
   }
-  report.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  report.seconds = start.seconds();
   return report;
 }
 

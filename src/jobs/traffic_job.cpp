@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/version.hpp"
 #include "safeset/traffic/commonroad_reader.hpp"
 #include "safeset/traffic/lane.hpp"
@@ -18,11 +19,8 @@ namespace safeset {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
 using traffic::OccupancyModelKind;
-
-double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 traffic::ScenarioVerificationOptions verificationOptions(const TrafficJobOptions& options, const TrafficJobResult& result,
                                                           traffic::VerificationAlgorithm algorithm) {
@@ -77,7 +75,7 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
   require(!options.deadline_ms || (std::isfinite(*options.deadline_ms) && *options.deadline_ms >= 0.0 &&
                                    *options.deadline_ms <= 1e9),
           "--deadline-ms: must be a finite number >= 0");
-  const auto start = Clock::now();
+  const Stopwatch start;
   TrafficJobResult result;
   result.ego = options.ego;
   result.scenario = traffic::readCommonRoad(options.scenario_path);
@@ -91,9 +89,9 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
     require(result.problem != nullptr, "--planning-problem: " + options.scenario_path + " has no planning problem " +
                                            std::to_string(options.planning_problem_id));
   }
-  result.read_seconds = secondsSince(start);
+  result.read_seconds = start.seconds();
 
-  const auto plan_start = Clock::now();
+  const Stopwatch plan_start;
   if (options.trajectory_path.empty()) {
     result.route = traffic::planLaneletRoute(result.scenario, *result.problem, options.planner);
     result.trajectory =
@@ -101,7 +99,7 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
   } else {
     result.trajectory = traffic::readTrajectoryCsv(options.trajectory_path);
   }
-  result.plan_seconds = secondsSince(plan_start);
+  result.plan_seconds = plan_start.seconds();
 
   if (options.algorithm != TrafficAlgorithm::Anytime) {
     result.traditional = traffic::verifyScenario(
@@ -112,7 +110,7 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
     result.anytime = traffic::verifyScenario(result.scenario, *result.trajectory,
                                              verificationOptions(options, result, traffic::VerificationAlgorithm::Anytime));
   }
-  result.total_seconds = secondsSince(start);
+  result.total_seconds = start.seconds();
   return result;
 }
 

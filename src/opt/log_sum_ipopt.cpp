@@ -5,7 +5,6 @@
 
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -16,6 +15,7 @@
 #include "residual.hpp"
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/opt/maxdet.hpp"
@@ -35,7 +35,6 @@ std::mutex& ipoptMutex() {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using IpIndex = Ipopt::Index;
 using Ipopt::Number;
 
@@ -339,7 +338,7 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
                 det->sym_matrix.start + det->sym_matrix.size <= n,
             "maximizeLogDetLogSum: the symmetric-matrix block does not fit the program");
   }
-  const auto build_start = Clock::now();
+  const Stopwatch build_start;
   std::map<int, double> weights;  // merges repeated variables
   for (const Term& t : log_terms) {
     require(t.variable >= 0 && t.variable < n,
@@ -399,10 +398,10 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
     if (app->Initialize() != Ipopt::Solve_Succeeded) {
       throw Error(ErrorCode::SolverFailure, "maximizeLogSum: Ipopt failed to initialise");
     }
-    info.build_seconds = std::chrono::duration<double>(Clock::now() - build_start).count();
-    const auto solve_start = Clock::now();
+    info.build_seconds = build_start.seconds();
+    const Stopwatch solve_start;
     status = app->OptimizeTNLP(nlp);
-    info.solve_seconds = std::chrono::duration<double>(Clock::now() - solve_start).count();
+    info.solve_seconds = solve_start.seconds();
     if (Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics(); IsValid(stats)) {
       info.iterations = stats->IterationCount();
       Number dual_inf = 0.0, constr_viol = 0.0, complementarity = 0.0, kkt = 0.0;

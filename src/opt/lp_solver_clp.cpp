@@ -4,13 +4,13 @@
 #include <CoinError.hpp>
 #include <CoinFinite.hpp>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "residual.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/opt/lp_solver.hpp"
 
 namespace safeset {
@@ -19,11 +19,6 @@ namespace {
 
 using detail::checkResidual;
 using detail::ResidualCheck;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // Clp marks infinite bounds with +-COIN_DBL_MAX.
 std::vector<double> toClpBounds(const std::vector<double>& bounds) {
@@ -176,7 +171,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   validateOptions(options);
   if (lp.numVariables() == 0) return solveEmpty(lp);
 
-  const auto build_start = Clock::now();
+  const Stopwatch build_start;
   const SparseMatrix a = lp.constraintMatrix();
   const int n = static_cast<int>(lp.numVariables());
   const int m = static_cast<int>(lp.numRows());
@@ -224,13 +219,13 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   info.num_variables = n;
   info.num_constraints = m;
   info.num_nonzeros = a.nonZeros();
-  info.build_seconds = secondsSince(build_start);
+  info.build_seconds = build_start.seconds();
 
-  const auto solve_start = Clock::now();
+  const Stopwatch solve_start;
   try {
     model.initialSolve(solve_options);
   } catch (const CoinError& e) {  // Clp reports internal failures by throwing
-    info.solve_seconds = secondsSince(solve_start);
+    info.solve_seconds = solve_start.seconds();
     info.status = SolveStatus::NumericalFailure;
     info.message = "clp threw: " + e.message();
     sol.row_activity.resize(0);
@@ -276,7 +271,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
         model.primal();
       }
     } catch (const CoinError& e) {
-      info.solve_seconds = secondsSince(solve_start);
+      info.solve_seconds = solve_start.seconds();
       info.status = SolveStatus::NumericalFailure;
       info.message = message + "; clp threw: " + e.message();
       sol.row_activity.resize(0);
@@ -306,7 +301,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
         model.dual();
       }
     } catch (const CoinError& e) {
-      info.solve_seconds = secondsSince(solve_start);
+      info.solve_seconds = solve_start.seconds();
       info.status = SolveStatus::NumericalFailure;
       info.message = message + "; clp threw: " + e.message();
       info.iterations = iterations;
@@ -324,7 +319,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
       message += " -> clp status " + std::to_string(model.status());
     }
   }
-  info.solve_seconds = secondsSince(solve_start);
+  info.solve_seconds = solve_start.seconds();
   info.iterations = iterations;
   info.status = status;
   info.message = message;

@@ -12,7 +12,6 @@
 // positive definite by backtracking. The Hessian of -log det B in the upper-triangle
 // coordinates is tr(W E_k W E_l), W = B^-1 (see hessianLogDet).
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -20,6 +19,7 @@
 #include "residual.hpp"
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/opt/maxdet.hpp"
 
@@ -27,12 +27,7 @@ namespace safeset {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The (i, j), i <= j, of every position k of the upper-triangle block, and the factor alpha_k
 // with E_k = alpha_k (e_i e_j^T + e_j e_i^T): 1/2 on the diagonal, 1 off it.
@@ -206,7 +201,7 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
           "MaxDetOptions::residual_tolerance must be finite and > 0");
   require(options.divergence_threshold > 0.0, "MaxDetOptions::divergence_threshold must be > 0");
 
-  const auto build_start = Clock::now();
+  const Stopwatch build_start;
   MaxDetSolution sol;
   SolveInfo& info = sol.info;
   info.solver = "maxdet-ipm";
@@ -253,9 +248,9 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
   Vector dz(nz), ds(p), dl(p), dnu(q), ds_aff(p), dl_aff(p), d(p);
   Eigen::LLT<Matrix> llt(n);
   Eigen::PartialPivLU<Matrix> lu(nz + q);
-  info.build_seconds = secondsSince(build_start);
+  info.build_seconds = build_start.seconds();
 
-  const auto solve_start = Clock::now();
+  const Stopwatch solve_start;
   assembleB(it.z, offset, tri, b);
   llt.compute(b);
   SolveStatus status = SolveStatus::IterationLimit;
@@ -414,7 +409,7 @@ MaxDetSolution solveMaxDet(const MaxDetProblem& problem, const MaxDetOptions& op
     dual_res = acceptable_dual;
     gap = acceptable_gap;
   }
-  info.solve_seconds = secondsSince(solve_start);
+  info.solve_seconds = solve_start.seconds();
   info.iterations = iteration;
   info.max_dual_residual = dual_res * dual_scale / rho;  // gradient in the original z
   info.relative_gap = gap;

@@ -1,13 +1,13 @@
 #include "safeset/synthesis/invariant_baselines.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
@@ -16,12 +16,6 @@
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// W_D = Π_x W~ as a zero-centred zonotope: a centre c ≠ 0 becomes one more generator, which
 /// encloses W_D (c + G λ = [G c] [λ; 1]), so an RPI set for the enclosure is RPI for W_D.
@@ -63,7 +57,6 @@ class DisturbanceScaling {
   Matrix inverse_;
   bool square_ = false;
 };
-
 
 /// A polytope of R^1 or R^2 with its vertices (counter-clockwise in R^2), irredundant.
 struct SmallPolytope {
@@ -263,7 +256,7 @@ double measure(const SmallPolytope& S, Index n) {
 }  // namespace
 
 SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
   require(problem.K.rows() == model.nu() && problem.K.cols() == nx,
@@ -324,24 +317,24 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
   result.values["alpha"] = alpha;
   result.values["beta"] = beta;
   result.values["generators"] = static_cast<double>(sum.cols());
-  result.timing.model_seconds = secondsSince(start);
+  result.timing.model_seconds = start.seconds();
   {
     std::ostringstream s;
     s << "alg2.1: converged after " << i << " iterations, alpha = " << alpha << ", " << sum.cols() << " generators";
     reportProgress(options.progress, s.str());
   }
 
-  const Clock::time_point certify_start = Clock::now();
+  const Stopwatch certify_start;
   result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-  result.timing.certify_seconds = secondsSince(certify_start);
-  result.timing.total_seconds = secondsSince(start);
+  result.timing.certify_seconds = certify_start.seconds();
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg2.1: the certificate of S_RPI failed: " + result.certificate.summary);
   return result;
 }
 
 PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
   const Index nu = model.nu();
@@ -380,7 +373,7 @@ PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions
       for (const Vector& v : next.vertices)
         result.certified = result.certified && vertexIsControllable(next, problem, wd, v);
       result.safe_set = std::move(next.polytope);
-      result.seconds = secondsSince(start);
+      result.seconds = start.seconds();
       return result;
     }
     current = std::move(next);

@@ -1,6 +1,5 @@
 #include "safeset/synthesis/large_safe_set.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -9,16 +8,11 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 enum class Terminal { Zero, IntoSet, SelfReturn };
 
@@ -88,7 +82,7 @@ struct Solved {
 Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                     int steps, double backoff) {
   Solved s;
-  const auto start = Clock::now();
+  const Stopwatch start;
   s.lp = std::make_unique<LinearProgram>();
   InitialSetParameterization init;
   init.kind = InitialSetParameterization::Kind::GeneratorScaled;
@@ -111,11 +105,11 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
     case Terminal::IntoSet: program.addTerminalInZonotope(*method.terminal_set, backoff); break;  // (3.22c)
     case Terminal::SelfReturn: program.addTerminalInInitialSet(backoff); break;             // (3.23c)
   }
-  const double build_seconds = secondsSince(start);
-  const auto solve_start = Clock::now();
+  const double build_seconds = start.seconds();
+  const Stopwatch solve_start;
   s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
-  s.model_seconds = build_seconds + std::max(0.0, secondsSince(solve_start) - s.solution.info.solve_seconds);
+  s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;
 }
 
@@ -146,7 +140,7 @@ std::string formatMilliseconds(double ms) { return formatNumber("%.0f", ms); }
 
 SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                   const SafeSetResult* recurrent, const SafeSetResult* terminal) {
-  const auto start = Clock::now();
+  const Stopwatch start;
   validate(problem, options, method);
   SafeSetResult result;
   result.method = method.id;
@@ -157,14 +151,14 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   bool converged = false;
   const int last = options.auto_steps ? options.max_steps : options.steps;
   for (int k = options.steps; k <= last; ++k) {
-    const auto step_start = Clock::now();
+    const Stopwatch step_start;
     Solved solved = solveProgram(problem, options, method, k, options.tolerances.constraint_backoff);
     const SolveInfo& info = solved.solution.info;
     result.timing.model_seconds += solved.model_seconds;
     result.timing.solve_seconds += info.solve_seconds;
     result.solver.programs += 1;
     result.solver.iterations += info.iterations;
-    const double ms = 1e3 * secondsSince(step_start);
+    const double ms = 1e3 * step_start.seconds();
     if (!info.optimal()) {
       // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
       if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
@@ -232,7 +226,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
 
   const SafeSetProblem certified_problem = options.sampling_times_only ? samplingTimesProblem(problem) : problem;
   const auto certify = [&] {
-    const auto certify_start = Clock::now();
+    const Stopwatch certify_start;
     try {
       result.certificate = certifySafeSet(certified_problem, result, recurrent, options.certify);
     } catch (const Error& e) {
@@ -242,7 +236,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
       result.certificate = Certificate{};
       result.certificate.summary = e.what();
     }
-    result.timing.certify_seconds += secondsSince(certify_start);
+    result.timing.certify_seconds += certify_start.seconds();
   };
   certify();
   // The (2.15) rows of (3.22c)/(3.23c) are certified on G diag(s) with possibly small s, whose
@@ -264,7 +258,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     certify();
   }
   result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, std::string(method.id) + ": the a-posteriori certificate failed: " +
                                              result.certificate.summary);

@@ -1,23 +1,17 @@
 #include "safeset/synthesis/scaled_state_feedback.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/sets/containment.hpp"
 #include "reach_margins.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void validate(const SafeSetProblem& problem, const SafeSetResult& small, const ScaledStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
@@ -92,7 +86,7 @@ ScaledConditions scaledConditions(const SafeSetProblem& problem, const SafeSetRe
 
 SafeSetResult scaledStateFeedback(const SafeSetProblem& problem, const SafeSetResult& small,
                            const ScaledStateFeedbackOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   validate(problem, small, options);
   const HPolytope& X = problem.state_constraints;
   const Zonotope& S = small.safe_set;
@@ -109,7 +103,7 @@ SafeSetResult scaledStateFeedback(const SafeSetProblem& problem, const SafeSetRe
                                   std::to_string(alpha_upper) + " < 1)");
 
   const ScaledConditions conditions = scaledConditions(problem, small, options);
-  const double model_seconds = secondsSince(start);
+  const double model_seconds = start.seconds();
   // Lines 2-8: binary search; the lower end always satisfies (3.14b,c).
   double lower = 1.0;
   double upper = alpha_upper;
@@ -141,10 +135,10 @@ SafeSetResult scaledStateFeedback(const SafeSetProblem& problem, const SafeSetRe
   result.solver = {};
   result.timing = {};
   result.timing.model_seconds = model_seconds;
-  const Clock::time_point certify_start = Clock::now();
+  const Stopwatch certify_start;
   result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-  result.timing.certify_seconds = secondsSince(certify_start);
-  result.timing.total_seconds = secondsSince(start);
+  result.timing.certify_seconds = certify_start.seconds();
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.3: the certificate of the scaled safe set failed: " +
                                              result.certificate.summary);

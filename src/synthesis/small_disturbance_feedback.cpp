@@ -1,24 +1,18 @@
 #include "safeset/synthesis/small_disturbance_feedback.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
 
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// Lower bound of the generator scaling of (3.16b): strictly positive so that (2.15) in
 /// (3.16d) is well posed, tiny against the unit-length directions reduce() returns.
@@ -47,7 +41,7 @@ ReachProgramOptions reachOptions(const SmallDisturbanceFeedbackOptions& options)
 /// Π_x R~(t_{k_x0}) at the optimum.
 Zonotope directionsFromExpansion(const SafeSetProblem& problem, const Zonotope& fixed, const Vector& scaling_point,
                                  const SmallDisturbanceFeedbackOptions& options, Bookkeeping& book) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   const double backoff = options.tolerances.constraint_backoff;
   LinearProgram lp;
@@ -60,7 +54,7 @@ Zonotope directionsFromExpansion(const SafeSetProblem& problem, const Zonotope& 
     addScaledPolytopeContainmentRows(lp, program.timePoint(k).project(0, nx), problem.state_constraints,
                                      scaling_point, s_x, backoff);
   program.constrainInputPoints(problem.input_constraints, 0, options.steps, backoff);  // (3.17d)
-  const double model_seconds = secondsSince(start);
+  const double model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
@@ -88,7 +82,7 @@ struct ScaledAttempt {
 /// (3.16) with the directions G_fixed.
 ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& directions, const Vector& scaling_point,
                           const SmallDisturbanceFeedbackOptions& options, double backoff, Bookkeeping& book) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   LinearProgram lp;
   InitialSetParameterization initial;
@@ -101,7 +95,7 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
   addScaledPolytopeContainmentRows(lp, program.timePoint(0).project(0, nx), problem.state_constraints,
                                    scaling_point, s_x, backoff);  // (3.16f)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.16g,h)
-  const double model_seconds = secondsSince(start);
+  const double model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
@@ -123,7 +117,7 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
 
 SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
                                               const SmallDisturbanceFeedbackOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   require(problem.state_constraints.dim() == nx, "alg3.2: state constraints must have dimension n_x");
   require(problem.input_constraints.dim() == problem.model.nu(), "alg3.2: input constraints must have dimension n_u");
@@ -181,7 +175,7 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
   // equality residuals, amplified by diag(s)^{-1}, can eat the backoff of the rows. If the
   // certificate fails, (3.16) is re-solved with a 10x and then 100x larger backoff.
   const auto certify = [&] {
-    const Clock::time_point certify_start = Clock::now();
+    const Stopwatch certify_start;
     try {
       result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
     } catch (const Error& e) {
@@ -191,7 +185,7 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
       result.certificate = Certificate{};
       result.certificate.summary = e.what();
     }
-    result.timing.certify_seconds += secondsSince(certify_start);
+    result.timing.certify_seconds += certify_start.seconds();
   };
   certify();
   double backoff = options.tolerances.constraint_backoff;
@@ -205,7 +199,7 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
     certify();
   }
   result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.2: the safe set failed its certificate: " + result.certificate.summary);
   return result;

@@ -1,24 +1,18 @@
 #include "safeset/synthesis/small_rci.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
 
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// The answer of (3.15) for one generator count m.
 struct RciAttempt {
@@ -34,7 +28,7 @@ struct RciAttempt {
 /// Builds and solves (3.15) with m free generators.
 RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scaling_point,
                     const SmallRciOptions& options, double backoff) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
 
@@ -58,7 +52,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
     // G_x(t_0): impossible with fewer than g_w columns.
     attempt.info.status = SolveStatus::Infeasible;
     attempt.info.message = "fewer generators than Π_x W~ has (" + std::to_string(g_w) + ")";
-    attempt.model_seconds = secondsSince(start);
+    attempt.model_seconds = start.seconds();
     return attempt;
   }
 
@@ -85,7 +79,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
     }
   }
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.15f,g)
-  attempt.model_seconds = secondsSince(start);
+  attempt.model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   attempt.info = sol.info;
@@ -103,7 +97,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
 }  // namespace
 
 SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   require(problem.state_constraints.dim() == nx, "cop3.15: state constraints must have dimension n_x");
   require(problem.input_constraints.dim() == problem.model.nu(), "cop3.15: input constraints must have dimension n_u");
@@ -190,7 +184,7 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
   // A certificate lost to LP residuals (rows met only within the solver's tolerance) is
   // recovered by re-solving with a 10x and then 100x larger backoff.
   const auto certify = [&] {
-    const Clock::time_point certify_start = Clock::now();
+    const Stopwatch certify_start;
     try {
       result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
     } catch (const Error& e) {
@@ -201,7 +195,7 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
       result.certificate = Certificate{};
       result.certificate.summary = e.what();
     }
-    result.timing.certify_seconds += secondsSince(certify_start);
+    result.timing.certify_seconds += certify_start.seconds();
   };
   certify();
   double backoff = options.tolerances.constraint_backoff;
@@ -215,7 +209,7 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
     certify();
   }
   result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "cop3.15: the RCI set with " + std::to_string(best_m) +
                                              " generators failed its certificate: " + result.certificate.summary);

@@ -1,12 +1,12 @@
 #include "safeset/synthesis/small_state_feedback.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
@@ -17,11 +17,6 @@ namespace {
 
 using detail::rowSupport;
 using detail::stateInputPolytope;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void validate(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
@@ -80,7 +75,7 @@ double recurrenceMargin(const SampledModel& model, const Matrix& K, const Zonoto
 }  // namespace
 
 SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   validate(problem, options);
   const SampledModel& model = problem.model;
   const Matrix& K = problem.K;
@@ -156,12 +151,12 @@ SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallState
       result.values["distance"] = distance;
       result.values["generators"] = static_cast<double>(candidate.numGenerators());
       result.notes["reduction"] = toString(method);
-      result.timing.model_seconds = secondsSince(start);
+      result.timing.model_seconds = start.seconds();
 
-      const Clock::time_point certify_start = Clock::now();
+      const Stopwatch certify_start;
       result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-      result.timing.certify_seconds = secondsSince(certify_start);
-      result.timing.total_seconds = secondsSince(start);
+      result.timing.certify_seconds = certify_start.seconds();
+      result.timing.total_seconds = start.seconds();
       if (!result.certificate.holds)
         throw Error(ErrorCode::NotCertified, "alg3.1: the certificate of S_Kx failed: " + result.certificate.summary);
       return result;

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 
 namespace safeset::traffic {
 
@@ -59,7 +60,7 @@ ParticipantVerdict traditionalVerification(ParticipantPredictor& predictor, cons
                                            const std::vector<Polygon>& ego,
                                            const std::vector<OccupancyModelKind>& models) {
   requireSizes(ego, models, "Alg. 6.1");
-  const auto start = VerificationClock::now();
+  const Stopwatch start;
   ParticipantVerdict verdict;
   verdict.participant_id = predictor.participantId();
   verdict.parameters_changed = predictor.updateModelParameters(observed);  // line 1
@@ -77,7 +78,7 @@ ParticipantVerdict traditionalVerification(ParticipantPredictor& predictor, cons
   finishVerdict(verdict, collision);  // line 6
   verdict.models_used.assign(n, static_cast<int>(models.size()));
   verdict.models_refined = verdict.models_used;
-  verdict.total_seconds = verdict.verdict_seconds = secondsBetween(start, VerificationClock::now());
+  verdict.total_seconds = verdict.verdict_seconds = start.seconds();
   return verdict;
 }
 
@@ -86,7 +87,7 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
                                        const std::vector<OccupancyModelKind>& models, AnytimeMemory& memory,
                                        const AnytimeOptions& options) {
   requireSizes(ego, models, "Alg. 6.2");
-  const auto start = VerificationClock::now();
+  const Stopwatch start;
   auto expired = [&options] { return options.deadline && VerificationClock::now() >= *options.deadline; };
   const std::size_t n = ego.size();
   const int n_models = static_cast<int>(models.size());
@@ -159,7 +160,7 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
     }
   }
   finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
-  verdict.verdict_seconds = secondsBetween(start, VerificationClock::now());
+  verdict.verdict_seconds = start.seconds();
 
   // Lines 19-23: refine with the remaining models while time is left.
   verdict.models_refined = verdict.models_used;
@@ -189,7 +190,7 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   memory.occupancy = verdict.occupancy;
   memory.collision_free.assign(n, false);
   for (std::size_t j = 0; j < n; ++j) memory.collision_free[j] = !collision[j];
-  verdict.total_seconds = secondsBetween(start, VerificationClock::now());
+  verdict.total_seconds = start.seconds();
   return verdict;
 }
 
