@@ -13,14 +13,6 @@
 
 namespace safeset {
 
-namespace {
-
-std::string prefixed(const ProblemSpec& spec, const std::string& message) {
-  return spec.source.empty() ? message : spec.source + ": " + message;
-}
-
-}  // namespace
-
 double estimateReachSetNumbers(int steps, Index n_aug, Index initial_generators, Index disturbance_generators,
                                Index max_generators) {
   double total = 0.0;
@@ -42,7 +34,7 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   require(options.max_generators == 0 || options.max_generators >= spec.system.nx(),
           "max-generators: must be 0 or at least n_x = " + std::to_string(spec.system.nx()));
   if (!spec.initial_set) {
-    throw Error(ErrorCode::InvalidInput, prefixed(spec, "initial_set: missing required field (needed by reach)"));
+    throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "initial_set: missing required field (needed by reach)"));
   }
 
   ReachJobResult result;
@@ -51,7 +43,7 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
   try {
     result.model = discretize(spec.system, spec.disturbance, options.discretization);
   } catch (const Error& e) {
-    throw Error(e.code(), prefixed(spec, e.what()));  // its messages name the spec field
+    throw Error(e.code(), sourcePrefixed(spec, e.what()));  // its messages name the spec field
   }
   result.discretize_seconds = t.seconds();
   const double numbers =
@@ -87,7 +79,7 @@ ReachJobResult computeReachJob(const ProblemSpec& spec, const ReachJobOptions& o
       hint = std::string(" (A_D + B_D K has spectral radius ") + radius +
              ", so the sets grow geometrically; use fewer steps or a stabilizing K)";
     }
-    throw Error(e.code(), prefixed(spec, std::string("reach: ") + e.what() + hint));
+    throw Error(e.code(), sourcePrefixed(spec, std::string("reach: ") + e.what() + hint));
   }
   result.reach_seconds = t.seconds();
   const auto n_sets = static_cast<std::size_t>(options.steps);
