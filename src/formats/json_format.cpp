@@ -4,10 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <system_error>
 
 #include "safeset/core/error.hpp"
 #include "safeset/formats/spec_node.hpp"
@@ -213,30 +210,7 @@ void writeJsonFile(const nlohmann::json& j, const std::string& path, int indent)
     if (!std::cout) throw Error(ErrorCode::IoError, "cannot write to standard output");
     return;
   }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) throw Error(ErrorCode::IoError, path + ": cannot create directory " + target.parent_path().string() + ": " + ec.message());
-  }
-  if (fs::is_directory(target, ec)) throw Error(ErrorCode::IoError, path + ": is a directory");
-  const fs::path partial = fs::path(path + ".part");
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ErrorCode::IoError, path + ": cannot open file for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      fs::remove(partial, ec);
-      throw Error(ErrorCode::IoError, path + ": write failed");
-    }
-  }
-  fs::rename(partial, target, ec);
-  if (ec) {
-    fs::remove(partial, ec);
-    throw Error(ErrorCode::IoError, path + ": cannot rename the written file into place");
-  }
+  writeTextFileAtomically(path, text);
 }
 
 }  // namespace safeset

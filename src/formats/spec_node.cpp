@@ -287,4 +287,32 @@ std::string readTextFile(const std::string& path) {
   return buffer.str();
 }
 
+void writeTextFileAtomically(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw Error(ErrorCode::IoError, path + ": cannot create directory " + target.parent_path().string() + ": " + ec.message());
+  }
+  if (fs::is_directory(target, ec)) throw Error(ErrorCode::IoError, path + ": is a directory");
+  const fs::path partial = fs::path(path + ".part");
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(ErrorCode::IoError, path + ": cannot open file for writing");
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      fs::remove(partial, ec);
+      throw Error(ErrorCode::IoError, path + ": write failed");
+    }
+  }
+  fs::rename(partial, target, ec);
+  if (ec) {
+    fs::remove(partial, ec);
+    throw Error(ErrorCode::IoError, path + ": cannot rename the written file into place");
+  }
+}
+
 }  // namespace safeset

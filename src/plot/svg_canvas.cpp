@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <system_error>
 
 #include "safeset/core/error.hpp"
+#include "safeset/formats/spec_node.hpp"
 
 namespace safeset {
 
@@ -279,34 +277,7 @@ void writeSvgFile(const std::string& text, const std::string& path) {
     if (!std::cout) throw Error(ErrorCode::IoError, "cannot write to standard output");
     return;
   }
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  std::error_code ec;
-  if (target.has_parent_path()) {
-    fs::create_directories(target.parent_path(), ec);
-    if (ec) {
-      throw Error(ErrorCode::IoError,
-                  path + ": cannot create directory " + target.parent_path().string() + ": " + ec.message());
-    }
-  }
-  if (fs::is_directory(target, ec)) throw Error(ErrorCode::IoError, path + ": is a directory");
-  const fs::path partial = fs::path(path + ".part");
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(ErrorCode::IoError, path + ": cannot open file for writing");
-    out << text;
-    out.flush();
-    if (!out) {
-      out.close();
-      fs::remove(partial, ec);
-      throw Error(ErrorCode::IoError, path + ": write failed");
-    }
-  }
-  fs::rename(partial, target, ec);
-  if (ec) {
-    fs::remove(partial, ec);
-    throw Error(ErrorCode::IoError, path + ": cannot write file");
-  }
+  writeTextFileAtomically(path, text);
 }
 
 std::string SvgFigure::render() const {

@@ -92,4 +92,9 @@ class SpecNode {
 /// Reads a whole text file; ErrorCode::IoError if it cannot be read.
 [[nodiscard]] std::string readTextFile(const std::string& path);
 
+/// Writes `text` to the file `path` atomically: missing parent directories are created, the
+/// text goes to "<path>.part", which is then renamed to `path`, so a failure never leaves a
+/// truncated file (nor the partial one). ErrorCode::IoError, naming `path`, on failure.
+void writeTextFileAtomically(const std::string& path, const std::string& text);
+
 }  // namespace safeset
