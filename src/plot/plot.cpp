@@ -15,6 +15,7 @@
 #include "safeset/sets/interval.hpp"
 #include "safeset/sets/vertices.hpp"
 #include "safeset/synthesis/certificate.hpp"
+#include "safeset/traffic/geometry.hpp"
 
 namespace safeset {
 
@@ -270,29 +271,6 @@ void addSimulateReport(Figure& fig, const nlohmann::json& j, const PlotOptions& 
   if (any_violating) fig.legendEntry("trajectory with a violation", bad);
 }
 
-/// Andrew's monotone chain: the convex hull, counter-clockwise.
-std::vector<Point2> convexHull(std::vector<Point2> p) {
-  std::sort(p.begin(), p.end(), [](const Point2& a, const Point2& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  p.erase(std::unique(p.begin(), p.end(), [](const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; }),
-          p.end());
-  if (p.size() < 3) return p;
-  const auto cross = [](const Point2& o, const Point2& a, const Point2& b) {
-    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  };
-  std::vector<Point2> hull(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
-    hull[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i]) <= 0.0) --k;
-    hull[k++] = p[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
 void requireDims(Index i, Index j, Index n, const std::string& what) {
   require(i >= 0 && j >= 0 && i < n && j < n,
           what + ": dimensions " + std::to_string(i + 1) + "," + std::to_string(j + 1) + " out of range (the state has " +
@@ -435,9 +413,9 @@ ProjectedPolytope projectPolytope(const HPolytope& p, Index i, Index j) {
     return out;
   }
   if (n == 3) {
-    std::vector<Point2> points;
-    for (const Vector& v : vertices(p)) points.push_back(Point2{v(i), v(j)});
-    out.vertices = convexHull(std::move(points));
+    std::vector<traffic::Point> points;
+    for (const Vector& v : vertices(p)) points.emplace_back(v(i), v(j));
+    for (const traffic::Point& v : traffic::convexHull(std::move(points)).vertices) out.vertices.push_back(Point2{v.x(), v.y()});
     return out;
   }
   const Interval box = p.boxEnclosure();
