@@ -335,10 +335,7 @@ Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& r
   const SampledModel& model = problem.model;
   const HPolytope& X = problem.state_constraints;
   const HPolytope& U = problem.input_constraints;
-  require(X.dim() == model.nx(), "certifySafeSet: state constraints have dimension " + std::to_string(X.dim()) +
-                                     ", expected n_x = " + std::to_string(model.nx()));
-  require(U.dim() == model.nu(), "certifySafeSet: input constraints have dimension " + std::to_string(U.dim()) +
-                                     ", expected n_u = " + std::to_string(model.nu()));
+  requireProblemShape(problem, "certifySafeSet", false);
   require(result.safe_set.dim() == model.nx(), "certifySafeSet: safe_set has dimension " +
                                                    std::to_string(result.safe_set.dim()) + ", expected n_x = " +
                                                    std::to_string(model.nx()));

@@ -1,6 +1,8 @@
 #include "safeset/synthesis/containment_rows.hpp"
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "safeset/core/error.hpp"
@@ -141,6 +143,14 @@ void addScaledPolytopeContainmentRows(LinearProgram& lp, const AffineZonotope& i
   const Index first = addContainmentRows(lp, inner, HPolytope(H, rhs));
   for (Index i = 0; i < H.rows(); ++i)
     if (distance(i) != 0.0) lp.addToRow(first + i, scale_variable, -distance(i));
+}
+
+Vector scalingPointIn(const HPolytope& X, const std::optional<Vector>& given, std::string_view method) {
+  const std::string id(method);
+  const Vector scaling_point = given ? *given : X.chebyshevBall().center;
+  require(scaling_point.size() == X.dim() && scaling_point.allFinite(), id + ": scaling_point must have n_x finite entries");
+  require(X.contains(scaling_point, 1e-12), id + ": scaling_point must lie in X");
+  return scaling_point;
 }
 
 }  // namespace safeset

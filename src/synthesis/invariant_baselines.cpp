@@ -259,10 +259,7 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
   const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
-  require(problem.K.rows() == model.nu() && problem.K.cols() == nx,
-          "alg2.1: K must be given as " + std::to_string(model.nu()) + "x" + std::to_string(nx) + ", got " +
-              std::to_string(problem.K.rows()) + "x" + std::to_string(problem.K.cols()));
-  requireFinite(problem.K, "alg2.1: K");
+  requireProblemShape(problem, "alg2.1", true);
   require(std::isfinite(options.epsilon) && options.epsilon > 0.0, "alg2.1: epsilon must be finite and > 0");
   require(options.max_iterations >= 1, "alg2.1: max_iterations must be >= 1");
   const Matrix closed_loop = model.A_D + model.B_D * problem.K;
@@ -340,10 +337,7 @@ PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions
   const Index nu = model.nu();
   require(nx + nu <= 3, "alg2.2: polytope operations are supported for n_x + n_u <= 3, got " +
                             std::to_string(nx + nu));
-  require(problem.state_constraints.dim() == nx, "alg2.2: state constraints have dimension " +
-                                                     std::to_string(problem.state_constraints.dim()));
-  require(problem.input_constraints.dim() == nu, "alg2.2: input constraints have dimension " +
-                                                     std::to_string(problem.input_constraints.dim()));
+  requireProblemShape(problem, "alg2.2", false);
   require(std::isfinite(options.epsilon) && options.epsilon > 0.0, "alg2.2: epsilon must be finite and > 0");
   require(options.max_iterations >= 1, "alg2.2: max_iterations must be >= 1");
   require(!problem.input_constraints.isEmpty(), "alg2.2: U is empty");

@@ -41,10 +41,9 @@ struct Method {
 
 void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method) {
   const std::string id = method.id;
-  const Index nx = problem.model.nx(), nu = problem.model.nu();
+  const Index nx = problem.model.nx();
   require(nx >= 1 && problem.model.exp_A_aug.rows() == problem.model.naug(), id + ": the model is not discretized");
-  require(problem.state_constraints.dim() == nx, id + ": state constraints X must have dimension n_x");
-  require(problem.input_constraints.dim() == nu, id + ": input constraints U must have dimension n_u");
+  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback);
   const Matrix& g = options.fixed_generators;
   require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
   requireFinite(g, id + ": fixed_generators");
@@ -59,11 +58,6 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
     require(options.min_scaling > 0.0, id + ": min_scaling must be > 0 ((3.23) needs s > 0 for (2.15))");
   if (method.terminal == Terminal::Zero)
     require(options.controller == ControllerKind::StateFeedback, id + ": (3.20) uses the state feedback controller (3.4)");
-  if (options.controller == ControllerKind::StateFeedback) {
-    require(problem.K.rows() == nu && problem.K.cols() == nx,
-            id + ": K must be " + std::to_string(nu) + "x" + std::to_string(nx) + " for state feedback");
-    requireFinite(problem.K, id + ": K");
-  }
   require(options.tolerances.constraint_backoff >= 0.0 && options.tolerances.constraint_backoff < 1.0,
           id + ": tolerances.constraint_backoff must be in [0, 1)");
   if (method.terminal_set != nullptr)

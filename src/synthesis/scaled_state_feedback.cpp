@@ -16,12 +16,7 @@ namespace {
 void validate(const SafeSetProblem& problem, const SafeSetResult& small, const ScaledStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
   const SafeSetController& ctl = small.controller;
-  require(problem.state_constraints.dim() == model.nx(),
-          "alg3.3: state constraints have dimension " + std::to_string(problem.state_constraints.dim()) +
-              ", expected n_x = " + std::to_string(model.nx()));
-  require(problem.input_constraints.dim() == model.nu(),
-          "alg3.3: input constraints have dimension " + std::to_string(problem.input_constraints.dim()) +
-              ", expected n_u = " + std::to_string(model.nu()));
+  requireProblemShape(problem, "alg3.3", false);  // K: the small set's controller.K, below
   require(small.safe_set.dim() == model.nx(), "alg3.3: the small safe set has dimension " +
                                                   std::to_string(small.safe_set.dim()) + ", expected n_x = " +
                                                   std::to_string(model.nx()));

@@ -118,18 +118,12 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
 SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
                                               const SmallDisturbanceFeedbackOptions& options) {
   const Stopwatch start;
-  const Index nx = problem.model.nx();
-  require(problem.state_constraints.dim() == nx, "alg3.2: state constraints must have dimension n_x");
-  require(problem.input_constraints.dim() == problem.model.nu(), "alg3.2: input constraints must have dimension n_u");
+  requireProblemShape(problem, "alg3.2", false);
   require(options.order >= 1, "alg3.2: order must be >= 1");
   require(options.steps >= 1, "alg3.2: steps must be >= 1");
   require(options.max_iterations >= 1, "alg3.2: max_iterations must be >= 1");
   require(options.disturbance_order >= 0, "alg3.2: disturbance_order must be >= 0 (0: no reduction)");
-  const Vector scaling_point =
-      options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
-  require(scaling_point.size() == nx && scaling_point.allFinite(),
-          "alg3.2: scaling_point must have n_x finite entries");
-  require(problem.state_constraints.contains(scaling_point, 1e-12), "alg3.2: scaling_point must lie in X");
+  const Vector scaling_point = scalingPointIn(problem.state_constraints, options.scaling_point, "alg3.2");
 
   SafeSetResult result;
   result.method = "alg3.2";

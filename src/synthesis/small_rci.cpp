@@ -98,18 +98,12 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
 
 SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& options) {
   const Stopwatch start;
-  const Index nx = problem.model.nx();
-  require(problem.state_constraints.dim() == nx, "cop3.15: state constraints must have dimension n_x");
-  require(problem.input_constraints.dim() == problem.model.nu(), "cop3.15: input constraints must have dimension n_u");
+  requireProblemShape(problem, "cop3.15", false);
   require(options.generators >= 0, "cop3.15: generators must be >= 0");
   require(options.min_generators >= 1 && options.max_generators >= options.min_generators,
           "cop3.15: need 1 <= min_generators <= max_generators");
   require(options.disturbance_order >= 0, "cop3.15: disturbance_order must be >= 0 (0: no reduction)");
-  const Vector scaling_point =
-      options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
-  require(scaling_point.size() == nx && scaling_point.allFinite(),
-          "cop3.15: scaling_point must have n_x finite entries");
-  require(problem.state_constraints.contains(scaling_point, 1e-12), "cop3.15: scaling_point must lie in X");
+  const Vector scaling_point = scalingPointIn(problem.state_constraints, options.scaling_point, "cop3.15");
 
   SafeSetResult result;
   result.method = "cop3.15";

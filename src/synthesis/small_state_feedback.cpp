@@ -20,16 +20,7 @@ using detail::stateInputPolytope;
 
 void validate(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
-  require(problem.state_constraints.dim() == model.nx(),
-          "alg3.1: state constraints have dimension " + std::to_string(problem.state_constraints.dim()) +
-              ", expected n_x = " + std::to_string(model.nx()));
-  require(problem.input_constraints.dim() == model.nu(),
-          "alg3.1: input constraints have dimension " + std::to_string(problem.input_constraints.dim()) +
-              ", expected n_u = " + std::to_string(model.nu()));
-  require(problem.K.rows() == model.nu() && problem.K.cols() == model.nx(),
-          "alg3.1: K must be given as " + std::to_string(model.nu()) + "x" + std::to_string(model.nx()) +
-              ", got " + std::to_string(problem.K.rows()) + "x" + std::to_string(problem.K.cols()));
-  requireFinite(problem.K, "alg3.1: K");
+  requireProblemShape(problem, "alg3.1", true);
   require(problem.state_constraints.contains(Vector::Zero(model.nx())), "alg3.1: 0 must lie in X (Lemma 3.8)");
   require(problem.input_constraints.contains(Vector::Zero(model.nu())), "alg3.1: 0 must lie in U (Lemma 3.8)");
   const double rho = spectralRadius(model.A_D + model.B_D * problem.K);

@@ -2,6 +2,9 @@
 /// Containment conditions with a variable outer set, as rows of a sparse LinearProgram
 /// (docs/numerics.md §3.1-§3.4), for the synthesis programs. The polytope case with a constant polytope is
 /// addContainmentRows (reach/affine_reach.hpp).
+#include <optional>
+#include <string_view>
+
 #include "safeset/reach/affine_reach.hpp"
 #include "safeset/sets/zonotope.hpp"
 
@@ -35,5 +38,10 @@ VariableMatrix addZonotopeContainmentRows(LinearProgram& lp, const AffineZonotop
 /// backoff · (1 + |h_i - H_i x̂|). Precondition: x̂ ∈ P.
 void addScaledPolytopeContainmentRows(LinearProgram& lp, const AffineZonotope& inner, const HPolytope& polytope,
                                       const Vector& scaling_point, Index scale_variable, double backoff);
+
+/// The scaling point x̂ of (3.15c), (3.16f), (3.17c): `given`, or the Chebyshev centre of X if
+/// none is given. InvalidInput "<method>: scaling_point must have n_x finite entries" or
+/// "<method>: scaling_point must lie in X" otherwise.
+[[nodiscard]] Vector scalingPointIn(const HPolytope& X, const std::optional<Vector>& given, std::string_view method);
 
 }  // namespace safeset

@@ -19,6 +19,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "safeset/opt/solution.hpp"
@@ -112,6 +113,12 @@ struct SafeSetProblem {
   HPolytope input_constraints;  ///< U ⊂ R^{n_u}
   Matrix K;                     ///< may be empty (0 × 0) for methods that do not use it
 };
+
+/// The shape checks every method (and certifySafeSet) starts with: X has dimension n_x, U
+/// dimension n_u and, if `needs_K`, K is a finite n_u × n_x matrix. Violations throw
+/// InvalidInput naming `method`, e.g. "alg3.1: state constraints have dimension 3, expected
+/// n_x = 2", "alg3.1: K must be given as 1x2, got 0x0", "alg3.1: K: ..." (requireFinite).
+void requireProblemShape(const SafeSetProblem& problem, std::string_view method, bool needs_K);
 
 /// Numerical safety margins of the synthesis programs (documented in README "Numerics").
 struct SynthesisTolerances {
