@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "certify_retry.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/reach_program.hpp"
@@ -219,39 +220,26 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   }
 
   const SafeSetProblem certified_problem = options.sampling_times_only ? samplingTimesProblem(problem) : problem;
-  const auto certify = [&] {
-    const Stopwatch certify_start;
-    try {
-      result.certificate = certifySafeSet(certified_problem, result, recurrent, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP the back-end cannot solve accurately counts as a failed certificate; the
-      // retry below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += certify_start.seconds();
-  };
-  certify();
   // The (2.15) rows of (3.22c)/(3.23c) are certified on G diag(s) with possibly small s, whose
   // equality residuals can eat the row backoff: re-solve with a 10x, then 100x larger backoff.
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, std::string(method.id) + ": certificate failed (" + result.certificate.summary +
-                                         "); re-solving k_x0=" + std::to_string(best_steps) + " with backoff " +
-                                         formatCost(backoff));
-    const Solved again = solveProgram(problem, options, method, best_steps, backoff);
-    result.timing.model_seconds += again.model_seconds;
-    result.timing.solve_seconds += again.solution.info.solve_seconds;
-    result.solver.programs += 1;
-    result.solver.iterations += again.solution.info.iterations;
-    if (!again.solution.info.optimal()) break;
-    result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
+  detail::certifyWithBackoffRetries(
+      certified_problem, result, recurrent, options.certify, options.tolerances.constraint_backoff, options.progress,
+      method.id,
+      [&](double backoff) {
+        return "re-solving k_x0=" + std::to_string(best_steps) + " with backoff " + formatCost(backoff);
+      },
+      [&](double backoff) {
+        const Solved again = solveProgram(problem, options, method, best_steps, backoff);
+        result.timing.model_seconds += again.model_seconds;
+        result.timing.solve_seconds += again.solution.info.solve_seconds;
+        result.solver.programs += 1;
+        result.solver.iterations += again.solution.info.iterations;
+        if (!again.solution.info.optimal()) return false;
+        result.solver.max_primal_residual =
+            std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
+        adopt(again);
+        return true;
+      });
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, std::string(method.id) + ": the a-posteriori certificate failed: " +

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
@@ -168,31 +169,14 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
   // The return (3.16d) is certified by (2.15) on G_fixed diag(s) with small s; the LP's
   // equality residuals, amplified by diag(s)^{-1}, can eat the backoff of the rows. If the
   // certificate fails, (3.16) is re-solved with a 10x and then 100x larger backoff.
-  const auto certify = [&] {
-    const Stopwatch certify_start;
-    try {
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP the back-end cannot solve accurately is a failed certificate; the retry
-      // below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += certify_start.seconds();
-  };
-  certify();
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, "alg3.2: certificate failed (" + result.certificate.summary +
-                                         "); re-solving (3.16) with backoff " + std::to_string(backoff));
-    const ScaledAttempt again = solveScaled(problem, fixed.generators(), scaling_point, options, backoff, book);
-    if (!again.feasible) break;
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
+  detail::certifyWithBackoffRetries(
+      problem, result, nullptr, options.certify, options.tolerances.constraint_backoff, options.progress, "alg3.2",
+      [](double backoff) { return "re-solving (3.16) with backoff " + std::to_string(backoff); },
+      [&](double backoff) {
+        const ScaledAttempt again = solveScaled(problem, fixed.generators(), scaling_point, options, backoff, book);
+        if (again.feasible) adopt(again);
+        return again.feasible;
+      });
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.2: the safe set failed its certificate: " + result.certificate.summary);

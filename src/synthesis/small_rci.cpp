@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
@@ -176,33 +177,17 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
   result.values["generators"] = static_cast<double>(best_m);
 
   // A certificate lost to LP residuals (rows met only within the solver's tolerance) is
-  // recovered by re-solving with a 10x and then 100x larger backoff.
-  const auto certify = [&] {
-    const Stopwatch certify_start;
-    try {
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP of the certificate that the back-end cannot solve accurately (large,
-      // degenerate: the return is a column permutation) is a failed certificate; the retry
-      // below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += certify_start.seconds();
-  };
-  certify();
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, "cop3.15: certificate failed (" + result.certificate.summary +
-                                         "); re-solving with backoff " + std::to_string(backoff));
-    const RciAttempt again = attempt(best_m, backoff);
-    if (!again.feasible) break;
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
+  // recovered by re-solving with a 10x and then 100x larger backoff; a (2.15) LP of the
+  // certificate that the back-end cannot solve accurately (large, degenerate: the return is a
+  // column permutation) counts as a failed certificate.
+  detail::certifyWithBackoffRetries(
+      problem, result, nullptr, options.certify, options.tolerances.constraint_backoff, options.progress, "cop3.15",
+      [](double backoff) { return "re-solving with backoff " + std::to_string(backoff); },
+      [&](double backoff) {
+        const RciAttempt again = attempt(best_m, backoff);
+        if (again.feasible) adopt(again);
+        return again.feasible;
+      });
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "cop3.15: the RCI set with " + std::to_string(best_m) +
