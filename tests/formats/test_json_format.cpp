@@ -10,6 +10,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
+#include "safeset/formats/spec_node.hpp"
 
 namespace safeset {
 namespace {
@@ -111,6 +112,25 @@ TEST(JsonFormat, MalformedReadsNameThePath) {
             std::string::npos);
   EXPECT_NE(expectInvalid([] { (void)parseJson("{\"a\": [1,", "r.json"); }).find("r.json: JSON syntax error"),
             std::string::npos);
+}
+
+TEST(JsonFormat, TextFilesAreWrittenAtomically) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("safeset_atomic_test_" + std::to_string(::getpid()));
+  const std::string path = (dir / "a" / "b.txt").string();
+  writeTextFileAtomically(path, "first\n");  // creates the missing directories
+  EXPECT_EQ(readTextFile(path), "first\n");
+  writeTextFileAtomically(path, "second");  // replaces
+  EXPECT_EQ(readTextFile(path), "second");
+  EXPECT_FALSE(fs::exists(path + ".part"));
+  try {
+    writeTextFileAtomically((dir / "a").string(), "x");
+    ADD_FAILURE() << "a directory was overwritten";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::IoError);
+    EXPECT_EQ(std::string(e.what()), (dir / "a").string() + ": is a directory");
+  }
+  fs::remove_all(dir);
 }
 
 TEST(JsonFormat, WriteAndReadFile) {

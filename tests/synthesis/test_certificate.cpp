@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "safeset/core/error.hpp"
+#include "safeset/sets/interval.hpp"
+#include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
 #include "test_support.hpp"
@@ -227,6 +232,51 @@ TEST(Certificate, DiscreteTimeModelChecksTimePoints) {
   const Certificate c = certifySafeSet(problem, r);
   EXPECT_TRUE(c.holds) << c.summary;
   EXPECT_NE(c.checks[2].condition.find("at t_k"), std::string::npos) << c.checks[2].condition;
+}
+
+TEST(Certificate, ProblemShapeChecksNameTheMethod) {
+  const auto message = [](const SafeSetProblem& problem, const char* method, bool needs_K) {
+    try {
+      requireProblemShape(problem, method, needs_K);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const SafeSetProblem& good = doubleIntegratorProblem();
+  EXPECT_EQ(message(good, "alg3.1", true), "no error");
+  SafeSetProblem p = good;
+  p.state_constraints = Interval::symmetric(Vector::Ones(3)).toPolytope();
+  EXPECT_EQ(message(p, "alg3.2", false), "alg3.2: state constraints have dimension 3, expected n_x = 2");
+  p = good;
+  p.input_constraints = Interval::symmetric(Vector::Ones(2)).toPolytope();
+  EXPECT_EQ(message(p, "cop3.15", false), "cop3.15: input constraints have dimension 2, expected n_u = 1");
+  p = good;
+  p.K = Matrix();
+  EXPECT_EQ(message(p, "cop3.23", false), "no error");  // K unused
+  EXPECT_EQ(message(p, "alg2.1", true), "alg2.1: K must be given as 1x2, got 0x0");
+  p.state_constraints = Interval::symmetric(Vector::Ones(3)).toPolytope();
+  EXPECT_EQ(message(p, "certifySafeSet", false),
+            "certifySafeSet: state constraints have dimension 3, expected n_x = 2");
+  EXPECT_NE(message(p, "x", false), "no error");
+}
+
+TEST(Certificate, ScalingPointIsGivenOrTheChebyshevCentre) {
+  const HPolytope X = Interval(Vector::Constant(2, 0.0), Vector::Constant(2, 2.0)).toPolytope();
+  EXPECT_LT((scalingPointIn(X, std::nullopt, "alg3.2") - Vector::Ones(2)).norm(), 1e-9);
+  const Vector inside = Vector::Constant(2, 0.5);
+  EXPECT_EQ(scalingPointIn(X, inside, "alg3.2"), inside);
+  for (const auto& [point, text] : {std::pair{Vector(Vector::Constant(2, 3.0)), "cop3.15: scaling_point must lie in X"},
+                                    std::pair{Vector(Vector::Ones(3)), "cop3.15: scaling_point must have n_x finite entries"}}) {
+    try {
+      (void)scalingPointIn(X, point, "cop3.15");
+      ADD_FAILURE() << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+      EXPECT_STREQ(e.what(), text);
+    }
+  }
 }
 
 }  // namespace
