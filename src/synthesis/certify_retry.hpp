@@ -1,8 +1,9 @@
 #pragma once
-/// Internal helper of the synthesis methods whose a-posteriori certificate can be lost to LP
-/// residuals (alg3.2, cop3.15, cop3.20/22/23: rows certified by (2.15) on generators scaled by
-/// small s, or met only within the solver's tolerance): certify, and while the certificate
-/// fails, re-solve the program with a 10x and then 100x larger constraint backoff.
+/// Internal helpers of the synthesis methods for their a-posteriori certificate: certify and
+/// time it (every method), and for the methods whose certificate can be lost to LP residuals
+/// (alg3.2, cop3.15, cop3.20/22/23: rows certified by (2.15) on generators scaled by small s,
+/// or met only within the solver's tolerance): certify, and while the certificate fails,
+/// re-solve the program with a 10x and then 100x larger constraint backoff.
 #include <algorithm>
 #include <string>
 
@@ -13,10 +14,18 @@
 
 namespace safeset::detail {
 
-/// Sets result.certificate = certifySafeSet(problem, result, recurrent, options), adding the
-/// time to result.timing.certify_seconds; a SolverFailure of one of its (2.15) LPs (the
-/// back-end cannot solve it accurately) counts as a failed certificate with the error as
-/// summary, since the larger margin of a retry makes that LP strictly feasible.
+/// result.certificate = certifySafeSet(problem, result, recurrent, options), the time added
+/// to result.timing.certify_seconds.
+inline void certifyTimed(const SafeSetProblem& problem, SafeSetResult& result, const SafeSetResult* recurrent,
+                         const CertifyOptions& options) {
+  const Stopwatch certify;
+  result.certificate = certifySafeSet(problem, result, recurrent, options);
+  result.timing.certify_seconds += certify.seconds();
+}
+
+/// certifyTimed, except that a SolverFailure of one of its (2.15) LPs (the back-end cannot
+/// solve it accurately) counts as a failed certificate with the error as summary, since the
+/// larger margin of a retry makes that LP strictly feasible.
 inline void certifyCatchingSolverFailure(const SafeSetProblem& problem, SafeSetResult& result,
                                          const SafeSetResult* recurrent, const CertifyOptions& options) {
   const Stopwatch certify;

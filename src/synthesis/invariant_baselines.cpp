@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
@@ -321,9 +322,7 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
     reportProgress(options.progress, s.str());
   }
 
-  const Stopwatch certify_start;
-  result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-  result.timing.certify_seconds = certify_start.seconds();
+  detail::certifyTimed(problem, result, nullptr, options.certify);
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg2.1: the certificate of S_RPI failed: " + result.certificate.summary);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "certify_retry.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
 #include "safeset/sets/containment.hpp"
@@ -130,9 +131,7 @@ SafeSetResult scaledStateFeedback(const SafeSetProblem& problem, const SafeSetRe
   result.solver = {};
   result.timing = {};
   result.timing.model_seconds = model_seconds;
-  const Stopwatch certify_start;
-  result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-  result.timing.certify_seconds = certify_start.seconds();
+  detail::certifyTimed(problem, result, nullptr, options.certify);
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.3: the certificate of the scaled safe set failed: " +

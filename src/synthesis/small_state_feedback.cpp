@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
 #include "safeset/reach/lqr.hpp"
@@ -144,9 +145,7 @@ SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallState
       result.notes["reduction"] = toString(method);
       result.timing.model_seconds = start.seconds();
 
-      const Stopwatch certify_start;
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-      result.timing.certify_seconds = certify_start.seconds();
+      detail::certifyTimed(problem, result, nullptr, options.certify);
       result.timing.total_seconds = start.seconds();
       if (!result.certificate.holds)
         throw Error(ErrorCode::NotCertified, "alg3.1: the certificate of S_Kx failed: " + result.certificate.summary);
