@@ -1,13 +1,14 @@
 #include "safeset/synthesis/invariant_baselines.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
@@ -16,12 +17,6 @@
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// W_D = Π_x W~ as a zero-centred zonotope: a centre c ≠ 0 becomes one more generator, which
 /// encloses W_D (c + G λ = [G c] [λ; 1]), so an RPI set for the enclosure is RPI for W_D.
@@ -63,7 +58,6 @@ class DisturbanceScaling {
   Matrix inverse_;
   bool square_ = false;
 };
-
 
 /// A polytope of R^1 or R^2 with its vertices (counter-clockwise in R^2), irredundant.
 struct SmallPolytope {
@@ -263,13 +257,10 @@ double measure(const SmallPolytope& S, Index n) {
 }  // namespace
 
 SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
-  require(problem.K.rows() == model.nu() && problem.K.cols() == nx,
-          "alg2.1: K must be given as " + std::to_string(model.nu()) + "x" + std::to_string(nx) + ", got " +
-              std::to_string(problem.K.rows()) + "x" + std::to_string(problem.K.cols()));
-  requireFinite(problem.K, "alg2.1: K");
+  requireProblemShape(problem, "alg2.1", true);
   require(std::isfinite(options.epsilon) && options.epsilon > 0.0, "alg2.1: epsilon must be finite and > 0");
   require(options.max_iterations >= 1, "alg2.1: max_iterations must be >= 1");
   const Matrix closed_loop = model.A_D + model.B_D * problem.K;
@@ -324,33 +315,28 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
   result.values["alpha"] = alpha;
   result.values["beta"] = beta;
   result.values["generators"] = static_cast<double>(sum.cols());
-  result.timing.model_seconds = secondsSince(start);
+  result.timing.model_seconds = start.seconds();
   {
     std::ostringstream s;
     s << "alg2.1: converged after " << i << " iterations, alpha = " << alpha << ", " << sum.cols() << " generators";
     reportProgress(options.progress, s.str());
   }
 
-  const Clock::time_point certify_start = Clock::now();
-  result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-  result.timing.certify_seconds = secondsSince(certify_start);
-  result.timing.total_seconds = secondsSince(start);
+  detail::certifyTimed(problem, result, nullptr, options.certify);
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg2.1: the certificate of S_RPI failed: " + result.certificate.summary);
   return result;
 }
 
 PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
   const Index nu = model.nu();
   require(nx + nu <= 3, "alg2.2: polytope operations are supported for n_x + n_u <= 3, got " +
                             std::to_string(nx + nu));
-  require(problem.state_constraints.dim() == nx, "alg2.2: state constraints have dimension " +
-                                                     std::to_string(problem.state_constraints.dim()));
-  require(problem.input_constraints.dim() == nu, "alg2.2: input constraints have dimension " +
-                                                     std::to_string(problem.input_constraints.dim()));
+  requireProblemShape(problem, "alg2.2", false);
   require(std::isfinite(options.epsilon) && options.epsilon > 0.0, "alg2.2: epsilon must be finite and > 0");
   require(options.max_iterations >= 1, "alg2.2: max_iterations must be >= 1");
   require(!problem.input_constraints.isEmpty(), "alg2.2: U is empty");
@@ -380,7 +366,7 @@ PolytopicRciResult rciInner(const SafeSetProblem& problem, const RciInnerOptions
       for (const Vector& v : next.vertices)
         result.certified = result.certified && vertexIsControllable(next, problem, wd, v);
       result.safe_set = std::move(next.polytope);
-      result.seconds = secondsSince(start);
+      result.seconds = start.seconds();
       return result;
     }
     current = std::move(next);

@@ -1,6 +1,5 @@
 #include "safeset/synthesis/large_safe_set.hpp"
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -8,17 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "certify_retry.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 enum class Terminal { Zero, IntoSet, SelfReturn };
 
@@ -47,10 +42,9 @@ struct Method {
 
 void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method) {
   const std::string id = method.id;
-  const Index nx = problem.model.nx(), nu = problem.model.nu();
+  const Index nx = problem.model.nx();
   require(nx >= 1 && problem.model.exp_A_aug.rows() == problem.model.naug(), id + ": the model is not discretized");
-  require(problem.state_constraints.dim() == nx, id + ": state constraints X must have dimension n_x");
-  require(problem.input_constraints.dim() == nu, id + ": input constraints U must have dimension n_u");
+  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback);
   const Matrix& g = options.fixed_generators;
   require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
   requireFinite(g, id + ": fixed_generators");
@@ -65,11 +59,6 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
     require(options.min_scaling > 0.0, id + ": min_scaling must be > 0 ((3.23) needs s > 0 for (2.15))");
   if (method.terminal == Terminal::Zero)
     require(options.controller == ControllerKind::StateFeedback, id + ": (3.20) uses the state feedback controller (3.4)");
-  if (options.controller == ControllerKind::StateFeedback) {
-    require(problem.K.rows() == nu && problem.K.cols() == nx,
-            id + ": K must be " + std::to_string(nu) + "x" + std::to_string(nx) + " for state feedback");
-    requireFinite(problem.K, id + ": K");
-  }
   require(options.tolerances.constraint_backoff >= 0.0 && options.tolerances.constraint_backoff < 1.0,
           id + ": tolerances.constraint_backoff must be in [0, 1)");
   if (method.terminal_set != nullptr)
@@ -88,7 +77,7 @@ struct Solved {
 Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                     int steps, double backoff) {
   Solved s;
-  const auto start = Clock::now();
+  const Stopwatch start;
   s.lp = std::make_unique<LinearProgram>();
   InitialSetParameterization init;
   init.kind = InitialSetParameterization::Kind::GeneratorScaled;
@@ -111,11 +100,11 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
     case Terminal::IntoSet: program.addTerminalInZonotope(*method.terminal_set, backoff); break;  // (3.22c)
     case Terminal::SelfReturn: program.addTerminalInInitialSet(backoff); break;             // (3.23c)
   }
-  const double build_seconds = secondsSince(start);
-  const auto solve_start = Clock::now();
+  const double build_seconds = start.seconds();
+  const Stopwatch solve_start;
   s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
-  s.model_seconds = build_seconds + std::max(0.0, secondsSince(solve_start) - s.solution.info.solve_seconds);
+  s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;
 }
 
@@ -146,7 +135,7 @@ std::string formatMilliseconds(double ms) { return formatNumber("%.0f", ms); }
 
 SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                   const SafeSetResult* recurrent, const SafeSetResult* terminal) {
-  const auto start = Clock::now();
+  const Stopwatch start;
   validate(problem, options, method);
   SafeSetResult result;
   result.method = method.id;
@@ -157,14 +146,14 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   bool converged = false;
   const int last = options.auto_steps ? options.max_steps : options.steps;
   for (int k = options.steps; k <= last; ++k) {
-    const auto step_start = Clock::now();
+    const Stopwatch step_start;
     Solved solved = solveProgram(problem, options, method, k, options.tolerances.constraint_backoff);
     const SolveInfo& info = solved.solution.info;
     result.timing.model_seconds += solved.model_seconds;
     result.timing.solve_seconds += info.solve_seconds;
     result.solver.programs += 1;
     result.solver.iterations += info.iterations;
-    const double ms = 1e3 * secondsSince(step_start);
+    const double ms = 1e3 * step_start.seconds();
     if (!info.optimal()) {
       // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
       if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
@@ -231,40 +220,27 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   }
 
   const SafeSetProblem certified_problem = options.sampling_times_only ? samplingTimesProblem(problem) : problem;
-  const auto certify = [&] {
-    const auto certify_start = Clock::now();
-    try {
-      result.certificate = certifySafeSet(certified_problem, result, recurrent, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP the back-end cannot solve accurately counts as a failed certificate; the
-      // retry below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += secondsSince(certify_start);
-  };
-  certify();
   // The (2.15) rows of (3.22c)/(3.23c) are certified on G diag(s) with possibly small s, whose
   // equality residuals can eat the row backoff: re-solve with a 10x, then 100x larger backoff.
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, std::string(method.id) + ": certificate failed (" + result.certificate.summary +
-                                         "); re-solving k_x0=" + std::to_string(best_steps) + " with backoff " +
-                                         formatCost(backoff));
-    const Solved again = solveProgram(problem, options, method, best_steps, backoff);
-    result.timing.model_seconds += again.model_seconds;
-    result.timing.solve_seconds += again.solution.info.solve_seconds;
-    result.solver.programs += 1;
-    result.solver.iterations += again.solution.info.iterations;
-    if (!again.solution.info.optimal()) break;
-    result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  detail::certifyWithBackoffRetries(
+      certified_problem, result, recurrent, options.certify, options.tolerances.constraint_backoff, options.progress,
+      method.id,
+      [&](double backoff) {
+        return "re-solving k_x0=" + std::to_string(best_steps) + " with backoff " + formatCost(backoff);
+      },
+      [&](double backoff) {
+        const Solved again = solveProgram(problem, options, method, best_steps, backoff);
+        result.timing.model_seconds += again.model_seconds;
+        result.timing.solve_seconds += again.solution.info.solve_seconds;
+        result.solver.programs += 1;
+        result.solver.iterations += again.solution.info.iterations;
+        if (!again.solution.info.optimal()) return false;
+        result.solver.max_primal_residual =
+            std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
+        adopt(again);
+        return true;
+      });
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, std::string(method.id) + ": the a-posteriori certificate failed: " +
                                              result.certificate.summary);

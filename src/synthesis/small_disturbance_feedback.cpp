@@ -1,24 +1,19 @@
 #include "safeset/synthesis/small_disturbance_feedback.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// Lower bound of the generator scaling of (3.16b): strictly positive so that (2.15) in
 /// (3.16d) is well posed, tiny against the unit-length directions reduce() returns.
@@ -47,7 +42,7 @@ ReachProgramOptions reachOptions(const SmallDisturbanceFeedbackOptions& options)
 /// Π_x R~(t_{k_x0}) at the optimum.
 Zonotope directionsFromExpansion(const SafeSetProblem& problem, const Zonotope& fixed, const Vector& scaling_point,
                                  const SmallDisturbanceFeedbackOptions& options, Bookkeeping& book) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   const double backoff = options.tolerances.constraint_backoff;
   LinearProgram lp;
@@ -60,7 +55,7 @@ Zonotope directionsFromExpansion(const SafeSetProblem& problem, const Zonotope& 
     addScaledPolytopeContainmentRows(lp, program.timePoint(k).project(0, nx), problem.state_constraints,
                                      scaling_point, s_x, backoff);
   program.constrainInputPoints(problem.input_constraints, 0, options.steps, backoff);  // (3.17d)
-  const double model_seconds = secondsSince(start);
+  const double model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
@@ -88,7 +83,7 @@ struct ScaledAttempt {
 /// (3.16) with the directions G_fixed.
 ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& directions, const Vector& scaling_point,
                           const SmallDisturbanceFeedbackOptions& options, double backoff, Bookkeeping& book) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const Index nx = problem.model.nx();
   LinearProgram lp;
   InitialSetParameterization initial;
@@ -101,7 +96,7 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
   addScaledPolytopeContainmentRows(lp, program.timePoint(0).project(0, nx), problem.state_constraints,
                                    scaling_point, s_x, backoff);  // (3.16f)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.16g,h)
-  const double model_seconds = secondsSince(start);
+  const double model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   book.add(sol.info, model_seconds, sol.info.optimal());
@@ -123,19 +118,13 @@ ScaledAttempt solveScaled(const SafeSetProblem& problem, const Matrix& direction
 
 SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
                                               const SmallDisturbanceFeedbackOptions& options) {
-  const Clock::time_point start = Clock::now();
-  const Index nx = problem.model.nx();
-  require(problem.state_constraints.dim() == nx, "alg3.2: state constraints must have dimension n_x");
-  require(problem.input_constraints.dim() == problem.model.nu(), "alg3.2: input constraints must have dimension n_u");
+  const Stopwatch start;
+  requireProblemShape(problem, "alg3.2", false);
   require(options.order >= 1, "alg3.2: order must be >= 1");
   require(options.steps >= 1, "alg3.2: steps must be >= 1");
   require(options.max_iterations >= 1, "alg3.2: max_iterations must be >= 1");
   require(options.disturbance_order >= 0, "alg3.2: disturbance_order must be >= 0 (0: no reduction)");
-  const Vector scaling_point =
-      options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
-  require(scaling_point.size() == nx && scaling_point.allFinite(),
-          "alg3.2: scaling_point must have n_x finite entries");
-  require(problem.state_constraints.contains(scaling_point, 1e-12), "alg3.2: scaling_point must lie in X");
+  const Vector scaling_point = scalingPointIn(problem.state_constraints, options.scaling_point, "alg3.2");
 
   SafeSetResult result;
   result.method = "alg3.2";
@@ -180,32 +169,15 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
   // The return (3.16d) is certified by (2.15) on G_fixed diag(s) with small s; the LP's
   // equality residuals, amplified by diag(s)^{-1}, can eat the backoff of the rows. If the
   // certificate fails, (3.16) is re-solved with a 10x and then 100x larger backoff.
-  const auto certify = [&] {
-    const Clock::time_point certify_start = Clock::now();
-    try {
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP the back-end cannot solve accurately is a failed certificate; the retry
-      // below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += secondsSince(certify_start);
-  };
-  certify();
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, "alg3.2: certificate failed (" + result.certificate.summary +
-                                         "); re-solving (3.16) with backoff " + std::to_string(backoff));
-    const ScaledAttempt again = solveScaled(problem, fixed.generators(), scaling_point, options, backoff, book);
-    if (!again.feasible) break;
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  detail::certifyWithBackoffRetries(
+      problem, result, nullptr, options.certify, options.tolerances.constraint_backoff, options.progress, "alg3.2",
+      [](double backoff) { return "re-solving (3.16) with backoff " + std::to_string(backoff); },
+      [&](double backoff) {
+        const ScaledAttempt again = solveScaled(problem, fixed.generators(), scaling_point, options, backoff, book);
+        if (again.feasible) adopt(again);
+        return again.feasible;
+      });
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.2: the safe set failed its certificate: " + result.certificate.summary);
   return result;

@@ -1,24 +1,19 @@
 #include "safeset/synthesis/small_rci.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "lp_fallback.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/synthesis/containment_rows.hpp"
 #include "safeset/synthesis/reach_program.hpp"
 
 namespace safeset {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 /// The answer of (3.15) for one generator count m.
 struct RciAttempt {
@@ -34,7 +29,7 @@ struct RciAttempt {
 /// Builds and solves (3.15) with m free generators.
 RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scaling_point,
                     const SmallRciOptions& options, double backoff) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   const SampledModel& model = problem.model;
   const Index nx = model.nx();
 
@@ -58,7 +53,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
     // G_x(t_0): impossible with fewer than g_w columns.
     attempt.info.status = SolveStatus::Infeasible;
     attempt.info.message = "fewer generators than Π_x W~ has (" + std::to_string(g_w) + ")";
-    attempt.model_seconds = secondsSince(start);
+    attempt.model_seconds = start.seconds();
     return attempt;
   }
 
@@ -85,7 +80,7 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
     }
   }
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);  // (3.15f,g)
-  attempt.model_seconds = secondsSince(start);
+  attempt.model_seconds = start.seconds();
 
   const LpSolution sol = detail::solveLpWithFallback(lp, options.lp);
   attempt.info = sol.info;
@@ -103,19 +98,13 @@ RciAttempt solveRci(const SafeSetProblem& problem, Index m, const Vector& scalin
 }  // namespace
 
 SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& options) {
-  const Clock::time_point start = Clock::now();
-  const Index nx = problem.model.nx();
-  require(problem.state_constraints.dim() == nx, "cop3.15: state constraints must have dimension n_x");
-  require(problem.input_constraints.dim() == problem.model.nu(), "cop3.15: input constraints must have dimension n_u");
+  const Stopwatch start;
+  requireProblemShape(problem, "cop3.15", false);
   require(options.generators >= 0, "cop3.15: generators must be >= 0");
   require(options.min_generators >= 1 && options.max_generators >= options.min_generators,
           "cop3.15: need 1 <= min_generators <= max_generators");
   require(options.disturbance_order >= 0, "cop3.15: disturbance_order must be >= 0 (0: no reduction)");
-  const Vector scaling_point =
-      options.scaling_point ? *options.scaling_point : problem.state_constraints.chebyshevBall().center;
-  require(scaling_point.size() == nx && scaling_point.allFinite(),
-          "cop3.15: scaling_point must have n_x finite entries");
-  require(problem.state_constraints.contains(scaling_point, 1e-12), "cop3.15: scaling_point must lie in X");
+  const Vector scaling_point = scalingPointIn(problem.state_constraints, options.scaling_point, "cop3.15");
 
   SafeSetResult result;
   result.method = "cop3.15";
@@ -188,34 +177,18 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
   result.values["generators"] = static_cast<double>(best_m);
 
   // A certificate lost to LP residuals (rows met only within the solver's tolerance) is
-  // recovered by re-solving with a 10x and then 100x larger backoff.
-  const auto certify = [&] {
-    const Clock::time_point certify_start = Clock::now();
-    try {
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-    } catch (const Error& e) {
-      // A (2.15) LP of the certificate that the back-end cannot solve accurately (large,
-      // degenerate: the return is a column permutation) is a failed certificate; the retry
-      // below enlarges the margin, which makes that LP strictly feasible.
-      if (e.code() != ErrorCode::SolverFailure) throw;
-      result.certificate = Certificate{};
-      result.certificate.summary = e.what();
-    }
-    result.timing.certify_seconds += secondsSince(certify_start);
-  };
-  certify();
-  double backoff = options.tolerances.constraint_backoff;
-  for (int retry = 0; retry < 2 && !result.certificate.holds; ++retry) {
-    backoff = std::max(10.0 * backoff, 1e-8);
-    reportProgress(options.progress, "cop3.15: certificate failed (" + result.certificate.summary +
-                                         "); re-solving with backoff " + std::to_string(backoff));
-    const RciAttempt again = attempt(best_m, backoff);
-    if (!again.feasible) break;
-    adopt(again);
-    certify();
-  }
-  result.values["backoff"] = backoff;
-  result.timing.total_seconds = secondsSince(start);
+  // recovered by re-solving with a 10x and then 100x larger backoff; a (2.15) LP of the
+  // certificate that the back-end cannot solve accurately (large, degenerate: the return is a
+  // column permutation) counts as a failed certificate.
+  detail::certifyWithBackoffRetries(
+      problem, result, nullptr, options.certify, options.tolerances.constraint_backoff, options.progress, "cop3.15",
+      [](double backoff) { return "re-solving with backoff " + std::to_string(backoff); },
+      [&](double backoff) {
+        const RciAttempt again = attempt(best_m, backoff);
+        if (again.feasible) adopt(again);
+        return again.feasible;
+      });
+  result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "cop3.15: the RCI set with " + std::to_string(best_m) +
                                              " generators failed its certificate: " + result.certificate.summary);

@@ -1,12 +1,13 @@
 #include "safeset/synthesis/small_state_feedback.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <string>
 
+#include "certify_retry.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/reach/lqr.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
@@ -17,24 +18,10 @@ namespace {
 
 using detail::rowSupport;
 using detail::stateInputPolytope;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 void validate(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
-  require(problem.state_constraints.dim() == model.nx(),
-          "alg3.1: state constraints have dimension " + std::to_string(problem.state_constraints.dim()) +
-              ", expected n_x = " + std::to_string(model.nx()));
-  require(problem.input_constraints.dim() == model.nu(),
-          "alg3.1: input constraints have dimension " + std::to_string(problem.input_constraints.dim()) +
-              ", expected n_u = " + std::to_string(model.nu()));
-  require(problem.K.rows() == model.nu() && problem.K.cols() == model.nx(),
-          "alg3.1: K must be given as " + std::to_string(model.nu()) + "x" + std::to_string(model.nx()) +
-              ", got " + std::to_string(problem.K.rows()) + "x" + std::to_string(problem.K.cols()));
-  requireFinite(problem.K, "alg3.1: K");
+  requireProblemShape(problem, "alg3.1", true);
   require(problem.state_constraints.contains(Vector::Zero(model.nx())), "alg3.1: 0 must lie in X (Lemma 3.8)");
   require(problem.input_constraints.contains(Vector::Zero(model.nu())), "alg3.1: 0 must lie in U (Lemma 3.8)");
   const double rho = spectralRadius(model.A_D + model.B_D * problem.K);
@@ -80,7 +67,7 @@ double recurrenceMargin(const SampledModel& model, const Matrix& K, const Zonoto
 }  // namespace
 
 SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
-  const Clock::time_point start = Clock::now();
+  const Stopwatch start;
   validate(problem, options);
   const SampledModel& model = problem.model;
   const Matrix& K = problem.K;
@@ -156,12 +143,10 @@ SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallState
       result.values["distance"] = distance;
       result.values["generators"] = static_cast<double>(candidate.numGenerators());
       result.notes["reduction"] = toString(method);
-      result.timing.model_seconds = secondsSince(start);
+      result.timing.model_seconds = start.seconds();
 
-      const Clock::time_point certify_start = Clock::now();
-      result.certificate = certifySafeSet(problem, result, nullptr, options.certify);
-      result.timing.certify_seconds = secondsSince(certify_start);
-      result.timing.total_seconds = secondsSince(start);
+      detail::certifyTimed(problem, result, nullptr, options.certify);
+      result.timing.total_seconds = start.seconds();
       if (!result.certificate.holds)
         throw Error(ErrorCode::NotCertified, "alg3.1: the certificate of S_Kx failed: " + result.certificate.summary);
       return result;
