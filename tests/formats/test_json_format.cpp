@@ -9,22 +9,12 @@
 #include <unistd.h>
 
 #include "safeset/core/error.hpp"
+#include "test_support.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/formats/spec_node.hpp"
 
 namespace safeset {
 namespace {
-
-std::string expectInvalid(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidInput) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return {};
-}
 
 TEST(JsonFormat, ZonotopeRoundTripIsExact) {
   std::mt19937_64 rng(7);
@@ -74,43 +64,43 @@ TEST(JsonFormat, IntervalPolytopeMatrixRoundTrip) {
 
 TEST(JsonFormat, MalformedReadsNameThePath) {
   using nlohmann::json;
-  EXPECT_NE(expectInvalid([] { (void)zonotopeFromJson(json::parse(R"({"generators": []})"), "r.json: time_point[2]"); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)zonotopeFromJson(json::parse(R"({"generators": []})"), "r.json: time_point[2]"); })
                 .find("r.json: time_point[2]: missing field 'center'"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] {
+  EXPECT_NE(test::invalidInputMessage([] {
               (void)zonotopeFromJson(json::parse(R"({"center": [0, 0], "generators": [[1, 0, 0]]})"), "z");
             }).find("z.generators[0]: expected 2 numbers, got 3"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] {
+  EXPECT_NE(test::invalidInputMessage([] {
               (void)zonotopeFromJson(json::parse(R"({"center": [0, "x"], "generators": []})"), "z");
             }).find("z.center: entry 2 is not a number (got string)"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] {
+  EXPECT_NE(test::invalidInputMessage([] {
               (void)zonotopeFromJson(json::parse(R"({"center": [0, null], "generators": []})"), "z");
             }).find("z.center: entry 2 is not a number (got null)"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] {
+  EXPECT_NE(test::invalidInputMessage([] {
               (void)zonotopeFromJson(json::parse(R"({"center": [0], "generators": [], "extra": 1})"), "z");
             }).find("z: unknown field 'extra'"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)zonotopeFromJson(json::parse(R"({"center": [0], "generators": 3})"), "z"); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)zonotopeFromJson(json::parse(R"({"center": [0], "generators": 3})"), "z"); })
                 .find("z.generators: expected a list"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)zonotopeFromJson(json::parse(R"({"center": [0, 0], "generators": []})"), "z", 3); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)zonotopeFromJson(json::parse(R"({"center": [0, 0], "generators": []})"), "z", 3); })
                 .find("z.center: expected 3 numbers, got 2"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)matrixFromJson(json::parse("[[1, 2], [3]]"), "K"); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)matrixFromJson(json::parse("[[1, 2], [3]]"), "K"); })
                 .find("K: row 2 has 1 entries, expected 2"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)matrixFromJson(json::parse("[]"), "K"); }).find("K: expected a non-empty matrix"),
+  EXPECT_NE(test::invalidInputMessage([] { (void)matrixFromJson(json::parse("[]"), "K"); }).find("K: expected a non-empty matrix"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)intervalFromJson(json::parse(R"({"lower": [1], "upper": [0]})"), "b"); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)intervalFromJson(json::parse(R"({"lower": [1], "upper": [0]})"), "b"); })
                 .find("b: lower[1] exceeds upper[1]"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)polytopeFromJson(json::parse(R"({"H": [[1, 0]], "h": [1, 2]})"), "p"); })
+  EXPECT_NE(test::invalidInputMessage([] { (void)polytopeFromJson(json::parse(R"({"H": [[1, 0]], "h": [1, 2]})"), "p"); })
                 .find("p.h: expected 1 numbers, got 2"),
             std::string::npos);
-  EXPECT_NE(expectInvalid([] { (void)parseJson("{\"a\": [1,", "r.json"); }).find("r.json: JSON syntax error"),
+  EXPECT_NE(test::invalidInputMessage([] { (void)parseJson("{\"a\": [1,", "r.json"); }).find("r.json: JSON syntax error"),
             std::string::npos);
 }
 

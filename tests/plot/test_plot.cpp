@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "safeset/core/error.hpp"
+#include "test_support.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/jobs/reach_job.hpp"
 #include "safeset/jobs/simulate_job.hpp"
@@ -54,17 +55,6 @@ std::string pixelText(const PanelTransform& t, double x, double y) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.2f,%.2f", p.x, p.y);
   return buffer;
-}
-
-std::string invalidMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidInput) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return {};
 }
 
 TEST(Plot, ProjectsAZonotopeExactly) {
@@ -162,40 +152,40 @@ TEST(Plot, BadDimsAreInvalidInput) {
   const nlohmann::json result = runReachJob(spec, reach);
   PlotOptions options;
   options.dims = {{0, 3}};
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(result, options, &spec); }).find("--dims: dimensions 1,4 out of range"),
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(result, options, &spec); }).find("--dims: dimensions 1,4 out of range"),
             std::string::npos);
   options.dims = {{1, 1}};
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(result, options, &spec); }).find("must differ"),
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(result, options, &spec); }).find("must differ"),
             std::string::npos);
   EXPECT_NO_THROW(requirePlotDims(PlotOptions{}, 2));
   options.dims = {{0, 2}};
-  EXPECT_NE(invalidMessage([&] { requirePlotDims(options, 2); }).find("--dims"), std::string::npos);
+  EXPECT_NE(test::invalidInputMessage([&] { requirePlotDims(options, 2); }).find("--dims"), std::string::npos);
   EXPECT_EQ(parseDimsPair("2,3"), (std::pair<Index, Index>{1, 2}));
   for (const char* bad : {"1", "1,1", "0,2", "a,b", "1,2,3", "", ",2", "-1,2"}) {
-    EXPECT_NE(invalidMessage([&] { (void)parseDimsPair(bad); }).find("--dims"), std::string::npos) << bad;
+    EXPECT_NE(test::invalidInputMessage([&] { (void)parseDimsPair(bad); }).find("--dims"), std::string::npos) << bad;
   }
 }
 
 TEST(Plot, MalformedFilesAreInvalidInputNamingTheField) {
   PlotOptions options;
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(nlohmann::json::array(), options, nullptr, "a.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(nlohmann::json::array(), options, nullptr, "a.json"); })
                 .find("a.json: expected a JSON object"),
             std::string::npos);
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(nlohmann::json::object(), options, nullptr, "a.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(nlohmann::json::object(), options, nullptr, "a.json"); })
                 .find("a.json: command: missing"),
             std::string::npos);
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "traffic"}}, options, nullptr, "a.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg({{"command", "traffic"}}, options, nullptr, "a.json"); })
                 .find("a.json: anytime: missing"),
             std::string::npos);
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "filter"}}, options, nullptr, "a.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg({{"command", "filter"}}, options, nullptr, "a.json"); })
                 .find("'filter' cannot be plotted"),
             std::string::npos);
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg({{"command", "simulate"}}, options, nullptr, "s.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg({{"command", "simulate"}}, options, nullptr, "s.json"); })
                 .find("--trajectories"),
             std::string::npos);
   const nlohmann::json bad_states = {{"command", "simulate"},
                                      {"trajectories", {{{"run", 0}, {"states", {{0.0, "x"}}}}}}};
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(bad_states, options, nullptr, "s.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(bad_states, options, nullptr, "s.json"); })
                 .find("s.json: trajectories[0].states[0]"),
             std::string::npos);
   const ProblemSpec spec = parseSpec(kSpec3, "spec3.yaml");
@@ -203,7 +193,7 @@ TEST(Plot, MalformedFilesAreInvalidInputNamingTheField) {
   reach.steps = 1;
   nlohmann::json result = runReachJob(spec, reach);
   result["time_point"][1] = "not a set";
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(result, options, nullptr, "r.json"); }).find("r.json"),
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(result, options, nullptr, "r.json"); }).find("r.json"),
             std::string::npos);
 }
 

@@ -46,17 +46,6 @@ const MucRun& muc() {
   return run;
 }
 
-std::string invalidMessage(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.code(), ErrorCode::InvalidInput) << e.what();
-    return e.what();
-  }
-  ADD_FAILURE() << "no error";
-  return "";
-}
-
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -105,7 +94,7 @@ TEST(TrafficFigure, ResultFileRecordsTheFigureData) {
   EXPECT_EQ(stripped, expected);
   EXPECT_EQ(TrafficJobOptions{}.figure_data, TrafficFigureData::None);  // the default: small files
   EXPECT_EQ(parseTrafficFigureData("all"), TrafficFigureData::All);
-  EXPECT_NE(invalidMessage([&] { (void)parseTrafficFigureData("some"); }).find("--figure-data"), std::string::npos);
+  EXPECT_NE(test::invalidInputMessage([&] { (void)parseTrafficFigureData("some"); }).find("--figure-data"), std::string::npos);
 }
 
 TEST(TrafficFigure, DrawsAVerifiedStepFromTheJson) {
@@ -166,18 +155,18 @@ TEST(TrafficFigure, TheFileGivesTheFigureOfTrafficPlot) {
 
 TEST(TrafficFigure, UnverifiedStepsAndMalformedFilesAreInvalidInput) {
   const nlohmann::json& j = muc().json;
-  EXPECT_NE(invalidMessage([&] { (void)trafficResultSvg(j, 3, "r.json"); })
+  EXPECT_NE(test::invalidInputMessage([&] { (void)trafficResultSvg(j, 3, "r.json"); })
                 .find("--step: 3 is not a verified step of r.json (k = 0..2)"),
             std::string::npos);
-  EXPECT_NE(invalidMessage([&] { (void)trafficResultSvg(j, -1, "r.json"); }).find("--step: -1 is not a verified step"),
+  EXPECT_NE(test::invalidInputMessage([&] { (void)trafficResultSvg(j, -1, "r.json"); }).find("--step: -1 is not a verified step"),
             std::string::npos);
   PlotOptions options;
   options.step = 5;
-  EXPECT_NE(invalidMessage([&] { (void)plotResultSvg(j, options, nullptr, "r.json"); }).find("--step: 5"),
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultSvg(j, options, nullptr, "r.json"); }).find("--step: 5"),
             std::string::npos);
 
   const auto messageOf = [](const nlohmann::json& file) {
-    return invalidMessage([&] { (void)trafficResultSvg(file, 1, "r.json"); });
+    return test::invalidInputMessage([&] { (void)trafficResultSvg(file, 1, "r.json"); });
   };
   nlohmann::json bad = j;
   bad["anytime"]["steps"][1].erase("ego_occupancy");
@@ -222,7 +211,7 @@ initial_set: {center: [1, 2], generators: [[1, 0], [0, 1]]}
 )", "spec.yaml"), reach);
   for (const auto& files : {std::vector<nlohmann::json>{reach_result, muc().json},
                             std::vector<nlohmann::json>{muc().json, muc().json}}) {
-    EXPECT_NE(invalidMessage([&] { (void)plotResultsSvg(files, PlotOptions{}, nullptr, {"a.json", "b.json"}); })
+    EXPECT_NE(test::invalidInputMessage([&] { (void)plotResultsSvg(files, PlotOptions{}, nullptr, {"a.json", "b.json"}); })
                   .find("is a traffic result: it is drawn alone"),
               std::string::npos);
   }
