@@ -169,7 +169,8 @@ ProblemSpec parseSpec(const std::string& text, std::string_view source_name) {
     w.fail("must contain the origin for a continuous-time system");
   }
 
-  spec.feedback = parseFeedback(root.at("feedback"), nx, nu);
+  // Optional: only reach and the state-feedback methods use K (they name it when it is missing).
+  if (auto feedback = root.find("feedback")) spec.feedback = parseFeedback(*feedback, nx, nu);
 
   if (auto initial = root.find("initial_set")) spec.initial_set = parseZonotope(*initial, nx);
 

@@ -12,7 +12,11 @@ std::string sourcePrefixed(const ProblemSpec& spec, const std::string& message) 
 
 Matrix resolveFeedback(const ProblemSpec& spec, const SampledModel& model) {
   if (spec.feedback.K) return *spec.feedback.K;
-  require(spec.feedback.lqr.has_value(), sourcePrefixed(spec, "feedback: neither K nor lqr given"));
+  if (!spec.feedback.lqr) {
+    throw Error(ErrorCode::InvalidInput,
+                sourcePrefixed(spec, "feedback: missing required section (the gain K of u = K x: add feedback: "
+                                     "{lqr: {Q, R}} or {K: ..})"));
+  }
   if (!isStabilizable(model.A_D, model.B_D)) {
     throw Error(ErrorCode::InvalidInput,
                 sourcePrefixed(spec, "feedback.lqr: the sampled pair (A_D, B_D) is not stabilizable, so no LQR gain "

@@ -83,7 +83,7 @@ spec nofeedback 'system: {time: discrete, A: [[0.5]], B: [[1]], E: [[1]]}
 constraints: {state: {lower: [-1], upper: [1]}, input: {lower: [-0.5], upper: [0.5]}}
 disturbance: {lower: [-0.1], upper: [0.1]}
 synthesis: {method: alg3.1}'
-expect 2 "missing required field 'feedback'" synth "$tmp/nofeedback.yaml" --out "$tmp/o.json"
+expect 2 "feedback: missing required section (synthesis: method alg3.1 needs the gain K" synth "$tmp/nofeedback.yaml" --out "$tmp/o.json"
 
 spec missing_terminal_file "$plant
 synthesis: {method: cop3.22, generators: {rule: identity}, terminal: {file: nowhere.json}}"

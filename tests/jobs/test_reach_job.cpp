@@ -154,6 +154,9 @@ TEST(ReachJob, RejectsBadOptionsAndMissingInitialSet) {
   options.max_generators = 1;
   EXPECT_NE(expectInvalid(spec, options).find("max-generators: must be 0 or at least n_x"), std::string::npos);
   options.max_generators = 0;
+  ProblemSpec no_feedback = spec;
+  no_feedback.feedback = {};
+  EXPECT_NE(expectInvalid(no_feedback, options).find("feedback: missing required section"), std::string::npos);
   spec.initial_set.reset();
   EXPECT_NE(expectInvalid(spec, options).find("initial_set: missing required field"), std::string::npos);
 }

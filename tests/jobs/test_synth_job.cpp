@@ -161,6 +161,27 @@ TEST(SynthJob, NestedResultFilesAreCheckedAgainstTheModel) {
   }
 }
 
+TEST(SynthJob, FeedbackIsNeededOnlyByTheMethodsThatUseK) {
+  // The double integrator without a feedback section: (3.15) needs no K, Alg. 3.1 names it.
+  const std::string base(test::kDoubleIntegratorSpec);
+  const std::string no_feedback = base.substr(0, base.find("feedback:"));
+  const ProblemSpec rci = parseSpec(no_feedback + "synthesis: {method: cop3.15}\n", "rci.yaml");
+  const SynthJobResult job = computeSynthJob(rci, {});
+  ASSERT_TRUE(job.result);
+  EXPECT_TRUE(job.result->certificate.holds);
+  EXPECT_EQ(synthResultToJson(rci, job)["feedback"], "none");
+  const ProblemSpec small = parseSpec(no_feedback + "synthesis: {method: alg3.1}\n", "small.yaml");
+  try {
+    (void)computeSynthJob(small, {});
+    ADD_FAILURE() << "alg3.1 ran without K";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
+    EXPECT_NE(std::string(e.what()).find("small.yaml: feedback: missing required section (synthesis: method alg3.1"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SynthJob, MissingConstraintsAndFilesAreErrors) {
   const ProblemSpec no_input = parseSpec(
       "system: {time: continuous, A: [[0, 1], [0, 0]], B: [[0], [1]], dt: 0.1}\n"

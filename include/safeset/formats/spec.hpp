@@ -15,7 +15,8 @@
 ///     state: {lower: [..], upper: [..]} | {H: [[..]], h: [..]}    # X ⊂ R^{n_x}
 ///     input: {lower: [..], upper: [..]} | {H: [[..]], h: [..]}    # U ⊂ R^{n_u}
 ///   disturbance: {lower: [..], upper: [..]} | {center: [..], generators: [[..], ..]}  # W ⊂ R^{n_w}
-///   feedback: {lqr: {Q: [[..]], R: [[..]]}} | {K: [[..]]}   # u = K x(t_k); K is n_u × n_x
+///   feedback: {lqr: {Q: [[..]], R: [[..]]}} | {K: [[..]]}   # optional; u = K x(t_k); K is n_u × n_x
+///                                    # (needed by reach and the state-feedback methods)
 ///   initial_set: {lower: [..], upper: [..]} | {center: [..], generators: [[..], ..]}  # ⊂ R^{n_x}
 ///   names: {states: [..], inputs: [..], disturbances: [..]}  # optional, each optional
 ///   synthesis: ...                   # sections reserved for later commands, kept unparsed
@@ -42,7 +43,8 @@ struct LqrWeights {
   Matrix R;  ///< n_u × n_u, symmetric PD
 };
 
-/// The feedback u = K x(t_k): exactly one of `K` (given gain) and `lqr` (weights) is set.
+/// The feedback u = K x(t_k): at most one of `K` (given gain) and `lqr` (weights) is set
+/// (neither if the spec has no feedback section).
 struct FeedbackSpec {
   std::optional<Matrix> K;          ///< n_u × n_x
   std::optional<LqrWeights> lqr;
