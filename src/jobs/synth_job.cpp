@@ -1,8 +1,6 @@
 // The `safeset synth` job: section -> problem -> registry run -> result.
 #include "safeset/jobs/synth_job.hpp"
 
-#include <variant>
-
 #include "safeset/core/stopwatch.hpp"
 #include "safeset/formats/spec_problem.hpp"
 
@@ -15,15 +13,8 @@ SynthJobResult computeSynthJob(const ProblemSpec& spec, const SynthJobOptions& o
   job.method = section.method;
   job.method_name = methodDescriptiveName(section.method);
   // Where X and U are guaranteed: the large safe sets may be asked for the sampling times only.
-  job.sampling_times_only = std::visit(
-      [](const auto& m) {
-        if constexpr (requires { m.options.sampling_times_only; }) {
-          return m.options.sampling_times_only;
-        } else {
-          return false;
-        }
-      },
-      section.options);
+  const LargeSafeSetOptions* large = largeSafeSetOptions(section.options);
+  job.sampling_times_only = large != nullptr && large->sampling_times_only;
   const Stopwatch discretize;
   job.problem = makeSafeSetProblem(spec, options.discretization);
   job.K_from_lqr = spec.feedback.lqr.has_value() && !spec.feedback.K.has_value();

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "safeset/core/error.hpp"
@@ -514,20 +515,26 @@ SynthesisSpec parseSection(const SpecNode& node, const ProblemSpec& spec) {
 
 }  // namespace
 
+const LargeSafeSetOptions* largeSafeSetOptions(const MethodOptions& options) {
+  return std::visit(
+      [](const auto& m) -> const LargeSafeSetOptions* {
+        if constexpr (std::is_same_v<std::decay_t<decltype(m.options)>, LargeSafeSetOptions>) {
+          return &m.options;
+        } else {
+          return nullptr;
+        }
+      },
+      options);
+}
+
 bool SynthesisMethod::needsFeedback(const SynthesisSpec& section) const {
   switch (feedback) {
     case FeedbackNeed::None: return false;
     case FeedbackNeed::Always: return true;
-    case FeedbackNeed::WithStateFeedbackController:
-      return std::visit(
-          [](const auto& m) {
-            if constexpr (requires { m.options.controller; }) {
-              return m.options.controller == ControllerKind::StateFeedback;
-            } else {
-              return true;
-            }
-          },
-          section.options);
+    case FeedbackNeed::WithStateFeedbackController: {
+      const LargeSafeSetOptions* large = largeSafeSetOptions(section.options);
+      return large == nullptr || large->controller == ControllerKind::StateFeedback;
+    }
   }
   return true;
 }

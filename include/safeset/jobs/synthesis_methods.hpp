@@ -91,6 +91,9 @@ using MethodOptions =
     std::variant<SmallStateFeedbackSpec, SmallRciSpec, SmallDisturbanceFeedbackSpec, ScaledStateFeedbackSpec,
                  LargeZeroTerminalSpec, LargeTerminalSpec, LargeSelfReturningSpec, RpiOuterSpec, RciInnerSpec>;
 
+/// The LargeSafeSetOptions of a (3.20)/(3.22)/(3.23) section's options; nullptr for the others.
+[[nodiscard]] const LargeSafeSetOptions* largeSafeSetOptions(const MethodOptions& options);
+
 /// One parsed `synthesis:` section (or nested `small:`/`terminal:`).
 struct SynthesisSpec {
   std::string method;  ///< canonical id
