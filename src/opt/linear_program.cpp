@@ -132,6 +132,17 @@ void LinearProgram::addToRow(Index row, Index variable, double coefficient) {
   }
 }
 
+void LinearProgram::markLinking(Index first, Index count) {
+  require(count >= 0 && first >= 0 && first + count <= numRows(),
+          "LinearProgram::markLinking: rows [" + std::to_string(first) + ", " + std::to_string(first + count) +
+              ") out of range [0, " + std::to_string(numRows()) + ")");
+  if (linking_.size() < static_cast<std::size_t>(first + count)) linking_.resize(static_cast<std::size_t>(first + count), false);
+  for (Index r = first; r < first + count; ++r) {
+    if (!linking_[static_cast<std::size_t>(r)]) ++linking_count_;
+    linking_[static_cast<std::size_t>(r)] = true;
+  }
+}
+
 Index LinearProgram::addAbsEpigraph(std::span<const Term> terms, double offset) {
   require(std::isfinite(offset), "LinearProgram::addAbsEpigraph: offset is not finite");
   for (const Term& t : terms) {

@@ -72,6 +72,22 @@ TEST(LinearProgram, DenseRowsHonourDropTolerance) {
   EXPECT_DOUBLE_EQ(a.coeff(1, 0), -2.0);
 }
 
+TEST(LinearProgram, LinkingRowsAreMarkedAndCounted) {
+  LinearProgram lp;
+  const VariableBlock x = lp.addVariables(3);
+  for (Index i = 0; i < 4; ++i) lp.addRow({{x[i % 3], 1.0}}, -1.0, 1.0);
+  EXPECT_EQ(lp.numLinkingRows(), 0);
+  lp.markLinking(1, 2);
+  lp.markLinking(2);  // marking twice counts once
+  EXPECT_EQ(lp.numLinkingRows(), 2);
+  EXPECT_FALSE(lp.isLinking(0));
+  EXPECT_TRUE(lp.isLinking(1));
+  EXPECT_TRUE(lp.isLinking(2));
+  EXPECT_FALSE(lp.isLinking(3));
+  EXPECT_FALSE(lp.isLinking(7));
+  EXPECT_EQ(codeOf([&] { lp.markLinking(3, 2); }), ErrorCode::InvalidInput);
+}
+
 TEST(LinearProgram, RejectsInvalidInput) {
   LinearProgram lp;
   const Index x = lp.addVariable();

@@ -5,6 +5,14 @@
 /// Rows are built directly as sparse triplets (no modelling layer; docs/numerics.md §3.6). The builder is a
 /// value type; it holds no solver state and is safe to use from several threads on separate
 /// instances.
+///
+/// Block-angular layout. The synthesis programs are many independent blocks (one per generator
+/// column of a reachable set, a chain in time) coupled only by a few row sums ((2.14), (2.15c)).
+/// A builder states that by marking the coupling rows as *linking* (markLinking). The blocks are
+/// then the connected components of the variables through the other rows; the structured
+/// interior-point solver (opt/interior_point.hpp) factors each block on its own and a Schur
+/// complement on the linking rows. Marking is only a hint about speed: any marking (or none)
+/// describes the same program, and the other back-ends ignore it.
 #include <limits>
 #include <span>
 #include <string>
@@ -54,6 +62,13 @@ class LinearProgram {
   /// Appends one term to an existing row (for building rows incrementally).
   void addToRow(Index row, Index variable, double coefficient);
 
+  /// Marks rows [first, first + count) as linking rows of the block-angular layout (see above).
+  void markLinking(Index first, Index count = 1);
+  [[nodiscard]] bool isLinking(Index row) const {
+    return row >= 0 && static_cast<std::size_t>(row) < linking_.size() && linking_[static_cast<std::size_t>(row)];
+  }
+  [[nodiscard]] Index numLinkingRows() const { return linking_count_; }
+
   /// Epigraph of |.|: adds t >= 0 with t >= e and t >= -e for the affine expression
   /// e = sum(terms) + offset, i.e. t >= |e|. Returns t's index.
   Index addAbsEpigraph(std::span<const Term> terms, double offset = 0.0);
@@ -75,6 +90,8 @@ class LinearProgram {
   std::vector<double> col_lower_, col_upper_, cost_;
   std::vector<double> row_lower_, row_upper_;
   std::vector<Triplet> triplets_;
+  std::vector<bool> linking_;  ///< per row; may be shorter than numRows() (missing = not linking)
+  Index linking_count_ = 0;
   double objective_offset_ = 0.0;
 };
 
