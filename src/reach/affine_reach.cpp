@@ -182,7 +182,8 @@ VariableMatrix addAbsRowSumBound(LinearProgram& lp, const VariableMatrix& center
       const Term g{generators(i, j), 1.0};
       row.push_back({lp.addAbsEpigraph(std::span<const Term>(&g, 1)), -1.0});
     }
-    lp.addRow(row, 0.0, kInf);  // s_i >= |a_i| + Σ_j |H_ij|
+    // s_i >= |a_i| + Σ_j |H_ij|: a sum over all columns, so it couples them (a linking row).
+    lp.markLinking(lp.addRow(row, 0.0, kInf));
   }
   return s;
 }
@@ -245,6 +246,9 @@ Index addContainmentRows(LinearProgram& lp, const AffineZonotope& z, const HPoly
     const double rhs = h(i) - H.row(i).dot(z.center_offset) - constant_part(i);
     face_rows[static_cast<size_t>(i)] = lp.addRow(row, -kInf, rhs);
   }
+  // The face rows sum over every generator column: the linking rows of the block-angular
+  // layout; the epigraph rows below belong to one column each.
+  lp.markLinking(first, H.rows());
   // Epigraphs t_ij >= |h_i^T g_j| for the variable generator columns, appended to the faces.
   // Opposite faces (h_p = -h_i, e.g. the two faces of a box per axis) share one epigraph,
   // since |h_p^T g| = |h_i^T g|: half the epigraph rows for interval constraint sets.

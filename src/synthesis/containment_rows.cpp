@@ -108,7 +108,9 @@ VariableMatrix addZonotopeContainmentRows(LinearProgram& lp, const AffineZonotop
     const double rhs = outer.center_offset(r) - inner.center_offset(r);
     lp.addRow(row, rhs, rhs);
   }
-  // Σ_j |Γ'_ij| + |γ'_i| <= (1 - backoff) s_i.
+  // Σ_j |Γ'_ij| + |γ'_i| <= (1 - backoff) s_i: sums over all inner columns, the linking rows of
+  // the block-angular layout (the equality rows above belong to one inner column each).
+  const Index first_sum = lp.numRows();
   for (Index i = 0; i < m; ++i) {
     row.clear();
     for (Index j = 0; j <= g; ++j) {
@@ -122,6 +124,7 @@ VariableMatrix addZonotopeContainmentRows(LinearProgram& lp, const AffineZonotop
       lp.addRow(row, -kInf, 1.0 - backoff);
     }
   }
+  lp.markLinking(first_sum, m);
   return split;
 }
 

@@ -112,7 +112,8 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
       row.push_back({b[symmetricIndex(r, i)], 1.0});
       for (Index j = 0; j < m; ++j)
         if (G(r, j) != 0.0) row.push_back({mu[j], -G(r, j)});
-      lp.addRow(row, 0.0, 0.0);
+      // B e_i = G μ_i couples every generator column (through μ_ij <= s_j): a linking row.
+      lp.markLinking(lp.addRow(row, 0.0, 0.0));
     }
     if (set.scaling.rows > 0) {
       for (Index j = 0; j < m; ++j) {
