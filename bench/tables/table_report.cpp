@@ -88,10 +88,26 @@ struct Run {
   bool ok = false;
   std::string error;
   SafeSetResult result;
+  double peak_mib = NAN;  ///< peak resident memory of the process during the run (Linux), MiB
 };
+
+/// Linux keeps the peak resident set (VmHWM) per process; writing "5" to /proc/self/clear_refs
+/// resets it, so the peak of one run is VmHWM read after it. NaN where /proc is not available.
+void resetPeakMemory() {
+  std::ofstream clear("/proc/self/clear_refs");
+  if (clear) clear << "5";
+}
+
+double peakMemoryMib() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;  // kB
+  return NAN;
+}
 
 Run attempt(const std::function<SafeSetResult()>& f) {
   Run r;
+  resetPeakMemory();
   try {
     r.result = f();
     r.ok = true;
@@ -99,6 +115,7 @@ Run attempt(const std::function<SafeSetResult()>& f) {
     r.error = e.what();
     if (r.error.size() > 90) r.error = r.error.substr(0, 87) + "...";
   }
+  r.peak_mib = peakMemoryMib();
   return r;
 }
 
@@ -419,19 +436,22 @@ Table figure311(Context& c) {
 
 Table scaling(Context& c) {
   Table t{"scaling", "Beyond the dissertation: MSD chain N = 10, 20, 50",
-          {"N", "n_x", "method", "time [s] total (model / solve / certify)", "program (vars / rows / nonzeros)", "result"}, {}, {}};
+          {"N", "n_x", "method", "time [s] total (model / solve / certify)", "program (vars / rows / nonzeros)",
+           "peak memory [MiB]", "result"},
+          {},
+          {}};
   for (const int N : c.scaling_sizes) {
     const SafeSetProblem& p = msdProblem(c, N);
     const Run& small = smallSet(c, N, 1e-2);
     t.rows.push_back({std::to_string(N), std::to_string(2 * N), "alg3.1 ε=1e-2",
-                      small.ok ? timeCell(small) : "error: " + small.error, "no program",
+                      small.ok ? timeCell(small) : "error: " + small.error, "no program", num(small.peak_mib, 0),
                       small.ok ? "order " + num(value(small, "order"), 0) + ", k_Kx " +
                                      std::to_string(small.result.return_step)
                                : ""});
     logRow(t.rows.back());  // the log keeps the row if a later run is killed
     const Run& scaled = scaledSet(c, N, 1e-2);
     t.rows.push_back({std::to_string(N), std::to_string(2 * N), "alg3.3 ε=1e-2",
-                      scaled.ok ? timeCell(scaled) : "error: " + scaled.error, "no program",
+                      scaled.ok ? timeCell(scaled) : "error: " + scaled.error, "no program", num(scaled.peak_mib, 0),
                       scaled.ok && scaled.result.scaling ? "min(I) " + num(*scaled.result.scaling) : ""});
     logRow(t.rows.back());  // the log keeps the row if a later run is killed
     for (const VolumeCost cost : {VolumeCost::Sum, VolumeCost::LogDet}) {
@@ -454,7 +474,7 @@ Table scaling(Context& c) {
                         r.ok ? std::to_string(s.num_variables) + " / " + std::to_string(s.num_constraints) + " / " +
                                    std::to_string(s.num_nonzeros)
                              : "",
-                        r.ok ? "cost " + num(r.result.cost) : ""});
+                        num(r.peak_mib, 0), r.ok ? "cost " + num(r.result.cost) : ""});
       logRow(t.rows.back());  // the log keeps the row if a later run is killed
     }
   }
