@@ -1,0 +1,835 @@
+// Structured primal-dual interior point method (opt/interior_point.hpp, docs/numerics.md §5.6).
+//
+// Internal program (after the presolve and scaling below):
+//   min c^T v - sum_k w_k log v_k   s.t.  A v = b,  l <= v <= u,
+// v = [structural variables that are not fixed; one slack per inequality row] (row i of an
+// inequality becomes a_i^T x - s_i = 0 with row_lower_i <= s_i <= row_upper_i, so every
+// constraint is an equality and every bound a variable bound). Iterates keep l < v < u
+// strictly, so the bound slacks t_l = v - l, t_u = u - v need no residual of their own.
+// KKT (Lagrangian c^T v + phi(v) - y^T (A v - b) - z_l^T (v - l) - z_u^T (u - v)):
+//   c + grad phi - A^T y - z_l + z_u = 0,  A v = b,  t_l z_l = mu e,  t_u z_u = mu e.
+// Newton step (Mehrotra 1992, "On the implementation of a primal-dual interior point method";
+// Wright, "Primal-Dual Interior-Point Methods", ch. 10 for the bounded form):
+//   D dv - A^T dy = f,  A dv = r_p,   D = hess phi + z_l/t_l + z_u/t_u + rho,
+// reduced to the normal equations (A D^-1 A^T + delta I) dy = r_p - A D^-1 f, which
+// StructuredNormalSolver factors block by block (interior_point_kkt.hpp).
+//
+// Regularisation. rho and delta are the primal and dual regularisations of the quasidefinite
+// system [-D A^T; A delta I] (Friedlander & Orban 2012, "A primal-dual regularized interior-
+// point method for convex quadratic programs"; Altman & Gondzio 1999): with the *original*
+// residuals on the right-hand side the regularised step is a Newton step of the proximal-point
+// subproblem around the current iterate, so the fixed point is still the solution of the
+// program. rho makes the free variables (reachable-set centres and generators, defined by
+// equality rows) contribute a_j a_j^T / rho instead of an undefined term; delta keeps M
+// positive definite for dependent rows. See kPrimalReg below for the measured choice.
+#include "safeset/opt/interior_point.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "interior_point_kkt.hpp"
+#include "residual.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
+#include "safeset/opt/lp_solver.hpp"
+
+namespace safeset {
+
+namespace {
+
+using detail::checkResidual;
+using detail::formatNumber;
+
+// Primal regularisation rho (scaled units). Measured on the random programs of
+// tests/opt/test_interior_point.cpp with free variables: 1e-10 left dx of free variables
+// inaccurate (cancellation in (f + A^T dy) / rho, stalls at relative residual ~1e-8), 1e-6
+// slowed the proximal iteration (3-6 more iterations); 1e-8 converged in the same iteration
+// counts as the bounded programs.
+constexpr double kPrimalReg = 1e-8;
+// Dual regularisation delta; raised by 100x (up to kMaxDualReg) if a pivot fails.
+constexpr double kDualReg = 1e-10;
+constexpr double kMaxDualReg = 1e-2;
+// Fraction of the step to the boundary.
+constexpr double kStepFraction = 0.995;
+
+// ---- Presolve and scaling --------------------------------------------------------------
+
+struct Model {
+  Index num_struct = 0;  // internal structural variables (the non-fixed columns)
+  Index num_vars = 0;    // + slacks
+  Index num_rows = 0;    // active rows
+  SparseMatrix a;        // num_rows x num_vars, scaled
+  Vector b, c, lo, up, logw;
+  std::vector<char> linking;        // per active row
+  std::vector<Index> var_col;       // structural internal variable -> column of lp
+  std::vector<Index> row_orig;      // active row -> row of lp
+  std::vector<Index> slack_row;     // slack (internal var - num_struct) -> active row
+  Vector col_scale;                 // x_lp = col_scale * v  (structural)
+  Vector row_scale;                 // (A_int v)_i = row_scale_i (A_lp x)_i
+  std::vector<double> col_lower;    // lp's lower bounds with the log domain (x >= 0)
+  std::vector<double> weights;      // log weight per column of lp (repeats summed)
+  Index infeasible_row = -1;        // an empty row that excludes 0: its Farkas certificate
+  double infeasible_sign = 0.0;
+};
+
+double powerOfTwo(double v) { return std::exp2(std::round(std::log2(v))); }
+
+Model presolve(const LinearProgram& lp, const SparseMatrix& a, std::span<const Term> log_terms,
+               double sigma, const InteriorPointOptions& options) {
+  Model md;
+  const Index n = lp.numVariables();
+  const Index m = lp.numRows();
+  md.weights.assign(static_cast<std::size_t>(n), 0.0);
+  for (const Term& t : log_terms) md.weights[static_cast<std::size_t>(t.variable)] += t.coefficient;
+  md.col_lower = lp.colLower();
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (md.weights[k] > 0.0) md.col_lower[k] = std::max(md.col_lower[k], 0.0);
+  }
+  // Fixed columns move into the row bounds.
+  std::vector<Index> internal(static_cast<std::size_t>(n), -1);
+  Vector shift = Vector::Zero(m);
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (md.col_lower[k] == lp.colUpper()[k]) {
+      for (SparseMatrix::InnerIterator it(a, j); it; ++it) shift[it.row()] += it.value() * md.col_lower[k];
+    } else {
+      internal[k] = static_cast<Index>(md.var_col.size());
+      md.var_col.push_back(j);
+    }
+  }
+  md.num_struct = static_cast<Index>(md.var_col.size());
+  std::vector<Index> count(static_cast<std::size_t>(m), 0);
+  for (const Index j : md.var_col) {
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      if (it.value() != 0.0) ++count[static_cast<std::size_t>(it.row())];
+    }
+  }
+  std::vector<Index> active(static_cast<std::size_t>(m), -1);
+  std::vector<double> lower, upper;
+  for (Index i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double rl = lp.rowLower()[k] - shift[i];
+    const double ru = lp.rowUpper()[k] - shift[i];
+    if (rl == -kInf && ru == kInf) continue;  // a free row constrains nothing
+    if (count[k] == 0) {
+      const double slack = options.residual_tolerance * (1.0 + std::abs(shift[i]));
+      if (rl > slack || ru < -slack) {
+        md.infeasible_row = i;
+        md.infeasible_sign = rl > slack ? 1.0 : -1.0;
+      }
+      continue;
+    }
+    active[k] = static_cast<Index>(md.row_orig.size());
+    md.row_orig.push_back(i);
+    md.linking.push_back(lp.isLinking(i) ? 1 : 0);
+    lower.push_back(rl);
+    upper.push_back(ru);
+  }
+  md.num_rows = static_cast<Index>(md.row_orig.size());
+  const Index ms = md.num_rows;
+  std::vector<Triplet> triplets;
+  triplets.reserve(static_cast<std::size_t>(a.nonZeros()));
+  for (Index k = 0; k < md.num_struct; ++k) {
+    for (SparseMatrix::InnerIterator it(a, md.var_col[static_cast<std::size_t>(k)]); it; ++it) {
+      const Index r = active[static_cast<std::size_t>(it.row())];
+      if (r >= 0 && it.value() != 0.0) triplets.emplace_back(static_cast<int>(r), static_cast<int>(k), it.value());
+    }
+  }
+  SparseMatrix as(ms, md.num_struct);
+  as.setFromTriplets(triplets.begin(), triplets.end());
+  // Ruiz equilibration (Ruiz 2001, "A scaling algorithm to equilibrate both rows and columns
+  // norms in matrices"): divide rows and columns by the square root of their max entries,
+  // a few sweeps; rounded to powers of two so scaling adds no rounding error.
+  md.row_scale = Vector::Ones(ms);
+  md.col_scale = Vector::Ones(md.num_struct);
+  if (options.scaling && as.nonZeros() > 0) {
+    Vector rmax(ms), cmax(md.num_struct);
+    for (int pass = 0; pass < 8; ++pass) {
+      rmax.setZero();
+      cmax.setZero();
+      for (Index k = 0; k < md.num_struct; ++k) {
+        for (SparseMatrix::InnerIterator it(as, k); it; ++it) {
+          const double v = std::abs(it.value()) * md.row_scale[it.row()] * md.col_scale[k];
+          rmax[it.row()] = std::max(rmax[it.row()], v);
+          cmax[k] = std::max(cmax[k], v);
+        }
+      }
+      for (Index i = 0; i < ms; ++i) {
+        if (rmax[i] > 0.0) md.row_scale[i] /= std::sqrt(rmax[i]);
+      }
+      for (Index k = 0; k < md.num_struct; ++k) {
+        if (cmax[k] > 0.0) md.col_scale[k] /= std::sqrt(cmax[k]);
+      }
+    }
+    for (Index i = 0; i < ms; ++i) md.row_scale[i] = powerOfTwo(md.row_scale[i]);
+    for (Index k = 0; k < md.num_struct; ++k) md.col_scale[k] = powerOfTwo(md.col_scale[k]);
+    for (Index k = 0; k < md.num_struct; ++k) {
+      for (SparseMatrix::InnerIterator it(as, k); it; ++it) it.valueRef() *= md.row_scale[it.row()] * md.col_scale[k];
+    }
+  }
+  // Internal variables: structural, then one slack per inequality row.
+  for (Index i = 0; i < ms; ++i) {
+    if (lower[static_cast<std::size_t>(i)] != upper[static_cast<std::size_t>(i)]) md.slack_row.push_back(i);
+  }
+  const auto num_slacks = static_cast<Index>(md.slack_row.size());
+  md.num_vars = md.num_struct + num_slacks;
+  const Index nv = md.num_vars;
+  md.c = Vector::Zero(nv);
+  md.lo.resize(nv);
+  md.up.resize(nv);
+  md.logw = Vector::Zero(nv);
+  for (Index k = 0; k < md.num_struct; ++k) {
+    const auto j = static_cast<std::size_t>(md.var_col[static_cast<std::size_t>(k)]);
+    const double s = md.col_scale[k];
+    md.c[k] = sigma * lp.cost()[j] * s;
+    md.lo[k] = md.col_lower[j] / s;
+    md.up[k] = lp.colUpper()[j] / s;
+    md.logw[k] = md.weights[j];  // w log(s v) = w log v + const: the same form in v
+  }
+  md.b = Vector::Zero(ms);
+  for (Index i = 0; i < ms; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (lower[k] == upper[k]) md.b[i] = md.row_scale[i] * lower[k];
+  }
+  for (Index s = 0; s < num_slacks; ++s) {
+    const Index i = md.slack_row[static_cast<std::size_t>(s)];
+    const auto k = static_cast<std::size_t>(i);
+    md.lo[md.num_struct + s] = md.row_scale[i] * lower[k];
+    md.up[md.num_struct + s] = md.row_scale[i] * upper[k];
+  }
+  // The internal matrix [A_s, -I_slack].
+  SparseMatrix full(ms, nv);
+  full.reserve(Eigen::VectorXi::Constant(nv, 1));
+  std::vector<Triplet> all;
+  all.reserve(static_cast<std::size_t>(as.nonZeros() + num_slacks));
+  for (Index k = 0; k < md.num_struct; ++k) {
+    for (SparseMatrix::InnerIterator it(as, k); it; ++it) all.emplace_back(static_cast<int>(it.row()), static_cast<int>(k), it.value());
+  }
+  for (Index s = 0; s < num_slacks; ++s) {
+    all.emplace_back(static_cast<int>(md.slack_row[static_cast<std::size_t>(s)]), static_cast<int>(md.num_struct + s), -1.0);
+  }
+  full.setFromTriplets(all.begin(), all.end());
+  full.makeCompressed();
+  md.a = std::move(full);
+  return md;
+}
+
+// ---- Checks on the original data -----------------------------------------------------------
+
+struct DualCheck {
+  double max_abs = 0.0;
+  double relative_gap = 0.0;
+  bool accepted = true;
+  Vector reduced;  // d = g - A^T y in the minimisation sense
+};
+
+// Dual certificate of the minimisation (as LpOptions' checkDual in lp_solver_clp.cpp): y_i > 0
+// belongs to row_lower, < 0 to row_upper; d_j = g_j - (A^T y)_j with g the objective gradient,
+// > 0 belongs to the lower bound (with the log domain), < 0 to the upper bound. Wrong-sign
+// multipliers on infinite bounds are the dual residual; the gap is the difference of primal and
+// dual objectives for an LP and the complementarity sum with log terms.
+DualCheck checkDual(const LinearProgram& lp, const Model& md, const SparseMatrix& a, const Vector& x,
+                    const Vector& activity, const Vector& y, double sigma, bool has_logs,
+                    const InteriorPointOptions& options) {
+  DualCheck check;
+  const Index n = lp.numVariables();
+  const Index m = lp.numRows();
+  const Eigen::Map<const Vector> c(lp.cost().data(), n);
+  Vector d = sigma * c;
+  Vector scale = c.cwiseAbs();
+  double primal = sigma * (c.dot(x) + lp.objectiveOffset());
+  for (Index j = 0; j < n; ++j) {
+    const double w = md.weights[static_cast<std::size_t>(j)];
+    if (w > 0.0) {
+      d[j] -= w / x[j];
+      scale[j] += w / x[j];
+      primal -= w * std::log(x[j]);
+    }
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      d[j] -= it.value() * y[it.row()];
+      scale[j] += std::abs(it.value() * y[it.row()]);
+    }
+  }
+  double dual = sigma * lp.objectiveOffset();
+  double complementarity = 0.0;
+  auto account = [&](double mult, double lower, double upper, double value, double term_scale) {
+    double wrong = 0.0;
+    if (mult > 0.0) {
+      if (lower == -kInf) {
+        wrong = mult;
+      } else {
+        dual += mult * lower;
+        complementarity += mult * std::abs(value - lower);
+      }
+    } else if (mult < 0.0) {
+      if (upper == kInf) {
+        wrong = -mult;
+      } else {
+        dual += mult * upper;
+        complementarity += -mult * std::abs(upper - value);
+      }
+    }
+    check.max_abs = std::max(check.max_abs, wrong);
+    if (!(wrong <= options.dual_tolerance * (1.0 + term_scale))) check.accepted = false;
+  };
+  for (Index j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    account(d[j], md.col_lower[k], lp.colUpper()[k], x[j], scale[j]);
+  }
+  for (Index i = 0; i < m; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    account(y[i], lp.rowLower()[k], lp.rowUpper()[k], activity[i], 0.0);
+  }
+  const double gap = has_logs ? complementarity : std::abs(primal - dual);
+  check.relative_gap = gap / (1.0 + std::abs(primal));
+  if (!(check.relative_gap <= options.gap_tolerance)) check.accepted = false;
+  check.reduced = std::move(d);
+  return check;
+}
+
+void validate(const LinearProgram& lp, std::span<const Term> log_terms, const InteriorPointOptions& o) {
+  require(std::isfinite(o.tolerance) && o.tolerance > 0.0, "InteriorPointOptions::tolerance must be finite and > 0");
+  require(o.max_iterations > 0, "InteriorPointOptions::max_iterations must be > 0");
+  require(o.time_limit_seconds > 0.0, "InteriorPointOptions::time_limit_seconds must be > 0");
+  require(std::isfinite(o.residual_tolerance) && o.residual_tolerance > 0.0,
+          "InteriorPointOptions::residual_tolerance must be finite and > 0");
+  require(std::isfinite(o.dual_tolerance) && o.dual_tolerance > 0.0,
+          "InteriorPointOptions::dual_tolerance must be finite and > 0");
+  require(std::isfinite(o.gap_tolerance) && o.gap_tolerance > 0.0,
+          "InteriorPointOptions::gap_tolerance must be finite and > 0");
+  require(std::isfinite(o.warm_start_shift) && o.warm_start_shift > 0.0 && o.warm_start_shift <= 0.5,
+          "InteriorPointOptions::warm_start_shift must be in (0, 0.5]");
+  require(o.dense_block_max_rows >= 0, "InteriorPointOptions::dense_block_max_rows must be >= 0");
+  require(o.large_block_rows >= 0, "InteriorPointOptions::large_block_rows must be >= 0");
+  require(o.threads >= 1, "InteriorPointOptions::threads must be >= 1");
+  const Index n = lp.numVariables();
+  require(o.initial_point.size() == 0 || o.initial_point.size() == n,
+          "InteriorPointOptions::initial_point must be empty or have one entry per variable");
+  require(o.initial_point.allFinite(), "InteriorPointOptions::initial_point holds NaN or Inf");
+  require(o.initial_row_duals.size() == 0 || o.initial_row_duals.size() == lp.numRows(),
+          "InteriorPointOptions::initial_row_duals must be empty or have one entry per row");
+  require(o.initial_row_duals.allFinite(), "InteriorPointOptions::initial_row_duals holds NaN or Inf");
+  std::vector<double> weights(static_cast<std::size_t>(n), 0.0);
+  for (const Term& t : log_terms) {
+    require(t.variable >= 0 && t.variable < n,
+            "solveInteriorPoint: log variable index " + std::to_string(t.variable) + " out of range");
+    require(std::isfinite(t.coefficient) && t.coefficient > 0.0,
+            "solveInteriorPoint: weight of log variable " + std::to_string(t.variable) + " must be finite and > 0");
+    require(lp.colUpper()[static_cast<std::size_t>(t.variable)] > 0.0,
+            "solveInteriorPoint: log variable " + std::to_string(t.variable) + " has upper bound <= 0 (log undefined)");
+  }
+}
+
+// ---- The iteration -----------------------------------------------------------------------
+
+class Ipm {
+ public:
+  Ipm(const LinearProgram& lp, std::span<const Term> log_terms, const InteriorPointOptions& options)
+      : lp_(lp), logs_(log_terms), o_(options), sigma_(options.maximize ? -1.0 : 1.0) {}
+
+  InteriorPointSolution run();
+
+ private:
+  void boundSlacks();
+  void residuals();
+  void computeTheta();
+  bool factor();
+  void direction(const Vector& rcl, const Vector& rcu);
+  void stepLengths(double& ap, double& ad) const;
+  void start();
+  bool tryFarkas(const Vector& y_int);
+  bool tryRay(const Vector& d_int);
+  Vector originalX(const Vector& v) const;
+  InteriorPointSolution finish(SolveStatus status, std::string message);
+
+  const LinearProgram& lp_;
+  std::span<const Term> logs_;
+  const InteriorPointOptions& o_;
+  double sigma_;
+  SparseMatrix a_orig_;
+  Model md_;
+  std::unique_ptr<detail::StructuredNormalSolver> kkt_;
+  Stopwatch clock_;
+  double delta_ = kDualReg;
+  bool has_logs_ = false;
+  Index num_bounds_ = 0;
+  // Iterate and workspaces (allocated once).
+  Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
+  Vector rp_, rd_, theta_, f_, rhs_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
+  double mu_ = 0.0;
+  double b_norm_ = 0.0, c_norm_ = 0.0;
+  InteriorPointSolution sol_;
+};
+
+// t_l = v - l, t_u = u - v where the bound is finite, 0 elsewhere (not inf * 0 = NaN).
+void Ipm::boundSlacks() {
+  for (Index k = 0; k < md_.num_vars; ++k) {
+    tl_[k] = hl_[k] != 0.0 ? x_[k] - md_.lo[k] : 0.0;
+    tu_[k] = hu_[k] != 0.0 ? md_.up[k] - x_[k] : 0.0;
+  }
+}
+
+void Ipm::residuals() {
+  // r_p = b - A v,  r_d = c + grad phi - A^T y - z_l + z_u.
+  rp_ = md_.b;
+  rp_.noalias() -= md_.a * x_;
+  rd_ = md_.c - zl_ + zu_;
+  rd_.noalias() -= md_.a.transpose() * y_;
+  if (has_logs_) rd_.array() -= md_.logw.array() / x_.array();
+  boundSlacks();
+  mu_ = num_bounds_ > 0 ? (tl_.dot(zl_) + tu_.dot(zu_)) / static_cast<double>(num_bounds_) : 0.0;
+}
+
+void Ipm::computeTheta() {
+  for (Index k = 0; k < md_.num_vars; ++k) {
+    double dk = kPrimalReg;
+    if (hl_[k] != 0.0) dk += zl_[k] / tl_[k];
+    if (hu_[k] != 0.0) dk += zu_[k] / tu_[k];
+    if (has_logs_ && md_.logw[k] > 0.0) dk += md_.logw[k] / (x_[k] * x_[k]);
+    theta_[k] = 1.0 / dk;
+  }
+}
+
+bool Ipm::factor() {
+  while (!kkt_->factor(theta_, delta_)) {
+    delta_ *= 100.0;
+    if (delta_ > kMaxDualReg) return false;
+  }
+  return true;
+}
+
+// Solves for (dx, dy, dzl, dzu) with the complementarity right-hand sides rcl = target - t_l
+// z_l (- corrector), rcu likewise, for the current factorisation.
+void Ipm::direction(const Vector& rcl, const Vector& rcu) {
+  // f = -r_d + rcl / t_l - rcu / t_u (bounds that exist only).
+  for (Index k = 0; k < md_.num_vars; ++k) {
+    double fk = -rd_[k];
+    if (hl_[k] != 0.0) fk += rcl[k] / tl_[k];
+    if (hu_[k] != 0.0) fk -= rcu[k] / tu_[k];
+    f_[k] = fk;
+  }
+  tmp_n_ = theta_.cwiseProduct(f_);
+  rhs_ = rp_;
+  rhs_.noalias() -= md_.a * tmp_n_;
+  kkt_->solve(rhs_);
+  dy_ = rhs_;
+  dx_ = f_;
+  dx_.noalias() += md_.a.transpose() * dy_;
+  dx_.array() *= theta_.array();
+  for (Index k = 0; k < md_.num_vars; ++k) {
+    dzl_[k] = hl_[k] != 0.0 ? (rcl[k] - zl_[k] * dx_[k]) / tl_[k] : 0.0;
+    dzu_[k] = hu_[k] != 0.0 ? (rcu[k] + zu_[k] * dx_[k]) / tu_[k] : 0.0;
+  }
+}
+
+void Ipm::stepLengths(double& ap, double& ad) const {
+  ap = 1.0;
+  ad = 1.0;
+  for (Index k = 0; k < md_.num_vars; ++k) {
+    if (hl_[k] != 0.0) {
+      if (dx_[k] < 0.0) ap = std::min(ap, -tl_[k] / dx_[k]);
+      if (dzl_[k] < 0.0) ad = std::min(ad, -zl_[k] / dzl_[k]);
+    }
+    if (hu_[k] != 0.0) {
+      if (dx_[k] > 0.0) ap = std::min(ap, tu_[k] / dx_[k]);
+      if (dzu_[k] < 0.0) ad = std::min(ad, -zu_[k] / dzu_[k]);
+    }
+  }
+}
+
+// Starting point. Cold: the minimum-norm solution of A v = b and the least-squares duals of
+// c (Mehrotra 1992, §7), both with the first factorisation (theta = 1), pushed into the
+// interior of the bounds. Warm: the caller's point, pushed into the interior by
+// warm_start_shift, with multipliers that make every complementarity product about the same.
+void Ipm::start() {
+  const Index nv = md_.num_vars;
+  const bool warm = o_.initial_point.size() > 0;
+  theta_.setOnes();
+  if (!factor()) theta_.setOnes();  // factor() raised delta until it worked or gave up
+  // y~ = (A A^T)^-1 A c,  v~ = A^T (A A^T)^-1 b.
+  Vector v = Vector::Zero(nv);
+  if (md_.num_rows > 0) {
+    rhs_ = md_.b;
+    kkt_->solve(rhs_);
+    v.noalias() = md_.a.transpose() * rhs_;
+    rhs_.noalias() = md_.a * md_.c;
+    kkt_->solve(rhs_);
+    y_ = rhs_;
+  }
+  double shift_rel = 0.0;
+  if (warm) {
+    shift_rel = o_.warm_start_shift;
+    for (Index k = 0; k < md_.num_struct; ++k) {
+      v[k] = o_.initial_point[md_.var_col[static_cast<std::size_t>(k)]] / md_.col_scale[k];
+    }
+    // Slacks from the row activity of the given point without the fixed columns (they are
+    // part of the internal row bounds).
+    Vector xs = o_.initial_point;
+    for (Index j = 0; j < lp_.numVariables(); ++j) {
+      const auto k = static_cast<std::size_t>(j);
+      if (md_.col_lower[k] == lp_.colUpper()[k]) xs[j] = 0.0;
+    }
+    const Vector act = a_orig_ * xs;
+    for (std::size_t s = 0; s < md_.slack_row.size(); ++s) {
+      const Index r = md_.slack_row[s];
+      v[md_.num_struct + static_cast<Index>(s)] = md_.row_scale[r] * act[md_.row_orig[static_cast<std::size_t>(r)]];
+    }
+    if (o_.initial_row_duals.size() > 0) {
+      for (Index i = 0; i < md_.num_rows; ++i) {
+        y_[i] = sigma_ * o_.initial_row_duals[md_.row_orig[static_cast<std::size_t>(i)]] / md_.row_scale[i];
+      }
+    }
+  }
+  for (Index k = 0; k < nv; ++k) {
+    const double l = md_.lo[k], u = md_.up[k];
+    // Interior margin: 1 (scaled units) cold, warm_start_shift (1 + |v|) warm, at most half the box.
+    double margin = warm ? shift_rel * (1.0 + std::abs(v[k])) : 1.0;
+    if (hl_[k] != 0.0 && hu_[k] != 0.0) margin = std::min(margin, 0.5 * (u - l));
+    if (hl_[k] != 0.0) v[k] = std::max(v[k], l + margin);
+    if (hu_[k] != 0.0) v[k] = std::min(v[k], u - margin);
+  }
+  x_ = v;
+  boundSlacks();
+  // Reduced costs of the estimated duals split onto the bounds.
+  Vector d = md_.c;
+  d.noalias() -= md_.a.transpose() * y_;
+  if (has_logs_) d.array() -= md_.logw.array() / x_.array();
+  double dnorm = 0.0;
+  for (Index k = 0; k < nv; ++k) dnorm = std::max(dnorm, std::abs(d[k]));
+  const double mu0 = warm ? shift_rel * std::max(1.0, dnorm) : 1.0;
+  for (Index k = 0; k < nv; ++k) {
+    zl_[k] = 0.0;
+    zu_[k] = 0.0;
+    if (hl_[k] != 0.0) zl_[k] = std::max(d[k], 0.0) + mu0 / (warm ? tl_[k] : 1.0);
+    if (hu_[k] != 0.0) zu_[k] = std::max(-d[k], 0.0) + mu0 / (warm ? tu_[k] : 1.0);
+    if (!warm && hl_[k] != 0.0 && hu_[k] != 0.0) {
+      zl_[k] = std::max(zl_[k], 1.0);
+      zu_[k] = std::max(zu_[k], 1.0);
+    }
+  }
+  delta_ = kDualReg;
+}
+
+Vector Ipm::originalX(const Vector& v) const {
+  Vector x(lp_.numVariables());
+  for (Index j = 0; j < lp_.numVariables(); ++j) x[j] = md_.col_lower[static_cast<std::size_t>(j)];
+  for (Index k = 0; k < md_.num_struct; ++k) x[md_.var_col[static_cast<std::size_t>(k)]] = md_.col_scale[k] * v[k];
+  return x;
+}
+
+bool Ipm::tryFarkas(const Vector& y_int) {
+  Vector y = Vector::Zero(lp_.numRows());
+  for (Index i = 0; i < md_.num_rows; ++i) y[md_.row_orig[static_cast<std::size_t>(i)]] = md_.row_scale[i] * y_int[i];
+  const double s = y.lpNorm<Eigen::Infinity>();
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  y /= s;
+  if (!isFarkasCertificate(lp_, y, o_.residual_tolerance)) return false;
+  sol_.farkas = std::move(y);
+  return true;
+}
+
+bool Ipm::tryRay(const Vector& d_int) {
+  Vector d = Vector::Zero(lp_.numVariables());
+  for (Index k = 0; k < md_.num_struct; ++k) d[md_.var_col[static_cast<std::size_t>(k)]] = md_.col_scale[k] * d_int[k];
+  const double s = d.lpNorm<Eigen::Infinity>();
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  d /= s;
+  if (!isUnboundedRay(lp_, d, o_.maximize, logs_, o_.residual_tolerance)) return false;
+  sol_.ray = std::move(d);
+  return true;
+}
+
+InteriorPointSolution Ipm::finish(SolveStatus status, std::string message) {
+  SolveInfo& info = sol_.info;
+  info.status = status;
+  info.message = std::move(message);
+  info.solve_seconds = clock_.seconds() - info.build_seconds;
+  if (status == SolveStatus::Infeasible || status == SolveStatus::Unbounded) {
+    sol_.x.resize(0);
+    sol_.row_activity.resize(0);
+    sol_.row_duals.resize(0);
+    sol_.reduced_costs.resize(0);
+  }
+  if (kkt_) sol_.structure = kkt_->stats();
+  return std::move(sol_);
+}
+
+InteriorPointSolution Ipm::run() {
+  SolveInfo& info = sol_.info;
+  info.solver = "structured-ipm";
+  info.num_variables = lp_.numVariables();
+  info.num_constraints = lp_.numRows();
+  info.num_nonzeros = lp_.numNonzeros();
+  a_orig_ = lp_.constraintMatrix();
+  md_ = presolve(lp_, a_orig_, logs_, sigma_, o_);
+  if (md_.infeasible_row >= 0) {
+    Vector y = Vector::Zero(lp_.numRows());
+    y[md_.infeasible_row] = md_.infeasible_sign;
+    info.build_seconds = clock_.seconds();
+    if (isFarkasCertificate(lp_, y, o_.residual_tolerance)) {
+      sol_.farkas = std::move(y);
+      return finish(SolveStatus::Infeasible, "row " + std::to_string(md_.infeasible_row) +
+                                                 " has no free variable and excludes its fixed value");
+    }
+  }
+  for (const Term& t : logs_) has_logs_ = has_logs_ || t.coefficient > 0.0;
+  const Index nv = md_.num_vars;
+  const Index m = md_.num_rows;
+  hl_.resize(nv);
+  hu_.resize(nv);
+  for (Index k = 0; k < nv; ++k) {
+    hl_[k] = md_.lo[k] > -kInf ? 1.0 : 0.0;
+    hu_[k] = md_.up[k] < kInf ? 1.0 : 0.0;
+    num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
+  }
+  kkt_ = std::make_unique<detail::StructuredNormalSolver>(md_.a, md_.linking, o_);
+  for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_}) v->setZero(nv);
+  for (Vector* v : {&y_, &rp_, &rhs_, &dy_}) v->setZero(m);
+  b_norm_ = md_.b.size() > 0 ? md_.b.lpNorm<Eigen::Infinity>() : 0.0;
+  c_norm_ = md_.c.size() > 0 ? md_.c.lpNorm<Eigen::Infinity>() : 0.0;
+  for (Index k = 0; k < nv; ++k) {  // finite bounds enter the primal scale like b
+    if (hl_[k] != 0.0) b_norm_ = std::max(b_norm_, std::abs(md_.lo[k]));
+    if (hu_[k] != 0.0) b_norm_ = std::max(b_norm_, std::abs(md_.up[k]));
+  }
+  info.build_seconds = clock_.seconds();
+
+  start();
+  double tol = o_.tolerance;
+  int rejections = 0;
+  std::string last;
+  for (int iter = 0;; ++iter) {
+    info.iterations = iter;
+    residuals();
+    const double pres = rp_.size() > 0 ? rp_.lpNorm<Eigen::Infinity>() / (1.0 + b_norm_) : 0.0;
+    const double dres = rd_.size() > 0 ? rd_.lpNorm<Eigen::Infinity>() / (1.0 + c_norm_) : 0.0;
+    double pobj = md_.c.dot(x_);
+    const double gap = mu_ * static_cast<double>(num_bounds_) / (1.0 + std::abs(pobj));
+    if (!x_.allFinite() || !y_.allFinite() || !std::isfinite(gap)) {
+      return finish(SolveStatus::NumericalFailure, "non-finite iterate at iteration " + std::to_string(iter));
+    }
+    // Convergence: accept only after the checks on the original data.
+    if (pres <= tol && dres <= tol && gap <= tol) {
+      const Vector x = originalX(x_);
+      Vector activity;
+      const detail::ResidualCheck primal = checkResidual(lp_, a_orig_, x, o_.residual_tolerance, activity);
+      Vector y = Vector::Zero(lp_.numRows());
+      for (Index i = 0; i < m; ++i) y[md_.row_orig[static_cast<std::size_t>(i)]] = md_.row_scale[i] * y_[i];
+      const DualCheck dual = checkDual(lp_, md_, a_orig_, x, activity, y, sigma_, has_logs_, o_);
+      info.max_primal_residual = primal.max_abs;
+      info.max_dual_residual = dual.max_abs;
+      info.relative_gap = dual.relative_gap;
+      if ((primal.accepted && dual.accepted) || rejections >= 3) {
+        double objective = lp_.objectiveOffset();
+        for (Index j = 0; j < lp_.numVariables(); ++j) {
+          const auto k = static_cast<std::size_t>(j);
+          objective += lp_.cost()[k] * x[j];
+          if (md_.weights[k] > 0.0) objective += (o_.maximize ? 1.0 : -1.0) * md_.weights[k] * std::log(x[j]);
+        }
+        info.objective = objective;
+        sol_.x = x;
+        sol_.row_activity = std::move(activity);
+        sol_.row_duals = sigma_ * y;
+        sol_.reduced_costs = sigma_ * dual.reduced;
+        if (primal.accepted && dual.accepted) {
+          return finish(SolveStatus::Optimal, "converged in " + std::to_string(iter) + " iterations");
+        }
+        std::string msg = "converged on the scaled program but rejected: primal residual ";
+        msg += formatNumber(primal.max_abs);
+        msg += ", dual ";
+        msg += formatNumber(dual.max_abs);
+        msg += ", gap ";
+        msg += formatNumber(dual.relative_gap);
+        return finish(SolveStatus::NumericalFailure, msg);
+      }
+      ++rejections;
+      tol *= 0.1;  // tighten and go on
+    }
+    auto lastPoint = [&] {
+      sol_.x = originalX(x_);
+      info.max_primal_residual = maxPrimalResidual(lp_, sol_.x, &sol_.row_activity);
+      double objective = lp_.objectiveOffset();
+      for (Index j = 0; j < lp_.numVariables(); ++j) {
+        const auto k = static_cast<std::size_t>(j);
+        objective += lp_.cost()[k] * sol_.x[j];
+        if (md_.weights[k] > 0.0) objective += (o_.maximize ? 1.0 : -1.0) * md_.weights[k] * std::log(sol_.x[j]);
+      }
+      info.objective = objective;
+    };
+    // Certificates: diverging duals while the rows stay violated suggest infeasibility,
+    // diverging primal steps at a feasible point unboundedness; only checked candidates count.
+    if (iter >= 3 && pres > tol && tryFarkas(y_)) {
+      return finish(SolveStatus::Infeasible, "Farkas certificate from the dual iterate");
+    }
+    if (iter >= 3 && dres > tol && pres <= 1e-6 && iter > 0 && (tryRay(dx_) || tryRay(x_))) {
+      return finish(SolveStatus::Unbounded, "recession direction from the primal iterate");
+    }
+    if (iter >= o_.max_iterations) {
+      lastPoint();
+      if (pres > tol && tryFarkas(dy_)) return finish(SolveStatus::Infeasible, "Farkas certificate from the last step");
+      return finish(SolveStatus::IterationLimit, "iteration limit, relative residuals " + formatNumber(pres) + " / " +
+                                                     formatNumber(dres) + ", gap " + formatNumber(gap));
+    }
+    if (clock_.seconds() >= o_.time_limit_seconds) {
+      lastPoint();
+      return finish(SolveStatus::TimeLimit, "time limit after " + std::to_string(iter) + " iterations");
+    }
+    computeTheta();
+    if (!factor()) {
+      lastPoint();
+      return finish(SolveStatus::NumericalFailure, "normal matrix not positive definite at iteration " + std::to_string(iter));
+    }
+    // Predictor (affine scaling).
+    rcl_ = -tl_.cwiseProduct(zl_);
+    rcu_ = -tu_.cwiseProduct(zu_);
+    direction(rcl_, rcu_);
+    double ap = 1.0, ad = 1.0;
+    stepLengths(ap, ad);
+    if (has_logs_) ap = ad = std::min(ap, ad);
+    double sigma_c = 0.0;
+    if (num_bounds_ > 0 && mu_ > 0.0) {
+      double mu_aff = 0.0;
+      for (Index k = 0; k < nv; ++k) {
+        if (hl_[k] != 0.0) mu_aff += (tl_[k] + ap * dx_[k]) * (zl_[k] + ad * dzl_[k]);
+        if (hu_[k] != 0.0) mu_aff += (tu_[k] - ap * dx_[k]) * (zu_[k] + ad * dzu_[k]);
+      }
+      mu_aff /= static_cast<double>(num_bounds_);
+      sigma_c = std::clamp(std::pow(mu_aff / mu_, 3.0), 0.0, 1.0);
+    }
+    // Corrector: centring sigma mu and the second-order term of the predictor.
+    const double target = sigma_c * mu_;
+    for (Index k = 0; k < nv; ++k) {
+      rcl_[k] = hl_[k] != 0.0 ? target - tl_[k] * zl_[k] - dx_[k] * dzl_[k] : 0.0;
+      rcu_[k] = hu_[k] != 0.0 ? target - tu_[k] * zu_[k] + dx_[k] * dzu_[k] : 0.0;
+    }
+    direction(rcl_, rcu_);
+    stepLengths(ap, ad);
+    if (has_logs_) ap = ad = std::min(ap, ad);
+    ap = std::min(1.0, kStepFraction * ap);
+    ad = std::min(1.0, kStepFraction * ad);
+    x_.noalias() += ap * dx_;
+    y_.noalias() += ad * dy_;
+    zl_.noalias() += ad * dzl_;
+    zu_.noalias() += ad * dzu_;
+  }
+}
+
+}  // namespace
+
+InteriorPointSolution solveInteriorPoint(const LinearProgram& lp, std::span<const Term> log_terms,
+                                         const InteriorPointOptions& options) {
+  validate(lp, log_terms, options);
+  Ipm ipm(lp, log_terms, options);
+  return ipm.run();
+}
+
+// ---- Certificates ----------------------------------------------------------------------------
+
+bool isFarkasCertificate(const LinearProgram& lp, const Eigen::Ref<const Vector>& y_in, double tol) {
+  require(y_in.size() == lp.numRows(), "isFarkasCertificate: y has " + std::to_string(y_in.size()) +
+                                           " entries, the program " + std::to_string(lp.numRows()) + " rows");
+  if (!y_in.allFinite() || !(tol >= 0.0)) return false;
+  const double s = y_in.size() > 0 ? y_in.lpNorm<Eigen::Infinity>() : 0.0;
+  if (!(s > 0.0)) return false;
+  Vector y = y_in / s;
+  // Lower bound of y^T A x from the rows; drop tiny multipliers on infinite row bounds.
+  double row_bound = 0.0, row_mag = 0.0;
+  for (Index i = 0; i < lp.numRows(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (y[i] > 0.0) {
+      if (lp.rowLower()[k] == -kInf) {
+        if (y[i] > tol) return false;
+        y[i] = 0.0;
+      } else {
+        row_bound += y[i] * lp.rowLower()[k];
+        row_mag += std::abs(y[i] * lp.rowLower()[k]);
+      }
+    } else if (y[i] < 0.0) {
+      if (lp.rowUpper()[k] == kInf) {
+        if (-y[i] > tol) return false;
+        y[i] = 0.0;
+      } else {
+        row_bound += y[i] * lp.rowUpper()[k];
+        row_mag += std::abs(y[i] * lp.rowUpper()[k]);
+      }
+    }
+  }
+  // Upper bound of g^T x over the bounds, g = A^T y.
+  const SparseMatrix a = lp.constraintMatrix();
+  double col_bound = 0.0, col_mag = 0.0;
+  for (Index j = 0; j < lp.numVariables(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    double g = 0.0, scale = 0.0;
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      g += it.value() * y[it.row()];
+      scale += std::abs(it.value() * y[it.row()]);
+    }
+    if (g > 0.0) {
+      if (lp.colUpper()[k] == kInf) {
+        if (g > tol * (1.0 + scale)) return false;
+      } else {
+        col_bound += g * lp.colUpper()[k];
+        col_mag += std::abs(g * lp.colUpper()[k]);
+      }
+    } else if (g < 0.0) {
+      if (lp.colLower()[k] == -kInf) {
+        if (-g > tol * (1.0 + scale)) return false;
+      } else {
+        col_bound += g * lp.colLower()[k];
+        col_mag += std::abs(g * lp.colLower()[k]);
+      }
+    }
+  }
+  return row_bound - col_bound > tol * (1.0 + row_mag + col_mag);
+}
+
+bool isUnboundedRay(const LinearProgram& lp, const Eigen::Ref<const Vector>& d_in, bool maximize,
+                    std::span<const Term> log_terms, double tol) {
+  require(d_in.size() == lp.numVariables(), "isUnboundedRay: d has " + std::to_string(d_in.size()) +
+                                                " entries, the program " + std::to_string(lp.numVariables()) +
+                                                " variables");
+  if (!d_in.allFinite() || !(tol >= 0.0)) return false;
+  const double s = d_in.size() > 0 ? d_in.lpNorm<Eigen::Infinity>() : 0.0;
+  if (!(s > 0.0)) return false;
+  const Vector d = d_in / s;
+  std::vector<double> lower = lp.colLower();
+  for (const Term& t : log_terms) {
+    if (t.variable < 0 || t.variable >= lp.numVariables()) return false;
+    lower[static_cast<std::size_t>(t.variable)] = std::max(lower[static_cast<std::size_t>(t.variable)], 0.0);
+  }
+  for (Index j = 0; j < lp.numVariables(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (lower[k] > -kInf && d[j] < -tol) return false;
+    if (lp.colUpper()[k] < kInf && d[j] > tol) return false;
+  }
+  const SparseMatrix a = lp.constraintMatrix();
+  Vector ad = Vector::Zero(lp.numRows()), mag = Vector::Ones(lp.numRows());
+  for (Index j = 0; j < lp.numVariables(); ++j) {
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      ad[it.row()] += it.value() * d[j];
+      mag[it.row()] += std::abs(it.value() * d[j]);
+    }
+  }
+  for (Index i = 0; i < lp.numRows(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (lp.rowLower()[k] > -kInf && ad[i] < -tol * mag[i]) return false;
+    if (lp.rowUpper()[k] < kInf && ad[i] > tol * mag[i]) return false;
+  }
+  const double sign = maximize ? -1.0 : 1.0;
+  double slope = 0.0, slope_mag = 1.0;
+  for (Index j = 0; j < lp.numVariables(); ++j) {
+    slope += sign * lp.cost()[static_cast<std::size_t>(j)] * d[j];
+    slope_mag += std::abs(lp.cost()[static_cast<std::size_t>(j)] * d[j]);
+  }
+  if (slope < -tol * slope_mag) return true;
+  if (slope > tol * slope_mag) return false;
+  for (const Term& t : log_terms) {
+    if (t.coefficient > 0.0 && d[t.variable] > tol) return true;  // log x_v -> inf at no linear cost
+  }
+  return false;
+}
+
+}  // namespace safeset
