@@ -356,6 +356,7 @@ class Ipm {
   Stopwatch clock_;
   double delta_ = kDualReg;
   bool has_logs_ = false;
+  std::vector<Index> log_vars_;  // internal variables with a log term
   Index num_bounds_ = 0;
   // Iterate and workspaces (allocated once).
   Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
@@ -379,7 +380,7 @@ void Ipm::residuals() {
   rp_.noalias() -= md_.a * x_;
   rd_ = md_.c - zl_ + zu_;
   rd_.noalias() -= md_.a.transpose() * y_;
-  if (has_logs_) rd_.array() -= md_.logw.array() / x_.array();
+  for (const Index k : log_vars_) rd_[k] -= md_.logw[k] / x_[k];
   boundSlacks();
   mu_ = num_bounds_ > 0 ? (tl_.dot(zl_) + tu_.dot(zu_)) / static_cast<double>(num_bounds_) : 0.0;
 }
@@ -497,7 +498,7 @@ void Ipm::start() {
   // Reduced costs of the estimated duals split onto the bounds.
   Vector d = md_.c;
   d.noalias() -= md_.a.transpose() * y_;
-  if (has_logs_) d.array() -= md_.logw.array() / x_.array();
+  for (const Index k : log_vars_) d[k] -= md_.logw[k] / x_[k];
   double dnorm = 0.0;
   for (Index k = 0; k < nv; ++k) dnorm = std::max(dnorm, std::abs(d[k]));
   const double mu0 = warm ? shift_rel * std::max(1.0, dnorm) : 1.0;
@@ -576,8 +577,11 @@ InteriorPointSolution Ipm::run() {
                                                  " has no free variable and excludes its fixed value");
     }
   }
-  for (const Term& t : logs_) has_logs_ = has_logs_ || t.coefficient > 0.0;
   const Index nv = md_.num_vars;
+  for (Index k = 0; k < nv; ++k) {
+    if (md_.logw[k] > 0.0) log_vars_.push_back(k);
+  }
+  has_logs_ = !log_vars_.empty();
   const Index m = md_.num_rows;
   hl_.resize(nv);
   hu_.resize(nv);

@@ -60,8 +60,10 @@ struct InteriorPointOptions {
   /// Relative distance a warm start is pushed into the interior of its bounds: x - l >=
   /// warm_start_shift * (1 + |x|) (and likewise to the upper bound, at most half the box).
   double warm_start_shift = 1e-3;
-  /// Blocks with at most this many rows are factored densely (Eigen LLT on A_b Theta A_b^T);
-  /// larger ones by Eigen's SimplicialLLT with an AMD ordering computed once.
+  /// Blocks with at most this many rows are factored densely (Eigen LLT on A_b Theta A_b^T)
+  /// unless they are sparse chains (more than 64 rows and under 10% nonzeros: banded in time,
+  /// where the sparse factorisation does far fewer flops); the others by Eigen's
+  /// SimplicialLLT with an AMD ordering computed once. 0 = every block sparse.
   Index dense_block_max_rows = 400;
   /// A block with more rows than this counts as poor structure (InteriorPointStructure::
   /// poor_structure): still solved, but a caller may prefer Clp for such programs.
