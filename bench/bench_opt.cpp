@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "safeset/opt/interior_point.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/lp_solver.hpp"
@@ -236,5 +237,169 @@ BENCHMARK(BM_MaxDetEllipsoid)
     ->UseRealTime();
 
 }  // namespace
+
+// ---- Structured interior point method (opt/interior_point.hpp) versus Clp -------------------
+
+// (2.15) with many inner generators, in the layout of solveCertificateLp
+// (src/sets/containment.cpp): Z1 = <c1, G1> (n x m1) in <c2, G2 diag(t)> ... with one scaling
+// t: G2 (P_j - N_j) = g1_j per column j of [G1, c2 - c1] (local), (2.15c) sum_j (P_kj + N_kj)
+// - t <= 0 (linking, marked), min t. m2 = 2n outer generators, random Gaussian data.
+LinearProgram manyColumnContainmentLp(int n, int m1, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  const int m2 = 2 * n;
+  Matrix g2(n, m2), g1(n, m1 + 1);
+  for (int i = 0; i < n; ++i) {
+    for (int k = 0; k < m2; ++k) g2(i, k) = g(rng);
+    for (int j = 0; j <= m1; ++j) g1(i, j) = g(rng) / std::sqrt(static_cast<double>(m1));
+  }
+  const Index cols = m1 + 1;
+  LinearProgram lp;
+  const VariableBlock p = lp.addVariables(m2 * cols, 0.0, kInf);
+  const VariableBlock nn = lp.addVariables(m2 * cols, 0.0, kInf);
+  const Index t = lp.addVariable(0.0, kInf, 1.0);
+  Matrix block(n, 2 * m2);
+  block << g2, -g2;
+  std::vector<Index> vars(static_cast<std::size_t>(2 * m2));
+  for (Index j = 0; j < cols; ++j) {
+    for (Index k = 0; k < m2; ++k) {
+      vars[static_cast<std::size_t>(k)] = p[j * m2 + k];
+      vars[static_cast<std::size_t>(m2 + k)] = nn[j * m2 + k];
+    }
+    const Vector rhs = g1.col(j);
+    lp.addDenseRows(block, vars, rhs, rhs);
+  }
+  const Index first = lp.numRows();
+  std::vector<Term> terms;
+  for (Index k = 0; k < m2; ++k) {
+    terms.clear();
+    for (Index j = 0; j < cols; ++j) {
+      terms.push_back({p[j * m2 + k], 1.0});
+      terms.push_back({nn[j * m2 + k], 1.0});
+    }
+    terms.push_back({t, -1.0});
+    lp.addRow(terms, -kInf, 0.0);
+  }
+  lp.markLinking(first, m2);
+  return lp;
+}
+
+constexpr int64_t kStructuredIpm = 0;
+constexpr int64_t kClpBarrierNoCross = 1;
+constexpr int64_t kClpBarrierCross = 2;
+
+SolveInfo solveWith(const LinearProgram& lp, int64_t solver, benchmark::State& state) {
+  if (solver == kStructuredIpm) {
+    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    state.counters["blocks"] = static_cast<double>(sol.structure.num_blocks);
+    state.counters["schur"] = static_cast<double>(sol.structure.schur_size);
+    state.counters["block_s"] = sol.structure.block_seconds;
+    state.counters["schur_s"] = sol.structure.schur_seconds;
+    state.counters["gap"] = sol.info.relative_gap;
+    return sol.info;
+  }
+  LpOptions options;
+  options.algorithm = LpAlgorithm::Barrier;
+  options.crossover = solver == kClpBarrierCross;
+  const LpSolution sol = solveLp(lp, options);
+  state.counters["gap"] = sol.info.relative_gap;
+  return sol.info;
+}
+
+void BM_ContainmentLpManyColumns(benchmark::State& state) {
+  const LinearProgram lp = manyColumnContainmentLp(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 7);
+  SolveInfo info;
+  for (auto _ : state) {
+    info = solveWith(lp, state.range(2), state);
+  }
+  state.SetLabel(info.solver);
+  state.counters["obj"] = info.objective;
+  recordInfo(state, info);
+}
+
+BENCHMARK(BM_ContainmentLpManyColumns)
+    ->ArgNames({"n", "m1", "solver"})
+    ->Args({10, 200, kStructuredIpm})
+    ->Args({10, 200, kClpBarrierNoCross})
+    ->Args({10, 200, kClpBarrierCross})
+    ->Args({20, 500, kStructuredIpm})
+    ->Args({20, 500, kClpBarrierNoCross})
+    ->Args({20, 500, kClpBarrierCross})
+    ->Args({20, 1000, kStructuredIpm})
+    ->Args({20, 1000, kClpBarrierNoCross})
+    ->Args({40, 500, kStructuredIpm})
+    ->Args({40, 500, kClpBarrierNoCross})
+    ->Args({40, 3000, kStructuredIpm})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Random block-angular family: `blocks` chains of `steps` time steps with `width` variables
+// each (rows x_{k+1} = A x_k + B u_k-like, banded in time; equalities and boxes), coupled by
+// `links` dense linking rows (sums over all blocks, like (2.14) row sums), min a random cost
+// that is bounded by the boxes.
+LinearProgram blockAngularFamily(int blocks, int steps, int width, int links, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  LinearProgram lp;
+  std::vector<Index> all;
+  for (int b = 0; b < blocks; ++b) {
+    const VariableBlock x = lp.addVariables(static_cast<Index>(steps + 1) * width);        // free states
+    const VariableBlock in = lp.addVariables(static_cast<Index>(steps) * width, -1.0, 1.0);  // boxed inputs
+    std::vector<Term> row;
+    for (int w = 0; w < width; ++w) lp.addRow({{x[w], 1.0}}, u(rng), u(rng) + 2.0);  // initial box
+    for (int k = 0; k < steps; ++k) {
+      for (int w = 0; w < width; ++w) {  // x_{k+1,w} = 0.9 x_{k,w} + 0.1 x_{k,w+1} + u_{k,w}
+        row.clear();
+        row.push_back({x[(k + 1) * width + w], 1.0});
+        row.push_back({x[k * width + w], -0.9});
+        row.push_back({x[k * width + (w + 1) % width], -0.1});
+        row.push_back({in[k * width + w], -1.0});
+        lp.addRow(row, 0.0, 0.0);
+        lp.addRow({{x[(k + 1) * width + w], 1.0}}, -5.0, 5.0);  // state box
+      }
+    }
+    for (Index j = 0; j < x.size; ++j) all.push_back(x[j]);
+    for (Index j = 0; j < in.size; ++j) {
+      all.push_back(in[j]);
+      lp.setCost(in[j], g(rng));
+    }
+    for (Index j = 0; j < x.size; ++j) lp.setCost(x[j], 0.1 * g(rng));
+  }
+  const Index first = lp.numRows();
+  std::vector<Term> row;
+  for (int l = 0; l < links; ++l) {
+    row.clear();
+    for (std::size_t j = static_cast<std::size_t>(l); j < all.size(); j += static_cast<std::size_t>(links)) {
+      row.push_back({all[j], u(rng)});
+    }
+    lp.addRow(row, -1.0 * static_cast<double>(blocks), 1.0 * static_cast<double>(blocks));
+  }
+  lp.markLinking(first, links);
+  return lp;
+}
+
+void BM_BlockAngularLp(benchmark::State& state) {
+  const LinearProgram lp = blockAngularFamily(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 4,
+                                              static_cast<int>(state.range(2)), 9);
+  SolveInfo info;
+  for (auto _ : state) {
+    info = solveWith(lp, state.range(3), state);
+  }
+  state.SetLabel(info.solver);
+  state.counters["obj"] = info.objective;
+  recordInfo(state, info);
+}
+
+BENCHMARK(BM_BlockAngularLp)
+    ->ArgNames({"blocks", "steps", "links", "solver"})
+    ->Args({100, 20, 20, kStructuredIpm})
+    ->Args({100, 20, 20, kClpBarrierNoCross})
+    ->Args({400, 50, 50, kStructuredIpm})
+    ->Args({400, 50, 50, kClpBarrierNoCross})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK_MAIN();

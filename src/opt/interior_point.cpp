@@ -43,6 +43,11 @@ namespace {
 using detail::checkResidual;
 using detail::formatNumber;
 
+// The certificate checks of isFarkasCertificate / isUnboundedRay on a prebuilt matrix.
+bool checkFarkas(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<const Vector>& y, double tol);
+bool checkRay(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<const Vector>& d, bool maximize,
+              std::span<const Term> log_terms, double tol);
+
 // Primal regularisation rho (scaled units). Measured on the random programs of
 // tests/opt/test_interior_point.cpp with free variables: 1e-10 left dx of free variables
 // inaccurate (cancellation in (f + A^T dy) / rho, stalls at relative residual ~1e-8), 1e-6
@@ -52,6 +57,9 @@ constexpr double kPrimalReg = 1e-8;
 // Dual regularisation delta; raised by 100x (up to kMaxDualReg) if a pivot fails.
 constexpr double kDualReg = 1e-10;
 constexpr double kMaxDualReg = 1e-2;
+// Growth of the iterates (relative to the cost or the start) after which they are tested as
+// infeasibility / unboundedness certificates.
+constexpr double kDivergence = 1e4;
 // Fraction of the step to the boundary.
 constexpr double kStepFraction = 0.995;
 
@@ -131,16 +139,49 @@ Model presolve(const LinearProgram& lp, const SparseMatrix& a, std::span<const T
   }
   md.num_rows = static_cast<Index>(md.row_orig.size());
   const Index ms = md.num_rows;
-  std::vector<Triplet> triplets;
-  triplets.reserve(static_cast<std::size_t>(a.nonZeros()));
-  for (Index k = 0; k < md.num_struct; ++k) {
-    for (SparseMatrix::InnerIterator it(a, md.var_col[static_cast<std::size_t>(k)]); it; ++it) {
-      const Index r = active[static_cast<std::size_t>(it.row())];
-      if (r >= 0 && it.value() != 0.0) triplets.emplace_back(static_cast<int>(r), static_cast<int>(k), it.value());
+  // The internal matrix [A_active, -I_slack] in compressed columns, filled directly (the
+  // columns of `a` are sorted and the active-row map is monotone; triplets would cost a sort
+  // of every nonzero, seconds on the 20M-nonzero containment LPs).
+  std::vector<char> is_slack_row(static_cast<std::size_t>(ms), 0);
+  Index num_slacks = 0;
+  for (Index i = 0; i < ms; ++i) {
+    if (lower[static_cast<std::size_t>(i)] != upper[static_cast<std::size_t>(i)]) {
+      is_slack_row[static_cast<std::size_t>(i)] = 1;
+      md.slack_row.push_back(i);
+      ++num_slacks;
     }
   }
-  SparseMatrix as(ms, md.num_struct);
-  as.setFromTriplets(triplets.begin(), triplets.end());
+  SparseMatrix as(ms, md.num_struct + num_slacks);
+  {
+    Index nnz = num_slacks;
+    for (const Index j : md.var_col) {
+      for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+        if (active[static_cast<std::size_t>(it.row())] >= 0 && it.value() != 0.0) ++nnz;
+      }
+    }
+    as.resizeNonZeros(nnz);
+    int* outer = as.outerIndexPtr();
+    int* inner = as.innerIndexPtr();
+    double* value = as.valuePtr();
+    Index q = 0;
+    for (Index k = 0; k < md.num_struct; ++k) {
+      outer[k] = static_cast<int>(q);
+      for (SparseMatrix::InnerIterator it(a, md.var_col[static_cast<std::size_t>(k)]); it; ++it) {
+        const Index r = active[static_cast<std::size_t>(it.row())];
+        if (r < 0 || it.value() == 0.0) continue;
+        inner[q] = static_cast<int>(r);
+        value[q] = it.value();
+        ++q;
+      }
+    }
+    for (Index s = 0; s < num_slacks; ++s) {
+      outer[md.num_struct + s] = static_cast<int>(q);
+      inner[q] = static_cast<int>(md.slack_row[static_cast<std::size_t>(s)]);
+      value[q] = -1.0;
+      ++q;
+    }
+    outer[md.num_struct + num_slacks] = static_cast<int>(q);
+  }
   // Ruiz equilibration (Ruiz 2001, "A scaling algorithm to equilibrate both rows and columns
   // norms in matrices"): divide rows and columns by the square root of their max entries,
   // a few sweeps; rounded to powers of two so scaling adds no rounding error.
@@ -172,10 +213,6 @@ Model presolve(const LinearProgram& lp, const SparseMatrix& a, std::span<const T
     }
   }
   // Internal variables: structural, then one slack per inequality row.
-  for (Index i = 0; i < ms; ++i) {
-    if (lower[static_cast<std::size_t>(i)] != upper[static_cast<std::size_t>(i)]) md.slack_row.push_back(i);
-  }
-  const auto num_slacks = static_cast<Index>(md.slack_row.size());
   md.num_vars = md.num_struct + num_slacks;
   const Index nv = md.num_vars;
   md.c = Vector::Zero(nv);
@@ -201,20 +238,7 @@ Model presolve(const LinearProgram& lp, const SparseMatrix& a, std::span<const T
     md.lo[md.num_struct + s] = md.row_scale[i] * lower[k];
     md.up[md.num_struct + s] = md.row_scale[i] * upper[k];
   }
-  // The internal matrix [A_s, -I_slack].
-  SparseMatrix full(ms, nv);
-  full.reserve(Eigen::VectorXi::Constant(nv, 1));
-  std::vector<Triplet> all;
-  all.reserve(static_cast<std::size_t>(as.nonZeros() + num_slacks));
-  for (Index k = 0; k < md.num_struct; ++k) {
-    for (SparseMatrix::InnerIterator it(as, k); it; ++it) all.emplace_back(static_cast<int>(it.row()), static_cast<int>(k), it.value());
-  }
-  for (Index s = 0; s < num_slacks; ++s) {
-    all.emplace_back(static_cast<int>(md.slack_row[static_cast<std::size_t>(s)]), static_cast<int>(md.num_struct + s), -1.0);
-  }
-  full.setFromTriplets(all.begin(), all.end());
-  full.makeCompressed();
-  md.a = std::move(full);
+  md.a = std::move(as);
   return md;
 }
 
@@ -362,7 +386,7 @@ class Ipm {
   Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
   Vector rp_, rd_, theta_, f_, rhs_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
   double mu_ = 0.0;
-  double b_norm_ = 0.0, c_norm_ = 0.0;
+  double b_norm_ = 0.0, c_norm_ = 0.0, x_start_norm_ = 0.0;
   InteriorPointSolution sol_;
 };
 
@@ -528,7 +552,7 @@ bool Ipm::tryFarkas(const Vector& y_int) {
   const double s = y.lpNorm<Eigen::Infinity>();
   if (!(s > 0.0) || !std::isfinite(s)) return false;
   y /= s;
-  if (!isFarkasCertificate(lp_, y, o_.residual_tolerance)) return false;
+  if (!checkFarkas(lp_, a_orig_, y, o_.residual_tolerance)) return false;
   sol_.farkas = std::move(y);
   return true;
 }
@@ -539,7 +563,7 @@ bool Ipm::tryRay(const Vector& d_int) {
   const double s = d.lpNorm<Eigen::Infinity>();
   if (!(s > 0.0) || !std::isfinite(s)) return false;
   d /= s;
-  if (!isUnboundedRay(lp_, d, o_.maximize, logs_, o_.residual_tolerance)) return false;
+  if (!checkRay(lp_, a_orig_, d, o_.maximize, logs_, o_.residual_tolerance)) return false;
   sol_.ray = std::move(d);
   return true;
 }
@@ -571,7 +595,7 @@ InteriorPointSolution Ipm::run() {
     Vector y = Vector::Zero(lp_.numRows());
     y[md_.infeasible_row] = md_.infeasible_sign;
     info.build_seconds = clock_.seconds();
-    if (isFarkasCertificate(lp_, y, o_.residual_tolerance)) {
+    if (checkFarkas(lp_, a_orig_, y, o_.residual_tolerance)) {
       sol_.farkas = std::move(y);
       return finish(SolveStatus::Infeasible, "row " + std::to_string(md_.infeasible_row) +
                                                  " has no free variable and excludes its fixed value");
@@ -602,6 +626,7 @@ InteriorPointSolution Ipm::run() {
   info.build_seconds = clock_.seconds();
 
   start();
+  x_start_norm_ = x_.size() > 0 ? x_.lpNorm<Eigen::Infinity>() : 0.0;
   double tol = o_.tolerance;
   int rejections = 0;
   std::string last;
@@ -665,15 +690,28 @@ InteriorPointSolution Ipm::run() {
     };
     // Certificates: diverging duals while the rows stay violated suggest infeasibility,
     // diverging primal steps at a feasible point unboundedness; only checked candidates count.
-    if (iter >= 3 && pres > tol && tryFarkas(y_)) {
+    // The checks cost a product with the original matrix each, so they run only once the
+    // iterates have grown by kDivergence (and on the last iteration).
+    const double ynorm = y_.size() > 0 ? y_.lpNorm<Eigen::Infinity>() : 0.0;
+    const double xnorm = x_.size() > 0 ? x_.lpNorm<Eigen::Infinity>() : 0.0;
+    if (iter >= 3 && pres > tol && ynorm > kDivergence * (1.0 + c_norm_) && tryFarkas(y_)) {
       return finish(SolveStatus::Infeasible, "Farkas certificate from the dual iterate");
     }
-    if (iter >= 3 && dres > tol && pres <= 1e-6 && iter > 0 && (tryRay(dx_) || tryRay(x_))) {
+    if (iter >= 3 && dres > tol && pres <= 1e-6 && xnorm > kDivergence * (1.0 + x_start_norm_) &&
+        (tryRay(dx_) || tryRay(x_))) {
       return finish(SolveStatus::Unbounded, "recession direction from the primal iterate");
     }
     if (iter >= o_.max_iterations) {
       lastPoint();
-      if (pres > tol && tryFarkas(dy_)) return finish(SolveStatus::Infeasible, "Farkas certificate from the last step");
+      if (pres > tol && (tryFarkas(y_) || tryFarkas(dy_))) {
+        return finish(SolveStatus::Infeasible, "Farkas certificate from the last iterate");
+      }
+      if (dres > tol && (tryRay(dx_) || tryRay(x_))) {
+        if (checkResidual(lp_, a_orig_, sol_.x, o_.residual_tolerance, sol_.row_activity).accepted) {
+          return finish(SolveStatus::Unbounded, "recession direction from the last iterate");
+        }
+        sol_.ray.resize(0);
+      }
       return finish(SolveStatus::IterationLimit, "iteration limit, relative residuals " + formatNumber(pres) + " / " +
                                                      formatNumber(dres) + ", gap " + formatNumber(gap));
     }
@@ -735,6 +773,20 @@ InteriorPointSolution solveInteriorPoint(const LinearProgram& lp, std::span<cons
 bool isFarkasCertificate(const LinearProgram& lp, const Eigen::Ref<const Vector>& y_in, double tol) {
   require(y_in.size() == lp.numRows(), "isFarkasCertificate: y has " + std::to_string(y_in.size()) +
                                            " entries, the program " + std::to_string(lp.numRows()) + " rows");
+  return checkFarkas(lp, lp.constraintMatrix(), y_in, tol);
+}
+
+bool isUnboundedRay(const LinearProgram& lp, const Eigen::Ref<const Vector>& d_in, bool maximize,
+                    std::span<const Term> log_terms, double tol) {
+  require(d_in.size() == lp.numVariables(), "isUnboundedRay: d has " + std::to_string(d_in.size()) +
+                                                " entries, the program " + std::to_string(lp.numVariables()) +
+                                                " variables");
+  return checkRay(lp, lp.constraintMatrix(), d_in, maximize, log_terms, tol);
+}
+
+namespace {
+
+bool checkFarkas(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<const Vector>& y_in, double tol) {
   if (!y_in.allFinite() || !(tol >= 0.0)) return false;
   const double s = y_in.size() > 0 ? y_in.lpNorm<Eigen::Infinity>() : 0.0;
   if (!(s > 0.0)) return false;
@@ -762,7 +814,6 @@ bool isFarkasCertificate(const LinearProgram& lp, const Eigen::Ref<const Vector>
     }
   }
   // Upper bound of g^T x over the bounds, g = A^T y.
-  const SparseMatrix a = lp.constraintMatrix();
   double col_bound = 0.0, col_mag = 0.0;
   for (Index j = 0; j < lp.numVariables(); ++j) {
     const auto k = static_cast<std::size_t>(j);
@@ -790,11 +841,8 @@ bool isFarkasCertificate(const LinearProgram& lp, const Eigen::Ref<const Vector>
   return row_bound - col_bound > tol * (1.0 + row_mag + col_mag);
 }
 
-bool isUnboundedRay(const LinearProgram& lp, const Eigen::Ref<const Vector>& d_in, bool maximize,
-                    std::span<const Term> log_terms, double tol) {
-  require(d_in.size() == lp.numVariables(), "isUnboundedRay: d has " + std::to_string(d_in.size()) +
-                                                " entries, the program " + std::to_string(lp.numVariables()) +
-                                                " variables");
+bool checkRay(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<const Vector>& d_in, bool maximize,
+              std::span<const Term> log_terms, double tol) {
   if (!d_in.allFinite() || !(tol >= 0.0)) return false;
   const double s = d_in.size() > 0 ? d_in.lpNorm<Eigen::Infinity>() : 0.0;
   if (!(s > 0.0)) return false;
@@ -809,7 +857,6 @@ bool isUnboundedRay(const LinearProgram& lp, const Eigen::Ref<const Vector>& d_i
     if (lower[k] > -kInf && d[j] < -tol) return false;
     if (lp.colUpper()[k] < kInf && d[j] > tol) return false;
   }
-  const SparseMatrix a = lp.constraintMatrix();
   Vector ad = Vector::Zero(lp.numRows()), mag = Vector::Ones(lp.numRows());
   for (Index j = 0; j < lp.numVariables(); ++j) {
     for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
@@ -835,5 +882,7 @@ bool isUnboundedRay(const LinearProgram& lp, const Eigen::Ref<const Vector>& d_i
   }
   return false;
 }
+
+}  // namespace
 
 }  // namespace safeset
