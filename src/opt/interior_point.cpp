@@ -60,6 +60,9 @@ constexpr double kMaxDualReg = 1e-2;
 // Growth of the iterates (relative to the cost or the start) after which they are tested as
 // infeasibility / unboundedness certificates.
 constexpr double kDivergence = 1e4;
+// Gondzio correctors per iteration, and how much longer a trial step they aim at.
+constexpr int kMaxCorrectors = 2;
+constexpr double kTrialStep = 0.2;
 // Fraction of the step to the boundary.
 constexpr double kStepFraction = 0.995;
 
@@ -362,7 +365,7 @@ class Ipm {
   void residuals();
   void computeTheta();
   bool factor();
-  void direction(const Vector& rcl, const Vector& rcu);
+  void direction(const Vector& rcl, const Vector& rcu, bool with_residuals = true);
   void stepLengths(double& ap, double& ad) const;
   void start();
   bool tryFarkas(const Vector& y_int);
@@ -385,6 +388,7 @@ class Ipm {
   // Iterate and workspaces (allocated once).
   Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
   Vector rp_, rd_, theta_, f_, rhs_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
+  Vector sx_, sy_, szl_, szu_;  // the direction before a centrality corrector
   double mu_ = 0.0;
   double b_norm_ = 0.0, c_norm_ = 0.0, x_start_norm_ = 0.0;
   InteriorPointSolution sol_;
@@ -429,16 +433,21 @@ bool Ipm::factor() {
 
 // Solves for (dx, dy, dzl, dzu) with the complementarity right-hand sides rcl = target - t_l
 // z_l (- corrector), rcu likewise, for the current factorisation.
-void Ipm::direction(const Vector& rcl, const Vector& rcu) {
-  // f = -r_d + rcl / t_l - rcu / t_u (bounds that exist only).
+void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
+  // f = -r_d + rcl / t_l - rcu / t_u (bounds that exist only). Without the residuals (a
+  // centrality corrector) r_d and r_p count as 0.
   for (Index k = 0; k < md_.num_vars; ++k) {
-    double fk = -rd_[k];
+    double fk = with_residuals ? -rd_[k] : 0.0;
     if (hl_[k] != 0.0) fk += rcl[k] / tl_[k];
     if (hu_[k] != 0.0) fk -= rcu[k] / tu_[k];
     f_[k] = fk;
   }
   tmp_n_ = theta_.cwiseProduct(f_);
-  rhs_ = rp_;
+  if (with_residuals) {
+    rhs_ = rp_;
+  } else {
+    rhs_.setZero();
+  }
   rhs_.noalias() -= md_.a * tmp_n_;
   kkt_->solve(rhs_);
   dy_ = rhs_;
@@ -615,8 +624,8 @@ InteriorPointSolution Ipm::run() {
     num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
   }
   kkt_ = std::make_unique<detail::StructuredNormalSolver>(md_.a, md_.linking, o_);
-  for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_}) v->setZero(nv);
-  for (Vector* v : {&y_, &rp_, &rhs_, &dy_}) v->setZero(m);
+  for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
+  for (Vector* v : {&y_, &rp_, &rhs_, &dy_, &sy_}) v->setZero(m);
   b_norm_ = md_.b.size() > 0 ? md_.b.lpNorm<Eigen::Infinity>() : 0.0;
   c_norm_ = md_.c.size() > 0 ? md_.c.lpNorm<Eigen::Infinity>() : 0.0;
   for (Index k = 0; k < nv; ++k) {  // finite bounds enter the primal scale like b
@@ -750,6 +759,48 @@ InteriorPointSolution Ipm::run() {
     direction(rcl_, rcu_);
     stepLengths(ap, ad);
     if (has_logs_) ap = ad = std::min(ap, ad);
+    // Gondzio's multiple centrality correctors (Gondzio 1996, "Multiple centrality corrections
+    // in a primal-dual method for linear programming"; Colombo & Gondzio 2008): aim at a longer
+    // trial step and push the complementarity products of that trial point back into
+    // [0.1, 10] sigma mu. A corrector costs one solve with the existing factorisation (cheap
+    // next to the block factorisations) and is kept only if it lengthens the step.
+    for (int corr = 0; corr < kMaxCorrectors && num_bounds_ > 0 && std::min(ap, ad) < 1.0; ++corr) {
+      const double tp = std::min(1.0, ap + kTrialStep), td = std::min(1.0, ad + kTrialStep);
+      const double lo = 0.1 * target, hi = 10.0 * target;
+      for (Index k = 0; k < nv; ++k) {
+        rcl_[k] = 0.0;
+        rcu_[k] = 0.0;
+        if (hl_[k] != 0.0) {
+          const double v = (tl_[k] + tp * dx_[k]) * (zl_[k] + td * dzl_[k]);
+          rcl_[k] = v < lo ? lo - v : (v > hi ? std::max(hi - v, -hi) : 0.0);
+        }
+        if (hu_[k] != 0.0) {
+          const double v = (tu_[k] - tp * dx_[k]) * (zu_[k] + td * dzu_[k]);
+          rcu_[k] = v < lo ? lo - v : (v > hi ? std::max(hi - v, -hi) : 0.0);
+        }
+      }
+      sx_ = dx_;
+      sy_ = dy_;
+      szl_ = dzl_;
+      szu_ = dzu_;
+      direction(rcl_, rcu_, false);
+      dx_ += sx_;
+      dy_ += sy_;
+      dzl_ += szl_;
+      dzu_ += szu_;
+      double ap2 = 1.0, ad2 = 1.0;
+      stepLengths(ap2, ad2);
+      if (has_logs_) ap2 = ad2 = std::min(ap2, ad2);
+      if (ap2 + ad2 < 1.01 * (ap + ad)) {  // no gain: keep the previous direction
+        dx_.swap(sx_);
+        dy_.swap(sy_);
+        dzl_.swap(szl_);
+        dzu_.swap(szu_);
+        break;
+      }
+      ap = ap2;
+      ad = ad2;
+    }
     ap = std::min(1.0, kStepFraction * ap);
     ad = std::min(1.0, kStepFraction * ad);
     x_.noalias() += ap * dx_;
