@@ -80,18 +80,17 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
                                                const InteriorPointOptions& options)
     : a_(a), m_(a.rows()), threads_(std::max(1, options.threads)) {
   const Index n = a.cols();
-  const Eigen::SparseMatrix<double, Eigen::RowMajor, int> ar(a);
-  DisjointSets sets(n);
-  for (Index i = 0; i < m_; ++i) {
-    if (linking[static_cast<std::size_t>(i)] != 0) continue;
-    Eigen::SparseMatrix<double, Eigen::RowMajor, int>::InnerIterator it(ar, i);
-    if (!it) continue;
-    const Index first = it.col();
-    for (++it; it; ++it) sets.unite(first, it.col());
+  // Union-find over variables and rows (node n + i for row i), joined by the entries of the
+  // non-linking rows: no row-major copy of A is needed.
+  DisjointSets sets(n + m_);
+  for (Index j = 0; j < n; ++j) {
+    for (SparseMatrix::InnerIterator it(a, j); it; ++it) {
+      if (linking[static_cast<std::size_t>(it.row())] == 0) sets.unite(j, n + it.row());
+    }
   }
-  // Blocks in the order of their first row; rows without entries (none after the solver's
-  // presolve) would form blocks of their own.
-  std::vector<Index> block_of_root(static_cast<std::size_t>(n), -1);
+  // Blocks in the order of their first row; a row without entries (none after the solver's
+  // presolve) forms a block of its own.
+  std::vector<Index> block_of_root(static_cast<std::size_t>(n + m_), -1);
   std::vector<Index> local_row(static_cast<std::size_t>(m_), -1);
   std::vector<Index> link_pos(static_cast<std::size_t>(m_), -1);
   for (Index i = 0; i < m_; ++i) {
@@ -100,20 +99,12 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
       linking_rows_.push_back(i);
       continue;
     }
-    Eigen::SparseMatrix<double, Eigen::RowMajor, int>::InnerIterator it(ar, i);
-    Index b = -1;
-    if (it) {
-      const auto root = static_cast<std::size_t>(sets.find(it.col()));
-      if (block_of_root[root] < 0) {
-        block_of_root[root] = static_cast<Index>(blocks_.size());
-        blocks_.push_back(std::make_unique<Block>());
-      }
-      b = block_of_root[root];
-    } else {
-      b = static_cast<Index>(blocks_.size());
+    const auto root = static_cast<std::size_t>(sets.find(n + i));
+    if (block_of_root[root] < 0) {
+      block_of_root[root] = static_cast<Index>(blocks_.size());
       blocks_.push_back(std::make_unique<Block>());
     }
-    Block& blk = *blocks_[static_cast<std::size_t>(b)];
+    Block& blk = *blocks_[static_cast<std::size_t>(block_of_root[root])];
     local_row[static_cast<std::size_t>(i)] = static_cast<Index>(blk.rows.size());
     blk.rows.push_back(i);
   }
