@@ -334,6 +334,15 @@ BENCHMARK(BM_ContainmentLpManyColumns)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Clp's barrier on the largest case: minutes (run alone, --benchmark_filter=ManyColumnsClpLarge).
+BENCHMARK(BM_ContainmentLpManyColumns)
+    ->Name("BM_ContainmentLpManyColumnsClpLarge")
+    ->ArgNames({"n", "m1", "solver"})
+    ->Args({40, 3000, kClpBarrierNoCross})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // Random block-angular family: `blocks` chains of `steps` time steps with `width` variables
 // each (rows x_{k+1} = A x_k + B u_k-like, banded in time; equalities and boxes), coupled by
 // `links` dense linking rows (sums over all blocks, like (2.14) row sums), min a random cost
