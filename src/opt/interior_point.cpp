@@ -483,10 +483,9 @@ void Ipm::start() {
   const Index nv = md_.num_vars;
   const bool warm = o_.initial_point.size() > 0;
   theta_.setOnes();
-  if (!factor()) theta_.setOnes();  // factor() raised delta until it worked or gave up
-  // y~ = (A A^T)^-1 A c,  v~ = A^T (A A^T)^-1 b.
+  // y~ = (A A^T)^-1 A c,  v~ = A^T (A A^T)^-1 b (0 if even the regularised A A^T failed).
   Vector v = Vector::Zero(nv);
-  if (md_.num_rows > 0) {
+  if (md_.num_rows > 0 && factor()) {
     rhs_ = md_.b;
     kkt_->solve(rhs_);
     v.noalias() = md_.a.transpose() * rhs_;
