@@ -287,10 +287,13 @@ LinearProgram manyColumnContainmentLp(int n, int m1, unsigned seed) {
 constexpr int64_t kStructuredIpm = 0;
 constexpr int64_t kClpBarrierNoCross = 1;
 constexpr int64_t kClpBarrierCross = 2;
+constexpr int64_t kStructuredIpm2Threads = 3;
 
 SolveInfo solveWith(const LinearProgram& lp, int64_t solver, benchmark::State& state) {
-  if (solver == kStructuredIpm) {
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+  if (solver == kStructuredIpm || solver == kStructuredIpm2Threads) {
+    InteriorPointOptions options;
+    options.threads = solver == kStructuredIpm2Threads ? 2 : 1;
+    const InteriorPointSolution sol = solveInteriorPoint(lp, {}, options);
     state.counters["blocks"] = static_cast<double>(sol.structure.num_blocks);
     state.counters["schur"] = static_cast<double>(sol.structure.schur_size);
     state.counters["block_s"] = sol.structure.block_seconds;
@@ -329,7 +332,9 @@ BENCHMARK(BM_ContainmentLpManyColumns)
     ->Args({20, 1000, kClpBarrierNoCross})
     ->Args({40, 500, kStructuredIpm})
     ->Args({40, 500, kClpBarrierNoCross})
+    ->Args({40, 500, kStructuredIpm2Threads})
     ->Args({40, 3000, kStructuredIpm})
+    ->Args({40, 3000, kStructuredIpm2Threads})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
