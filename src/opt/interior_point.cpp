@@ -48,11 +48,12 @@ bool checkFarkas(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Re
 bool checkRay(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<const Vector>& d, bool maximize,
               std::span<const Term> log_terms, double tol);
 
-// Primal regularisation rho (scaled units). Measured on the random programs of
-// tests/opt/test_interior_point.cpp with free variables: 1e-10 left dx of free variables
-// inaccurate (cancellation in (f + A^T dy) / rho, stalls at relative residual ~1e-8), 1e-6
-// slowed the proximal iteration (3-6 more iterations); 1e-8 converged in the same iteration
-// counts as the bounded programs.
+// Primal regularisation rho (scaled units). Measured on the random LPs and block-angular LPs
+// of tests/opt/test_interior_point.cpp (36 programs, many free variables): 1e-13 to 1e-4 all
+// converged, in 245-250 iterations in total; 1e-2 took 372 and failed 8 programs (the proximal
+// term dominates). 1e-8 sits in the middle of the flat range, about sqrt(eps), where the
+// cancellation in (f + A^T dy) / rho for free variables costs ~1e-8 relative accuracy at most.
+// Not yet measured on the (3.20) programs, whose free variables are most of the program.
 constexpr double kPrimalReg = 1e-8;
 // Dual regularisation delta; raised by 100x (up to kMaxDualReg) if a pivot fails.
 constexpr double kDualReg = 1e-10;
