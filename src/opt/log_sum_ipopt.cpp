@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "ipopt_backend.hpp"
 #include "ipopt_mutex.hpp"
 #include "residual.hpp"
 #include "safeset/core/decompositions.hpp"
@@ -464,8 +465,8 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
 
 }  // namespace
 
-LogSumSolution maximizeLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
-                              const LogSumOptions& options) {
+LogSumSolution detail::maximizeLogSumWithIpopt(const LinearProgram& lp, std::span<const Term> log_terms,
+                                               const LogSumOptions& options) {
   return solveLogProgram(lp, log_terms, nullptr, options);
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "clp_backend.hpp"
 #include "residual.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
@@ -114,6 +115,7 @@ const char* algorithmName(LpAlgorithm algorithm, bool crossover) {
     case LpAlgorithm::Barrier:
       return crossover ? "clp-barrier" : "clp-barrier-nocross";
     case LpAlgorithm::Automatic:
+    case LpAlgorithm::StructuredBarrier:
       break;
   }
   return "clp";
@@ -167,7 +169,7 @@ double maxPrimalResidual(const LinearProgram& lp, const Eigen::Ref<const Vector>
   return check.max_abs;
 }
 
-LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
+LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& options) {
   validateOptions(options);
   if (lp.numVariables() == 0) return solveEmpty(lp);
 
@@ -193,7 +195,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   model.setPrimalTolerance(options.primal_tolerance);
 
   LpAlgorithm algorithm = options.algorithm;
-  if (algorithm == LpAlgorithm::Automatic) {
+  if (algorithm == LpAlgorithm::Automatic || algorithm == LpAlgorithm::StructuredBarrier) {
     algorithm = lp.numNonzeros() > options.barrier_min_nonzeros ? LpAlgorithm::Barrier
                                                                 : LpAlgorithm::DualSimplex;
   }
@@ -207,6 +209,7 @@ LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
       break;
     case LpAlgorithm::Barrier:
     case LpAlgorithm::Automatic:
+    case LpAlgorithm::StructuredBarrier:
       solve_options.setSolveType(options.crossover ? ClpSolve::useBarrier
                                                    : ClpSolve::useBarrierNoCross);
       break;

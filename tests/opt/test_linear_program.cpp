@@ -24,7 +24,7 @@ struct AlgorithmCase {
 const std::vector<AlgorithmCase> kAllAlgorithms = {
     {LpAlgorithm::DualSimplex, true}, {LpAlgorithm::PrimalSimplex, true},
     {LpAlgorithm::Barrier, true},     {LpAlgorithm::Barrier, false},
-    {LpAlgorithm::Automatic, true},
+    {LpAlgorithm::Automatic, true},   {LpAlgorithm::StructuredBarrier, true},
 };
 
 LpOptions optionsFor(const AlgorithmCase& c) {

@@ -1,6 +1,8 @@
 #pragma once
 /// Concave program: a weighted sum of logarithms plus a linear term under linear constraints
-/// (docs/numerics.md §3.8 "geometric mean", §5.3), solved with Ipopt (exact Hessian).
+/// (docs/numerics.md §3.8 "geometric mean", §5.3), solved with Ipopt (exact Hessian) or, for a
+/// program with a block-angular layout (LinearProgram::markLinking), with the structured
+/// interior point method (opt/interior_point.hpp, §5.6; Ipopt is its fallback).
 ///   maximize   sum_k w_k log(x[v_k]) + c^T x + c0
 ///   subject to the rows and bounds of a LinearProgram (whose cost c, c0 is read here in the
 ///   MAXIMISATION sense).
@@ -14,13 +16,24 @@
 
 namespace safeset {
 
+enum class LogSumBackend {
+  Automatic,               ///< StructuredInteriorPoint if the program has linking rows, else Ipopt
+  Ipopt,
+  /// solveInteriorPoint; if it ends without an accepted answer (Optimal, or Unbounded with a
+  /// verified ray; Infeasible with a verified Farkas certificate), Ipopt solves the program
+  /// and info.message says so.
+  StructuredInteriorPoint,
+};
+
 struct LogSumOptions {
+  /// maximizeLogSum only (the log det form always uses Ipopt).
+  LogSumBackend backend = LogSumBackend::Automatic;
   /// Ipopt's (scaled) optimality tolerance `tol`.
   double tolerance = 1e-8;
   /// Ipopt's absolute `constr_viol_tol` (docs/numerics.md §5.3: the default left 5e-6 violations).
   double constraint_tolerance = 1e-10;
   int max_iterations = 3000;
-  /// Ipopt's `max_cpu_time`, seconds; kInf = none.
+  /// Ipopt's `max_cpu_time` / the structured method's wall clock, seconds; kInf = none.
   double time_limit_seconds = kInf;
   /// MUMPS fill-reducing ordering (Ipopt's `mumps_pivot_order`): 0 AMD, 2 AMF, 3 SCOTCH,
   /// 4 PORD, 5 METIS, 6 QAMD, 7 automatic. Measured on the inner-box program of

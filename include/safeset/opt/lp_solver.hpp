@@ -1,5 +1,7 @@
 #pragma once
-/// Solving a LinearProgram with COIN-OR Clp (docs/numerics.md §5.1).
+/// Solving a LinearProgram: with COIN-OR Clp (docs/numerics.md §5.1), or, for large programs whose
+/// builder marked a block-angular layout (LinearProgram::markLinking), with the structured interior
+/// point method of opt/interior_point.hpp (§5.6), falling back to Clp if that does not succeed.
 ///
 /// Every call builds its own ClpSimplex from the program's column-major arrays; there is no
 /// shared state, so separate calls may run in parallel threads. Clp's log is silenced.
@@ -19,10 +21,17 @@
 namespace safeset {
 
 enum class LpAlgorithm {
-  Automatic,      ///< DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier
+  /// Up to LpOptions::barrier_min_nonzeros nonzeros DualSimplex; above, StructuredBarrier if
+  /// the program has linking rows, else Barrier.
+  Automatic,
   DualSimplex,
   PrimalSimplex,
   Barrier,        ///< Clp's interior point method (ClpInterior), crossover per LpOptions
+  /// solveInteriorPoint (block normal equations + Schur complement on the linking rows; no
+  /// crossover: the answer is an interior optimum). If it ends without an accepted answer
+  /// (Optimal, or Infeasible/Unbounded with a verified certificate), Clp solves the program as
+  /// Automatic would without linking rows, and info.message says so.
+  StructuredBarrier,
 };
 
 struct LpOptions {
@@ -36,7 +45,8 @@ struct LpOptions {
   bool presolve = true;
   /// Maximise c^T x + c0 instead of minimising it.
   bool maximize = false;
-  /// Clp's limit on its own (CPU) time, seconds. kInf = none.
+  /// Limit on the solve time, seconds: Clp's CPU time, the structured method's wall clock
+  /// (the fallback gets what remains). kInf = none.
   double time_limit_seconds = kInf;
   /// Limit on simplex iterations (barrier iterations are capped by Clp separately).
   int max_iterations = std::numeric_limits<int>::max();
