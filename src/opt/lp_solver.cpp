@@ -1,5 +1,5 @@
-// solveLp's choice of back-end (docs/numerics.md §5.1, §5.6): Clp, or the structured interior
-// point method for large programs with a block-angular layout, with Clp as its fallback.
+// solveLp's back-ends (docs/numerics.md §5.1, §5.6): Clp, or, on request (StructuredBarrier), the
+// structured interior point method with Clp as its fallback.
 #include "safeset/opt/lp_solver.hpp"
 
 #include <algorithm>
@@ -13,11 +13,6 @@
 namespace safeset {
 namespace {
 
-bool useStructured(const LinearProgram& lp, const LpOptions& options) {
-  if (options.algorithm == LpAlgorithm::StructuredBarrier) return true;
-  return options.algorithm == LpAlgorithm::Automatic && lp.numLinkingRows() > 0 &&
-         lp.numNonzeros() > options.barrier_min_nonzeros;
-}
 
 InteriorPointOptions interiorPointOptions(const LpOptions& options) {
   InteriorPointOptions o;
@@ -38,7 +33,7 @@ bool accepted(SolveStatus status) {
 }  // namespace
 
 LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
-  if (!useStructured(lp, options)) return detail::solveLpWithClp(lp, options);
+  if (options.algorithm != LpAlgorithm::StructuredBarrier) return detail::solveLpWithClp(lp, options);
   const Stopwatch start;
   InteriorPointSolution ipm = solveInteriorPoint(lp, {}, interiorPointOptions(options));
   if (accepted(ipm.info.status)) {

@@ -17,7 +17,11 @@
 namespace safeset {
 
 enum class LogSumBackend {
-  Automatic,               ///< StructuredInteriorPoint if the program has linking rows, else Ipopt
+  /// StructuredInteriorPoint if the program has linking rows, else Ipopt. Measured on the
+  /// geometric-mean (3.20) programs of the MSD chain (k_x0 = 10): N = 2 0.29 s vs Ipopt's
+  /// 0.37 s, N = 4 3.8 s vs 4.2 s, objectives within 3e-5 relative (docs/numerics.md §5.6);
+  /// it is thread-safe, where Ipopt solves one program at a time.
+  Automatic,
   Ipopt,
   /// solveInteriorPoint; if it ends without an accepted answer (Optimal, or Unbounded with a
   /// verified ray; Infeasible with a verified Farkas certificate), Ipopt solves the program
