@@ -31,6 +31,11 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry
+# CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) has neither a pkg-config file nor a CMake
+# config in Debian 12: the opt layer includes <suitesparse/cholmod.h> and links the library by
+# its absolute path (so the exported static library needs nothing in safesetConfig.cmake), and
+# libgomp (which CHOLMOD links anyway) to keep CHOLMOD's OpenMP regions on one thread.
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 set(SAFESET_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wnull-dereference)
@@ -65,7 +70,7 @@ endfunction()
 
 include(GNUInstallDirs)
 safeset_layer(core)
-safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT)
+safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT ${CHOLMOD_LIBRARY} gomp)
 safeset_layer(sets DEPS safeset_opt)
 safeset_layer(reach DEPS safeset_sets)
 safeset_layer(synthesis DEPS safeset_reach)

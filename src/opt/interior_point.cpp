@@ -53,14 +53,22 @@ bool checkRay(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<c
 // converged, in 245-250 iterations in total; 1e-2 took 372 and failed 8 programs (the proximal
 // term dominates). 1e-8 sits in the middle of the flat range, about sqrt(eps), where the
 // cancellation in (f + A^T dy) / rho for free variables costs ~1e-8 relative accuracy at most.
-// Not yet measured on the (3.20) programs, whose free variables are most of the program.
-constexpr double kPrimalReg = 1e-8;
-// Dual regularisation delta; raised by 100x (up to kMaxDualReg) if a pivot fails.
+// On the (3.20) programs (free variables are most of the program) 1e-8 stalled: the MSD
+// chain N = 10 still had a primal residual of 2e-9 after 43 iterations (theta = 1e8 on the
+// free variables makes the normal matrix lose ~8 digits), 1e-6 converged in 27; so 1e-6.
+constexpr double kPrimalReg = 1e-6;
+// Dual regularisation delta; raised by kDualGrowth (up to kMaxDualReg) if a pivot fails.
 constexpr double kDualReg = 1e-10;
 constexpr double kMaxDualReg = 1e-2;
+constexpr double kDualGrowth = 10.0;
+constexpr double kDualDecay = 10.0;
 // Growth of the iterates (relative to the cost or the start) after which they are tested as
 // infeasibility / unboundedness certificates.
 constexpr double kDivergence = 1e4;
+// Iterative refinement of the Newton direction: at most this many extra solves, until the
+// primal equation holds to kRefineFraction times the convergence tolerance.
+constexpr int kMaxRefinements = 3;
+constexpr double kRefineFraction = 0.01;
 // Gondzio correctors per iteration, and how much longer a trial step they aim at.
 constexpr int kMaxCorrectors = 2;
 constexpr double kTrialStep = 0.2;
@@ -334,6 +342,9 @@ void validate(const LinearProgram& lp, std::span<const Term> log_terms, const In
   require(o.dense_block_max_rows >= 0, "InteriorPointOptions::dense_block_max_rows must be >= 0");
   require(o.large_block_rows >= 0, "InteriorPointOptions::large_block_rows must be >= 0");
   require(o.threads >= 1, "InteriorPointOptions::threads must be >= 1");
+  require(o.newton == InteriorPointNewton::Automatic || o.newton == InteriorPointNewton::Blocks ||
+              o.newton == InteriorPointNewton::Supernodal,
+          "InteriorPointOptions::newton is not a valid InteriorPointNewton");
   const Index n = lp.numVariables();
   require(o.initial_point.size() == 0 || o.initial_point.size() == n,
           "InteriorPointOptions::initial_point must be empty or have one entry per variable");
@@ -350,6 +361,46 @@ void validate(const LinearProgram& lp, std::span<const Term> log_terms, const In
     require(lp.colUpper()[static_cast<std::size_t>(t.variable)] > 0.0,
             "solveInteriorPoint: log variable " + std::to_string(t.variable) + " has upper bound <= 0 (log undefined)");
   }
+}
+
+// ---- The Newton system ----------------------------------------------------------------------
+
+// Automatic choice. The block analysis is always made (it gives the structure statistics and
+// costs O(nonzeros)); CHOLMOD's analysis only when the block method's estimate is large
+// enough to matter. Supernodal is taken when its flop count, weighted by kSupernodalWeight,
+// is below the block estimate.
+constexpr double kAnalyseSupernodalFlops = 1e8;
+// Measured on the (3.20) program of the MSD chain N = 4 (same run): the block method took
+// 1.3e-10 s per estimated flop (the estimate counts dense-equivalent work), CHOLMOD with the
+// reference BLAS 1.2e-9 s per flop (small supernodes).
+constexpr double kSupernodalWeight = 10.0;
+
+std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, const std::vector<char>& linking,
+                                                       const InteriorPointOptions& o) {
+  const Stopwatch clock;
+  auto blocks = std::make_unique<detail::StructuredNormalSolver>(a, linking, o);
+  InteriorPointStructure st = blocks->stats();
+  st.analysis_seconds = clock.seconds();
+  // An empty matrix (no rows or no columns left after the presolve) has nothing to factor:
+  // the block solver handles it.
+  const bool empty = a.rows() == 0 || a.cols() == 0 || a.nonZeros() == 0;
+  const bool analyse = !empty && (o.newton == InteriorPointNewton::Supernodal ||
+                                  (o.newton == InteriorPointNewton::Automatic && st.block_flops > kAnalyseSupernodalFlops));
+  if (!analyse) {
+    blocks->stats() = st;
+    return blocks;
+  }
+  auto super = std::make_unique<detail::SupernodalNormalSolver>(a);
+  st.supernodal_flops = super->stats().supernodal_flops;
+  st.factor_nonzeros = super->stats().factor_nonzeros;
+  st.analysis_seconds += super->stats().analysis_seconds;
+  if (o.newton == InteriorPointNewton::Automatic && !(kSupernodalWeight * st.supernodal_flops < st.block_flops)) {
+    blocks->stats() = st;
+    return blocks;
+  }
+  st.newton = InteriorPointNewton::Supernodal;
+  super->stats() = st;
+  return super;
 }
 
 // ---- The iteration -----------------------------------------------------------------------
@@ -380,7 +431,7 @@ class Ipm {
   double sigma_;
   SparseMatrix a_orig_;
   Model md_;
-  std::unique_ptr<detail::StructuredNormalSolver> kkt_;
+  std::unique_ptr<detail::NormalSolver> kkt_;
   Stopwatch clock_;
   double delta_ = kDualReg;
   bool has_logs_ = false;
@@ -388,7 +439,7 @@ class Ipm {
   Index num_bounds_ = 0;
   // Iterate and workspaces (allocated once).
   Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
-  Vector rp_, rd_, theta_, f_, rhs_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
+  Vector rp_, rd_, theta_, f_, rhs_, res_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
   Vector sx_, sy_, szl_, szu_;  // the direction before a centrality corrector
   double mu_ = 0.0;
   double b_norm_ = 0.0, c_norm_ = 0.0, x_start_norm_ = 0.0;
@@ -425,8 +476,12 @@ void Ipm::computeTheta() {
 }
 
 bool Ipm::factor() {
+  // A raised delta is used only as long as it is needed: every iteration first tries a
+  // kDualDecay times smaller one (down to kDualReg). A delta that stayed raised (1e-6) kept
+  // the primal residual of the (3.20) programs at 3e-9 for 60 iterations.
+  delta_ = std::max(kDualReg, delta_ / kDualDecay);
   while (!kkt_->factor(theta_, delta_)) {
-    delta_ *= 100.0;
+    delta_ *= kDualGrowth;
     if (delta_ > kMaxDualReg) return false;
   }
   return true;
@@ -455,6 +510,28 @@ void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
   dx_ = f_;
   dx_.noalias() += md_.a.transpose() * dy_;
   dx_.array() *= theta_.array();
+  // Iterative refinement of the primal equation A dx = r_p. The dual equation D dx - A^T dy
+  // = f holds by construction; A dx misses r_p by delta dy plus the rounding error of the
+  // normal equations, whose condition grows like max theta / min theta (free variables have
+  // theta = 1/rho). Without refinement the primal residual of the (3.20) programs stalled at
+  // 1e-8 (relative) from iteration 7 on. Each step is one more solve with the factorisation.
+  const double res_target = kRefineFraction * o_.tolerance * (1.0 + b_norm_);
+  double res_norm = kInf;
+  for (int step = 0; step < kMaxRefinements && md_.num_rows > 0; ++step) {
+    if (with_residuals) {
+      res_ = rp_;
+    } else {
+      res_.setZero();
+    }
+    res_.noalias() -= md_.a * dx_;
+    const double norm = res_.lpNorm<Eigen::Infinity>();
+    if (!(norm > res_target) || !(norm < 0.5 * res_norm)) break;
+    res_norm = norm;
+    kkt_->solve(res_);
+    dy_ += res_;
+    tmp_n_.noalias() = md_.a.transpose() * res_;
+    dx_.array() += theta_.array() * tmp_n_.array();
+  }
   for (Index k = 0; k < md_.num_vars; ++k) {
     dzl_[k] = hl_[k] != 0.0 ? (rcl[k] - zl_[k] * dx_[k]) / tl_[k] : 0.0;
     dzu_[k] = hu_[k] != 0.0 ? (rcu[k] + zu_[k] * dx_[k]) / tu_[k] : 0.0;
@@ -623,9 +700,9 @@ InteriorPointSolution Ipm::run() {
     hu_[k] = md_.up[k] < kInf ? 1.0 : 0.0;
     num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
   }
-  kkt_ = std::make_unique<detail::StructuredNormalSolver>(md_.a, md_.linking, o_);
+  kkt_ = makeNormalSolver(md_.a, md_.linking, o_);
   for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
-  for (Vector* v : {&y_, &rp_, &rhs_, &dy_, &sy_}) v->setZero(m);
+  for (Vector* v : {&y_, &rp_, &rhs_, &res_, &dy_, &sy_}) v->setZero(m);
   b_norm_ = md_.b.size() > 0 ? md_.b.lpNorm<Eigen::Infinity>() : 0.0;
   c_norm_ = md_.c.size() > 0 ? md_.c.lpNorm<Eigen::Infinity>() : 0.0;
   for (Index k = 0; k < nv; ++k) {  // finite bounds enter the primal scale like b

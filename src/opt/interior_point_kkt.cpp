@@ -91,7 +91,7 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
   // Blocks in the order of their first row; a row without entries (none after the solver's
   // presolve) forms a block of its own.
   std::vector<Index> block_of_root(static_cast<std::size_t>(n + m_), -1);
-  std::vector<Index> local_row(static_cast<std::size_t>(m_), -1);
+  local_row_.assign(static_cast<std::size_t>(m_), -1);
   std::vector<Index> link_pos(static_cast<std::size_t>(m_), -1);
   for (Index i = 0; i < m_; ++i) {
     if (linking[static_cast<std::size_t>(i)] != 0) {
@@ -105,7 +105,7 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
       blocks_.push_back(std::make_unique<Block>());
     }
     Block& blk = *blocks_[static_cast<std::size_t>(block_of_root[root])];
-    local_row[static_cast<std::size_t>(i)] = static_cast<Index>(blk.rows.size());
+    local_row_[static_cast<std::size_t>(i)] = static_cast<Index>(blk.rows.size());
     blk.rows.push_back(i);
   }
   const auto num_links = static_cast<Index>(linking_rows_.size());
@@ -158,40 +158,22 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
     blk.dense = rows <= options.dense_block_max_rows &&
                 (rows <= 64 || 10 * blk.nonzeros >= rows * vars);
     const auto nl = static_cast<Index>(blk.links.size());
+    const auto drows = static_cast<double>(rows), dnl = static_cast<double>(nl);
     if (blk.dense) {
-      blk.ad.setZero(rows, vars);
-      for (Index k = 0; k < vars; ++k) {
-        for (SparseMatrix::InnerIterator it(a, blk.vars[static_cast<std::size_t>(k)]); it; ++it) {
-          const Index r = local_row[static_cast<std::size_t>(it.row())];
-          if (r >= 0) blk.ad(r, k) = it.value();
-        }
-      }
-      blk.f.resize(rows, rows);
-      blk.work = static_cast<double>(rows) * static_cast<double>(rows) * static_cast<double>(vars + nl) +
-                 static_cast<double>(rows) * static_cast<double>(nl) * static_cast<double>(nl);
+      blk.work = drows * drows * static_cast<double>(vars + nl) + drows * dnl * dnl;
+      stats_.block_flops += blk.work + drows * drows * drows / 3.0;
     } else {
-      std::vector<Triplet> triplets;
-      triplets.reserve(static_cast<std::size_t>(blk.nonzeros));
-      for (Index k = 0; k < vars; ++k) {
-        for (SparseMatrix::InnerIterator it(a, blk.vars[static_cast<std::size_t>(k)]); it; ++it) {
-          const Index r = local_row[static_cast<std::size_t>(it.row())];
-          if (r >= 0) triplets.emplace_back(static_cast<int>(r), static_cast<int>(k), it.value());
-        }
-      }
-      blk.as.resize(rows, vars);
-      blk.as.setFromTriplets(triplets.begin(), triplets.end());
-      blk.theta_local.resize(vars);
       ++stats_.num_sparse_blocks;
       blk.work = 50.0 * static_cast<double>(blk.nonzeros) * static_cast<double>(std::max<Index>(nl, 1)) +
-                 static_cast<double>(rows) * static_cast<double>(nl) * static_cast<double>(nl);
+                 drows * dnl * dnl;
+      stats_.block_flops += blk.work;
     }
-    blk.w.resize(rows, nl);
-    blk.z.resize(rows);
-    blk.yl.resize(nl);
     for (const Index p : blk.links) local_link[static_cast<std::size_t>(p)] = -1;
     stats_.largest_block_rows = std::max(stats_.largest_block_rows, rows);
     stats_.largest_block_variables = std::max(stats_.largest_block_variables, vars);
   }
+  stats_.block_flops += static_cast<double>(num_links) * static_cast<double>(num_links) *
+                        static_cast<double>(num_links) / 3.0;
   stats_.num_blocks = static_cast<Index>(blocks_.size());
   stats_.num_linking_rows = num_links;
   stats_.schur_size = num_links;
@@ -217,6 +199,43 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
       ++next;
     }
     ch.last = next;
+  }
+}
+
+void StructuredNormalSolver::allocate() {
+  const auto num_links = static_cast<Index>(linking_rows_.size());
+  for (auto& bp : blocks_) {
+    Block& blk = *bp;
+    const auto rows = static_cast<Index>(blk.rows.size());
+    const auto vars = static_cast<Index>(blk.vars.size());
+    const auto nl = static_cast<Index>(blk.links.size());
+    if (blk.dense) {
+      blk.ad.setZero(rows, vars);
+      for (Index k = 0; k < vars; ++k) {
+        for (SparseMatrix::InnerIterator it(a_, blk.vars[static_cast<std::size_t>(k)]); it; ++it) {
+          const Index r = local_row_[static_cast<std::size_t>(it.row())];
+          if (r >= 0) blk.ad(r, k) = it.value();
+        }
+      }
+      blk.f.resize(rows, rows);
+    } else {
+      std::vector<Triplet> triplets;
+      triplets.reserve(static_cast<std::size_t>(blk.nonzeros));
+      for (Index k = 0; k < vars; ++k) {
+        for (SparseMatrix::InnerIterator it(a_, blk.vars[static_cast<std::size_t>(k)]); it; ++it) {
+          const Index r = local_row_[static_cast<std::size_t>(it.row())];
+          if (r >= 0) triplets.emplace_back(static_cast<int>(r), static_cast<int>(k), it.value());
+        }
+      }
+      blk.as.resize(rows, vars);
+      blk.as.setFromTriplets(triplets.begin(), triplets.end());
+      blk.theta_local.resize(vars);
+    }
+    blk.w.resize(rows, nl);
+    blk.z.resize(rows);
+    blk.yl.resize(nl);
+  }
+  for (Chunk& ch : chunks_) {
     std::size_t work_size = 0, mlb_size = 0, tmp_size = 0;
     for (std::size_t b = ch.first; b < ch.last; ++b) {
       const Block& blk = *blocks_[b];
@@ -232,6 +251,7 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
   }
   schur_.resize(num_links, num_links);
   rl_.resize(num_links);
+  allocated_ = true;
 }
 
 void StructuredNormalSolver::factorChunk(Chunk& ch, const Vector& theta, double delta) {
@@ -306,6 +326,7 @@ void StructuredNormalSolver::factorChunk(Chunk& ch, const Vector& theta, double 
 
 bool StructuredNormalSolver::factor(const Vector& theta, double delta) {
   const Stopwatch block_clock;
+  if (!allocated_) allocate();
   if (threads_ <= 1 || chunks_.size() <= 1) {
     for (Chunk& ch : chunks_) factorChunk(ch, theta, delta);
   } else {

@@ -23,30 +23,46 @@
 
 namespace safeset::detail {
 
-class StructuredNormalSolver {
+// M = A Theta A^T + delta I factored and solved, by one of the two methods.
+class NormalSolver {
+ public:
+  virtual ~NormalSolver() = default;
+  NormalSolver() = default;
+  NormalSolver(const NormalSolver&) = delete;
+  NormalSolver& operator=(const NormalSolver&) = delete;
+  /// Factors A diag(theta) A^T + delta I. False if a pivot was not positive (the caller raises
+  /// delta and retries).
+  [[nodiscard]] virtual bool factor(const Vector& theta, double delta) = 0;
+  /// Overwrites rhs (m) with M^{-1} rhs for the last successful factor().
+  virtual void solve(Vector& rhs) = 0;
+  [[nodiscard]] InteriorPointStructure& stats() { return stats_; }
+
+ protected:
+  InteriorPointStructure stats_;
+};
+
+class StructuredNormalSolver final : public NormalSolver {
  public:
   /// Analyses the structure of `a` (m x N, column-major) with the given linking rows.
   StructuredNormalSolver(const SparseMatrix& a, const std::vector<char>& linking,
                          const InteriorPointOptions& options);
-  ~StructuredNormalSolver();
-  StructuredNormalSolver(const StructuredNormalSolver&) = delete;
-  StructuredNormalSolver& operator=(const StructuredNormalSolver&) = delete;
+  /// The large per-block matrices are allocated by the first factor(), so that constructing
+  /// the solver only to read its flop estimate (stats().block_flops) is cheap.
+  ~StructuredNormalSolver() override;
 
-  /// Factors A diag(theta) A^T + delta I. False if a pivot was not positive (the caller raises
-  /// delta and retries).
-  [[nodiscard]] bool factor(const Vector& theta, double delta);
-  /// Overwrites rhs (m) with M^{-1} rhs for the last successful factor().
-  void solve(Vector& rhs);
-
-  [[nodiscard]] InteriorPointStructure& stats() { return stats_; }
+  [[nodiscard]] bool factor(const Vector& theta, double delta) override;
+  void solve(Vector& rhs) override;
 
  private:
   struct Block;
   struct Chunk;
+  void allocate();
   void factorChunk(Chunk& chunk, const Vector& theta, double delta);
 
   const SparseMatrix& a_;
   Index m_ = 0;
+  bool allocated_ = false;
+  std::vector<Index> local_row_;  // row -> its index in its block (-1 for linking rows)
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<Chunk> chunks_;
   std::vector<Index> linking_rows_;  // internal row index per linking position
@@ -57,7 +73,22 @@ class StructuredNormalSolver {
   Matrix schur_;
   Vector rl_;   // solve workspace: linking part of the right-hand side
   int threads_ = 1;
-  InteriorPointStructure stats_;
+};
+
+// CHOLMOD's supernodal LLT of the whole of A Theta A^T + delta I: CHOLMOD factors
+// F F^T + delta I from F = A Theta^1/2 directly (no explicit product), with a fill-reducing
+// ordering of A A^T computed once.
+class SupernodalNormalSolver final : public NormalSolver {
+ public:
+  explicit SupernodalNormalSolver(const SparseMatrix& a);
+  ~SupernodalNormalSolver() override;
+
+  [[nodiscard]] bool factor(const Vector& theta, double delta) override;
+  void solve(Vector& rhs) override;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace safeset::detail

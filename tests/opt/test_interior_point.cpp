@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <random>
+#include <span>
+#include <string>
 #include <vector>
 
 #include "safeset/core/error.hpp"
@@ -15,6 +17,33 @@ namespace safeset {
 namespace {
 
 // Random bounds of every kind: free, lower, upper, boxed, fixed around a feasible point x0.
+// Every test below marked TEST_P runs once per Newton method (InteriorPointOptions::newton):
+// solveIpm is solveInteriorPoint with the method of the running instance.
+InteriorPointNewton g_newton = InteriorPointNewton::Automatic;
+
+InteriorPointSolution solveIpm(const LinearProgram& lp, std::span<const Term> logs = {},
+                               InteriorPointOptions options = {}) {
+  options.newton = g_newton;
+  return solveInteriorPoint(lp, logs, options);
+}
+
+class InteriorPointNewtonTest : public ::testing::TestWithParam<InteriorPointNewton> {
+ protected:
+  void SetUp() override { g_newton = GetParam(); }
+  void TearDown() override { g_newton = InteriorPointNewton::Automatic; }
+};
+
+INSTANTIATE_TEST_SUITE_P(Newton, InteriorPointNewtonTest,
+                         ::testing::Values(InteriorPointNewton::Automatic, InteriorPointNewton::Blocks,
+                                           InteriorPointNewton::Supernodal),
+                         [](const ::testing::TestParamInfo<InteriorPointNewton>& param_info) {
+                           switch (param_info.param) {
+                             case InteriorPointNewton::Blocks: return std::string("Blocks");
+                             case InteriorPointNewton::Supernodal: return std::string("Supernodal");
+                             default: return std::string("Automatic");
+                           }
+                         });
+
 void randomBounds(std::mt19937& rng, double x0, double& lo, double& up, bool allow_fixed = true) {
   std::uniform_real_distribution<double> u(0.1, 2.0);
   const int kind = std::uniform_int_distribution<int>(0, allow_fixed ? 4 : 3)(rng);
@@ -84,7 +113,7 @@ void expectAgreesWithClp(const LinearProgram& lp, const InteriorPointOptions& op
   ASSERT_EQ(ref.info.status, SolveStatus::Optimal) << ref.info.message;
   InteriorPointOptions o = options;
   o.maximize = maximize;
-  const InteriorPointSolution sol = solveInteriorPoint(lp, {}, o);
+  const InteriorPointSolution sol = solveIpm(lp, {}, o);
   ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
   EXPECT_NEAR(sol.info.objective, ref.info.objective, 1e-6 * (1.0 + std::abs(ref.info.objective)));
   EXPECT_EQ(sol.info.solver, "structured-ipm");
@@ -97,7 +126,7 @@ void expectAgreesWithClp(const LinearProgram& lp, const InteriorPointOptions& op
   EXPECT_LE(resid.lpNorm<Eigen::Infinity>(), 1e-9 * (1.0 + c.lpNorm<Eigen::Infinity>()));
 }
 
-TEST(InteriorPoint, RandomLpsOfEveryRowAndBoundTypeAgreeWithClp) {
+TEST_P(InteriorPointNewtonTest, RandomLpsOfEveryRowAndBoundTypeAgreeWithClp) {
   for (unsigned seed = 1; seed <= 30; ++seed) {
     SCOPED_TRACE(seed);
     LinearProgram lp = randomLp(seed, 8 + static_cast<int>(seed % 5) * 6, 4 + static_cast<int>(seed % 7) * 3);
@@ -194,19 +223,19 @@ BlockLp blockAngularLp(unsigned seed, int blocks, int steps, int width, int link
   return out;
 }
 
-TEST(InteriorPoint, BlockAngularLpsAgreeWithClpMarkedUnmarkedAndWronglyMarked) {
+TEST_P(InteriorPointNewtonTest, BlockAngularLpsAgreeWithClpMarkedUnmarkedAndWronglyMarked) {
   for (unsigned seed = 1; seed <= 6; ++seed) {
     SCOPED_TRACE(seed);
     const BlockLp unmarked = blockAngularLp(seed, 6 + static_cast<int>(seed), 4, 3, 1 + static_cast<int>(seed % 4));
     LinearProgram marked = unmarked.lp;
     marked.markLinking(unmarked.first_link, unmarked.num_links);
     expectAgreesWithClp(marked);
-    const InteriorPointSolution sm = solveInteriorPoint(marked);
+    const InteriorPointSolution sm = solveIpm(marked);
     EXPECT_GE(sm.structure.num_blocks, 6 + static_cast<Index>(seed));  // fixed-column rows may split a chain
     EXPECT_LE(sm.structure.num_linking_rows, unmarked.num_links);
     EXPECT_FALSE(sm.structure.poor_structure);
     expectAgreesWithClp(unmarked.lp);
-    const InteriorPointSolution su = solveInteriorPoint(unmarked.lp);
+    const InteriorPointSolution su = solveIpm(unmarked.lp);
     EXPECT_EQ(su.structure.num_linking_rows, 0);
     EXPECT_LT(su.structure.num_blocks, sm.structure.num_blocks);  // the linking rows join blocks
     // Wrong markings: every third row, and all rows.
@@ -219,15 +248,15 @@ TEST(InteriorPoint, BlockAngularLpsAgreeWithClpMarkedUnmarkedAndWronglyMarked) {
   }
 }
 
-TEST(InteriorPoint, SparseBlockPathAndThreadsGiveTheSameAnswer) {
+TEST_P(InteriorPointNewtonTest, SparseBlockPathAndThreadsGiveTheSameAnswer) {
   BlockLp b = blockAngularLp(11, 10, 30, 4, 3);
   b.lp.markLinking(b.first_link, b.num_links);
   InteriorPointOptions dense;  // the default: dense unless a block is large or a sparse chain
-  const InteriorPointSolution sd = solveInteriorPoint(b.lp, {}, dense);
+  const InteriorPointSolution sd = solveIpm(b.lp, {}, dense);
   ASSERT_EQ(sd.info.status, SolveStatus::Optimal) << sd.info.message;
   InteriorPointOptions sparse;
   sparse.dense_block_max_rows = 0;
-  const InteriorPointSolution ss = solveInteriorPoint(b.lp, {}, sparse);
+  const InteriorPointSolution ss = solveIpm(b.lp, {}, sparse);
   ASSERT_EQ(ss.info.status, SolveStatus::Optimal) << ss.info.message;
   EXPECT_EQ(ss.structure.num_sparse_blocks, ss.structure.num_blocks);
   EXPECT_NEAR(ss.info.objective, sd.info.objective, 1e-7 * (1.0 + std::abs(sd.info.objective)));
@@ -235,14 +264,97 @@ TEST(InteriorPoint, SparseBlockPathAndThreadsGiveTheSameAnswer) {
   // Threads: bit-identical answers (fixed chunks, fixed summation order).
   InteriorPointOptions two = dense;
   two.threads = 2;
-  const InteriorPointSolution st = solveInteriorPoint(b.lp, {}, two);
+  const InteriorPointSolution st = solveIpm(b.lp, {}, two);
   ASSERT_EQ(st.info.status, SolveStatus::Optimal);
   EXPECT_EQ(st.info.iterations, sd.info.iterations);
   EXPECT_EQ((st.x - sd.x).lpNorm<Eigen::Infinity>(), 0.0);
   // The poor-structure flag follows large_block_rows.
   InteriorPointOptions small;
   small.large_block_rows = 10;
-  EXPECT_TRUE(solveInteriorPoint(b.lp, {}, small).structure.poor_structure);
+  EXPECT_TRUE(solveIpm(b.lp, {}, small).structure.poor_structure);
+}
+
+// A program shaped like the (3.20) reachable-set LPs of ReachProgram: per generator column g a
+// chain x_{g,t+1} = Phi x_{g,t} from x_{g,0} = s_g g0_g (s_g in [0, 2] scales the generator,
+// the x free), bound variables u_{g,t,f} >= |c_f^T x_{g,t}| local to the chain, and the
+// linking rows sum_g u_{g,t,f} <= 1 (one per face and time step, each touching every block).
+// Maximise sum_g s_g.
+LinearProgram reachChainLp(unsigned seed, int dim, int gens, int steps, int faces) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  Matrix phi(dim, dim), c(faces, dim);
+  for (int i = 0; i < dim; ++i) {
+    for (int k = 0; k < dim; ++k) phi(i, k) = (i == k ? 0.9 : 0.0) + 0.15 * g(rng);
+  }
+  for (int f = 0; f < faces; ++f) {
+    for (int k = 0; k < dim; ++k) c(f, k) = g(rng);
+  }
+  LinearProgram lp;
+  std::vector<std::vector<Index>> u(static_cast<std::size_t>(steps * faces));
+  for (int j = 0; j < gens; ++j) {
+    const Index s = lp.addVariable(0.0, 2.0, 1.0);
+    const VariableBlock x0 = lp.addVariables(dim, -kInf, kInf);
+    for (int i = 0; i < dim; ++i) lp.addRow({{x0[i], 1.0}, {s, -g(rng)}}, 0.0, 0.0);
+    VariableBlock x = x0;
+    for (int t = 0; t < steps; ++t) {
+      for (int f = 0; f < faces; ++f) {
+        const Index uf = lp.addVariable(0.0, kInf);
+        std::vector<Term> plus{{uf, 1.0}}, minus{{uf, 1.0}};
+        for (int k = 0; k < dim; ++k) {
+          plus.push_back({x[k], -c(f, k)});
+          minus.push_back({x[k], c(f, k)});
+        }
+        lp.addRow(plus, 0.0, kInf);
+        lp.addRow(minus, 0.0, kInf);
+        u[static_cast<std::size_t>(t * faces + f)].push_back(uf);
+      }
+      if (t + 1 == steps) break;
+      const VariableBlock next = lp.addVariables(dim, -kInf, kInf);
+      for (int i = 0; i < dim; ++i) {
+        std::vector<Term> row{{next[i], 1.0}};
+        for (int k = 0; k < dim; ++k) row.push_back({x[k], -phi(i, k)});
+        lp.addRow(row, 0.0, 0.0);
+      }
+      x = next;
+    }
+  }
+  const Index first = lp.numRows();
+  for (const auto& vars : u) {
+    std::vector<Term> row;
+    for (const Index v : vars) row.push_back({v, 1.0});
+    lp.addRow(row, -kInf, 1.0);
+  }
+  lp.markLinking(first, lp.numRows() - first);
+  return lp;
+}
+
+TEST_P(InteriorPointNewtonTest, ReachProgramLikeChainLpAgreesWithClp) {
+  for (unsigned seed = 1; seed <= 3; ++seed) {
+    SCOPED_TRACE(seed);
+    const int gens = 6 + 3 * static_cast<int>(seed), steps = 8, faces = 4;
+    const LinearProgram lp = reachChainLp(seed, 3, gens, steps, faces);
+    expectAgreesWithClp(lp, {}, true);
+    InteriorPointOptions o;
+    o.maximize = true;
+    const InteriorPointSolution a = solveIpm(lp, {}, o);
+    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << a.info.message;
+    EXPECT_EQ(a.structure.num_blocks, gens);
+    EXPECT_EQ(a.structure.num_linking_rows, steps * faces);
+    EXPECT_GT(a.structure.block_flops, 0.0);
+    if (GetParam() == InteriorPointNewton::Automatic) {
+      EXPECT_NE(a.structure.newton, InteriorPointNewton::Automatic);
+    } else {
+      EXPECT_EQ(a.structure.newton, GetParam());
+    }
+    if (a.structure.newton == InteriorPointNewton::Supernodal) {
+      EXPECT_GT(a.structure.supernodal_flops, 0.0);
+      EXPECT_GT(a.structure.factor_nonzeros, 0.0);
+    }
+    // Deterministic: the same answer on a second run.
+    const InteriorPointSolution b = solveIpm(lp, {}, o);
+    EXPECT_EQ(b.info.iterations, a.info.iterations);
+    EXPECT_EQ((b.x - a.x).lpNorm<Eigen::Infinity>(), 0.0);
+  }
 }
 
 // The (2.15) containment LP in the layout of solveCertificateLp (src/sets/containment.cpp):
@@ -287,13 +399,13 @@ LinearProgram containmentLp(unsigned seed, int n, int m2, int m1, bool mark, dou
   return lp;
 }
 
-TEST(InteriorPoint, ContainmentLpAgreesWithClp) {
+TEST_P(InteriorPointNewtonTest, ContainmentLpAgreesWithClp) {
   for (unsigned seed = 1; seed <= 3; ++seed) {
     SCOPED_TRACE(seed);
     const int n = 3 + static_cast<int>(seed), m2 = 2 * n, m1 = 10 * static_cast<int>(seed);
     const LinearProgram lp = containmentLp(seed, n, m2, m1, true);
     expectAgreesWithClp(lp);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     EXPECT_EQ(sol.structure.num_blocks, m1 + 1);
     EXPECT_EQ(sol.structure.largest_block_rows, n);
     EXPECT_EQ(sol.structure.largest_block_variables, 2 * m2);
@@ -310,14 +422,14 @@ void expectAgreesWithIpopt(const LinearProgram& lp, const std::vector<Term>& log
   ASSERT_EQ(ref.info.status, SolveStatus::Optimal) << ref.info.message;
   InteriorPointOptions o;
   o.maximize = true;  // maximizeLogSum reads the cost in the maximisation sense
-  const InteriorPointSolution sol = solveInteriorPoint(lp, logs, o);
+  const InteriorPointSolution sol = solveIpm(lp, logs, o);
   ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
   EXPECT_NEAR(sol.info.objective, ref.info.objective, 1e-6 * (1.0 + std::abs(ref.info.objective)));
   // The log variables are unique (strictly concave objective in them), the others need not be.
   for (const Term& t : logs) EXPECT_NEAR(sol.x[t.variable], ref.x[t.variable], 1e-5 * (1.0 + std::abs(ref.x[t.variable])));
 }
 
-TEST(InteriorPoint, LogSumProgramsAgreeWithIpopt) {
+TEST_P(InteriorPointNewtonTest, LogSumProgramsAgreeWithIpopt) {
   // Weighted simplex, repeated log variables, a free variable in the log domain.
   {
     LinearProgram lp;
@@ -328,7 +440,7 @@ TEST(InteriorPoint, LogSumProgramsAgreeWithIpopt) {
     expectAgreesWithIpopt(lp, {{x, 1.0}, {y, 1.0}, {x, 1.0}});
     InteriorPointOptions o;
     o.maximize = true;
-    const InteriorPointSolution sol = solveInteriorPoint(lp, std::vector<Term>{{x, 1.0}, {y, 1.0}, {x, 1.0}}, o);
+    const InteriorPointSolution sol = solveIpm(lp, std::vector<Term>{{x, 1.0}, {y, 1.0}, {x, 1.0}}, o);
     EXPECT_NEAR(sol.x[x], 2.0, 1e-7);
     EXPECT_NEAR(sol.x[z], 0.0, 1e-7);
     EXPECT_NEAR(sol.info.objective, 2.0 * std::log(2.0), 1e-8);
@@ -377,14 +489,14 @@ TEST(InteriorPoint, LogSumProgramsAgreeWithIpopt) {
 
 // ---- Certificates ----------------------------------------------------------------------------
 
-TEST(InteriorPoint, InfeasibleProgramsGiveVerifiedFarkasCertificates) {
+TEST_P(InteriorPointNewtonTest, InfeasibleProgramsGiveVerifiedFarkasCertificates) {
   {  // x + y >= 3, x - y = 0, 0 <= x, y <= 1
     LinearProgram lp;
     const Index x = lp.addVariable(0.0, 1.0, 1.0);
     const Index y = lp.addVariable(0.0, 1.0);
     lp.addRow({{x, 1.0}, {y, 1.0}}, 3.0, kInf);
     lp.addRow({{x, 1.0}, {y, -1.0}}, 0.0, 0.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
     EXPECT_TRUE(isFarkasCertificate(lp, sol.farkas));
     EXPECT_EQ(sol.x.size(), 0);
@@ -396,7 +508,7 @@ TEST(InteriorPoint, InfeasibleProgramsGiveVerifiedFarkasCertificates) {
     lp.addRow({{x, 1.0}, {y, 1.0}}, -kInf, -1.0);
     lp.addRow({{x, 1.0}, {y, 1.0}}, 1.0, kInf);
     lp.addRow({{x, 1.0}, {y, -2.0}}, 0.0, 5.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
     EXPECT_TRUE(isFarkasCertificate(lp, sol.farkas));
   }
@@ -406,19 +518,19 @@ TEST(InteriorPoint, InfeasibleProgramsGiveVerifiedFarkasCertificates) {
     const Index y = lp.addVariable(0.0, 1.0);
     lp.addRow({{x, 1.0}}, 3.0, kInf);
     lp.addRow({{y, 1.0}}, 0.0, 1.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
     EXPECT_TRUE(isFarkasCertificate(lp, sol.farkas));
   }
 }
 
-TEST(InteriorPoint, UnboundedProgramsGiveVerifiedRays) {
+TEST_P(InteriorPointNewtonTest, UnboundedProgramsGiveVerifiedRays) {
   {  // min -x - y  s.t.  x - y <= 1, x, y >= 0
     LinearProgram lp;
     const Index x = lp.addVariable(0.0, kInf, -1.0);
     const Index y = lp.addVariable(0.0, kInf, -1.0);
     lp.addRow({{x, 1.0}, {y, -1.0}}, -kInf, 1.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Unbounded) << sol.info.message;
     EXPECT_TRUE(isUnboundedRay(lp, sol.ray));
     EXPECT_EQ(sol.x.size(), 0);
@@ -432,7 +544,7 @@ TEST(InteriorPoint, UnboundedProgramsGiveVerifiedRays) {
     lp.addRow({{x, 1.0}, {w, 1.0}}, -5.0, kInf);
     InteriorPointOptions o;
     o.maximize = true;
-    const InteriorPointSolution sol = solveInteriorPoint(lp, {}, o);
+    const InteriorPointSolution sol = solveIpm(lp, {}, o);
     ASSERT_EQ(sol.info.status, SolveStatus::Unbounded) << sol.info.message;
     EXPECT_TRUE(isUnboundedRay(lp, sol.ray, true));
     EXPECT_FALSE(isUnboundedRay(lp, sol.ray, false));
@@ -445,7 +557,7 @@ TEST(InteriorPoint, UnboundedProgramsGiveVerifiedRays) {
     const std::vector<Term> logs{{x, 1.0}, {y, 1.0}};
     InteriorPointOptions o;
     o.maximize = true;
-    const InteriorPointSolution sol = solveInteriorPoint(lp, logs, o);
+    const InteriorPointSolution sol = solveIpm(lp, logs, o);
     ASSERT_EQ(sol.info.status, SolveStatus::Unbounded) << sol.info.message;
     EXPECT_TRUE(isUnboundedRay(lp, sol.ray, true, logs));
     EXPECT_FALSE(isUnboundedRay(lp, sol.ray, true));  // without the logs nothing improves
@@ -484,38 +596,38 @@ TEST(InteriorPoint, CertificateCheckersRejectWrongCertificates) {
 
 // ---- Limits, warm start, degenerate and bad input ---------------------------------------------
 
-TEST(InteriorPoint, TimeAndIterationLimitsReturnTheLastPoint) {
+TEST_P(InteriorPointNewtonTest, TimeAndIterationLimitsReturnTheLastPoint) {
   const LinearProgram lp = containmentLp(4, 5, 10, 20, true);
   InteriorPointOptions o;
   o.time_limit_seconds = 1e-12;
-  const InteriorPointSolution timed = solveInteriorPoint(lp, {}, o);
+  const InteriorPointSolution timed = solveIpm(lp, {}, o);
   EXPECT_EQ(timed.info.status, SolveStatus::TimeLimit) << timed.info.message;
   EXPECT_EQ(timed.x.size(), lp.numVariables());
   InteriorPointOptions it;
   it.max_iterations = 2;
-  const InteriorPointSolution limited = solveInteriorPoint(lp, {}, it);
+  const InteriorPointSolution limited = solveIpm(lp, {}, it);
   EXPECT_EQ(limited.info.status, SolveStatus::IterationLimit) << limited.info.message;
   EXPECT_EQ(limited.info.iterations, 2);
   EXPECT_EQ(limited.x.size(), lp.numVariables());
   EXPECT_TRUE(limited.x.allFinite());
 }
 
-TEST(InteriorPoint, WarmStartFromANeighbouringOptimumNeedsFewerIterations) {
+TEST_P(InteriorPointNewtonTest, WarmStartFromANeighbouringOptimumNeedsFewerIterations) {
   // The k_x0 search solves neighbours: here the same (2.15) LP with inner generators 2% larger.
   const LinearProgram lp = containmentLp(5, 6, 12, 30, true);
-  const InteriorPointSolution base = solveInteriorPoint(lp);
+  const InteriorPointSolution base = solveIpm(lp);
   ASSERT_EQ(base.info.status, SolveStatus::Optimal);
   const LinearProgram neighbour = containmentLp(5, 6, 12, 30, true, 1.02);
-  const InteriorPointSolution cold = solveInteriorPoint(neighbour);
+  const InteriorPointSolution cold = solveIpm(neighbour);
   ASSERT_EQ(cold.info.status, SolveStatus::Optimal);
   InteriorPointOptions warm;
   warm.initial_point = base.x;
-  const InteriorPointSolution primal_only = solveInteriorPoint(neighbour, {}, warm);
+  const InteriorPointSolution primal_only = solveIpm(neighbour, {}, warm);
   ASSERT_EQ(primal_only.info.status, SolveStatus::Optimal) << primal_only.info.message;
   EXPECT_NEAR(primal_only.info.objective, cold.info.objective, 1e-7 * (1.0 + std::abs(cold.info.objective)));
   EXPECT_LT(primal_only.info.iterations, cold.info.iterations);
   warm.initial_row_duals = base.row_duals;
-  const InteriorPointSolution both = solveInteriorPoint(neighbour, {}, warm);
+  const InteriorPointSolution both = solveIpm(neighbour, {}, warm);
   ASSERT_EQ(both.info.status, SolveStatus::Optimal) << both.info.message;
   EXPECT_NEAR(both.info.objective, cold.info.objective, 1e-7 * (1.0 + std::abs(cold.info.objective)));
   EXPECT_LT(both.info.iterations, cold.info.iterations);
@@ -524,16 +636,16 @@ TEST(InteriorPoint, WarmStartFromANeighbouringOptimumNeedsFewerIterations) {
   RecordProperty("warm_primal_dual_iterations", both.info.iterations);
 }
 
-TEST(InteriorPoint, DegenerateAndEmptyPrograms) {
+TEST_P(InteriorPointNewtonTest, DegenerateAndEmptyPrograms) {
   {  // no variables, feasible and infeasible rows
     LinearProgram lp;
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     EXPECT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
     LinearProgram rows;
     rows.addRow(std::span<const Term>{}, -1.0, 1.0);
-    EXPECT_EQ(solveInteriorPoint(rows).info.status, SolveStatus::Optimal);
+    EXPECT_EQ(solveIpm(rows).info.status, SolveStatus::Optimal);
     rows.addRow(std::span<const Term>{}, 1.0, 2.0);
-    const InteriorPointSolution inf = solveInteriorPoint(rows);
+    const InteriorPointSolution inf = solveIpm(rows);
     ASSERT_EQ(inf.info.status, SolveStatus::Infeasible);
     EXPECT_TRUE(isFarkasCertificate(rows, inf.farkas));
   }
@@ -544,7 +656,7 @@ TEST(InteriorPoint, DegenerateAndEmptyPrograms) {
     lp.addVariable(-kInf, 5.0, -2.0);
     lp.addVariable(-kInf, kInf, 0.0);
     lp.setObjectiveOffset(1.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
     EXPECT_NEAR(sol.info.objective, 1.0 - 1.0 - 10.0, 1e-7);
   }
@@ -553,7 +665,7 @@ TEST(InteriorPoint, DegenerateAndEmptyPrograms) {
     const Index x = lp.addVariable(1.0, 1.0, 2.0);
     const Index y = lp.addVariable(3.0, 3.0, 1.0);
     lp.addRow({{x, 1.0}, {y, 1.0}}, 4.0, 4.0);
-    const InteriorPointSolution sol = solveInteriorPoint(lp);
+    const InteriorPointSolution sol = solveIpm(lp);
     ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
     EXPECT_NEAR(sol.info.objective, 5.0, 1e-12);
   }
@@ -606,6 +718,9 @@ TEST(InteriorPoint, BadInputIsInvalidInput) {
   o.warm_start_shift = 0.0;
   expectInvalid(o);
   o = {};
+  o.newton = static_cast<InteriorPointNewton>(7);
+  expectInvalid(o);
+  o = {};
   o.initial_point = Vector::Zero(2);
   expectInvalid(o);
   o.initial_point = Vector::Constant(1, std::nan(""));
@@ -619,13 +734,13 @@ TEST(InteriorPoint, BadInputIsInvalidInput) {
   LinearProgram neg;
   const Index v = neg.addVariable(-2.0, -1.0);
   try {
-    (void)solveInteriorPoint(neg, std::vector<Term>{{v, 1.0}});
+    (void)solveIpm(neg, std::vector<Term>{{v, 1.0}});
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::InvalidInput);
   }
   // A good solve after all that: finite answers.
-  const InteriorPointSolution sol = solveInteriorPoint(lp);
+  const InteriorPointSolution sol = solveIpm(lp);
   ASSERT_EQ(sol.info.status, SolveStatus::Optimal);
   EXPECT_NEAR(sol.x[x], 0.5, 1e-8);
 }

@@ -5,11 +5,15 @@
 ///   subject to row_lower <= A x <= row_upper,  col_lower <= x <= col_upper.
 /// Mehrotra's predictor-corrector on the KKT conditions with bound and row slacks. The Newton
 /// system is reduced to the normal equations A Theta A^T dy = r, ordered as [rows of block 1;
-/// ...; rows of block B; linking rows] (LinearProgram::markLinking): each block's normal matrix
-/// is factored on its own (dense LLT for small blocks, sparse LLT with AMD for large ones) and
-/// the linking rows through a dense Schur complement. Cost per iteration ~ sum of block work +
-/// (#linking rows)^3. A program without a good marking (one giant block) is still solved, by a
-/// sparse LLT of the whole normal matrix; InteriorPointStructure tells callers so.
+/// ...; rows of block B; linking rows] (LinearProgram::markLinking) and factored either block
+/// by block (each block's normal matrix on its own, dense LLT for small blocks, sparse LLT with
+/// AMD for large ones, the linking rows through a dense Schur complement; cost per iteration
+/// ~ sum of block work + (#linking rows)^3) or as a whole by CHOLMOD's supernodal Cholesky
+/// (fill-reducing ordering once, numeric refactorisation every iteration), which wins when
+/// every block touches many linking rows (the reachable-set programs of the synthesis
+/// methods). InteriorPointOptions::newton picks; the default estimates both from the
+/// symbolic analysis. A program without a good marking (one giant block) is still solved;
+/// InteriorPointStructure tells callers so.
 ///
 /// Answers are re-checked on the unscaled data like the other back-ends (docs/numerics.md §6.2):
 /// Optimal only after the recomputed primal residual, dual residual and gap pass the acceptance
@@ -24,6 +28,18 @@
 #include "safeset/opt/solution.hpp"
 
 namespace safeset {
+
+/// How the normal equations of the Newton step are factored (docs/numerics.md §5.6).
+enum class InteriorPointNewton {
+  /// Blocks or Supernodal, whichever the flop estimates of the two symbolic analyses favour
+  /// (deterministic: a function of the sparsity pattern and the linking marks only).
+  Automatic,
+  /// Per-block factorisations and a dense Schur complement on the linking rows (many small
+  /// blocks touching few linking rows: the (2.15) containment LPs).
+  Blocks,
+  /// CHOLMOD supernodal LLT of the whole matrix A Theta A^T + delta I (AMD ordering of A A^T).
+  Supernodal,
+};
 
 struct InteriorPointOptions {
   /// Objective sense of c^T x + c0. The log terms always enter as "maximise w log x": with
@@ -60,7 +76,9 @@ struct InteriorPointOptions {
   /// Relative distance a warm start is pushed into the interior of its bounds: x - l >=
   /// warm_start_shift * (1 + |x|) (and likewise to the upper bound, at most half the box).
   double warm_start_shift = 1e-3;
-  /// Blocks with at most this many rows are factored densely (Eigen LLT on A_b Theta A_b^T)
+  /// Factorisation of the Newton system.
+  InteriorPointNewton newton = InteriorPointNewton::Automatic;
+  /// Blocks method: blocks with at most this many rows are factored densely (Eigen LLT on A_b Theta A_b^T)
   /// unless they are sparse chains (more than 64 rows and under 10% nonzeros: banded in time,
   /// where the sparse factorisation does far fewer flops); the others by Eigen's
   /// SimplicialLLT with an AMD ordering computed once. 0 = every block sparse.
@@ -68,7 +86,8 @@ struct InteriorPointOptions {
   /// A block with more rows than this counts as poor structure (InteriorPointStructure::
   /// poor_structure): still solved, but a caller may prefer Clp for such programs.
   Index large_block_rows = 20000;
-  /// Worker threads for the per-block factorisations (1 or more). The blocks are split into
+  /// Worker threads for the per-block factorisations of the Blocks method (1 or more; the
+  /// Supernodal method is single-threaded). The blocks are split into
   /// fixed contiguous ranges and the Schur contributions summed in a fixed order, so the answer
   /// is the same for every thread count.
   int threads = 1;
@@ -87,8 +106,17 @@ struct InteriorPointStructure {
   Index num_linking_rows = 0;     ///< linking rows kept (after dropping free and empty rows)
   Index schur_size = 0;           ///< order of the dense Schur complement (= linking rows)
   bool poor_structure = false;    ///< largest block has more than large_block_rows rows
-  double block_seconds = 0.0;     ///< forming and factoring the block normal matrices
-  double schur_seconds = 0.0;     ///< forming and factoring the Schur complement
+  /// The method used (Blocks or Supernodal, never Automatic).
+  InteriorPointNewton newton = InteriorPointNewton::Blocks;
+  double block_flops = 0.0;       ///< estimated flops of one Blocks factorisation
+  /// CHOLMOD's flop count of one supernodal factorisation (0 if it was not analysed) and the
+  /// nonzeros of its factor L.
+  double supernodal_flops = 0.0;
+  double factor_nonzeros = 0.0;
+  double analysis_seconds = 0.0;  ///< symbolic analyses (block structure, CHOLMOD ordering)
+  double block_seconds = 0.0;     ///< Blocks: forming and factoring the block normal matrices
+  double schur_seconds = 0.0;     ///< Blocks: forming and factoring the Schur complement
+  double factor_seconds = 0.0;    ///< Supernodal: numeric factorisations (CHOLMOD)
   double solve_seconds = 0.0;     ///< triangular solves of the Newton systems
 };
 
