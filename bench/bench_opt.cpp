@@ -298,6 +298,10 @@ SolveInfo solveWith(const LinearProgram& lp, int64_t solver, benchmark::State& s
     state.counters["schur"] = static_cast<double>(sol.structure.schur_size);
     state.counters["block_s"] = sol.structure.block_seconds;
     state.counters["schur_s"] = sol.structure.schur_seconds;
+    state.counters["supernodal"] = sol.structure.newton == InteriorPointNewton::Supernodal ? 1.0 : 0.0;
+    state.counters["block_flops"] = sol.structure.block_flops;
+    state.counters["super_flops"] = sol.structure.supernodal_flops;
+    state.counters["factor_s"] = sol.structure.factor_seconds;
     state.counters["gap"] = sol.info.relative_gap;
     return sol.info;
   }

@@ -435,6 +435,7 @@ class Ipm {
   Stopwatch clock_;
   double delta_ = kDualReg;
   bool has_logs_ = false;
+  bool has_free_ = false;  // a variable without finite bounds or log term (theta = 1/rho)
   std::vector<Index> log_vars_;  // internal variables with a log term
   Index num_bounds_ = 0;
   // Iterate and workspaces (allocated once).
@@ -514,10 +515,12 @@ void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
   // = f holds by construction; A dx misses r_p by delta dy plus the rounding error of the
   // normal equations, whose condition grows like max theta / min theta (free variables have
   // theta = 1/rho). Without refinement the primal residual of the (3.20) programs stalled at
-  // 1e-8 (relative) from iteration 7 on. Each step is one more solve with the factorisation.
+  // 1e-8 (relative) from iteration 7 on. Each step is one more solve with the factorisation;
+  // only programs with free variables refine (the containment LPs have none, and the residual
+  // products alone cost them 10-20 %).
   const double res_target = kRefineFraction * o_.tolerance * (1.0 + b_norm_);
   double res_norm = kInf;
-  for (int step = 0; step < kMaxRefinements && md_.num_rows > 0; ++step) {
+  for (int step = 0; step < kMaxRefinements && has_free_ && md_.num_rows > 0; ++step) {
     if (with_residuals) {
       res_ = rp_;
     } else {
@@ -699,6 +702,7 @@ InteriorPointSolution Ipm::run() {
     hl_[k] = md_.lo[k] > -kInf ? 1.0 : 0.0;
     hu_[k] = md_.up[k] < kInf ? 1.0 : 0.0;
     num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
+    if (hl_[k] == 0.0 && hu_[k] == 0.0 && md_.logw[k] == 0.0) has_free_ = true;
   }
   kkt_ = makeNormalSolver(md_.a, md_.linking, o_);
   for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
