@@ -26,7 +26,11 @@ double infNorm(const Matrix& m) { return m.cwiseAbs().rowwise().sum().maxCoeff()
 /// one computed, T_L, are bounded by ||T_L|| r / (1 - r) with r = ||M|| / (L + 1) < 1 (from
 /// ||M^{L+k}/(L+k)!|| <= ||T_L|| r^k); that bound is added to every entry (an entry of a
 /// nonnegative matrix is at most its ∞-norm), so Φ is a rigorous upper bound in exact
-/// arithmetic. Terms are generated only until that bound is negligible for the η chosen.
+/// arithmetic. A zero row of M (an input row of Ã) is a zero row of every M^i, i >= 1, so it
+/// stays exactly zero in Φ: the bound goes to the other rows only. Otherwise W~ would get a
+/// spurious input-row box of size ~1e-17, which no reduction of Π_x W~ contains exactly
+/// (the certificate's rigorous (2.15) test, docs/numerics.md §9.6, would then reject it).
+/// Terms are generated only until that bound is negligible for the η chosen.
 struct Remainder {
   int order = 0;
   Matrix phi;
@@ -39,8 +43,11 @@ Remainder taylorRemainder(const Matrix& m, int fixed_order, double tolerance, in
   std::vector<double> term_norms{1.0};
   constexpr int kMaxTerms = 2000;
   // tail(η) with the rest bound `rest` beyond the last term: Σ_{η < i <= L} T_i + rest.
+  const Eigen::Array<bool, Eigen::Dynamic, 1> nonzero_row = (m.array() != 0.0).rowwise().any();
   auto tail = [&](int eta, double rest) {
-    Matrix t = Matrix::Constant(n, n, rest);
+    Matrix t = Matrix::Zero(n, n);
+    for (Index r = 0; r < n; ++r)
+      if (nonzero_row(r)) t.row(r).setConstant(rest);
     for (size_t i = static_cast<size_t>(eta) + 1; i < terms.size(); ++i) t += terms[i];
     return t;
   };
