@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "safeset/core/decompositions.hpp"
@@ -24,8 +27,9 @@ double maxAbs(const Vector& v) { return v.size() == 0 ? 0.0 : v.cwiseAbs().maxCo
 /// <= 1 for the others; minimise t. |[Γ γ]| is split as P + N with [Γ γ] = P - N, P, N >= 0
 /// (docs/numerics.md §5.2: better conditioned for Clp than an epigraph of free variables).
 struct CertificateSolution {
-  bool feasible = false;
-  Matrix gamma;  // [Γ γ], gen(outer) × (gen(inner) + 1)
+  /// [Γ γ], gen(outer) × (gen(inner) + 1), from the LP's point: the optimum, or for a limit or
+  /// numerical failure Clp's last point (a witness to repair). Empty without a point.
+  Matrix gamma;
   SolveInfo info;
 };
 
@@ -72,13 +76,100 @@ CertificateSolution solveCertificateLp(const Matrix& g1, const Vector& centerOff
   const LpSolution sol = solveLp(lp, options);
   CertificateSolution out;
   out.info = sol.info;
-  if (sol.info.status == SolveStatus::Infeasible) return out;
-  if (!sol.info.optimal()) throwSolverFailure("zonotope containment (2.15)", sol.info);
-  out.feasible = true;
+  const bool has_point = sol.x.size() == lp.numVariables() && sol.info.status != SolveStatus::Infeasible &&
+                         sol.info.status != SolveStatus::Unbounded && sol.x.allFinite();
+  if (!has_point) return out;
   out.gamma.resize(m2, cols);
   for (Index j = 0; j < cols; ++j)
     for (Index k = 0; k < m2; ++k) out.gamma(k, j) = sol.x(p[j * m2 + k]) - sol.x(nn[j * m2 + k]);
   return out;
+}
+
+/// A witness [Γ γ] of (2.15) found without an LP (not yet checked).
+struct ClosedFormWitness {
+  Matrix gamma;
+  Vector gamma_vector;
+  /// The equality rows (2.15a,b) have no other solution, so the LP could not do better.
+  bool unique = false;
+};
+
+/// Inner generators that are also columns of the outer set (reduce() keeps its largest
+/// generators unchanged) map to those columns with weight 1; the other inner generators and
+/// c2 - c1 are solved for in the remaining outer columns, which must have full column rank (a
+/// parallelotope, the box part of a reduction, or such a set embedded in a higher-dimensional
+/// space like the augmented W~ with zero input rows). Without matched columns that Γ is the
+/// only candidate of the equality rows; with matched columns it is one witness among others.
+/// nullopt if the remaining columns are rank deficient. The LP would have gen(outer) ·
+/// gen(inner) columns (the return sets of recurrent sets have thousands of generators).
+std::optional<ClosedFormWitness> structuredWitness(const Zonotope& inner, const Zonotope& outer) {
+  const Matrix& g1 = inner.generators();
+  const Matrix& g2 = outer.generators();
+  const Index m1 = g1.cols(), m2 = g2.cols();
+  std::vector<Index> matched_to(static_cast<size_t>(m1), -1);
+  std::vector<bool> used(static_cast<size_t>(m2), false);
+  for (Index j = 0; j < m1; ++j)
+    for (Index k = 0; k < m2; ++k)
+      if (!used[static_cast<size_t>(k)] && g2.col(k) == g1.col(j)) {
+        matched_to[static_cast<size_t>(j)] = k;
+        used[static_cast<size_t>(k)] = true;
+        break;
+      }
+  std::vector<Index> rest, unmatched;
+  for (Index k = 0; k < m2; ++k)
+    if (!used[static_cast<size_t>(k)]) rest.push_back(k);
+  for (Index j = 0; j < m1; ++j)
+    if (matched_to[static_cast<size_t>(j)] < 0) unmatched.push_back(j);
+  const Index r = static_cast<Index>(rest.size());
+  if (r > g2.rows()) return std::nullopt;
+  Matrix rest_generators(g2.rows(), r);
+  for (Index i = 0; i < r; ++i) rest_generators.col(i) = g2.col(rest[static_cast<size_t>(i)]);
+  Matrix rhs(g2.rows(), static_cast<Index>(unmatched.size()) + 1);
+  for (size_t i = 0; i < unmatched.size(); ++i) rhs.col(static_cast<Index>(i)) = g1.col(unmatched[i]);
+  rhs.col(rhs.cols() - 1) = outer.center() - inner.center();
+  Matrix solved = Matrix::Zero(r, rhs.cols());
+  if (r > 0) {
+    Eigen::JacobiSVD<Matrix> svd(rest_generators);
+    svd.setThreshold(1e-10);  // rank: singular values above 1e-10 times the largest
+    if (svd.rank() < r) return std::nullopt;
+    solved = r == g2.rows() ? Matrix(Eigen::PartialPivLU<Matrix>(rest_generators).solve(rhs))
+                            : Matrix(Eigen::ColPivHouseholderQR<Matrix>(rest_generators).solve(rhs));
+  }
+  ClosedFormWitness w;
+  w.gamma = Matrix::Zero(m2, m1);
+  w.gamma_vector = Vector::Zero(m2);
+  for (Index j = 0; j < m1; ++j)
+    if (matched_to[static_cast<size_t>(j)] >= 0) w.gamma(matched_to[static_cast<size_t>(j)], j) = 1.0;
+  for (Index i = 0; i < r; ++i) {
+    for (size_t u = 0; u < unmatched.size(); ++u)
+      w.gamma(rest[static_cast<size_t>(i)], unmatched[u]) = solved(i, static_cast<Index>(u));
+    w.gamma_vector(rest[static_cast<size_t>(i)]) = solved(i, solved.cols() - 1);
+  }
+  w.unique = unmatched.size() == static_cast<size_t>(m1);
+  return w;
+}
+
+/// The least-norm solution [Γ γ] = G2⁺ [G1, c2 - c1] of the equality rows; nullopt unless G2
+/// has (numerically) full row rank, apart from zero rows.
+std::optional<ClosedFormWitness> leastNormWitness(const Zonotope& inner, const Zonotope& outer) {
+  const Matrix& g2 = outer.generators();
+  const Index nonzero_rows = (g2.cwiseAbs().rowwise().maxCoeff().array() > 0.0).count();
+  if (nonzero_rows == 0) return std::nullopt;
+  const Eigen::JacobiSVD<Matrix> svd(g2, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  if (svd.rank() < nonzero_rows) return std::nullopt;
+  Matrix rhs(g2.rows(), inner.numGenerators() + 1);
+  rhs << inner.generators(), outer.center() - inner.center();
+  const Matrix solution = svd.solve(rhs);
+  ClosedFormWitness w;
+  w.gamma = solution.leftCols(inner.numGenerators());
+  w.gamma_vector = solution.col(inner.numGenerators());
+  return w;
+}
+
+std::string shortNumber(double v) {
+  std::ostringstream s;
+  s.precision(3);
+  s << v;
+  return s.str();
 }
 
 Vector checkedWeights(const Vector* weights, Index n, const char* what) {
@@ -138,42 +229,81 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   require(inner.dim() == outer.dim(), "zonotope containment (2.15): dimensions " +
                                           std::to_string(inner.dim()) + " and " +
                                           std::to_string(outer.dim()) + " differ");
-  require(std::isfinite(options.tol) && options.tol >= 0.0,
-          "zonotope containment (2.15): tol must be finite and >= 0");
   const Matrix& g1 = inner.generators();
   const Matrix& g2 = outer.generators();
-  const Vector offset = outer.center() - inner.center();
-  const double scale = std::max({maxAbs(g1), maxAbs(g2), maxAbs(inner.center()),
-                                 maxAbs(outer.center())});
-  const double acceptance = options.tol * (1.0 + scale);
-
-  ZonotopeContainment result;
+  const Index m1 = g1.cols();
   if (g2.cols() == 0) {
-    // A point outer set: (2.15) holds iff inner is that same point.
-    result.generator_residual = maxAbs(g1);
-    result.center_residual = maxAbs(offset);
-    result.contained = result.generator_residual <= acceptance &&
-                       result.center_residual <= acceptance;
-    result.scaling = result.contained ? 0.0 : kInf;
-    result.gamma_matrix = Matrix::Zero(0, g1.cols());
-    result.gamma_vector = Vector::Zero(0);
+    // A point outer set: (2.15) holds iff inner is that same point, exactly.
+    ZonotopeContainment result = verifyContainmentWitness(inner, outer, Matrix::Zero(0, m1), Vector::Zero(0));
     result.info.status = result.contained ? SolveStatus::Optimal : SolveStatus::Infeasible;
     result.info.solver = "none";
     return result;
   }
 
+  const auto check = [&](const ClosedFormWitness& w, const char* solver) {
+    ZonotopeContainment c = verifyContainmentWitness(inner, outer, w.gamma, w.gamma_vector);
+    c.info.solver = solver;
+    return c;
+  };
+  // Closed-form witnesses: the structured one decides alone when it is the only candidate;
+  // any that certifies makes the LP unnecessary unless s* itself is wanted.
+  std::optional<ZonotopeContainment> certified;
+  if (const std::optional<ClosedFormWitness> w = structuredWitness(inner, outer)) {
+    ZonotopeContainment c =
+        check(*w, w->unique ? "closed form (full column rank)" : "closed form (matched generators)");
+    if (w->unique || (c.contained && !options.minimize_scaling)) return c;
+    if (c.contained) certified = std::move(c);
+  }
+  bool tried_least_norm = false;
+  const auto leastNorm = [&]() -> std::optional<ZonotopeContainment> {
+    tried_least_norm = true;
+    const std::optional<ClosedFormWitness> w = leastNormWitness(inner, outer);
+    if (!w) return std::nullopt;
+    ZonotopeContainment c = check(*w, "closed form (least norm)");
+    if (!c.contained) return std::nullopt;
+    return c;
+  };
+  if (!options.minimize_scaling && !certified) {
+    if (std::optional<ZonotopeContainment> c = leastNorm()) return *c;
+  }
+  // When the LP's witness does not certify, a closed-form one that does is the answer.
+  const auto fallback = [&]() -> std::optional<ZonotopeContainment> {
+    if (certified) return certified;
+    if (!tried_least_norm) return leastNorm();
+    return std::nullopt;
+  };
+
+  const Vector offset = outer.center() - inner.center();
   const std::vector<bool> scaled(static_cast<size_t>(g2.cols()), true);
-  CertificateSolution cert = solveCertificateLp(g1, offset, g2, scaled, options.lp);
+  const CertificateSolution cert = solveCertificateLp(g1, offset, g2, scaled, options.lp);
+  if (cert.gamma.size() == 0) {
+    if (std::optional<ZonotopeContainment> c = fallback()) return *c;
+    if (cert.info.status != SolveStatus::Infeasible) throwSolverFailure("zonotope containment (2.15)", cert.info);
+    ZonotopeContainment result;  // G1 or c2 - c1 not in the range of G2 (by the LP)
+    result.info = cert.info;
+    return result;
+  }
+  // Whatever the LP's status, its point is only an approximate witness: repaired and checked
+  // rigorously (docs/numerics.md §9.6), not accepted on the LP's residual.
+  ZonotopeContainment result = verifyContainmentWitness(inner, outer, cert.gamma.leftCols(m1), cert.gamma.col(m1));
   result.info = cert.info;
-  if (!cert.feasible) return result;
-  result.gamma_matrix = cert.gamma.leftCols(g1.cols());
-  result.gamma_vector = cert.gamma.col(g1.cols());
-  // Check the certificate on the unscaled data (docs/numerics.md §6.2), not Clp's objective.
-  result.generator_residual = maxAbs(Matrix(g1 - g2 * result.gamma_matrix));
-  result.center_residual = maxAbs(Vector(offset - g2 * result.gamma_vector));
-  result.scaling = cert.gamma.cwiseAbs().rowwise().sum().maxCoeff();
-  result.contained = result.generator_residual <= acceptance &&
-                     result.center_residual <= acceptance && result.scaling <= 1.0 + options.tol;
+  if (result.contained) return result;
+  if (std::optional<ZonotopeContainment> c = fallback()) return *c;
+  if (!cert.info.optimal()) {
+    std::string what = "zonotope containment (2.15): LP ";
+    what += toString(cert.info.status);
+    if (!cert.info.message.empty()) {
+      what += " (";
+      what += cert.info.message;
+      what += ")";
+    }
+    what += "; its last point, repaired, does not certify either (scaling bound ";
+    what += shortNumber(result.scaling);
+    what += ", correction bound ";
+    what += shortNumber(result.correction_bound);
+    what += ")";
+    throw Error(ErrorCode::SolverFailure, what);
+  }
   return result;
 }
 
@@ -211,7 +341,7 @@ double hausdorffDistanceUpperBound(const Zonotope& inner, const Zonotope& outer,
   const Matrix& g1 = inner.generators();
   const Vector offset = outer.center() - inner.center();
   const CertificateSolution cert = solveCertificateLp(g1, offset, g2aug, scaled, options.lp);
-  if (!cert.feasible) throwSolverFailure("Hausdorff distance (2.8g)", cert.info);
+  if (!cert.info.optimal()) throwSolverFailure("Hausdorff distance (2.8g)", cert.info);
 
   // Make the bound rigorous for the computed (inexact) certificate: inner ⊆ c2 + G2aug μ ⊕ E
   // with |μ| <= b = |[Γ γ]| 1 and E the box of radius |G1 - G2aug Γ| 1 + |offset - G2aug γ|.

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/sets/interval.hpp"
 #include "reach_margins.hpp"
@@ -161,88 +159,16 @@ ReachSequence disturbanceFeedbackReach(const SampledModel& model, const SafeSetR
   return seq;
 }
 
-/// A witness [Γ γ] of (2.15) found without an LP. Inner generators that are also columns of the
-/// outer set (reduce() keeps its largest generators unchanged) map to those columns with
-/// weight 1; the other inner generators and c2 - c1 are solved for in the remaining outer
-/// columns, which must have full column rank (a parallelotope, the box part of a reduction, or
-/// such a set embedded in a higher-dimensional space like the augmented W~ with zero input
-/// rows). Without matched columns that Γ is the only candidate of the equality rows, so the
-/// answer is exact; with matched columns it is one witness among others. nullopt if the
-/// remaining columns are rank deficient. The LP would have gen(outer) · gen(inner) columns (the
-/// return sets of recurrent sets have thousands of generators) and meets the row sums only to
-/// Clp's primal tolerance, ~1e-7, where this witness is exact to rounding.
-struct Witness {
-  ZonotopeContainment containment;
-  bool unique = false;
-};
-
-std::optional<Witness> structuredWitness(const Zonotope& inner, const Zonotope& outer, const ContainmentOptions& options) {
-  const Matrix& g1 = inner.generators();
-  const Matrix& g2 = outer.generators();
-  const Index m1 = g1.cols(), m2 = g2.cols();
-  std::vector<Index> matched_to(static_cast<size_t>(m1), -1);
-  std::vector<bool> used(static_cast<size_t>(m2), false);
-  for (Index j = 0; j < m1; ++j)
-    for (Index k = 0; k < m2; ++k)
-      if (!used[static_cast<size_t>(k)] && g2.col(k) == g1.col(j)) {
-        matched_to[static_cast<size_t>(j)] = k;
-        used[static_cast<size_t>(k)] = true;
-        break;
-      }
-  std::vector<Index> rest, unmatched;
-  for (Index k = 0; k < m2; ++k)
-    if (!used[static_cast<size_t>(k)]) rest.push_back(k);
-  for (Index j = 0; j < m1; ++j)
-    if (matched_to[static_cast<size_t>(j)] < 0) unmatched.push_back(j);
-  const Index r = static_cast<Index>(rest.size());
-  if (r > g2.rows()) return std::nullopt;
-  Matrix rest_generators(g2.rows(), r);
-  for (Index i = 0; i < r; ++i) rest_generators.col(i) = g2.col(rest[static_cast<size_t>(i)]);
-  Matrix rhs(g2.rows(), static_cast<Index>(unmatched.size()) + 1);
-  for (size_t i = 0; i < unmatched.size(); ++i) rhs.col(static_cast<Index>(i)) = g1.col(unmatched[i]);
-  rhs.col(rhs.cols() - 1) = outer.center() - inner.center();
-  Matrix solved = Matrix::Zero(r, rhs.cols());
-  if (r > 0) {
-    const Vector sigma = Eigen::JacobiSVD<Matrix>(rest_generators).singularValues();
-    if (!(sigma.minCoeff() > 1e-10 * sigma.maxCoeff())) return std::nullopt;
-    solved = r == g2.rows() ? Matrix(Eigen::PartialPivLU<Matrix>(rest_generators).solve(rhs))
-                            : Matrix(Eigen::ColPivHouseholderQR<Matrix>(rest_generators).solve(rhs));
-  }
-  Matrix gamma = Matrix::Zero(m2, m1 + 1);
-  for (Index j = 0; j < m1; ++j)
-    if (matched_to[static_cast<size_t>(j)] >= 0) gamma(matched_to[static_cast<size_t>(j)], j) = 1.0;
-  for (Index i = 0; i < r; ++i) {
-    for (size_t u = 0; u < unmatched.size(); ++u)
-      gamma(rest[static_cast<size_t>(i)], unmatched[u]) = solved(i, static_cast<Index>(u));
-    gamma(rest[static_cast<size_t>(i)], m1) = solved(i, solved.cols() - 1);
-  }
-  Witness w;
-  w.unique = unmatched.size() == static_cast<size_t>(m1);
-  ZonotopeContainment& result = w.containment;
-  result.gamma_matrix = gamma.leftCols(m1);
-  result.gamma_vector = gamma.col(m1);
-  result.generator_residual = maxAbs(Matrix(g1 - g2 * result.gamma_matrix));
-  result.center_residual = maxAbs(Matrix(outer.center() - inner.center() - g2 * result.gamma_vector));
-  result.scaling = gamma.cwiseAbs().rowwise().sum().maxCoeff();
-  const double scale = std::max({maxAbs(g1), maxAbs(g2), maxAbs(inner.center()), maxAbs(outer.center())});
-  const double acceptance = options.tol * (1.0 + scale);
-  result.contained = result.generator_residual <= acceptance && result.center_residual <= acceptance &&
-                     result.scaling <= 1.0 + options.tol;
-  result.info.status = SolveStatus::Optimal;
-  result.info.solver = w.unique ? "closed form (full column rank)" : "closed form (matched generators)";
-  return w;
-}
-
-/// (2.15) for inner ⊆ outer: the structured witness when it applies and decides (a unique
-/// candidate, or a witness that certifies), otherwise the LP (containedIn). The answer is
-/// accepted with the same residual test as containedIn.
+/// (2.15) for inner ⊆ outer as the certificate needs it: the verdict only, so a closed-form
+/// witness (matched generators, least norm) that passes the rigorous check skips the LP, whose
+/// gen(outer) · gen(inner) columns run into the thousands for the return sets of recurrent
+/// sets. Every accepted answer is checked by verifyContainmentWitness (containedIn); the
+/// margin 1 - scaling is then that witness's, a lower bound of the LP's.
 ZonotopeContainment zonotopeContainment(const Zonotope& inner, const Zonotope& outer,
                                         const ContainmentOptions& options) {
-  if (outer.numGenerators() > 0 && inner.dim() == outer.dim()) {
-    const std::optional<Witness> w = structuredWitness(inner, outer, options);
-    if (w && (w->unique || w->containment.contained)) return w->containment;
-  }
-  return containedIn(inner, outer, options);
+  ContainmentOptions verdict_only = options;
+  verdict_only.minimize_scaling = false;
+  return containedIn(inner, outer, verdict_only);
 }
 
 class CheckList {

@@ -33,30 +33,74 @@ namespace safeset {
 
 struct ContainmentOptions {
   LpOptions lp;
-  /// Acceptance tolerance of the certificate check on the unscaled data: the equality
-  /// residuals max|G1 - G2 Γ| and max|c2 - c1 - G2 γ| must be <= tol · (1 + data scale), and
-  /// the recomputed scaling max_k sum |[Γ γ]|_k <= 1 + tol.
-  double tol = 1e-7;
+  /// true: `scaling` is the minimum s* of (2.15), so the LP is solved (unless the closed-form
+  /// witness is the only candidate, see containedIn). false: for callers that need the verdict
+  /// only (the certificate): a closed-form witness that passes verifyContainmentWitness is
+  /// returned without the LP, and `scaling` is then that witness's, an upper bound of s*.
+  /// The verdict `contained` is rigorous either way.
+  bool minimize_scaling = true;
 };
 
 struct ZonotopeContainment {
-  /// (2.15) certifies inner ⊆ outer: the LP is feasible with scaling <= 1 and the certificate
-  /// passed the check on the unscaled data.
+  /// (2.15) certifies inner ⊆ outer for the real sets the floating-point data describe: a
+  /// witness passed verifyContainmentWitness (no tolerance). false is no proof of the contrary.
   bool contained = false;
-  /// s* = min_{Γ, γ} max_k (|[Γ γ]| 1)_k: the smallest uniform scaling with which (2.15)
-  /// certifies inner ⊆ <c2, s* G2>; +inf if G1 or c2 - c1 is not in the range of G2. Values
-  /// below 1 are a margin, values above 1 say how much outer would have to grow (about c2).
+  /// Upper bound of max_k (|[Γ γ]| 1)_k over an exact witness of the equality rows of (2.15):
+  /// the row sums of the returned Γ, γ rounded upwards plus correction_bound. With the LP
+  /// (minimize_scaling) this is s* = min_{Γ, γ} max_k (|[Γ γ]| 1)_k up to the LP's accuracy,
+  /// i.e. inner ⊆ <c2, s G2> for this s. +inf if G1 or c2 - c1 is not in the range of G2.
+  /// Values below 1 are a margin, values above 1 say how much outer would have to grow
+  /// (about c2). If correction_bound is +inf (no bound: outer generators without full row
+  /// rank and a residual that is not provably zero) it is the witness's row sums only.
   double scaling = kInf;
-  Matrix gamma_matrix;   ///< Γ, gen(outer) × gen(inner); empty if infeasible
+  Matrix gamma_matrix;   ///< Γ, gen(outer) × gen(inner), after the repair; empty if infeasible
   Vector gamma_vector;   ///< γ, gen(outer); empty if infeasible
-  double generator_residual = kInf;  ///< max |G1 - G2 Γ| (unscaled data)
+  double generator_residual = kInf;  ///< max |G1 - G2 Γ| (floating point, compensated)
   double center_residual = kInf;     ///< max |c2 - c1 - G2 γ|
+  /// Γ, γ were corrected by Γ += G2⁺ (G1 - G2 Γ), γ += G2⁺ (c2 - c1 - G2 γ) (witness repair).
+  bool repaired = false;
+  /// Rigorous upper bound of the row sums of the exact correction X with G2 (Γ + X) = G1,
+  /// G2 (γ + x) = c2 - c1 that the floating-point residual of Γ, γ still needs; 0 if that
+  /// residual is provably zero, +inf if it cannot be bounded (see verifyContainmentWitness).
+  double correction_bound = kInf;
+  /// How the witness was found: the LP's diagnostics, or solver "closed form (...)".
   SolveInfo info;
 };
 
-/// (2.15) with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0 (docs/numerics.md §5.2), minimising the
-/// scalar t with (P + N) 1 <= t 1. Throws InvalidInput on a dimension mismatch and
-/// SolverFailure if the LP back-end fails (an infeasible LP is a regular "not contained").
+/// Rigorous check of any approximate (2.15) witness Γ (gen(outer) × gen(inner)), γ
+/// (gen(outer)) for inner = <c1, G1> ⊆ outer = <c2, G2>, independent of how it was computed
+/// (docs/numerics.md §9.6):
+///  1. Repair: where G2 (its rows scaled by powers of two, restricted to the outer generators
+///     whose row sum is below 1) has full row rank, Γ += Y R and γ += Y r with Y ≈ G2⁺ from one
+///     SVD, R = G1 - G2 Γ, r = c2 - c1 - G2 γ; two passes.
+///  2. Bound: the residual of the repaired witness is evaluated with error-free
+///     transformations, so |R|, |r| are bounded rigorously (exactly 0 where the arithmetic was
+///     exact). With α >= ||I - G2 Y||_∞ < 1 (also bounded rigorously), Z = Y (G2 Y)^{-1} is an
+///     exact right inverse of G2, X = Z [R r] an exact correction, and its row sums are at most
+///     correction_bound = ||Y||_∞ ||[R r]||_∞ / (1 - α), every operation rounded upwards.
+///  3. Verdict: contained iff (|[Γ γ]| 1)_k (summed with upward rounding) + correction_bound
+///     <= 1 for every k — no tolerance.
+/// Dimensions where G2 is zero must have G1 = 0 and c1 = c2 exactly. Without full row rank
+/// elsewhere, the witness certifies only if its residual is provably zero. Throws
+/// InvalidInput on mismatched dimensions or non-finite entries.
+[[nodiscard]] ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonotope& outer,
+                                                           const Matrix& gamma_matrix,
+                                                           const Vector& gamma_vector);
+
+/// inner ⊆ outer by (2.15), every accepted answer checked by verifyContainmentWitness:
+///  - a closed-form witness first: inner generators that are columns of outer map to those
+///    columns, the rest is solved in the remaining outer columns if they have full column rank
+///    (without matched columns this Γ is the only candidate and decides, no LP); with
+///    minimize_scaling off also the least-norm witness G2⁺ [G1, c2 - c1] if G2 has full row
+///    rank; a closed-form witness that certifies skips the LP (minimize_scaling off);
+///  - otherwise the LP with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0
+///    (docs/numerics.md §5.2), minimising the scalar t with (P + N) 1 <= t 1. If the LP ends
+///    without optimality (numerical failure, a limit) but with a point, that point is repaired
+///    and checked instead. If the LP's witness does not certify, a closed-form one that does
+///    is returned.
+/// Throws InvalidInput on a dimension mismatch and SolverFailure if the LP back-end fails
+/// without a point, or with a point that does not certify (an infeasible LP is a regular "not
+/// contained").
 [[nodiscard]] ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
                                               const ContainmentOptions& options = {});
 

@@ -24,7 +24,9 @@
 namespace safeset {
 
 struct CertifyOptions {
-  ContainmentOptions containment;  ///< (2.15) LPs
+  /// (2.15) tests; the certificate needs verdicts only and always runs them with
+  /// minimize_scaling = false (a closed-form witness that certifies skips the LP).
+  ContainmentOptions containment;
   /// Generator cap for the disturbance part over long horizons (0 = exact; sound either way,
   /// see DisturbanceReachOptions).
   Index max_disturbance_generators = 0;
