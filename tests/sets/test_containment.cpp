@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <functional>
+#include <string>
 
 #include "safeset/core/error.hpp"
 #include "safeset/sets/vertices.hpp"
@@ -149,6 +150,219 @@ TEST(Containment, LpSpecialCases) {
   // Point inner set.
   EXPECT_TRUE(containedIn(Zonotope::point(z.center()), z).contained);
   EXPECT_EQ(codeOf([&] { (void)containedIn(z, Zonotope::origin(2)); }), ErrorCode::InvalidInput);
+}
+
+// ---- rigorous witness check (verifyContainmentWitness, docs/numerics.md §9.6) ------------
+
+/// <c2 - G2 γ0, G2 Γ0> with random Γ0, γ0 whose row sums |[Γ0 γ0]| 1 are `budget`: inside
+/// <c2, G2> with margin 1 - budget (up to the rounding of G2 Γ0).
+Zonotope innerWithWitness(std::mt19937& rng, const Zonotope& outer, Index m1, double budget,
+                          Matrix& gamma0, Vector& gamma0_vector) {
+  const Index m2 = outer.numGenerators();
+  Matrix w = test::randomMatrix(rng, m2, m1 + 1).cwiseAbs() + Matrix::Constant(m2, m1 + 1, 0.1);
+  const Vector row_scale = budget * w.rowwise().sum().cwiseInverse();
+  w = row_scale.asDiagonal() * w;
+  std::uniform_int_distribution<int> sign(0, 1);
+  for (Index j = 0; j < w.cols(); ++j)
+    for (Index k = 0; k < m2; ++k)
+      if (sign(rng) == 1) w(k, j) = -w(k, j);
+  gamma0 = w.leftCols(m1);
+  gamma0_vector = w.col(m1);
+  return Zonotope(outer.center() - outer.generators() * gamma0_vector, outer.generators() * gamma0);
+}
+
+TEST(ContainmentWitness, RepairsAPerturbedWitness) {
+  std::mt19937 rng(31);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Index n = 2 + trial % 4;
+    const Zonotope outer = test::randomZonotope(rng, n, n + 1 + trial % 5);
+    Matrix gamma0;
+    Vector gamma0_vector;
+    const Zonotope inner = innerWithWitness(rng, outer, n + 2, 0.9, gamma0, gamma0_vector);
+    // A solver's answer: equality rows met to 1e-6 only, which the former tolerance test
+    // (residual <= 1e-7 (1 + scale)) rejected.
+    const Matrix gamma = gamma0 + test::randomMatrix(rng, gamma0.rows(), gamma0.cols(), 1e-6);
+    const Vector gamma_vector = gamma0_vector + test::randomVector(rng, gamma0_vector.size(), 1e-6);
+    const double before = (inner.generators() - outer.generators() * gamma).cwiseAbs().maxCoeff();
+    EXPECT_GT(before, 1e-7 * (1.0 + outer.generators().cwiseAbs().maxCoeff()));
+
+    const ZonotopeContainment c = verifyContainmentWitness(inner, outer, gamma, gamma_vector);
+    EXPECT_TRUE(c.contained) << "trial " << trial << " scaling " << c.scaling;
+    EXPECT_TRUE(c.repaired);
+    EXPECT_LT(c.generator_residual, 1e-14);
+    EXPECT_LT(c.center_residual, 1e-14);
+    EXPECT_LT(c.correction_bound, 1e-12);
+    EXPECT_NEAR(c.scaling, 0.9, 1e-4);  // the repair moves Γ by O(1e-6)
+    EXPECT_EQ(c.gamma_matrix.rows(), outer.numGenerators());
+    EXPECT_EQ(c.gamma_matrix.cols(), inner.numGenerators());
+    EXPECT_EQ(c.gamma_vector.size(), outer.numGenerators());
+  }
+}
+
+TEST(ContainmentWitness, ExactWitnessesCertifyWithoutSlack) {
+  // Γ = I for inner = outer: every product is exact, the residual is provably 0 and the row
+  // sums are exactly 1, so the margin is exactly 0 and the set certifies.
+  std::mt19937 rng(32);
+  const Zonotope z = test::randomZonotope(rng, 3, 5);
+  const ZonotopeContainment self = verifyContainmentWitness(z, z, Matrix::Identity(5, 5), Vector::Zero(5));
+  EXPECT_TRUE(self.contained);
+  EXPECT_EQ(self.scaling, 1.0);
+  EXPECT_EQ(self.correction_bound, 0.0);
+  EXPECT_FALSE(self.repaired);
+  // A matched generator (weight exactly 1) beside a solved box part: the matched row keeps its
+  // exact sum 1, the correction goes to the box rows (cf. the W~ reductions).
+  Matrix g2(2, 3);
+  g2 << 0.3, 1.0, 0.0, 0.7, 0.0, 1.0;
+  const Zonotope outer(Vector::Zero(2), g2);
+  Matrix g1(2, 2);
+  g1 << 0.3, 0.1 / 3.0, 0.7, 0.2 / 3.0;
+  const Zonotope inner(Vector{{0.01, 0.02}}, g1);
+  Matrix gamma = Matrix::Zero(3, 2);
+  gamma(0, 0) = 1.0;
+  gamma(1, 1) = 0.1 / 3.0;
+  gamma(2, 1) = 0.2 / 3.0;
+  const ZonotopeContainment matched = verifyContainmentWitness(inner, outer, gamma, Vector{{0.0, 0.01, 0.02}});
+  EXPECT_TRUE(matched.contained) << matched.scaling;
+  EXPECT_EQ(matched.scaling, 1.0);
+}
+
+TEST(ContainmentWitness, RejectsASetOutsideByOneInABillion) {
+  // outer = <0, [I/2, I/2]> is the box [-1, 1]^3; inner is that box grown by 1e-9.
+  Matrix g2(3, 6);
+  g2 << 0.5 * Matrix::Identity(3, 3), 0.5 * Matrix::Identity(3, 3);
+  const Zonotope outer(Vector::Zero(3), g2);
+  const Zonotope inner(Vector::Zero(3), (1.0 + 1e-9) * Matrix::Identity(3, 3));
+  Matrix witness(6, 3);
+  witness << (1.0 + 1e-9) * Matrix::Identity(3, 3), (1.0 + 1e-9) * Matrix::Identity(3, 3);
+  const ZonotopeContainment direct = verifyContainmentWitness(inner, outer, witness, Vector::Zero(6));
+  EXPECT_FALSE(direct.contained);
+  EXPECT_GT(direct.scaling, 1.0);
+  // The LP finds s* = 1 + 1e-9: the former acceptance (scaling <= 1 + tol, tol = 1e-7) said
+  // "contained".
+  const ZonotopeContainment lp = containedIn(inner, outer);
+  EXPECT_FALSE(lp.contained);
+  EXPECT_GT(lp.scaling, 1.0);
+  EXPECT_LT(lp.scaling, 1.0 + 1e-7);
+  ContainmentOptions verdict_only;
+  verdict_only.minimize_scaling = false;
+  EXPECT_FALSE(containedIn(inner, outer, verdict_only).contained);
+  // Shrunk by 1e-9 instead, it certifies: the rigorous bound costs far less than 1e-9.
+  const Zonotope smaller(Vector::Zero(3), (1.0 - 1e-9) * Matrix::Identity(3, 3));
+  EXPECT_TRUE(containedIn(smaller, outer).contained);
+  EXPECT_TRUE(containedIn(smaller, outer, verdict_only).contained);
+}
+
+TEST(ContainmentWitness, RankDeficientOuterGenerators) {
+  // Zero rows of G2 (a set embedded in a larger space): exact on those rows, full rank on the
+  // others.
+  Matrix g2 = Matrix::Zero(3, 3);
+  g2.topRows(2) << 1.0, 0.0, 0.5, 0.0, 1.0, 0.5;
+  const Zonotope outer(Vector::Zero(3), g2);
+  Matrix g1 = Matrix::Zero(3, 1);
+  g1.topRows(2) << 0.3, 0.2;
+  const Zonotope flat(Vector::Zero(3), g1);
+  const ZonotopeContainment embedded = verifyContainmentWitness(flat, outer, Matrix{{0.3}, {0.2}, {0.0}}, Vector::Zero(3));
+  EXPECT_TRUE(embedded.contained);
+  EXPECT_TRUE(containedIn(flat, outer).contained);
+  // 1e-17 off the embedding plane is outside (the former tolerance test accepted it).
+  const Zonotope off(Vector::Zero(3), Matrix{{0.3}, {0.2}, {1e-17}});
+  const ZonotopeContainment lifted = containedIn(off, outer);
+  EXPECT_FALSE(lifted.contained);
+  EXPECT_EQ(lifted.scaling, kInf);
+
+  // A rank-one G2 without zero rows: a witness certifies only if its residual is provably 0.
+  const Zonotope line(Vector::Zero(2), Matrix{{1.0, 2.0}, {1.0, 2.0}});
+  const Zonotope part(Vector{{0.25, 0.25}}, Matrix{{0.5}, {0.5}});
+  const ZonotopeContainment exact = verifyContainmentWitness(part, line, Matrix{{0.5}, {0.0}}, Vector{{-0.25, 0.0}});
+  EXPECT_TRUE(exact.contained);
+  EXPECT_EQ(exact.correction_bound, 0.0);
+  EXPECT_EQ(exact.scaling, 0.75);
+  // Off the line by 1e-12 (no witness exists at all), and an inexact witness of a point on it.
+  const Zonotope beside(Vector{{0.25, 0.25}}, Matrix{{0.5}, {0.5 + 1e-12}});
+  const ZonotopeContainment no = verifyContainmentWitness(beside, line, Matrix{{0.5}, {0.0}}, Vector{{-0.25, 0.0}});
+  EXPECT_FALSE(no.contained);
+  EXPECT_EQ(no.correction_bound, kInf);
+  EXPECT_FALSE(containedIn(beside, line).contained);
+  const ZonotopeContainment inexact =
+      verifyContainmentWitness(part, line, Matrix{{0.5 + 1e-12}, {0.0}}, Vector{{-0.25, 0.0}});
+  EXPECT_FALSE(inexact.contained);
+  EXPECT_FALSE(inexact.repaired);
+}
+
+TEST(ContainmentWitness, AgreesWithTheLpOnRandomPairs) {
+  std::mt19937 rng(33);
+  std::uniform_real_distribution<double> shrink(0.3, 1.3);
+  ContainmentOptions verdict_only;
+  verdict_only.minimize_scaling = false;
+  int certified = 0, refuted = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Index n = 2 + trial % 3;
+    const Zonotope outer = test::randomZonotope(rng, n, n + 1 + trial % 4);
+    const Matrix map = shrink(rng) * (Matrix::Identity(n, n) + 0.2 * test::randomMatrix(rng, n, n));
+    const Zonotope inner = Zonotope(outer.center() + test::randomVector(rng, n, 0.05), map * outer.generators()) +
+                           Zonotope(Vector::Zero(n), test::randomMatrix(rng, n, 2, 0.1));
+    const ZonotopeContainment lp = containedIn(inner, outer);
+    const ZonotopeContainment fast = containedIn(inner, outer, verdict_only);
+    ASSERT_TRUE(std::isfinite(lp.scaling));
+    // Sets the LP finds inside with a margin of at least 1e-6 certify, by either path.
+    if (lp.scaling <= 1.0 - 1e-6) {
+      ++certified;
+      EXPECT_TRUE(lp.contained) << "trial " << trial;
+      EXPECT_TRUE(fast.contained) << "trial " << trial;
+      EXPECT_LE(fast.scaling, 1.0);
+      EXPECT_LE(lp.scaling, fast.scaling + 1e-9);  // the LP's s* is the smallest
+    }
+    if (lp.scaling > 1.0) {
+      ++refuted;
+      EXPECT_FALSE(lp.contained);
+      EXPECT_FALSE(fast.contained);
+    }
+    // Never a false "contained": (2.14) on the exact half-space form agrees.
+    if (lp.contained || fast.contained) {
+      EXPECT_GE(containmentMargin(toHPolytope(outer), inner), -1e-12) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(certified, 10);
+  EXPECT_GT(refuted, 10);
+}
+
+TEST(ContainmentWitness, LpStoppedEarly) {
+  // An LP that ends at its iteration limit is no failure if its point, repaired, certifies (or
+  // a closed-form witness does); it is one if nothing certifies, and the message says why.
+  std::mt19937 rng(35);
+  const Zonotope outer = test::randomZonotope(rng, 3, 7);
+  const Zonotope inside(outer.center(), 0.5 * outer.generators() + test::randomMatrix(rng, 3, 7, 0.01));
+  ContainmentOptions stopped;
+  stopped.lp.algorithm = LpAlgorithm::DualSimplex;
+  stopped.lp.max_iterations = 1;
+  const ZonotopeContainment c = containedIn(inside, outer, stopped);
+  EXPECT_TRUE(c.contained) << c.info.solver;
+  EXPECT_LE(c.scaling, 1.0);
+  const Zonotope outside(outer.center(), 1.5 * outer.generators());
+  try {
+    (void)containedIn(outside, outer, stopped);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::SolverFailure);
+    EXPECT_NE(std::string(e.what()).find("iteration_limit"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("does not certify"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ContainmentWitness, InvalidInputs) {
+  std::mt19937 rng(34);
+  const Zonotope inner = test::randomZonotope(rng, 2, 3);
+  const Zonotope outer = test::randomZonotope(rng, 2, 4);
+  EXPECT_EQ(codeOf([&] { (void)verifyContainmentWitness(inner, outer, Matrix::Zero(3, 4), Vector::Zero(4)); }),
+            ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)verifyContainmentWitness(inner, outer, Matrix::Zero(4, 3), Vector::Zero(3)); }),
+            ErrorCode::InvalidInput);
+  Matrix nan = Matrix::Zero(4, 3);
+  nan(1, 1) = std::nan("");
+  EXPECT_EQ(codeOf([&] { (void)verifyContainmentWitness(inner, outer, nan, Vector::Zero(4)); }),
+            ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)verifyContainmentWitness(inner, Zonotope::origin(3), Matrix::Zero(0, 3), Vector::Zero(0)); }),
+            ErrorCode::InvalidInput);
 }
 
 TEST(Containment, HausdorffDistanceToInterval) {  // (2.8g), closed form
