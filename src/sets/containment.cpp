@@ -165,6 +165,42 @@ std::optional<ClosedFormWitness> leastNormWitness(const Zonotope& inner, const Z
   return w;
 }
 
+/// Inner generators that are multiples α g2_k of an outer column up to a relative residual of
+/// 1e-6 map to that column with weight α, the others start at 0: the repair of
+/// verifyContainmentWitness then solves them (and the centre) by least norm. This is the
+/// return set of a program that equates the reached generators with scaled copies of the
+/// initial ones ((3.15e) with its backoff, generators reached by a shift), where the LP would
+/// certify only to its own accuracy, about the backoff. nullopt if no column matches.
+std::optional<ClosedFormWitness> parallelWitness(const Zonotope& inner, const Zonotope& outer) {
+  constexpr double kParallel = 1e-12;  // 1 - cos² of a match: relative residual 1e-6
+  const Matrix& g1 = inner.generators();
+  const Matrix& g2 = outer.generators();
+  const Vector norms2 = g2.colwise().squaredNorm().transpose();
+  const Matrix products = g2.transpose() * g1;  // g2_k^T g1_j
+  ClosedFormWitness w;
+  w.gamma = Matrix::Zero(g2.cols(), g1.cols());
+  w.gamma_vector = Vector::Zero(g2.cols());
+  bool any = false;
+  for (Index j = 0; j < g1.cols(); ++j) {
+    const double norm1 = g1.col(j).squaredNorm();
+    Index best = -1;
+    double best_cos2 = 0.0;
+    for (Index k = 0; k < g2.cols(); ++k) {
+      if (!(norms2(k) > 0.0 && norm1 > 0.0)) continue;
+      const double cos2 = products(k, j) * products(k, j) / (norms2(k) * norm1);
+      if (cos2 > best_cos2) {
+        best_cos2 = cos2;
+        best = k;
+      }
+    }
+    if (best < 0 || !(best_cos2 >= 1.0 - kParallel)) continue;
+    w.gamma(best, j) = products(best, j) / norms2(best);
+    any = true;
+  }
+  if (!any) return std::nullopt;
+  return w;
+}
+
 std::string shortNumber(double v) {
   std::ostringstream s;
   s.precision(3);
@@ -229,6 +265,8 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   require(inner.dim() == outer.dim(), "zonotope containment (2.15): dimensions " +
                                           std::to_string(inner.dim()) + " and " +
                                           std::to_string(outer.dim()) + " differ");
+  require(std::isfinite(options.tol) && options.tol >= 0.0,
+          "zonotope containment (2.15): tol must be finite and >= 0");
   const Matrix& g1 = inner.generators();
   const Matrix& g2 = outer.generators();
   const Index m1 = g1.cols();
@@ -240,8 +278,22 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
     return result;
   }
 
+  // Outer generators without full row rank (a flat outer set): verifyContainmentWitness
+  // cannot absorb a residual that is not provably zero. There, and only there, a witness with
+  // residuals <= tol (1 + data scale) and row sums <= 1 is accepted, flagged within_tolerance.
+  const double acceptance = options.tol * (1.0 + std::max({maxAbs(g1), maxAbs(g2), maxAbs(inner.center()),
+                                                           maxAbs(outer.center())}));
+  const auto verify = [&](const Matrix& gamma, const Vector& gamma_vector) {
+    ZonotopeContainment c = verifyContainmentWitness(inner, outer, gamma, gamma_vector);
+    if (!c.contained && c.correction_bound == kInf && c.scaling <= 1.0 && c.generator_residual <= acceptance &&
+        c.center_residual <= acceptance) {
+      c.contained = true;
+      c.within_tolerance = true;
+    }
+    return c;
+  };
   const auto check = [&](const ClosedFormWitness& w, const char* solver) {
-    ZonotopeContainment c = verifyContainmentWitness(inner, outer, w.gamma, w.gamma_vector);
+    ZonotopeContainment c = verify(w.gamma, w.gamma_vector);
     c.info.solver = solver;
     return c;
   };
@@ -254,23 +306,30 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
     if (w->unique || (c.contained && !options.minimize_scaling)) return c;
     if (c.contained) certified = std::move(c);
   }
-  bool tried_least_norm = false;
-  const auto leastNorm = [&]() -> std::optional<ZonotopeContainment> {
-    tried_least_norm = true;
-    const std::optional<ClosedFormWitness> w = leastNormWitness(inner, outer);
-    if (!w) return std::nullopt;
-    ZonotopeContainment c = check(*w, "closed form (least norm)");
-    if (!c.contained) return std::nullopt;
-    return c;
+  // The other closed-form witnesses, cheapest first, each tried once.
+  using Candidate = std::optional<ClosedFormWitness> (*)(const Zonotope&, const Zonotope&);
+  const std::vector<std::pair<Candidate, const char*>> candidates = {
+      {parallelWitness, "closed form (parallel generators)"}, {leastNormWitness, "closed form (least norm)"}};
+  size_t tried = 0;
+  const auto nextCertified = [&]() -> std::optional<ZonotopeContainment> {
+    for (; tried < candidates.size(); ++tried) {
+      if (const std::optional<ClosedFormWitness> w = candidates[tried].first(inner, outer)) {
+        ZonotopeContainment c = check(*w, candidates[tried].second);
+        if (c.contained) {
+          ++tried;
+          return c;
+        }
+      }
+    }
+    return std::nullopt;
   };
   if (!options.minimize_scaling && !certified) {
-    if (std::optional<ZonotopeContainment> c = leastNorm()) return *c;
+    if (std::optional<ZonotopeContainment> c = nextCertified()) return *c;
   }
   // When the LP's witness does not certify, a closed-form one that does is the answer.
   const auto fallback = [&]() -> std::optional<ZonotopeContainment> {
     if (certified) return certified;
-    if (!tried_least_norm) return leastNorm();
-    return std::nullopt;
+    return nextCertified();
   };
 
   const Vector offset = outer.center() - inner.center();
@@ -285,7 +344,7 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   }
   // Whatever the LP's status, its point is only an approximate witness: repaired and checked
   // rigorously (docs/numerics.md §9.6), not accepted on the LP's residual.
-  ZonotopeContainment result = verifyContainmentWitness(inner, outer, cert.gamma.leftCols(m1), cert.gamma.col(m1));
+  ZonotopeContainment result = verify(cert.gamma.leftCols(m1), cert.gamma.col(m1));
   result.info = cert.info;
   if (result.contained) return result;
   if (std::optional<ZonotopeContainment> c = fallback()) return *c;

@@ -178,8 +178,10 @@ class CheckList {
   void polytope(const std::string& condition, double margin) {
     certificate_.checks.push_back({condition, "2.14", margin, margin >= 0.0});
   }
+  /// A check that holds only within ContainmentOptions::tol (a flat outer set) says so.
   void zonotope(const std::string& condition, const ZonotopeContainment& c) {
-    certificate_.checks.push_back({condition, "2.15", 1.0 - c.scaling, c.contained});
+    certificate_.checks.push_back({c.within_tolerance ? condition + " (flat outer set: residual within tol)" : condition,
+                                   "2.15", 1.0 - c.scaling, c.contained});
   }
   /// A structural condition of the controller (no containment test; margin 0 or -1, not
   /// counted in min_margin).

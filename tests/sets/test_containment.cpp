@@ -282,7 +282,14 @@ TEST(ContainmentWitness, RankDeficientOuterGenerators) {
   const ZonotopeContainment no = verifyContainmentWitness(beside, line, Matrix{{0.5}, {0.0}}, Vector{{-0.25, 0.0}});
   EXPECT_FALSE(no.contained);
   EXPECT_EQ(no.correction_bound, kInf);
-  EXPECT_FALSE(containedIn(beside, line).contained);
+  // containedIn accepts such a residual within tol only, and says so; tol = 0 does not.
+  const ZonotopeContainment loose = containedIn(beside, line);
+  EXPECT_TRUE(loose.contained);
+  EXPECT_TRUE(loose.within_tolerance);
+  ContainmentOptions rigorous;
+  rigorous.tol = 0.0;
+  EXPECT_FALSE(containedIn(beside, line, rigorous).contained);
+  EXPECT_FALSE(containedIn(part, line, rigorous).within_tolerance);
   const ZonotopeContainment inexact =
       verifyContainmentWitness(part, line, Matrix{{0.5 + 1e-12}, {0.0}}, Vector{{-0.25, 0.0}});
   EXPECT_FALSE(inexact.contained);
@@ -324,6 +331,34 @@ TEST(ContainmentWitness, AgreesWithTheLpOnRandomPairs) {
   }
   EXPECT_GT(certified, 10);
   EXPECT_GT(refuted, 10);
+}
+
+TEST(ContainmentWitness, ClosedFormWitnessesSkipTheLp) {
+  // The return of (3.15): reached generators are (1 - backoff) times initial ones, up to the
+  // program's residual, plus generators the LP-free least-norm step absorbs.
+  std::mt19937 rng(36);
+  ContainmentOptions verdict_only;
+  verdict_only.minimize_scaling = false;
+  const Zonotope outer = test::randomZonotope(rng, 4, 12);
+  Matrix g1(4, 10);
+  for (Index j = 0; j < 8; ++j) g1.col(j) = (1.0 - 1e-6) * outer.generators().col(j + 2);
+  g1.leftCols(8) += test::randomMatrix(rng, 4, 8, 1e-12);
+  g1.rightCols(2) = test::randomMatrix(rng, 4, 2, 1e-14);
+  const Zonotope inner(outer.center() + test::randomVector(rng, 4, 1e-14), g1);
+  const ZonotopeContainment c = containedIn(inner, outer, verdict_only);
+  EXPECT_TRUE(c.contained) << c.scaling;
+  EXPECT_EQ(c.info.solver, "closed form (parallel generators)");
+  EXPECT_EQ(c.info.num_variables, 0);  // no LP
+  EXPECT_GT(1.0 - c.scaling, 5e-7);
+  // An inner set deep inside: the least-norm witness certifies.
+  const Zonotope small(outer.center(), 0.01 * test::randomMatrix(rng, 4, 5));
+  const ZonotopeContainment ln = containedIn(small, outer, verdict_only);
+  EXPECT_TRUE(ln.contained);
+  EXPECT_EQ(ln.info.solver, "closed form (least norm)");
+  // With minimize_scaling (the default) the LP decides and gives the smaller s*.
+  const ZonotopeContainment lp = containedIn(small, outer);
+  EXPECT_TRUE(lp.contained);
+  EXPECT_LE(lp.scaling, ln.scaling + 1e-9);
 }
 
 TEST(ContainmentWitness, LpStoppedEarly) {

@@ -39,11 +39,19 @@ struct ContainmentOptions {
   /// returned without the LP, and `scaling` is then that witness's, an upper bound of s*.
   /// The verdict `contained` is rigorous either way.
   bool minimize_scaling = true;
+  /// Used only where the outer generators (apart from zero rows) do not have full row rank, so
+  /// that no residual of a witness can be absorbed rigorously (a flat outer set, e.g. a set
+  /// that spans 1e-17 in some directions): there a witness whose equality residuals
+  /// max|G1 - G2 Γ|, max|c2 - c1 - G2 γ| are <= tol · (1 + data scale) and whose row sums are
+  /// <= 1 (no tolerance) is accepted with within_tolerance = true — not a proof. 0 accepts
+  /// rigorous answers only.
+  double tol = 1e-7;
 };
 
 struct ZonotopeContainment {
   /// (2.15) certifies inner ⊆ outer for the real sets the floating-point data describe: a
-  /// witness passed verifyContainmentWitness (no tolerance). false is no proof of the contrary.
+  /// witness passed verifyContainmentWitness (no tolerance), unless within_tolerance. false is
+  /// no proof of the contrary.
   bool contained = false;
   /// Upper bound of max_k (|[Γ γ]| 1)_k over an exact witness of the equality rows of (2.15):
   /// the row sums of the returned Γ, γ rounded upwards plus correction_bound. With the LP
@@ -63,6 +71,9 @@ struct ZonotopeContainment {
   /// G2 (γ + x) = c2 - c1 that the floating-point residual of Γ, γ still needs; 0 if that
   /// residual is provably zero, +inf if it cannot be bounded (see verifyContainmentWitness).
   double correction_bound = kInf;
+  /// contained holds only within ContainmentOptions::tol (outer generators without full row
+  /// rank, see there); false for every rigorous answer.
+  bool within_tolerance = false;
   /// How the witness was found: the LP's diagnostics, or solver "closed form (...)".
   SolveInfo info;
 };
@@ -80,19 +91,22 @@ struct ZonotopeContainment {
 ///     correction_bound = ||Y||_∞ ||[R r]||_∞ / (1 - α), every operation rounded upwards.
 ///  3. Verdict: contained iff (|[Γ γ]| 1)_k (summed with upward rounding) + correction_bound
 ///     <= 1 for every k — no tolerance.
-/// Dimensions where G2 is zero must have G1 = 0 and c1 = c2 exactly. Without full row rank
-/// elsewhere, the witness certifies only if its residual is provably zero. Throws
-/// InvalidInput on mismatched dimensions or non-finite entries.
+/// Dimensions where G2 is zero must have G1 = 0 and c1 = c2 exactly (else scaling = +inf: no
+/// witness exists). Without full row rank elsewhere, the witness certifies only if its
+/// residual is provably zero (else correction_bound = +inf; containedIn may accept it within
+/// ContainmentOptions::tol). Throws InvalidInput on mismatched dimensions or non-finite entries.
 [[nodiscard]] ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonotope& outer,
                                                            const Matrix& gamma_matrix,
                                                            const Vector& gamma_vector);
 
-/// inner ⊆ outer by (2.15), every accepted answer checked by verifyContainmentWitness:
-///  - a closed-form witness first: inner generators that are columns of outer map to those
+/// inner ⊆ outer by (2.15), every accepted answer checked by verifyContainmentWitness (or,
+/// for outer generators without full row rank, within ContainmentOptions::tol):
+///  - closed-form witnesses first: inner generators that are columns of outer map to those
 ///    columns, the rest is solved in the remaining outer columns if they have full column rank
 ///    (without matched columns this Γ is the only candidate and decides, no LP); with
-///    minimize_scaling off also the least-norm witness G2⁺ [G1, c2 - c1] if G2 has full row
-///    rank; a closed-form witness that certifies skips the LP (minimize_scaling off);
+///    minimize_scaling off also inner generators parallel to outer columns mapped to them, the
+///    rest by least norm, and the least-norm witness G2⁺ [G1, c2 - c1]; one that certifies
+///    skips the LP (minimize_scaling off);
 ///  - otherwise the LP with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0
 ///    (docs/numerics.md §5.2), minimising the scalar t with (P + N) 1 <= t 1. If the LP ends
 ///    without optimality (numerical failure, a limit) but with a point, that point is repaired
