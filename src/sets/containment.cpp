@@ -201,6 +201,21 @@ std::optional<ClosedFormWitness> parallelWitness(const Zonotope& inner, const Zo
   return w;
 }
 
+/// σ_min <= ratio σ_max for the nonzero rows of G2 (or fewer generators than such rows).
+bool flatGenerators(const Matrix& g2, double ratio) {
+  std::vector<Index> rows;
+  for (Index i = 0; i < g2.rows(); ++i)
+    if (g2.cols() > 0 && g2.row(i).cwiseAbs().maxCoeff() > 0.0) rows.push_back(i);
+  const Index nonzero = static_cast<Index>(rows.size());
+  if (nonzero == 0) return false;
+  if (g2.cols() < nonzero) return true;
+  Matrix g(nonzero, g2.cols());
+  for (Index r = 0; r < nonzero; ++r) g.row(r) = g2.row(rows[static_cast<size_t>(r)]);
+  Eigen::JacobiSVD<Matrix> svd(g);
+  svd.setThreshold(ratio);  // rank: singular values above ratio times the largest
+  return svd.rank() < nonzero;
+}
+
 std::string shortNumber(double v) {
   std::ostringstream s;
   s.precision(3);
@@ -278,19 +293,37 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
     return result;
   }
 
-  // Outer generators without full row rank (a flat outer set): verifyContainmentWitness
-  // cannot absorb a residual that is not provably zero. There, and only there, a witness with
-  // residuals <= tol (1 + data scale) and row sums <= 1 is accepted, flagged within_tolerance.
+  // A flat outer set — thinner than tol relative to its extent in some direction (σ_min <=
+  // tol σ_max of G2 without its zero rows), e.g. one that spans 1e-17 where the dynamics keep
+  // a subspace invariant — cannot be resolved by the data: the inner set's own rounding pokes
+  // out of it, so verifyContainmentWitness rejects (or cannot bound) what the geometry means
+  // to contain. There, and only there, a witness as given (not repaired: the repair of a flat
+  // set blows up) with residuals <= tol (1 + data scale) and row sums <= 1 is accepted, with
+  // within_tolerance set.
+  std::optional<bool> flat;  // decided on the first witness that fails the rigorous check
   const double acceptance = options.tol * (1.0 + std::max({maxAbs(g1), maxAbs(g2), maxAbs(inner.center()),
                                                            maxAbs(outer.center())}));
   const auto verify = [&](const Matrix& gamma, const Vector& gamma_vector) {
     ZonotopeContainment c = verifyContainmentWitness(inner, outer, gamma, gamma_vector);
-    if (!c.contained && c.correction_bound == kInf && c.scaling <= 1.0 && c.generator_residual <= acceptance &&
-        c.center_residual <= acceptance) {
-      c.contained = true;
-      c.within_tolerance = true;
-    }
-    return c;
+    if (c.contained || c.scaling == kInf) return c;  // +inf: no witness exists (zero rows)
+    if (!flat) flat = options.tol > 0.0 && flatGenerators(g2, options.tol);
+    if (!*flat) return c;
+    const double generator_residual = maxAbs(Matrix(g1 - g2 * gamma));
+    const double center_residual = maxAbs(Vector(outer.center() - inner.center() - g2 * gamma_vector));
+    Matrix w(gamma.rows(), m1 + 1);
+    w << gamma, gamma_vector;
+    const double scaling = w.cwiseAbs().rowwise().sum().maxCoeff();
+    if (!(generator_residual <= acceptance && center_residual <= acceptance && scaling <= 1.0)) return c;
+    ZonotopeContainment accepted;
+    accepted.contained = true;
+    accepted.within_tolerance = true;
+    accepted.scaling = scaling;
+    accepted.gamma_matrix = gamma;
+    accepted.gamma_vector = gamma_vector;
+    accepted.generator_residual = generator_residual;
+    accepted.center_residual = center_residual;
+    accepted.info = c.info;
+    return accepted;
   };
   const auto check = [&](const ClosedFormWitness& w, const char* solver) {
     ZonotopeContainment c = verify(w.gamma, w.gamma_vector);

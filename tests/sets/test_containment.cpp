@@ -296,6 +296,33 @@ TEST(ContainmentWitness, RankDeficientOuterGenerators) {
   EXPECT_FALSE(inexact.repaired);
 }
 
+TEST(ContainmentWitness, FlatOuterSetsNeedTheTolerance) {
+  // An outer set 1e-17 thick in x3 (full row rank, condition 1e17) and an inner set whose
+  // rounding-size x3 part, 1e-16, pokes out of it: truly not contained, and the rigorous check
+  // says so; the LP's witness meets x3 within its tolerance, which containedIn accepts for
+  // such flat sets only, flagged.
+  const Zonotope outer(Vector::Zero(3), Matrix{{1.0, 0.5, 0.0, 0.2}, {0.0, 0.5, 1.0, 0.2}, {1e-17, 0.0, 0.0, 0.0}});
+  const Zonotope inner(Vector::Zero(3), Matrix{{0.3}, {0.3}, {1e-16}});
+  const ZonotopeContainment exact = verifyContainmentWitness(inner, outer, Matrix{{0.0}, {0.6}, {0.0}, {0.0}}, Vector::Zero(4));
+  EXPECT_FALSE(exact.contained);
+  EXPECT_FALSE(exact.within_tolerance);
+  const ZonotopeContainment flat = containedIn(inner, outer);
+  EXPECT_TRUE(flat.contained);
+  EXPECT_TRUE(flat.within_tolerance);
+  EXPECT_LE(flat.scaling, 1.0);
+  ContainmentOptions rigorous;
+  rigorous.tol = 0.0;
+  EXPECT_FALSE(containedIn(inner, outer, rigorous).contained);
+  // The same sets without the x3 part are no longer flat: nothing is accepted within tol.
+  const Zonotope outer2(Vector::Zero(2), Matrix{{1.0, 0.5, 0.0, 0.2}, {0.0, 0.5, 1.0, 0.2}});
+  const ZonotopeContainment plain = containedIn(Zonotope(Vector::Zero(2), Matrix{{0.3}, {0.3}}), outer2);
+  EXPECT_TRUE(plain.contained);
+  EXPECT_FALSE(plain.within_tolerance);
+  ContainmentOptions negative;
+  negative.tol = -1.0;
+  EXPECT_EQ(codeOf([&] { (void)containedIn(inner, outer, negative); }), ErrorCode::InvalidInput);
+}
+
 TEST(ContainmentWitness, AgreesWithTheLpOnRandomPairs) {
   std::mt19937 rng(33);
   std::uniform_real_distribution<double> shrink(0.3, 1.3);

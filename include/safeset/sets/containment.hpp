@@ -39,12 +39,13 @@ struct ContainmentOptions {
   /// returned without the LP, and `scaling` is then that witness's, an upper bound of s*.
   /// The verdict `contained` is rigorous either way.
   bool minimize_scaling = true;
-  /// Used only where the outer generators (apart from zero rows) do not have full row rank, so
-  /// that no residual of a witness can be absorbed rigorously (a flat outer set, e.g. a set
-  /// that spans 1e-17 in some directions): there a witness whose equality residuals
-  /// max|G1 - G2 Γ|, max|c2 - c1 - G2 γ| are <= tol · (1 + data scale) and whose row sums are
-  /// <= 1 (no tolerance) is accepted with within_tolerance = true — not a proof. 0 accepts
-  /// rigorous answers only.
+  /// Used only for a flat outer set, one thinner than tol relative to its extent (σ_min <=
+  /// tol σ_max for G2 without its zero rows, e.g. a set that spans 1e-17 in some directions):
+  /// the rounding of the inner set alone can poke out of it, so the rigorous check cannot
+  /// confirm what the geometry means. There a witness that fails verifyContainmentWitness but
+  /// has equality residuals max|G1 - G2 Γ|, max|c2 - c1 - G2 γ| <= tol · (1 + data scale) and
+  /// row sums <= 1 (no tolerance) is accepted with within_tolerance = true — not a proof.
+  /// 0 accepts rigorous answers only.
   double tol = 1e-7;
 };
 
@@ -71,8 +72,8 @@ struct ZonotopeContainment {
   /// G2 (γ + x) = c2 - c1 that the floating-point residual of Γ, γ still needs; 0 if that
   /// residual is provably zero, +inf if it cannot be bounded (see verifyContainmentWitness).
   double correction_bound = kInf;
-  /// contained holds only within ContainmentOptions::tol (outer generators without full row
-  /// rank, see there); false for every rigorous answer.
+  /// contained holds only within ContainmentOptions::tol (a flat outer set, see there); the
+  /// fields then describe the witness as found, unrepaired. false for every rigorous answer.
   bool within_tolerance = false;
   /// How the witness was found: the LP's diagnostics, or solver "closed form (...)".
   SolveInfo info;
@@ -93,14 +94,14 @@ struct ZonotopeContainment {
 ///     <= 1 for every k — no tolerance.
 /// Dimensions where G2 is zero must have G1 = 0 and c1 = c2 exactly (else scaling = +inf: no
 /// witness exists). Without full row rank elsewhere, the witness certifies only if its
-/// residual is provably zero (else correction_bound = +inf; containedIn may accept it within
-/// ContainmentOptions::tol). Throws InvalidInput on mismatched dimensions or non-finite entries.
+/// residual is provably zero (else correction_bound = +inf). Throws InvalidInput on mismatched
+/// dimensions or non-finite entries.
 [[nodiscard]] ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonotope& outer,
                                                            const Matrix& gamma_matrix,
                                                            const Vector& gamma_vector);
 
 /// inner ⊆ outer by (2.15), every accepted answer checked by verifyContainmentWitness (or,
-/// for outer generators without full row rank, within ContainmentOptions::tol):
+/// for a flat outer set, within ContainmentOptions::tol):
 ///  - closed-form witnesses first: inner generators that are columns of outer map to those
 ///    columns, the rest is solved in the remaining outer columns if they have full column rank
 ///    (without matched columns this Γ is the only candidate and decides, no LP); with
