@@ -180,20 +180,31 @@ std::optional<ClosedFormWitness> parallelWitness(const Zonotope& inner, const Zo
   ClosedFormWitness w;
   w.gamma = Matrix::Zero(g2.cols(), g1.cols());
   w.gamma_vector = Vector::Zero(g2.cols());
+  // Among the matching outer columns the one with the smallest weight |α|, an unused one if
+  // any: parallel copies among the outer generators then share the inner ones instead of
+  // doubling a row sum.
+  std::vector<bool> used(static_cast<size_t>(g2.cols()), false);
   bool any = false;
   for (Index j = 0; j < g1.cols(); ++j) {
     const double norm1 = g1.col(j).squaredNorm();
+    if (!(norm1 > 0.0)) continue;
     Index best = -1;
-    double best_cos2 = 0.0;
+    double best_weight = kInf;
+    bool best_unused = false;
     for (Index k = 0; k < g2.cols(); ++k) {
-      if (!(norms2(k) > 0.0 && norm1 > 0.0)) continue;
+      if (!(norms2(k) > 0.0)) continue;
       const double cos2 = products(k, j) * products(k, j) / (norms2(k) * norm1);
-      if (cos2 > best_cos2) {
-        best_cos2 = cos2;
+      if (!(cos2 >= 1.0 - kParallel)) continue;
+      const double weight = std::abs(products(k, j)) / norms2(k);
+      const bool unused = !used[static_cast<size_t>(k)];
+      if ((unused && !best_unused) || (unused == best_unused && weight < best_weight)) {
         best = k;
+        best_weight = weight;
+        best_unused = unused;
       }
     }
-    if (best < 0 || !(best_cos2 >= 1.0 - kParallel)) continue;
+    if (best < 0) continue;
+    used[static_cast<size_t>(best)] = true;
     w.gamma(best, j) = products(best, j) / norms2(best);
     any = true;
   }
