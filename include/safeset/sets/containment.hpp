@@ -37,7 +37,7 @@ struct ContainmentOptions {
   /// witness is the only candidate, see containedIn). false: for callers that need the verdict
   /// only (the certificate): a closed-form witness that passes verifyContainmentWitness is
   /// returned without the LP, and `scaling` is then that witness's, an upper bound of s*.
-  /// The verdict `contained` is rigorous either way.
+  /// The verdict `contained` is rigorous either way (unless within_tolerance).
   bool minimize_scaling = true;
   /// Used only for a flat outer set, one thinner than tol relative to its extent (σ_min <=
   /// tol σ_max for G2 without its zero rows, e.g. a set that spans 1e-17 in some directions):
