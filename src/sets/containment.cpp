@@ -59,6 +59,9 @@ CertificateSolution solveCertificateLp(const Matrix& g1, const Vector& centerOff
   }
   std::vector<Term> terms;
   terms.reserve(static_cast<size_t>(2 * cols + 1));
+  // (2.15c) sums over every inner column: the linking rows of the block-angular layout (one
+  // block per column of [Γ γ], coupled only here).
+  const Index first_sum = lp.numRows();
   for (Index k = 0; k < m2; ++k) {  // (2.15c)
     terms.clear();
     for (Index j = 0; j < cols; ++j) {
@@ -72,6 +75,7 @@ CertificateSolution solveCertificateLp(const Matrix& g1, const Vector& centerOff
       lp.addRow(terms, -kInf, 1.0);
     }
   }
+  lp.markLinking(first_sum, m2);
 
   const LpSolution sol = solveLp(lp, options);
   CertificateSolution out;

@@ -1,9 +1,9 @@
 #pragma once
-/// Solving a LinearProgram: with COIN-OR Clp (docs/numerics.md §5.1), or, with
-/// LpAlgorithm::StructuredBarrier, with the structured interior point method of
-/// opt/interior_point.hpp (§5.6), falling back to Clp if that does not succeed. Automatic does not
-/// choose the structured method: measured, it beats Clp's barrier on (2.15) containment LPs
-/// (1.6-4.7×, whose callers request it) but not yet on the reachable-set programs (§5.6).
+/// Solving a LinearProgram: with COIN-OR Clp (docs/numerics.md §5.1), or, for large programs whose
+/// builder marked a block-angular layout (LinearProgram::markLinking), with the structured interior
+/// point method of opt/interior_point.hpp (§5.6), falling back to Clp if that does not succeed.
+/// Measured against Clp's barrier: 1.6-4.7× faster on (2.15) containment LPs, 1.9× / 4.4× on the
+/// (3.20) programs of the MSD chain N = 4 / 6 (k_x0 = 10).
 ///
 /// Every call builds its own ClpSimplex from the program's column-major arrays; there is no
 /// shared state, so separate calls may run in parallel threads. Clp's log is silenced.
@@ -23,7 +23,9 @@
 namespace safeset {
 
 enum class LpAlgorithm {
-  Automatic,      ///< DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier
+  /// Up to LpOptions::barrier_min_nonzeros nonzeros DualSimplex; above, StructuredBarrier if
+  /// the program has linking rows, else Barrier.
+  Automatic,
   DualSimplex,
   PrimalSimplex,
   Barrier,        ///< Clp's interior point method (ClpInterior), crossover per LpOptions

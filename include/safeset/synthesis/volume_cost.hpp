@@ -42,9 +42,11 @@ struct VolumeCostOptions {
   /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
   /// small ellipsoid programs of docs/numerics.md §5.4 favour it by 10–40×.
   Index dense_max_det_limit = 400;
-  /// Sum: programs with more nonzeros than this are solved by Ipopt (log_sum options, backend
-  /// Ipopt) instead of Clp. On the (3.20) program of the MSD chain N = 10, k_x0 = 10 (1M
-  /// nonzeros) Clp's barrier spent more than 10 minutes in its normal-equation Cholesky.
+  /// Sum: programs without linking rows (LinearProgram::markLinking) and with more nonzeros
+  /// than this are solved by Ipopt (log_sum options, backend Ipopt) instead of Clp: on the
+  /// (3.20) program of the MSD chain N = 10, k_x0 = 10 (1M nonzeros) Clp's barrier spent more
+  /// than 10 minutes in its normal-equation Cholesky. Programs with linking rows (every
+  /// ReachProgram) go to solveLp, which uses the structured interior point method for them.
   Index sparse_ipm_min_nonzeros = 300000;
   double backoff = 1e-6;  ///< for the rows this module adds (SynthesisTolerances)
 };
