@@ -212,6 +212,50 @@ std::optional<ClosedFormWitness> parallelWitness(const Zonotope& inner, const Zo
   return w;
 }
 
+/// (2.15) by the LP for the inner set with all but its `keep` largest generators replaced by
+/// their interval hull diag(b), b = Σ |g_j| (the (2.7) box, which contains them): a witness
+/// [Γ_big Γ_box γ] of that larger set gives one of the inner set, Γ_j = Γ_box diag(b)^{-1} g_j
+/// for a boxed g_j, whose row sums are no larger (Σ_j |g_j| / b = 1 in every dimension). The LP
+/// has keep + n instead of gen(inner) column blocks: the return sets of recurrent sets have
+/// thousands of small disturbance generators. Generators are ranked by what boxing them costs,
+/// ||g||_1 - ||g||_∞ (Girard's criterion). nullopt if nothing would be boxed or the LP returns no
+/// point; `info` receives the LP's diagnostics.
+std::optional<ClosedFormWitness> boxedLpWitness(const Zonotope& inner, const Zonotope& outer, Index keep,
+                                               const LpOptions& options, SolveInfo& info) {
+  const Matrix& g1 = inner.generators();
+  const Index n = g1.rows(), m1 = g1.cols(), m2 = outer.numGenerators();
+  if (keep >= m1) return std::nullopt;
+  std::vector<Index> order(static_cast<size_t>(m1));
+  for (Index j = 0; j < m1; ++j) order[static_cast<size_t>(j)] = j;
+  const Vector cost = (g1.cwiseAbs().colwise().sum() - g1.cwiseAbs().colwise().maxCoeff()).transpose();
+  std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return cost(a) > cost(b); });
+  Vector box = Vector::Zero(n);
+  for (size_t r = static_cast<size_t>(keep); r < order.size(); ++r) box += g1.col(order[r]).cwiseAbs();
+  std::vector<Index> box_rows;
+  for (Index i = 0; i < n; ++i)
+    if (box(i) > 0.0) box_rows.push_back(i);
+  const Index nb = static_cast<Index>(box_rows.size());
+  Matrix reduced = Matrix::Zero(n, keep + nb);
+  for (Index r = 0; r < keep; ++r) reduced.col(r) = g1.col(order[static_cast<size_t>(r)]);
+  for (Index i = 0; i < nb; ++i) reduced(box_rows[static_cast<size_t>(i)], keep + i) = box(box_rows[static_cast<size_t>(i)]);
+  const std::vector<bool> scaled(static_cast<size_t>(m2), true);
+  const CertificateSolution cert =
+      solveCertificateLp(reduced, outer.center() - inner.center(), outer.generators(), scaled, options);
+  info = cert.info;
+  if (cert.gamma.size() == 0) return std::nullopt;
+  ClosedFormWitness w;
+  w.gamma = Matrix(m2, m1);
+  for (Index r = 0; r < keep; ++r) w.gamma.col(order[static_cast<size_t>(r)]) = cert.gamma.col(r);
+  Matrix per_unit = Matrix::Zero(m2, n);  // Γ_box diag(b)^{-1}, by dimension
+  for (Index i = 0; i < nb; ++i) {
+    const Index row = box_rows[static_cast<size_t>(i)];
+    per_unit.col(row) = cert.gamma.col(keep + i) / box(row);
+  }
+  for (size_t r = static_cast<size_t>(keep); r < order.size(); ++r) w.gamma.col(order[r]) = per_unit * g1.col(order[r]);
+  w.gamma_vector = cert.gamma.col(keep + nb);
+  return w;
+}
+
 /// σ_min <= ratio σ_max for the nonzero rows of G2 (or fewer generators than such rows).
 bool flatGenerators(const Matrix& g2, double ratio) {
   std::vector<Index> rows;
@@ -369,6 +413,15 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   };
   if (!options.minimize_scaling && !certified) {
     if (std::optional<ZonotopeContainment> c = nextCertified()) return *c;
+    // Verdict only: the LP on the inner set with its small generators boxed, far smaller.
+    SolveInfo boxed_info;
+    const Index keep = 2 * g2.cols() + inner.dim();
+    if (const std::optional<ClosedFormWitness> w = boxedLpWitness(inner, outer, keep, options.lp, boxed_info)) {
+      ZonotopeContainment c = verify(w->gamma, w->gamma_vector);
+      c.info = boxed_info;
+      c.info.solver += " (inner generators beyond the " + std::to_string(keep) + " largest boxed)";
+      if (c.contained) return c;
+    }
   }
   // When the LP's witness does not certify, a closed-form one that does is the answer.
   const auto fallback = [&]() -> std::optional<ZonotopeContainment> {

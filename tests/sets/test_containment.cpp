@@ -388,6 +388,28 @@ TEST(ContainmentWitness, ClosedFormWitnessesSkipTheLp) {
   EXPECT_LE(lp.scaling, ln.scaling + 1e-9);
 }
 
+TEST(ContainmentWitness, SmallInnerGeneratorsAreBoxedForTheVerdict) {
+  // A return set: a few large generators (here a contracted, mixed copy of the outer ones, so
+  // that no closed form applies) and hundreds of small disturbance generators. The verdict
+  // needs only the LP with the small ones replaced by their box, with 2 gen(outer) + n kept.
+  std::mt19937 rng(37);
+  ContainmentOptions verdict_only;
+  verdict_only.minimize_scaling = false;
+  const Zonotope outer = test::randomZonotope(rng, 3, 10);
+  Matrix g1(3, 310);
+  g1 << 0.8 * outer.generators() * (Matrix::Identity(10, 10) + 0.05 * test::randomMatrix(rng, 10, 10)),
+      test::randomMatrix(rng, 3, 300, 1e-4);
+  const Zonotope inner(outer.center(), g1);
+  const ZonotopeContainment full = containedIn(inner, outer);
+  ASSERT_TRUE(full.contained) << full.scaling;
+  const ZonotopeContainment boxed = containedIn(inner, outer, verdict_only);
+  EXPECT_TRUE(boxed.contained);
+  EXPECT_NE(boxed.info.solver.find("boxed"), std::string::npos) << boxed.info.solver;
+  EXPECT_LT(boxed.info.num_variables, full.info.num_variables / 10);
+  EXPECT_GE(boxed.scaling, full.scaling - 1e-9);  // boxing can only cost margin
+  EXPECT_EQ(boxed.gamma_matrix.cols(), 310);
+}
+
 TEST(ContainmentWitness, LpStoppedEarly) {
   // An LP that ends at its iteration limit is no failure if its point, repaired, certifies (or
   // a closed-form witness does); it is one if nothing certifies, and the message says why.
