@@ -107,7 +107,8 @@ struct ZonotopeContainment {
 ///    (without matched columns this Γ is the only candidate and decides, no LP); with
 ///    minimize_scaling off also inner generators parallel to outer columns mapped to them, the
 ///    rest by least norm, and the least-norm witness G2⁺ [G1, c2 - c1]; one that certifies
-///    skips the LP (minimize_scaling off);
+///    skips the LP (minimize_scaling off), and so does, next, the LP below for the inner set
+///    with all but its 2 gen(outer) + n largest generators boxed (its witness composed back);
 ///  - otherwise the LP with the split |[Γ γ]| = P + N, [Γ γ] = P - N, P, N >= 0
 ///    (docs/numerics.md §5.2), minimising the scalar t with (P + N) 1 <= t 1. If the LP ends
 ///    without optimality (numerical failure, a limit) but with a point, that point is repaired
