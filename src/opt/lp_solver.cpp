@@ -36,7 +36,7 @@ bool accepted(SolveStatus status) {
 LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   const bool structured = options.algorithm == LpAlgorithm::StructuredBarrier ||
                           (options.algorithm == LpAlgorithm::Automatic && lp.numLinkingRows() > 0 &&
-                           lp.numNonzeros() > options.barrier_min_nonzeros);
+                           lp.numNonzeros() > options.structured_min_nonzeros);
   if (!structured) return detail::solveLpWithClp(lp, options);
   const Stopwatch start;
   InteriorPointSolution ipm = solveInteriorPoint(lp, {}, interiorPointOptions(options));

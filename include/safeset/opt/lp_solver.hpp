@@ -23,8 +23,9 @@
 namespace safeset {
 
 enum class LpAlgorithm {
-  /// Up to LpOptions::barrier_min_nonzeros nonzeros DualSimplex; above, StructuredBarrier if
-  /// the program has linking rows, else Barrier.
+  /// StructuredBarrier for programs with linking rows and more than
+  /// LpOptions::structured_min_nonzeros nonzeros; otherwise DualSimplex up to
+  /// LpOptions::barrier_min_nonzeros nonzeros, else Barrier.
   Automatic,
   DualSimplex,
   PrimalSimplex,
@@ -69,6 +70,11 @@ struct LpOptions {
   /// than the dual simplex from ~5k nonzeros up (bench/README.md, "## opt" and "## sets");
   /// below, both take about a millisecond and the simplex needs no crossover.
   Index barrier_min_nonzeros = 5000;
+  /// Automatic: programs with linking rows and more nonzeros than this use StructuredBarrier.
+  /// Measured: on the (3.20) programs of the CT double integrator (k_x0 up to 33, below 50k
+  /// nonzeros) Clp was 2× faster in total (8.1 s vs 16.5 s for the k_x0 search); from the MSD
+  /// chain N = 4 (81k nonzeros) on, the structured method is 1.9-4.4× faster.
+  Index structured_min_nonzeros = 50000;
 };
 
 struct LpSolution {
