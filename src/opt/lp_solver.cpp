@@ -1,6 +1,5 @@
-// solveLp's choice of back-end (docs/numerics.md §5.1, §5.6): Clp, or the structured interior
-// point method for programs with a block-angular layout where Clp would use its barrier, with
-// Clp as its fallback.
+// solveLp's back-ends (docs/numerics.md §5.1, §5.6): Clp, or, on request (StructuredBarrier), the
+// structured interior point method with Clp as its fallback.
 #include "safeset/opt/lp_solver.hpp"
 
 #include <algorithm>
@@ -34,10 +33,7 @@ bool accepted(SolveStatus status) {
 }  // namespace
 
 LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
-  const bool structured = options.algorithm == LpAlgorithm::StructuredBarrier ||
-                          (options.algorithm == LpAlgorithm::Automatic && lp.numLinkingRows() > 0 &&
-                           lp.numNonzeros() > options.structured_min_nonzeros);
-  if (!structured) return detail::solveLpWithClp(lp, options);
+  if (options.algorithm != LpAlgorithm::StructuredBarrier) return detail::solveLpWithClp(lp, options);
   const Stopwatch start;
   InteriorPointSolution ipm = solveInteriorPoint(lp, {}, interiorPointOptions(options));
   if (accepted(ipm.info.status)) {

@@ -133,7 +133,6 @@ void validateOptions(const LpOptions& o) {
   require(std::isfinite(o.gap_tolerance) && o.gap_tolerance > 0.0,
           "LpOptions::gap_tolerance must be finite and > 0");
   require(o.barrier_min_nonzeros >= 0, "LpOptions::barrier_min_nonzeros must be >= 0");
-  require(o.structured_min_nonzeros >= 0, "LpOptions::structured_min_nonzeros must be >= 0");
 }
 
 // A program without variables: feasible iff every (empty) row admits 0.

@@ -58,12 +58,12 @@ void classifyInfeasible(const LinearProgram& lp, const LpOptions& lp_options, So
 VolumeCostSolution solveSum(LinearProgram lp, const ScaledZonotopeVariables& set, const VolumeCostOptions& options) {
   for (Index i = 0; i < set.scaling.rows; ++i) lp.addCost(set.scaling(i, 0), 1.0);  // 1^T s
   VolumeCostSolution out;
-  if (lp.numLinkingRows() == 0 && lp.numNonzeros() > options.sparse_ipm_min_nonzeros) {
-    // Without a block-angular layout solveLp means Clp, whose barrier factorises the normal
-    // equations A D A^T with an ordering that the dense reachable-set columns of large (3.20)
-    // programs fill in; Ipopt factorises the sparse KKT system instead. With the layout solveLp
-    // uses the structured interior point method (N = 10, k_x0 = 10: 37-50 s against Ipopt's
-    // 240 s, docs/numerics.md §5.6).
+  const bool large = lp.numNonzeros() > options.sparse_ipm_min_nonzeros;
+  if (large && lp.numLinkingRows() == 0) {
+    // Clp's barrier factorises the normal equations A D A^T, which the dense reachable-set
+    // columns of large (3.20) programs fill in; Ipopt factorises the sparse KKT system instead.
+    // With a block-angular layout the structured interior point method does better still
+    // (below; N = 10, k_x0 = 10: 37-50 s against Ipopt's 240 s, docs/numerics.md §5.6).
     LogSumOptions ipopt = options.log_sum;
     ipopt.backend = LogSumBackend::Ipopt;
     LogSumSolution sol = maximizeLogSum(lp, {}, ipopt);
@@ -73,6 +73,7 @@ VolumeCostSolution solveSum(LinearProgram lp, const ScaledZonotopeVariables& set
   } else {
     LpOptions lp_options = options.lp;
     lp_options.maximize = true;
+    if (large && lp_options.algorithm == LpAlgorithm::Automatic) lp_options.algorithm = LpAlgorithm::StructuredBarrier;
     LpSolution sol = solveLp(lp, lp_options);
     out.info = sol.info;
     out.x = std::move(sol.x);

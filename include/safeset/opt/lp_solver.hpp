@@ -1,9 +1,10 @@
 #pragma once
-/// Solving a LinearProgram: with COIN-OR Clp (docs/numerics.md §5.1), or, for large programs whose
-/// builder marked a block-angular layout (LinearProgram::markLinking), with the structured interior
-/// point method of opt/interior_point.hpp (§5.6), falling back to Clp if that does not succeed.
-/// Measured against Clp's barrier: 1.6-4.7× faster on (2.15) containment LPs, 1.9× / 4.4× on the
-/// (3.20) programs of the MSD chain N = 4 / 6 (k_x0 = 10).
+/// Solving a LinearProgram: with COIN-OR Clp (docs/numerics.md §5.1), or, with
+/// LpAlgorithm::StructuredBarrier, with the structured interior point method of
+/// opt/interior_point.hpp (§5.6), falling back to Clp if that does not succeed. Automatic does not
+/// choose it: measured against Clp, it is faster on (2.15) containment LPs (1.6-4.7×) and on the
+/// (3.20) programs of the MSD chain N = 4 / 6 / 10 (1.9× / 4.4× / Ipopt 240 s vs 37-50 s), but
+/// 2× slower on the small DI (3.20) programs and 28-46× slower on (3.15) with 100 generators.
 ///
 /// Every call builds its own ClpSimplex from the program's column-major arrays; there is no
 /// shared state, so separate calls may run in parallel threads. Clp's log is silenced.
@@ -23,10 +24,7 @@
 namespace safeset {
 
 enum class LpAlgorithm {
-  /// StructuredBarrier for programs with linking rows and more than
-  /// LpOptions::structured_min_nonzeros nonzeros; otherwise DualSimplex up to
-  /// LpOptions::barrier_min_nonzeros nonzeros, else Barrier.
-  Automatic,
+  Automatic,      ///< DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier
   DualSimplex,
   PrimalSimplex,
   Barrier,        ///< Clp's interior point method (ClpInterior), crossover per LpOptions
@@ -70,11 +68,6 @@ struct LpOptions {
   /// than the dual simplex from ~5k nonzeros up (bench/README.md, "## opt" and "## sets");
   /// below, both take about a millisecond and the simplex needs no crossover.
   Index barrier_min_nonzeros = 5000;
-  /// Automatic: programs with linking rows and more nonzeros than this use StructuredBarrier.
-  /// Measured: on the (3.20) programs of the CT double integrator (k_x0 up to 33, below 50k
-  /// nonzeros) Clp was 2× faster in total (8.1 s vs 16.5 s for the k_x0 search); from the MSD
-  /// chain N = 4 (81k nonzeros) on, the structured method is 1.9-4.4× faster.
-  Index structured_min_nonzeros = 50000;
 };
 
 struct LpSolution {

@@ -42,11 +42,10 @@ struct VolumeCostOptions {
   /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
   /// small ellipsoid programs of docs/numerics.md §5.4 favour it by 10–40×.
   Index dense_max_det_limit = 400;
-  /// Sum: programs without linking rows (LinearProgram::markLinking) and with more nonzeros
-  /// than this are solved by Ipopt (log_sum options, backend Ipopt) instead of Clp: on the
-  /// (3.20) program of the MSD chain N = 10, k_x0 = 10 (1M nonzeros) Clp's barrier spent more
-  /// than 10 minutes in its normal-equation Cholesky. Programs with linking rows (every
-  /// ReachProgram) go to solveLp, which uses the structured interior point method for them.
+  /// Sum: programs with more nonzeros than this are not solved by Clp (on the (3.20) program of
+  /// the MSD chain N = 10, k_x0 = 10, 1M nonzeros, its barrier spent more than 10 minutes in its
+  /// normal-equation Cholesky) but by the structured interior point method if they have linking
+  /// rows (LinearProgram::markLinking; every ReachProgram: 37-50 s there), else by Ipopt (240 s).
   Index sparse_ipm_min_nonzeros = 300000;
   double backoff = 1e-6;  ///< for the rows this module adds (SynthesisTolerances)
 };
