@@ -24,16 +24,21 @@
 // positive definite for dependent rows. See kPrimalReg below for the measured choice.
 #include "safeset/opt/interior_point.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "interior_point_kkt.hpp"
 #include "residual.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/lp_solver.hpp"
 
 namespace safeset {
@@ -270,15 +275,19 @@ struct DualCheck {
 // dual objectives for an LP and the complementarity sum with log terms.
 DualCheck checkDual(const LinearProgram& lp, const Model& md, const SparseMatrix& a, const Vector& x,
                     const Vector& activity, const Vector& y, double sigma, bool has_logs,
-                    const InteriorPointOptions& options) {
+                    const Vector& log_det_gradient, double log_det_value, const InteriorPointOptions& options) {
   DualCheck check;
   const Index n = lp.numVariables();
   const Index m = lp.numRows();
   const Eigen::Map<const Vector> c(lp.cost().data(), n);
   Vector d = sigma * c;
   Vector scale = c.cwiseAbs();
-  double primal = sigma * (c.dot(x) + lp.objectiveOffset());
+  double primal = sigma * (c.dot(x) + lp.objectiveOffset()) - log_det_value;
   for (Index j = 0; j < n; ++j) {
+    if (log_det_gradient.size() > 0) {  // w log det B enters like the log terms
+      d[j] -= log_det_gradient[j];
+      scale[j] += std::abs(log_det_gradient[j]);
+    }
     const double w = md.weights[static_cast<std::size_t>(j)];
     if (w > 0.0) {
       d[j] -= w / x[j];
@@ -327,7 +336,20 @@ DualCheck checkDual(const LinearProgram& lp, const Model& md, const SparseMatrix
   return check;
 }
 
-void validate(const LinearProgram& lp, std::span<const Term> log_terms, const InteriorPointOptions& o) {
+void validate(const LinearProgram& lp, std::span<const Term> log_terms, const LogDetTerm* log_det,
+              const InteriorPointOptions& o) {
+  if (log_det != nullptr) {
+    const VariableBlock& b = log_det->sym_matrix;
+    require(log_det->n >= 1, "solveInteriorPoint: the order of the log det matrix must be >= 1");
+    require(std::isfinite(log_det->weight) && log_det->weight > 0.0,
+            "solveInteriorPoint: the log det weight must be finite and > 0");
+    require(b.size == log_det->n * (log_det->n + 1) / 2 && b.start >= 0 && b.start + b.size <= lp.numVariables(),
+            "solveInteriorPoint: the log det block must hold n (n + 1) / 2 variables of the program");
+    for (const Term& t : log_terms) {
+      require(t.variable < b.start || t.variable >= b.start + b.size,
+              "solveInteriorPoint: a log variable lies in the log det block");
+    }
+  }
   require(std::isfinite(o.tolerance) && o.tolerance > 0.0, "InteriorPointOptions::tolerance must be finite and > 0");
   require(o.max_iterations > 0, "InteriorPointOptions::max_iterations must be > 0");
   require(o.time_limit_seconds > 0.0, "InteriorPointOptions::time_limit_seconds must be > 0");
@@ -405,10 +427,19 @@ std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, co
 
 // ---- The iteration -----------------------------------------------------------------------
 
+// (i, j), i <= j, of entry a of an upper triangle stored column by column (symmetricIndex).
+std::pair<Index, Index> symmetricPosition(Index a) {
+  auto j = static_cast<Index>((std::sqrt(8.0 * static_cast<double>(a) + 1.0) - 1.0) / 2.0);
+  while (j * (j + 1) / 2 > a) --j;
+  while ((j + 1) * (j + 2) / 2 <= a) ++j;
+  return {a - j * (j + 1) / 2, j};
+}
+
 class Ipm {
  public:
-  Ipm(const LinearProgram& lp, std::span<const Term> log_terms, const InteriorPointOptions& options)
-      : lp_(lp), logs_(log_terms), o_(options), sigma_(options.maximize ? -1.0 : 1.0) {}
+  Ipm(const LinearProgram& lp, std::span<const Term> log_terms, const LogDetTerm* log_det,
+      const InteriorPointOptions& options)
+      : lp_(lp), logs_(log_terms), log_det_(log_det), o_(options), sigma_(options.maximize ? -1.0 : 1.0) {}
 
   InteriorPointSolution run();
 
@@ -417,6 +448,15 @@ class Ipm {
   void residuals();
   void computeTheta();
   bool factor();
+  void applyInverseD(const Vector& in, Vector& out);
+  // The log det term (log_det_ != nullptr).
+  void setupLogDet();
+  Matrix groupMatrix(const Vector& v, bool direction) const;
+  bool groupFactor();
+  double maxDefiniteStep() const;
+  void pushDefinite(double margin);
+  double logDetAt(const Vector& x, Vector* gradient) const;
+  double objectiveAt(const Vector& x, Vector* log_det_gradient) const;
   void direction(const Vector& rcl, const Vector& rcu, bool with_residuals = true);
   void stepLengths(double& ap, double& ad) const;
   void start();
@@ -427,6 +467,7 @@ class Ipm {
 
   const LinearProgram& lp_;
   std::span<const Term> logs_;
+  const LogDetTerm* log_det_;
   const InteriorPointOptions& o_;
   double sigma_;
   SparseMatrix a_orig_;
@@ -442,6 +483,25 @@ class Ipm {
   Vector x_, y_, zl_, zu_, tl_, tu_, hl_, hu_;  // hl_/hu_: 1 where the bound is finite
   Vector rp_, rd_, theta_, f_, rhs_, res_, dx_, dy_, dzl_, dzu_, rcl_, rcu_, tmp_n_;
   Vector sx_, sy_, szl_, szu_;  // the direction before a centrality corrector
+  // Log det term: phi(v) += -w log det B(v). B's entries that the presolve kept are the
+  // internal variables group_ (entry group_entry_[k] of the upper triangle, symmetricIndex);
+  // fixed entries are constants. Their block of D is dense (group_d_), so A D^-1 A^T gets
+  // A_G D_GG^-1 A_G^T = U U^T with U = A_G L^-T, D_GG = L L^T: the normal solvers see U as the
+  // values of the group's columns in kkt_a_ (pattern: every row any group column touches,
+  // group_rows_) with theta = 1 there.
+  std::vector<Index> group_;
+  std::vector<Index> group_entry_;
+  std::vector<Index> group_rows_;
+  Matrix group_a_;        // A_G^T, dense (group x group_rows), scaled program
+  Matrix group_d_;        // D_GG
+  Eigen::LLT<Matrix> group_llt_;
+  Vector group_in_;
+  Matrix group_u_;        // U^T
+  Matrix b_inverse_;      // B(x)^-1 at the current iterate (residuals())
+  Eigen::LLT<Matrix> b_llt_;
+  SparseMatrix kkt_a_;    // md_.a with the dense group pattern
+  std::vector<char> kkt_linking_;
+  Vector tmp2_n_;
   double mu_ = 0.0;
   double b_norm_ = 0.0, c_norm_ = 0.0, x_start_norm_ = 0.0;
   InteriorPointSolution sol_;
@@ -462,6 +522,22 @@ void Ipm::residuals() {
   rd_ = md_.c - zl_ + zu_;
   rd_.noalias() -= md_.a.transpose() * y_;
   for (const Index k : log_vars_) rd_[k] -= md_.logw[k] / x_[k];
+  if (log_det_ != nullptr) {
+    // d(-w log det B)/dB_ij = -w tr(B^-1 E_ij), E_ij = e_i e_j^T + e_j e_i^T (i != j) or
+    // e_i e_i^T; times the column scale for the internal variable.
+    const Matrix b = groupMatrix(x_, false);
+    b_llt_.compute(b);
+    if (b_llt_.info() != Eigen::Success) {
+      rd_.setConstant(std::numeric_limits<double>::quiet_NaN());
+    } else {
+      b_inverse_ = b_llt_.solve(Matrix::Identity(b.rows(), b.cols()));
+      for (std::size_t g = 0; g < group_.size(); ++g) {
+        const auto [i, j] = symmetricPosition(group_entry_[g]);
+        const double tr = i == j ? b_inverse_(i, i) : 2.0 * b_inverse_(i, j);
+        rd_[group_[g]] -= log_det_->weight * md_.col_scale[group_[g]] * tr;
+      }
+    }
+  }
   boundSlacks();
   mu_ = num_bounds_ > 0 ? (tl_.dot(zl_) + tu_.dot(zu_)) / static_cast<double>(num_bounds_) : 0.0;
 }
@@ -474,6 +550,38 @@ void Ipm::computeTheta() {
     if (has_logs_ && md_.logw[k] > 0.0) dk += md_.logw[k] / (x_[k] * x_[k]);
     theta_[k] = 1.0 / dk;
   }
+  if (log_det_ == nullptr) return;
+  // Hessian of -w log det B: w tr(C E_a C E_b), C = B^-1; with E_a = f_a (e_i e_j^T + e_j e_i^T),
+  // f_a = 1/2 on the diagonal, 1 off it: 2 w f_a f_b (C_il C_jk + C_ik C_jl) for b = (k, l).
+  const auto p = static_cast<Index>(group_.size());
+  const double w = log_det_->weight;
+  for (Index g = 0; g < p; ++g) {
+    const auto [i, j] = symmetricPosition(group_entry_[static_cast<std::size_t>(g)]);
+    const double fa = i == j ? 0.5 : 1.0;
+    const double sa = md_.col_scale[group_[static_cast<std::size_t>(g)]];
+    for (Index h = 0; h <= g; ++h) {
+      const auto [k, l] = symmetricPosition(group_entry_[static_cast<std::size_t>(h)]);
+      const double fb = k == l ? 0.5 : 1.0;
+      const double sb = md_.col_scale[group_[static_cast<std::size_t>(h)]];
+      const double hv = 2.0 * w * fa * fb * sa * sb *
+                        (b_inverse_(i, l) * b_inverse_(j, k) + b_inverse_(i, k) * b_inverse_(j, l));
+      group_d_(g, h) = hv;
+      group_d_(h, g) = hv;
+    }
+    const Index v = group_[static_cast<std::size_t>(g)];
+    group_d_(g, g) += 1.0 / theta_[v];
+    theta_[v] = 1.0;  // the normal solvers read U in the group's columns
+  }
+}
+
+// D^-1 in: the diagonal part, and the dense group block through its factorisation.
+void Ipm::applyInverseD(const Vector& in, Vector& out) {
+  out = theta_.cwiseProduct(in);
+  if (log_det_ == nullptr) return;
+  const auto p = static_cast<Index>(group_.size());
+  for (Index g = 0; g < p; ++g) group_in_[g] = in[group_[static_cast<std::size_t>(g)]];
+  group_llt_.solveInPlace(group_in_);
+  for (Index g = 0; g < p; ++g) out[group_[static_cast<std::size_t>(g)]] = group_in_[g];
 }
 
 bool Ipm::factor() {
@@ -481,6 +589,7 @@ bool Ipm::factor() {
   // kDualDecay times smaller one (down to kDualReg). A delta that stayed raised (1e-6) kept
   // the primal residual of the (3.20) programs at 3e-9 for 60 iterations.
   delta_ = std::max(kDualReg, delta_ / kDualDecay);
+  if (log_det_ != nullptr && !groupFactor()) return false;
   while (!kkt_->factor(theta_, delta_)) {
     delta_ *= kDualGrowth;
     if (delta_ > kMaxDualReg) return false;
@@ -499,7 +608,7 @@ void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
     if (hu_[k] != 0.0) fk -= rcu[k] / tu_[k];
     f_[k] = fk;
   }
-  tmp_n_ = theta_.cwiseProduct(f_);
+  applyInverseD(f_, tmp_n_);
   if (with_residuals) {
     rhs_ = rp_;
   } else {
@@ -508,9 +617,9 @@ void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
   rhs_.noalias() -= md_.a * tmp_n_;
   kkt_->solve(rhs_);
   dy_ = rhs_;
-  dx_ = f_;
-  dx_.noalias() += md_.a.transpose() * dy_;
-  dx_.array() *= theta_.array();
+  tmp2_n_ = f_;
+  tmp2_n_.noalias() += md_.a.transpose() * dy_;
+  applyInverseD(tmp2_n_, dx_);
   // Iterative refinement of the primal equation A dx = r_p. The dual equation D dx - A^T dy
   // = f holds by construction; A dx misses r_p by delta dy plus the rounding error of the
   // normal equations, whose condition grows like max theta / min theta (free variables have
@@ -532,8 +641,9 @@ void Ipm::direction(const Vector& rcl, const Vector& rcu, bool with_residuals) {
     res_norm = norm;
     kkt_->solve(res_);
     dy_ += res_;
-    tmp_n_.noalias() = md_.a.transpose() * res_;
-    dx_.array() += theta_.array() * tmp_n_.array();
+    tmp2_n_.noalias() = md_.a.transpose() * res_;
+    applyInverseD(tmp2_n_, tmp_n_);
+    dx_ += tmp_n_;
   }
   for (Index k = 0; k < md_.num_vars; ++k) {
     dzl_[k] = hl_[k] != 0.0 ? (rcl[k] - zl_[k] * dx_[k]) / tl_[k] : 0.0;
@@ -554,6 +664,7 @@ void Ipm::stepLengths(double& ap, double& ad) const {
       if (dzu_[k] < 0.0) ad = std::min(ad, -zu_[k] / dzu_[k]);
     }
   }
+  if (log_det_ != nullptr) ap = std::min(ap, maxDefiniteStep());
 }
 
 // Starting point. Cold: the minimum-norm solution of A v = b and the least-squares duals of
@@ -564,6 +675,7 @@ void Ipm::start() {
   const Index nv = md_.num_vars;
   const bool warm = o_.initial_point.size() > 0;
   theta_.setOnes();
+  if (log_det_ != nullptr) group_d_.setIdentity();
   // y~ = (A A^T)^-1 A c,  v~ = A^T (A A^T)^-1 b (0 if even the regularised A A^T failed).
   Vector v = Vector::Zero(nv);
   if (md_.num_rows > 0 && factor()) {
@@ -607,11 +719,23 @@ void Ipm::start() {
     if (hu_[k] != 0.0) v[k] = std::min(v[k], u - margin);
   }
   x_ = v;
+  if (log_det_ != nullptr) {
+    // B must start positive definite: cold, lambda_min(B) >= 1 (B = I from a zero point, as
+    // the Ipopt form starts); warm, lambda_min >= warm_start_shift (1 + |lambda_max|).
+    const Matrix b = groupMatrix(x_, false);
+    const Eigen::SelfAdjointEigenSolver<Matrix> eig(b, Eigen::EigenvaluesOnly);
+    const double margin = warm ? shift_rel * (1.0 + eig.eigenvalues().cwiseAbs().maxCoeff()) : 1.0;
+    pushDefinite(margin);
+  }
   boundSlacks();
   // Reduced costs of the estimated duals split onto the bounds.
   Vector d = md_.c;
   d.noalias() -= md_.a.transpose() * y_;
   for (const Index k : log_vars_) d[k] -= md_.logw[k] / x_[k];
+  if (log_det_ != nullptr) {
+    residuals();  // the log det gradient, in rd_ = c + grad phi - A^T y - z_l + z_u (z = 0 here)
+    for (const Index g : group_) d[g] = rd_[g] + zl_[g] - zu_[g];
+  }
   double dnorm = 0.0;
   for (Index k = 0; k < nv; ++k) dnorm = std::max(dnorm, std::abs(d[k]));
   const double mu0 = warm ? shift_rel * std::max(1.0, dnorm) : 1.0;
@@ -647,6 +771,9 @@ bool Ipm::tryFarkas(const Vector& y_int) {
 }
 
 bool Ipm::tryRay(const Vector& d_int) {
+  // With a log det term the ray test would need dB positive semidefinite as well; such
+  // programs are bounded by the callers' construction (a set inside X), so no ray is claimed.
+  if (log_det_ != nullptr) return false;
   Vector d = Vector::Zero(lp_.numVariables());
   for (Index k = 0; k < md_.num_struct; ++k) d[md_.var_col[static_cast<std::size_t>(k)]] = md_.col_scale[k] * d_int[k];
   const double s = d.lpNorm<Eigen::Infinity>();
@@ -672,6 +799,167 @@ InteriorPointSolution Ipm::finish(SolveStatus status, std::string message) {
   return std::move(sol_);
 }
 
+// ---- The log det term ------------------------------------------------------------------------
+
+void Ipm::setupLogDet() {
+  const Index n = lp_.numVariables();
+  std::vector<Index> internal(static_cast<std::size_t>(n), -1);
+  for (Index k = 0; k < md_.num_struct; ++k) internal[static_cast<std::size_t>(md_.var_col[static_cast<std::size_t>(k)])] = k;
+  const VariableBlock& blk = log_det_->sym_matrix;
+  for (Index a = 0; a < blk.size; ++a) {
+    const Index k = internal[static_cast<std::size_t>(blk.start + a)];
+    if (k < 0) continue;  // fixed by the bounds: a constant entry of B
+    group_.push_back(k);
+    group_entry_.push_back(a);
+  }
+  // Rows the group touches; they become linking rows of the normal solvers (the blocks method
+  // then sees the group's columns in linking rows alone and adds U U^T to its Schur complement).
+  std::vector<char> touched(static_cast<std::size_t>(md_.num_rows), 0);
+  std::vector<char> in_group(static_cast<std::size_t>(md_.num_vars), 0);
+  for (const Index g : group_) {
+    in_group[static_cast<std::size_t>(g)] = 1;
+    for (SparseMatrix::InnerIterator it(md_.a, g); it; ++it) touched[static_cast<std::size_t>(it.row())] = 1;
+  }
+  for (Index i = 0; i < md_.num_rows; ++i) {
+    if (touched[static_cast<std::size_t>(i)] != 0) group_rows_.push_back(i);
+  }
+  const auto p = static_cast<Index>(group_.size());
+  const auto r = static_cast<Index>(group_rows_.size());
+  std::vector<Index> row_pos(static_cast<std::size_t>(md_.num_rows), -1);
+  for (Index q = 0; q < r; ++q) row_pos[static_cast<std::size_t>(group_rows_[static_cast<std::size_t>(q)])] = q;
+  group_a_ = Matrix::Zero(p, r);
+  for (Index g = 0; g < p; ++g) {
+    for (SparseMatrix::InnerIterator it(md_.a, group_[static_cast<std::size_t>(g)]); it; ++it) {
+      group_a_(g, row_pos[static_cast<std::size_t>(it.row())]) = it.value();
+    }
+  }
+  kkt_linking_ = md_.linking;
+  for (const Index i : group_rows_) kkt_linking_[static_cast<std::size_t>(i)] = 1;
+  // kkt_a_: md_.a with every group column dense over group_rows_ (explicit zeros kept).
+  const Index nv = md_.num_vars;
+  Index nnz = 0;
+  for (Index k = 0; k < nv; ++k) nnz += in_group[static_cast<std::size_t>(k)] != 0 ? r : md_.a.outerIndexPtr()[k + 1] - md_.a.outerIndexPtr()[k];
+  kkt_a_.resize(md_.num_rows, nv);
+  kkt_a_.resizeNonZeros(nnz);
+  int* outer = kkt_a_.outerIndexPtr();
+  int* inner = kkt_a_.innerIndexPtr();
+  double* value = kkt_a_.valuePtr();
+  Index q = 0;
+  for (Index k = 0; k < nv; ++k) {
+    outer[k] = static_cast<int>(q);
+    if (in_group[static_cast<std::size_t>(k)] != 0) {
+      for (const Index i : group_rows_) {
+        inner[q] = static_cast<int>(i);
+        value[q++] = 0.0;
+      }
+    } else {
+      for (SparseMatrix::InnerIterator it(md_.a, k); it; ++it) {
+        inner[q] = static_cast<int>(it.row());
+        value[q++] = it.value();
+      }
+    }
+  }
+  outer[nv] = static_cast<int>(q);
+  group_d_ = Matrix::Identity(p, p);
+  group_in_.setZero(p);
+}
+
+// B (original units) at the internal point v; with `direction`, the change of B along v
+// (fixed entries contribute 0).
+Matrix Ipm::groupMatrix(const Vector& v, bool direction) const {
+  const Index n = log_det_->n;
+  Matrix b = Matrix::Zero(n, n);
+  if (!direction) {
+    for (Index a = 0; a < log_det_->sym_matrix.size; ++a) {
+      const auto [i, j] = symmetricPosition(a);
+      b(i, j) = b(j, i) = md_.col_lower[static_cast<std::size_t>(log_det_->sym_matrix.start + a)];
+    }
+  }
+  for (std::size_t g = 0; g < group_.size(); ++g) {
+    const auto [i, j] = symmetricPosition(group_entry_[g]);
+    b(i, j) = b(j, i) = md_.col_scale[group_[g]] * v[group_[g]];
+  }
+  return b;
+}
+
+// Factors D_GG and writes U = A_G L^-T into the group's columns of kkt_a_.
+bool Ipm::groupFactor() {
+  group_llt_.compute(group_d_);
+  if (group_llt_.info() != Eigen::Success) return false;
+  group_u_ = group_a_;
+  group_llt_.matrixL().solveInPlace(group_u_);  // U^T = L^-1 A_G^T
+  const auto r = static_cast<Index>(group_rows_.size());
+  for (std::size_t g = 0; g < group_.size(); ++g) {
+    double* col = kkt_a_.valuePtr() + kkt_a_.outerIndexPtr()[group_[g]];
+    for (Index q = 0; q < r; ++q) col[q] = group_u_(static_cast<Index>(g), q);
+  }
+  kkt_->refreshColumns(group_);
+  return true;
+}
+
+// Largest step along dx_ that keeps B positive definite: 1 / -lambda_min(L^-1 dB L^-T) with
+// B = L L^T at the current iterate (kInf if dB does not decrease B in any direction).
+double Ipm::maxDefiniteStep() const {
+  if (b_llt_.info() != Eigen::Success) return 0.0;
+  Matrix m = groupMatrix(dx_, true);
+  b_llt_.matrixL().solveInPlace(m);
+  Matrix mt = m.transpose();
+  b_llt_.matrixL().solveInPlace(mt);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(0.5 * (mt + mt.transpose()), Eigen::EigenvaluesOnly);
+  const double lmin = eig.eigenvalues().minCoeff();
+  return lmin < 0.0 ? -1.0 / lmin : kInf;
+}
+
+// Shifts B's free diagonal entries so that lambda_min(B) >= margin.
+void Ipm::pushDefinite(double margin) {
+  const Matrix b = groupMatrix(x_, false);
+  const Eigen::SelfAdjointEigenSolver<Matrix> eig(b, Eigen::EigenvaluesOnly);
+  const double lmin = eig.eigenvalues().minCoeff();
+  if (lmin >= margin) return;
+  for (std::size_t g = 0; g < group_.size(); ++g) {
+    const auto [i, j] = symmetricPosition(group_entry_[g]);
+    if (i == j) x_[group_[g]] += (margin - lmin) / md_.col_scale[group_[g]];
+  }
+}
+
+// w log det B at the original point x (-inf if B is not positive definite); with `gradient`,
+// its gradient with respect to the program's variables.
+double Ipm::logDetAt(const Vector& x, Vector* gradient) const {
+  const Index n = log_det_->n;
+  const VariableBlock& blk = log_det_->sym_matrix;
+  Matrix b(n, n);
+  for (Index a = 0; a < blk.size; ++a) {
+    const auto [i, j] = symmetricPosition(a);
+    b(i, j) = b(j, i) = x[blk.start + a];
+  }
+  const Eigen::LLT<Matrix> llt(b);
+  if (llt.info() != Eigen::Success) return -kInf;
+  const double w = log_det_->weight;
+  if (gradient != nullptr) {
+    const Matrix c = llt.solve(Matrix::Identity(n, n));
+    gradient->setZero(lp_.numVariables());
+    for (Index a = 0; a < blk.size; ++a) {
+      const auto [i, j] = symmetricPosition(a);
+      (*gradient)[blk.start + a] = w * (i == j ? c(i, i) : 2.0 * c(i, j));
+    }
+  }
+  return 2.0 * w * llt.matrixLLT().diagonal().array().log().sum();
+}
+
+// The objective in the caller's sense at the original point x; with `log_det_gradient`, the
+// gradient of w log det B (empty without a log det term).
+double Ipm::objectiveAt(const Vector& x, Vector* log_det_gradient) const {
+  const double sign = o_.maximize ? 1.0 : -1.0;
+  double objective = lp_.objectiveOffset();
+  for (Index j = 0; j < lp_.numVariables(); ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    objective += lp_.cost()[k] * x[j];
+    if (md_.weights[k] > 0.0) objective += sign * md_.weights[k] * std::log(x[j]);
+  }
+  if (log_det_ != nullptr) objective += sign * logDetAt(x, log_det_gradient);
+  return objective;
+}
+
 InteriorPointSolution Ipm::run() {
   SolveInfo& info = sol_.info;
   info.solver = "structured-ipm";
@@ -694,7 +982,7 @@ InteriorPointSolution Ipm::run() {
   for (Index k = 0; k < nv; ++k) {
     if (md_.logw[k] > 0.0) log_vars_.push_back(k);
   }
-  has_logs_ = !log_vars_.empty();
+  has_logs_ = !log_vars_.empty() || log_det_ != nullptr;
   const Index m = md_.num_rows;
   hl_.resize(nv);
   hu_.resize(nv);
@@ -704,8 +992,13 @@ InteriorPointSolution Ipm::run() {
     num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
     if (hl_[k] == 0.0 && hu_[k] == 0.0 && md_.logw[k] == 0.0) has_free_ = true;
   }
-  kkt_ = makeNormalSolver(md_.a, md_.linking, o_);
-  for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
+  if (log_det_ != nullptr) {
+    setupLogDet();
+    kkt_ = makeNormalSolver(kkt_a_, kkt_linking_, o_);
+  } else {
+    kkt_ = makeNormalSolver(md_.a, md_.linking, o_);
+  }
+  for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &tmp2_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
   for (Vector* v : {&y_, &rp_, &rhs_, &res_, &dy_, &sy_}) v->setZero(m);
   b_norm_ = md_.b.size() > 0 ? md_.b.lpNorm<Eigen::Infinity>() : 0.0;
   c_norm_ = md_.c.size() > 0 ? md_.c.lpNorm<Eigen::Infinity>() : 0.0;
@@ -727,7 +1020,7 @@ InteriorPointSolution Ipm::run() {
     const double dres = rd_.size() > 0 ? rd_.lpNorm<Eigen::Infinity>() / (1.0 + c_norm_) : 0.0;
     double pobj = md_.c.dot(x_);
     const double gap = mu_ * static_cast<double>(num_bounds_) / (1.0 + std::abs(pobj));
-    if (!x_.allFinite() || !y_.allFinite() || !std::isfinite(gap)) {
+    if (!x_.allFinite() || !y_.allFinite() || !std::isfinite(gap) || !std::isfinite(dres)) {
       return finish(SolveStatus::NumericalFailure, "non-finite iterate at iteration " + std::to_string(iter));
     }
     // Convergence: accept only after the checks on the original data.
@@ -737,17 +1030,15 @@ InteriorPointSolution Ipm::run() {
       const detail::ResidualCheck primal = checkResidual(lp_, a_orig_, x, o_.residual_tolerance, activity);
       Vector y = Vector::Zero(lp_.numRows());
       for (Index i = 0; i < m; ++i) y[md_.row_orig[static_cast<std::size_t>(i)]] = md_.row_scale[i] * y_[i];
-      const DualCheck dual = checkDual(lp_, md_, a_orig_, x, activity, y, sigma_, has_logs_, o_);
+      Vector log_det_gradient;
+      const double objective = objectiveAt(x, &log_det_gradient);
+      const double log_det_value = log_det_ != nullptr ? logDetAt(x, nullptr) : 0.0;
+      const DualCheck dual = checkDual(lp_, md_, a_orig_, x, activity, y, sigma_, has_logs_, log_det_gradient,
+                                       log_det_value, o_);
       info.max_primal_residual = primal.max_abs;
       info.max_dual_residual = dual.max_abs;
       info.relative_gap = dual.relative_gap;
       if ((primal.accepted && dual.accepted) || rejections >= 3) {
-        double objective = lp_.objectiveOffset();
-        for (Index j = 0; j < lp_.numVariables(); ++j) {
-          const auto k = static_cast<std::size_t>(j);
-          objective += lp_.cost()[k] * x[j];
-          if (md_.weights[k] > 0.0) objective += (o_.maximize ? 1.0 : -1.0) * md_.weights[k] * std::log(x[j]);
-        }
         info.objective = objective;
         sol_.x = x;
         sol_.row_activity = std::move(activity);
@@ -770,13 +1061,7 @@ InteriorPointSolution Ipm::run() {
     auto lastPoint = [&] {
       sol_.x = originalX(x_);
       info.max_primal_residual = maxPrimalResidual(lp_, sol_.x, &sol_.row_activity);
-      double objective = lp_.objectiveOffset();
-      for (Index j = 0; j < lp_.numVariables(); ++j) {
-        const auto k = static_cast<std::size_t>(j);
-        objective += lp_.cost()[k] * sol_.x[j];
-        if (md_.weights[k] > 0.0) objective += (o_.maximize ? 1.0 : -1.0) * md_.weights[k] * std::log(sol_.x[j]);
-      }
-      info.objective = objective;
+      info.objective = objectiveAt(sol_.x, nullptr);
     };
     // Certificates: diverging duals while the rows stay violated suggest infeasibility,
     // diverging primal steps at a feasible point unboundedness; only checked candidates count.
@@ -895,8 +1180,15 @@ InteriorPointSolution Ipm::run() {
 
 InteriorPointSolution solveInteriorPoint(const LinearProgram& lp, std::span<const Term> log_terms,
                                          const InteriorPointOptions& options) {
-  validate(lp, log_terms, options);
-  Ipm ipm(lp, log_terms, options);
+  validate(lp, log_terms, nullptr, options);
+  Ipm ipm(lp, log_terms, nullptr, options);
+  return ipm.run();
+}
+
+InteriorPointSolution solveInteriorPoint(const LinearProgram& lp, std::span<const Term> log_terms,
+                                         const LogDetTerm& log_det, const InteriorPointOptions& options) {
+  validate(lp, log_terms, &log_det, options);
+  Ipm ipm(lp, log_terms, &log_det, options);
   return ipm.run();
 }
 

@@ -42,6 +42,7 @@ class SerialOpenMp {
 }  // namespace
 
 struct SupernodalNormalSolver::Impl {
+  const SparseMatrix* a = nullptr;
   cholmod_common common{};
   cholmod_factor* factor = nullptr;
   cholmod_sparse f{};                   // view of a_ptr/a_row/values: F = A Theta^1/2 (m x n)
@@ -68,6 +69,7 @@ SupernodalNormalSolver::~SupernodalNormalSolver() = default;
 SupernodalNormalSolver::SupernodalNormalSolver(const SparseMatrix& a) : impl_(std::make_unique<Impl>()) {
   const Stopwatch clock;
   Impl& s = *impl_;
+  s.a = &a;
   cholmod_common& c = s.common;
   c.print = 0;
   c.supernodal = CHOLMOD_SUPERNODAL;
@@ -121,6 +123,16 @@ bool SupernodalNormalSolver::factor(const Vector& theta, double delta) {
   const int ok = cholmod_factorize_p(&s.f, beta, nullptr, 0, s.factor, &s.common);
   stats_.factor_seconds += clock.seconds();
   return ok != 0 && s.common.status == CHOLMOD_OK && s.factor->minor == s.factor->n;
+}
+
+void SupernodalNormalSolver::refreshColumns(std::span<const Index> cols) {
+  Impl& s = *impl_;
+  for (const Index j : cols) {
+    const int lo = s.a_ptr[static_cast<std::size_t>(j)], hi = s.a_ptr[static_cast<std::size_t>(j) + 1];
+    require(s.a->outerIndexPtr()[j] == lo && s.a->outerIndexPtr()[j + 1] == hi,
+            "SupernodalNormalSolver::refreshColumns: the pattern of a column changed");
+    std::memcpy(s.a_val.data() + lo, s.a->valuePtr() + lo, sizeof(double) * static_cast<std::size_t>(hi - lo));
+  }
 }
 
 void SupernodalNormalSolver::solve(Vector& rhs) {

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <thread>
 
+#include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
 
 namespace safeset::detail {
@@ -321,6 +323,15 @@ void StructuredNormalSolver::factorChunk(Chunk& ch, const Vector& theta, double 
         for (Index p = q; p < nl; ++p) ch.s(b.links[static_cast<std::size_t>(p)], cq) += tmp(p, q);
       }
     }
+  }
+}
+
+void StructuredNormalSolver::refreshColumns(std::span<const Index> cols) {
+  for (const Index j : cols) {
+    const auto lo = link_ptr_[static_cast<std::size_t>(j)], hi = link_ptr_[static_cast<std::size_t>(j) + 1];
+    require(a_.outerIndexPtr()[j + 1] - a_.outerIndexPtr()[j] == hi - lo,
+            "StructuredNormalSolver::refreshColumns: only columns in linking rows alone can be refreshed");
+    std::memcpy(link_val_.data() + lo, a_.valuePtr() + a_.outerIndexPtr()[j], sizeof(double) * static_cast<std::size_t>(hi - lo));
   }
 }
 

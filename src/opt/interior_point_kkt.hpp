@@ -14,6 +14,7 @@
 // columns of the linking rows block b touches (the containment row sums touch all, the
 // synthesis chains few).
 #include <memory>
+#include <span>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -35,6 +36,10 @@ class NormalSolver {
   [[nodiscard]] virtual bool factor(const Vector& theta, double delta) = 0;
   /// Overwrites rhs (m) with M^{-1} rhs for the last successful factor().
   virtual void solve(Vector& rhs) = 0;
+  /// Re-reads the values of columns `cols` from the matrix given at construction (same
+  /// pattern, explicit zeros included). The log det term of the interior point method keeps
+  /// its dense block of A D^-1 A^T in such columns, U = A_G L^-T, rewritten every iteration.
+  virtual void refreshColumns(std::span<const Index> cols) = 0;
   [[nodiscard]] InteriorPointStructure& stats() { return stats_; }
 
  protected:
@@ -52,6 +57,8 @@ class StructuredNormalSolver final : public NormalSolver {
 
   [[nodiscard]] bool factor(const Vector& theta, double delta) override;
   void solve(Vector& rhs) override;
+  /// Only for columns in linking rows alone (num_rowless_variables).
+  void refreshColumns(std::span<const Index> cols) override;
 
  private:
   struct Block;
@@ -80,11 +87,13 @@ class StructuredNormalSolver final : public NormalSolver {
 // ordering of A A^T computed once.
 class SupernodalNormalSolver final : public NormalSolver {
  public:
+  /// Keeps a reference to `a` for refreshColumns.
   explicit SupernodalNormalSolver(const SparseMatrix& a);
   ~SupernodalNormalSolver() override;
 
   [[nodiscard]] bool factor(const Vector& theta, double delta) override;
   void solve(Vector& rhs) override;
+  void refreshColumns(std::span<const Index> cols) override;
 
  private:
   struct Impl;

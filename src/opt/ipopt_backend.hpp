@@ -8,4 +8,7 @@ namespace safeset::detail {
 [[nodiscard]] LogSumSolution maximizeLogSumWithIpopt(const LinearProgram& lp, std::span<const Term> log_terms,
                                                      const LogSumOptions& options);
 
+[[nodiscard]] LogSumSolution maximizeLogDetLogSumWithIpopt(const LinearProgram& lp, std::span<const Term> log_terms,
+                                                           const LogDetTerm& log_det, const LogSumOptions& options);
+
 }  // namespace safeset::detail

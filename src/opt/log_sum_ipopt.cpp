@@ -470,8 +470,8 @@ LogSumSolution detail::maximizeLogSumWithIpopt(const LinearProgram& lp, std::spa
   return solveLogProgram(lp, log_terms, nullptr, options);
 }
 
-LogSumSolution maximizeLogDetLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
-                                    const LogDetTerm& log_det, const LogSumOptions& options) {
+LogSumSolution detail::maximizeLogDetLogSumWithIpopt(const LinearProgram& lp, std::span<const Term> log_terms,
+                                                     const LogDetTerm& log_det, const LogSumOptions& options) {
   return solveLogProgram(lp, log_terms, &log_det, options);
 }
 

@@ -128,40 +128,17 @@ VolumeCostSolution solveLogDet(LinearProgram lp, const ScaledZonotopeVariables& 
       }
     }
   }
-  Index equalities = 0;
-  for (Index r = 0; r < lp.numRows(); ++r) equalities += lp.rowLower()[static_cast<size_t>(r)] == lp.rowUpper()[static_cast<size_t>(r)];
+  // The point rows B e_i = G mu_i are linking rows, so the Automatic back-end is the structured
+  // interior point method with its dense log det block (Ipopt its fallback). Measured on the
+  // MSD chain (3.20) programs, one run: N = 2, k_x0 = 5: 0.07 s against 0.68 s for the dense
+  // max-det IPM and 0.18 s for Ipopt; N = 4, k_x0 = 20: 4.3 s against Ipopt's 17 s
+  // (docs/numerics.md §5.6).
   VolumeCostSolution out;
   Matrix root;
-  if (lp.numVariables() + equalities <= options.dense_max_det_limit) {
-    // An infeasible program is recognised by one LP first (cheap at this size): the IPM would
-    // spend its iteration limit on it before running the same check with default LP options.
-    LpOptions feasibility = options.lp;
-    feasibility.maximize = false;
-    // Without presolve: on badly scaled synthesis programs (generators near min_scaling)
-    // Clp's presolve declared feasible programs infeasible.
-    feasibility.presolve = false;
-    const LpSolution check = solveLp(feasibility_copy, feasibility);
-    if (check.info.status == SolveStatus::Infeasible) {
-      out.info = check.info;
-      return out;
-    }
-    MaxDetSolution sol = solveMaxDet(MaxDetProblem{lp, b, n}, options.max_det);
-    out.info = sol.info;
-    out.x = std::move(sol.x);
-    root = std::move(sol.b);
-  }
-  if (!out.info.optimal() && out.info.status != SolveStatus::Infeasible) {
-    // The dense IPM is fast but not robust on every synthesis program (a singular KKT system
-    // with fixed or redundant variables, stalls); the sparse Ipopt form is the fallback and the
-    // only path for large programs.
-    // Large synthesis programs: the dense IPM works on (variables + equalities)² matrices.
-    const std::string dense_message = out.info.solver.empty() ? "" : out.info.solver + ": " + out.info.message + "; ";
-    LogSumSolution sol = maximizeLogDetLogSum(lp, {}, LogDetTerm{b, n, 1.0}, options.log_sum);
-    out.info = sol.info;
-    out.info.message = dense_message + out.info.message;
-    out.x = std::move(sol.x);
-    if (out.x.size() > 0) root = symmetricFromVariables(out.x, b, n);
-  }
+  LogSumSolution sol = maximizeLogDetLogSum(lp, {}, LogDetTerm{b, n, 1.0}, options.log_sum);
+  out.info = sol.info;
+  out.x = std::move(sol.x);
+  if (out.x.size() > 0) root = symmetricFromVariables(out.x, b, n);
   if (!out.info.optimal()) classifyInfeasible(feasibility_copy, options.lp, out.info);
   if (out.info.optimal()) {
     out.cost = 2.0 * out.info.objective;  // log det S = 2 log det B (Tables 3.6/3.7)

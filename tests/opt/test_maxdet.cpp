@@ -19,6 +19,7 @@ extern "C" {
 }
 
 #include "safeset/core/error.hpp"
+#include "safeset/opt/interior_point.hpp"
 #include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/maxdet.hpp"
 
@@ -331,6 +332,60 @@ TEST(MaxDet, IpoptLogDetPathAgreesWithTheDenseMethod) {
   const VariableBlock sym = addSymmetricMatrix(bad, 2);
   EXPECT_THROW((void)maximizeLogDetLogSum(bad, {}, LogDetTerm{sym, 3, 1.0}), Error);
   EXPECT_THROW((void)maximizeLogDetLogSum(bad, {}, LogDetTerm{sym, 2, 0.0}), Error);
+}
+
+TEST(MaxDet, StructuredLogDetAgreesWithTheDenseMethod) {
+  // The structured interior point method with a log det term, both Newton methods, with and
+  // without the rows of B marked linking (the blocks method then has one block per centre
+  // coordinate chain and B in linking rows alone), and with the point of B e_j as variables
+  // (the (3.20) form: B e_j = G mu_j in equality rows).
+  std::mt19937 rng(78);
+  for (int n = 2; n <= 6; ++n) {
+    const Polytope p = randomPolytope(rng, n, 2 * n);
+    EllipsoidProblem e = ellipsoidMaxDet(p);
+    const MaxDetSolution dense = solveMaxDet(e.maxdet);
+    ASSERT_EQ(dense.info.status, SolveStatus::Optimal) << dense.info.message;
+    for (const bool mark : {false, true}) {
+      LinearProgram lp = e.maxdet.lp;
+      if (mark) lp.markLinking(0, lp.numRows());
+      for (const InteriorPointNewton newton : {InteriorPointNewton::Blocks, InteriorPointNewton::Supernodal}) {
+        SCOPED_TRACE("n=" + std::to_string(n) + " linking=" + std::to_string(mark) +
+                     " newton=" + std::to_string(static_cast<int>(newton)));
+        InteriorPointOptions o;
+        o.maximize = true;
+        o.newton = newton;
+        const InteriorPointSolution s = solveInteriorPoint(lp, {}, LogDetTerm{e.maxdet.sym_matrix, n, 1.0}, o);
+        ASSERT_EQ(s.info.status, SolveStatus::Optimal) << s.info.message;
+        EXPECT_NEAR(s.info.objective, dense.info.objective, 1e-6 * (1.0 + std::abs(dense.info.objective)));
+        const Matrix b = symmetricFromVariables(s.x, e.maxdet.sym_matrix, n);
+        EXPECT_LE((b - dense.b).lpNorm<Eigen::Infinity>(), 1e-4);
+        EXPECT_LE(s.info.max_primal_residual, 1e-7);
+      }
+    }
+    // Through maximizeLogDetLogSum's structured back-end, with a weighted log term and a
+    // linear cost on the centre as well, against Ipopt.
+    LinearProgram lp = e.maxdet.lp;
+    const VariableBlock t = lp.addVariables(1, 0.0, 1.0);
+    lp.addRow({{t[0], 1.0}, {e.centre[0], -0.1}}, -kInf, 0.5);
+    lp.setCost(e.centre[1], 0.3);
+    LogSumOptions structured;
+    structured.backend = LogSumBackend::StructuredInteriorPoint;
+    LogSumOptions ipopt;
+    ipopt.backend = LogSumBackend::Ipopt;
+    const std::vector<Term> logs{{t[0], 0.5}};
+    const LogSumSolution a = maximizeLogDetLogSum(lp, logs, LogDetTerm{e.maxdet.sym_matrix, n, 2.0}, structured);
+    const LogSumSolution b = maximizeLogDetLogSum(lp, logs, LogDetTerm{e.maxdet.sym_matrix, n, 2.0}, ipopt);
+    ASSERT_EQ(a.info.status, SolveStatus::Optimal) << a.info.message;
+    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+    EXPECT_EQ(a.info.solver, "structured-ipm");
+    EXPECT_NEAR(a.info.objective, b.info.objective, 1e-6 * (1.0 + std::abs(b.info.objective)));
+  }
+  LinearProgram bad;
+  const VariableBlock sym = addSymmetricMatrix(bad, 2);
+  EXPECT_THROW((void)solveInteriorPoint(bad, {}, LogDetTerm{sym, 3, 1.0}), Error);
+  EXPECT_THROW((void)solveInteriorPoint(bad, {}, LogDetTerm{sym, 2, -1.0}), Error);
+  const std::vector<Term> inside{{sym[0], 1.0}};
+  EXPECT_THROW((void)solveInteriorPoint(bad, inside, LogDetTerm{sym, 2, 1.0}), Error);
 }
 
 TEST(MaxDet, ScalingThePolytopeShiftsTheObjective) {

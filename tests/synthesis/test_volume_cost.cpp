@@ -106,13 +106,15 @@ TEST(VolumeCost, FreeCentreIsPlacedInTheMiddle) {
   EXPECT_TRUE(p.set.center.valueIn(mean.x).col(0).isApprox(Vector{{1.0, 2.0}}, 1e-6));
 }
 
-// Large programs take the sparse Ipopt form of the max-det program; same optimum.
-TEST(VolumeCost, SparseLogDetAgreesWithTheDenseIpm) {
+// The structured interior point method (the default back-end of the log det cost) and Ipopt
+// agree.
+TEST(VolumeCost, StructuredLogDetAgreesWithIpopt) {
   const HPolytope X = box(Vector{{-1.0, -0.5}}, Vector{{1.5, 1.0}});
   const ScaledProgram p = scaledInPolytope(halfCircleGenerators(6), X);
   const VolumeCostSolution dense = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set);
+  EXPECT_EQ(dense.info.solver, "structured-ipm");
   VolumeCostOptions sparse_options;
-  sparse_options.dense_max_det_limit = 0;
+  sparse_options.log_sum.backend = LogSumBackend::Ipopt;
   const VolumeCostSolution sparse = solveWithVolumeCost(p.lp, VolumeCost::LogDet, p.set, sparse_options);
   ASSERT_TRUE(dense.info.optimal()) << dense.info.message;
   ASSERT_TRUE(sparse.info.optimal()) << sparse.info.message;

@@ -25,6 +25,7 @@
 #include <span>
 
 #include "safeset/opt/linear_program.hpp"
+#include "safeset/opt/log_sum.hpp"
 #include "safeset/opt/solution.hpp"
 
 namespace safeset {
@@ -146,6 +147,18 @@ struct InteriorPointSolution {
 /// invalid input or options (InvalidInput).
 [[nodiscard]] InteriorPointSolution solveInteriorPoint(const LinearProgram& lp,
                                                        std::span<const Term> log_terms = {},
+                                                       const InteriorPointOptions& options = {});
+
+/// The same with a log det term: w log det B enters like the log terms (maximised, with
+/// maximize = false subtracted), B the symmetric matrix of `log_det` (layout of
+/// opt/maxdet.hpp). Its Hessian block is dense (n(n+1)/2 squared entries) and joins the
+/// normal equations as a dense contribution on the rows B appears in (which the Blocks method
+/// treats as linking rows). Steps keep B positive definite; the cold start has
+/// lambda_min(B) >= 1. Unbounded is never claimed with a log det term (no ray check for it);
+/// the limit statuses are reported instead. InvalidInput also if the block does not fit the
+/// program, n < 1, the weight is not finite and > 0, or a log variable lies in the block.
+[[nodiscard]] InteriorPointSolution solveInteriorPoint(const LinearProgram& lp, std::span<const Term> log_terms,
+                                                       const LogDetTerm& log_det,
                                                        const InteriorPointOptions& options = {});
 
 /// True if `y` (numRows entries) proves the rows and bounds of `lp` inconsistent (Farkas):

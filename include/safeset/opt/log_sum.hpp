@@ -30,7 +30,7 @@ enum class LogSumBackend {
 };
 
 struct LogSumOptions {
-  /// maximizeLogSum only (the log det form always uses Ipopt).
+  /// Back-end of maximizeLogSum and maximizeLogDetLogSum.
   LogSumBackend backend = LogSumBackend::Automatic;
   /// Ipopt's (scaled) optimality tolerance `tol`.
   double tolerance = 1e-8;
@@ -76,11 +76,13 @@ struct LogDetTerm {
 };
 
 /// maximize  w log det B + sum_k w_k log(x[v_k]) + c^T x + c0  under the LinearProgram's rows
-/// and bounds, by Ipopt with the exact Hessian (the log det block is dense, n(n+1)/2 squared
-/// entries; everything else stays sparse). The sparse counterpart of solveMaxDet (dense, for
-/// up to a few thousand variables): use it for large synthesis programs with a small B.
-/// Iterates with B not positive definite are rejected (Ipopt shortens the step); the start
-/// has B = I unless options.initial_point is given. Unboundedness is not detected (bounded
+/// and bounds: the sparse counterpart of solveMaxDet (dense, for up to a few thousand
+/// variables), for large synthesis programs with a small B. The log det block is dense
+/// (n(n+1)/2 squared entries), everything else stays sparse. Back-ends as maximizeLogSum:
+/// with linking rows (Automatic) the structured interior point method (its dense block joins
+/// the normal equations on B's rows, docs/numerics.md §5.6), else or as its fallback Ipopt
+/// with the exact Hessian, whose iterates with B not positive definite are rejected (Ipopt
+/// shortens the step). The start has B = I unless options.initial_point is given. Unboundedness is not detected (bounded
 /// feasible sets are the caller's precondition). Errors as maximizeLogSum.
 [[nodiscard]] LogSumSolution maximizeLogDetLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
                                                   const LogDetTerm& log_det,

@@ -1,10 +1,10 @@
 #pragma once
 /// Costs J_{Z_x(t_0)} of Subsection 3.5.4 for a generator-scaled set Z = <c, G_fixed diag(s)>
-/// and the solve of the resulting program (LP, sum of logs via Ipopt, or max-det):
+/// and the solve of the resulting program (LP, sum of logs, or log det):
 ///   Sum            1^T s                                    (LP, Clp)
 ///   GeometricMean  (Π s_i)^{1/m}: maximise (1/m) Σ log s_i   (maximizeLogSum)
 ///   LogDet         ellipsoid <c_E, B B> with c_E + B e_i ∈ Z (i = 1..n_x; each a point
-///                  p = c + G_fixed μ, |μ| <= s), maximise log det B (solveMaxDet); c_E = c,
+///                  p = c + G_fixed μ, |μ| <= s), maximise log det B (maximizeLogDetLogSum); c_E = c,
 ///                  the zonotope's centre (a free c_E makes the program unbounded: c_E - t 1
 ///                  with B + t 1 1^T keeps every point c_E + B e_i); the
 ///                  reported cost is log det S = 2 log det B, S = B² the shape matrix. (The
@@ -35,13 +35,6 @@ enum class VolumeCost { Sum, GeometricMean, LogDet, Box };
 struct VolumeCostOptions {
   LpOptions lp;
   LogSumOptions log_sum;
-  MaxDetOptions max_det;
-  /// LogDet: programs with at most this many variables + equality rows use the dense max-det
-  /// IPM (solveMaxDet), larger ones the sparse Ipopt form (maximizeLogDetLogSum, log_sum
-  /// options). The dense method is cubic in that size: on the (3.20) program of the MSD chain
-  /// N = 2, k_x0 = 10 (1420 variables) it took 4.4 s CPU against Ipopt's 0.48 s, while the
-  /// small ellipsoid programs of docs/numerics.md §5.4 favour it by 10–40×.
-  Index dense_max_det_limit = 400;
   /// Sum: programs with more nonzeros than this are not solved by Clp (on the (3.20) program of
   /// the MSD chain N = 10, k_x0 = 10, 1M nonzeros, its barrier spent more than 10 minutes in its
   /// normal-equation Cholesky) but by the structured interior point method if they have linking
