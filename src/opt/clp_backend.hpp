@@ -8,4 +8,7 @@ namespace safeset::detail {
 /// solveLp with COIN-OR Clp; Automatic and StructuredBarrier mean Clp's own automatic choice.
 [[nodiscard]] LpSolution solveLpWithClp(const LinearProgram& lp, const LpOptions& options);
 
+/// InvalidInput for options out of range (every solveLp path checks them first).
+void validateLpOptions(const LpOptions& options);
+
 }  // namespace safeset::detail

@@ -79,6 +79,10 @@ constexpr int kMaxCorrectors = 2;
 constexpr double kTrialStep = 0.2;
 // Fraction of the step to the boundary.
 constexpr double kStepFraction = 0.995;
+// Stall test: iterations without halving max(relative residuals, gap), and the merit below
+// which a stalled point is checked for acceptance.
+constexpr int kStallIterations = 10;
+constexpr double kStallMerit = 1e-6;
 
 // ---- Presolve and scaling --------------------------------------------------------------
 
@@ -1012,6 +1016,8 @@ InteriorPointSolution Ipm::run() {
   x_start_norm_ = x_.size() > 0 ? x_.lpNorm<Eigen::Infinity>() : 0.0;
   double tol = o_.tolerance;
   int rejections = 0;
+  double best_merit = kInf;
+  int best_iter = 0;
   std::string last;
   for (int iter = 0;; ++iter) {
     info.iterations = iter;
@@ -1023,8 +1029,9 @@ InteriorPointSolution Ipm::run() {
     if (!x_.allFinite() || !y_.allFinite() || !std::isfinite(gap) || !std::isfinite(dres)) {
       return finish(SolveStatus::NumericalFailure, "non-finite iterate at iteration " + std::to_string(iter));
     }
-    // Convergence: accept only after the checks on the original data.
-    if (pres <= tol && dres <= tol && gap <= tol) {
+    // The checks on the original data; on acceptance (or `keep`) the point becomes the answer.
+    bool primal_ok = false, dual_ok = false;
+    auto checkPoint = [&](bool keep) {
       const Vector x = originalX(x_);
       Vector activity;
       const detail::ResidualCheck primal = checkResidual(lp_, a_orig_, x, o_.residual_tolerance, activity);
@@ -1038,25 +1045,47 @@ InteriorPointSolution Ipm::run() {
       info.max_primal_residual = primal.max_abs;
       info.max_dual_residual = dual.max_abs;
       info.relative_gap = dual.relative_gap;
-      if ((primal.accepted && dual.accepted) || rejections >= 3) {
-        info.objective = objective;
-        sol_.x = x;
-        sol_.row_activity = std::move(activity);
-        sol_.row_duals = sigma_ * y;
-        sol_.reduced_costs = sigma_ * dual.reduced;
-        if (primal.accepted && dual.accepted) {
-          return finish(SolveStatus::Optimal, "converged in " + std::to_string(iter) + " iterations");
-        }
+      primal_ok = primal.accepted;
+      dual_ok = dual.accepted;
+      if (!(primal_ok && dual_ok) && !keep) return false;
+      info.objective = objective;
+      sol_.x = x;
+      sol_.row_activity = std::move(activity);
+      sol_.row_duals = sigma_ * y;
+      sol_.reduced_costs = sigma_ * dual.reduced;
+      return primal_ok && dual_ok;
+    };
+    // Convergence: accept only after the checks on the original data.
+    if (pres <= tol && dres <= tol && gap <= tol) {
+      if (checkPoint(rejections >= 3)) return finish(SolveStatus::Optimal, "converged in " + std::to_string(iter) + " iterations");
+      if (rejections >= 3) {
         std::string msg = "converged on the scaled program but rejected: primal residual ";
-        msg += formatNumber(primal.max_abs);
+        msg += formatNumber(info.max_primal_residual);
         msg += ", dual ";
-        msg += formatNumber(dual.max_abs);
+        msg += formatNumber(info.max_dual_residual);
         msg += ", gap ";
-        msg += formatNumber(dual.relative_gap);
+        msg += formatNumber(info.relative_gap);
         return finish(SolveStatus::NumericalFailure, msg);
       }
       ++rejections;
       tol *= 0.1;  // tighten and go on
+    }
+    // Stalls: the residuals can reach a rounding floor above the tolerance (the dual residual
+    // of (3.15) with 100 generators, N = 6, stayed at 3e-9 relative for 150 iterations). A
+    // point whose merit has not halved for kStallIterations iterations is checked on the
+    // original data with the acceptance tolerances, like every other answer, and accepted if
+    // it passes (the check runs at most once per stall period).
+    const double merit = std::max({pres, dres, gap});
+    if (merit < 0.5 * best_merit) {
+      best_merit = merit;
+      best_iter = iter;
+    } else if ((iter - best_iter >= kStallIterations && merit <= kStallMerit) || iter >= o_.max_iterations) {
+      best_iter = iter;
+      if (merit <= kStallMerit && checkPoint(false)) {
+        return finish(SolveStatus::Optimal, "accepted at iteration " + std::to_string(iter) +
+                                                " (residuals stalled at " + formatNumber(pres) + " / " +
+                                                formatNumber(dres) + ", gap " + formatNumber(gap) + ")");
+      }
     }
     auto lastPoint = [&] {
       sol_.x = originalX(x_);

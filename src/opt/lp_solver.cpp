@@ -32,38 +32,74 @@ bool accepted(SolveStatus status) {
 
 }  // namespace
 
+namespace {
+
+LpSolution fromInteriorPoint(InteriorPointSolution ipm) {
+  LpSolution sol;
+  sol.info = std::move(ipm.info);
+  if (sol.info.optimal()) {
+    sol.x = std::move(ipm.x);
+    sol.row_activity = std::move(ipm.row_activity);
+    sol.row_duals = std::move(ipm.row_duals);
+    sol.reduced_costs = std::move(ipm.reduced_costs);
+  }
+  return sol;
+}
+
+// `second` is the fallback's answer after `first` ended with `first_status`: its info names both.
+void nameBoth(LpSolution& second, const SolveInfo& first) {
+  std::string message = first.solver;
+  message += " ended ";
+  message += toString(first.status);
+  message += " after ";
+  message += std::to_string(first.iterations);
+  message += " iterations (";
+  message += first.message;
+  message += "), then ";
+  message += second.info.solver;
+  message += ": ";
+  message += second.info.message;
+  second.info.message = std::move(message);
+  second.info.solver = first.solver + ">" + second.info.solver;
+  second.info.build_seconds += first.build_seconds;
+  second.info.solve_seconds += first.solve_seconds;
+}
+
+double remaining(const LpOptions& options, const Stopwatch& start) {
+  return options.time_limit_seconds < kInf ? std::max(1e-3, options.time_limit_seconds - start.seconds()) : kInf;
+}
+
+}  // namespace
+
 LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
-  if (options.algorithm != LpAlgorithm::StructuredBarrier) return detail::solveLpWithClp(lp, options);
+  detail::validateLpOptions(options);
   const Stopwatch start;
-  InteriorPointSolution ipm = solveInteriorPoint(lp, {}, interiorPointOptions(options));
-  if (accepted(ipm.info.status)) {
-    LpSolution sol;
-    sol.info = std::move(ipm.info);
-    if (sol.info.optimal()) {
-      sol.x = std::move(ipm.x);
-      sol.row_activity = std::move(ipm.row_activity);
-      sol.row_duals = std::move(ipm.row_duals);
-      sol.reduced_costs = std::move(ipm.reduced_costs);
-    }
+  const bool structured = options.algorithm == LpAlgorithm::StructuredBarrier ||
+                          (options.algorithm == LpAlgorithm::Automatic && lp.numLinkingRows() > 0 &&
+                           lp.numNonzeros() > options.structured_min_nonzeros);
+  if (!structured) {
+    LpSolution clp = detail::solveLpWithClp(lp, options);
+    // Automatic: where Clp fails numerically on a program with a block-angular layout (Clp's
+    // barrier on (3.15) with 100 generators for N = 6, 7 and on (3.16) for N = 7, o = 2 ended
+    // with a rejected residual), the structured method is the second attempt.
+    if (options.algorithm != LpAlgorithm::Automatic || lp.numLinkingRows() == 0 ||
+        (clp.info.status != SolveStatus::NumericalFailure && clp.info.status != SolveStatus::IterationLimit))
+      return clp;
+    InteriorPointOptions o = interiorPointOptions(options);
+    o.time_limit_seconds = remaining(options, start);
+    LpSolution sol = fromInteriorPoint(solveInteriorPoint(lp, {}, o));
+    nameBoth(sol, clp.info);
     return sol;
   }
+  InteriorPointSolution ipm = solveInteriorPoint(lp, {}, interiorPointOptions(options));
+  if (accepted(ipm.info.status)) return fromInteriorPoint(std::move(ipm));
   // Fall back to Clp with the time that remains; the answer says both attempts.
+  const SolveInfo first = ipm.info;
   LpOptions fallback = options;
   fallback.algorithm = LpAlgorithm::Automatic;
-  if (options.time_limit_seconds < kInf) fallback.time_limit_seconds = std::max(1e-3, options.time_limit_seconds - start.seconds());
+  fallback.time_limit_seconds = remaining(options, start);
   LpSolution sol = detail::solveLpWithClp(lp, fallback);
-  std::string message = "structured-ipm ended ";
-  message += toString(ipm.info.status);
-  message += " after ";
-  message += std::to_string(ipm.info.iterations);
-  message += " iterations, then ";
-  message += sol.info.solver;
-  message += ": ";
-  message += sol.info.message;
-  sol.info.message = std::move(message);
-  sol.info.solver = "structured-ipm>" + sol.info.solver;
-  sol.info.build_seconds += ipm.info.build_seconds;
-  sol.info.solve_seconds += ipm.info.solve_seconds;
+  nameBoth(sol, first);
   return sol;
 }
 

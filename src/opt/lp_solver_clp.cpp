@@ -121,19 +121,6 @@ const char* algorithmName(LpAlgorithm algorithm, bool crossover) {
   return "clp";
 }
 
-void validateOptions(const LpOptions& o) {
-  require(o.time_limit_seconds > 0.0, "LpOptions::time_limit_seconds must be > 0");
-  require(o.max_iterations > 0, "LpOptions::max_iterations must be > 0");
-  require(std::isfinite(o.primal_tolerance) && o.primal_tolerance > 0.0,
-          "LpOptions::primal_tolerance must be finite and > 0");
-  require(std::isfinite(o.residual_tolerance) && o.residual_tolerance > 0.0,
-          "LpOptions::residual_tolerance must be finite and > 0");
-  require(std::isfinite(o.dual_tolerance) && o.dual_tolerance > 0.0,
-          "LpOptions::dual_tolerance must be finite and > 0");
-  require(std::isfinite(o.gap_tolerance) && o.gap_tolerance > 0.0,
-          "LpOptions::gap_tolerance must be finite and > 0");
-  require(o.barrier_min_nonzeros >= 0, "LpOptions::barrier_min_nonzeros must be >= 0");
-}
 
 // A program without variables: feasible iff every (empty) row admits 0.
 LpSolution solveEmpty(const LinearProgram& lp) {
@@ -169,8 +156,23 @@ double maxPrimalResidual(const LinearProgram& lp, const Eigen::Ref<const Vector>
   return check.max_abs;
 }
 
+void detail::validateLpOptions(const LpOptions& o) {
+  require(o.time_limit_seconds > 0.0, "LpOptions::time_limit_seconds must be > 0");
+  require(o.max_iterations > 0, "LpOptions::max_iterations must be > 0");
+  require(std::isfinite(o.primal_tolerance) && o.primal_tolerance > 0.0,
+          "LpOptions::primal_tolerance must be finite and > 0");
+  require(std::isfinite(o.residual_tolerance) && o.residual_tolerance > 0.0,
+          "LpOptions::residual_tolerance must be finite and > 0");
+  require(std::isfinite(o.dual_tolerance) && o.dual_tolerance > 0.0,
+          "LpOptions::dual_tolerance must be finite and > 0");
+  require(std::isfinite(o.gap_tolerance) && o.gap_tolerance > 0.0,
+          "LpOptions::gap_tolerance must be finite and > 0");
+  require(o.barrier_min_nonzeros >= 0, "LpOptions::barrier_min_nonzeros must be >= 0");
+  require(o.structured_min_nonzeros >= 0, "LpOptions::structured_min_nonzeros must be >= 0");
+}
+
 LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& options) {
-  validateOptions(options);
+  validateLpOptions(options);
   if (lp.numVariables() == 0) return solveEmpty(lp);
 
   const Stopwatch build_start;

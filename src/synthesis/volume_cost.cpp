@@ -73,7 +73,7 @@ VolumeCostSolution solveSum(LinearProgram lp, const ScaledZonotopeVariables& set
   } else {
     LpOptions lp_options = options.lp;
     lp_options.maximize = true;
-    if (large && lp_options.algorithm == LpAlgorithm::Automatic) lp_options.algorithm = LpAlgorithm::StructuredBarrier;
+    // With linking rows, solveLp's Automatic takes the structured method for such programs.
     LpSolution sol = solveLp(lp, lp_options);
     out.info = sol.info;
     out.x = std::move(sol.x);

@@ -24,7 +24,12 @@
 namespace safeset {
 
 enum class LpAlgorithm {
-  Automatic,      ///< DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier
+  /// A program with linking rows (LinearProgram::markLinking) and more than
+  /// LpOptions::structured_min_nonzeros nonzeros: StructuredBarrier (Clp as its fallback).
+  /// Otherwise DualSimplex up to LpOptions::barrier_min_nonzeros nonzeros, else Barrier; if Clp
+  /// ends NumericalFailure or IterationLimit on a program with linking rows, the structured
+  /// method tries next with the remaining time. info.solver / message name every attempt.
+  Automatic,
   DualSimplex,
   PrimalSimplex,
   Barrier,        ///< Clp's interior point method (ClpInterior), crossover per LpOptions
@@ -68,6 +73,13 @@ struct LpOptions {
   /// than the dual simplex from ~5k nonzeros up (bench/README.md, "## opt" and "## sets");
   /// below, both take about a millisecond and the simplex needs no crossover.
   Index barrier_min_nonzeros = 5000;
+  /// Automatic: programs with linking rows and more nonzeros than this go to the structured
+  /// interior point method first. Measured (one run each, docs/numerics.md §5.6): Clp was 2×
+  /// faster on the DI (3.20) programs (a few thousand to 40k nonzeros); the structured method
+  /// faster on the MSD (3.20) programs from N = 4 (1.5 s vs 2.9 s) and on (3.15) with 100
+  /// generators, N = 4 (191k nonzeros: 2.9 s vs 7.2 s, where Clp's answer also needed a
+  /// retry), and 1.6–4.7× faster on the (2.15) certificate LPs.
+  Index structured_min_nonzeros = 50000;
 };
 
 struct LpSolution {
