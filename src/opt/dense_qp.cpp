@@ -1,0 +1,711 @@
+// Goldfarb–Idnani dual active-set method for strictly convex QPs (docs/numerics.md §5.5;
+// D. Goldfarb, A. Idnani, "A numerically stable dual method for solving strictly convex
+// quadratic programs", Math. Programming 27, 1983).
+//
+// Every constraint is held as n^T x >= b (an equality as n^T x = b) with a unit normal: a row
+// a^T x >= l has n = a / |a|, b = l / |a|, its upper side n = -a / |a|, b = -u / |a|, a bound
+// x_i >= lo_i n = e_i, x_i <= hi_i n = -e_i. Unit normals make "most violated" a distance and
+// the tolerance scale-free. With H = L L^T, J = L^-T and the active normals N (n × q), the
+// method keeps the QR factorisation
+//   J^T N = Q [R; 0],   Jhat = J Q = [J1 J2]   (R upper triangular q × q),
+// which gives the two operators of the paper without forming either:
+//   H^-1 (I - N N*) = J2 J2^T   (the primal step direction for a new constraint),
+//   N* = (N^T H^-1 N)^-1 N^T H^-1 = R^-1 J1^T   (the change of the active multipliers).
+// Adding a constraint with d = Jhat^T n_p rotates d(q:) onto d(q) by Givens rotations (applied
+// to the columns of Jhat) and appends d(0:q+1) to R as its new column; dropping one deletes its
+// column of R and restores the triangle by rotations of R's rows (and Jhat's columns).
+//
+// An iteration for the chosen violated constraint p (s_p = n_p^T x - b_p < 0), d = Jhat^T n_p:
+//   z = J2 d2 (primal direction), r = R^-1 d1 (active multipliers move by -t r, u_p by +t),
+//   t1 = min over active inequalities with r_i > 0 of u_i / r_i (the first multiplier to reach 0),
+//   t2 = -s_p / z^T n_p = -s_p / |d2|^2 (p becomes active; infinite if n_p depends on N).
+// Both infinite: n_p is a nonnegative combination of the negated active inequality normals and
+// of equality normals, and p is violated: the QP is infeasible. t = t2: p joins the active set.
+// t = t1: the blocking constraint leaves it and the iteration repeats with the same p.
+#include "safeset/opt/dense_qp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+
+#include "safeset/core/decompositions.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
+
+namespace safeset {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// setup(): |H_ij - H_ji| above this times max |H| is not symmetric.
+constexpr double kSymmetryTolerance = 1e-10;
+/// setup(): a Cholesky pivot L_ii^2 at most this times max H_ii is not positive definite.
+constexpr double kDefinitenessTolerance = 1e-14;
+/// A normal depends linearly on the active ones if the part of J^T n outside their span,
+/// |d2|, is at most this times |J^T n| (the sine of the angle in the metric of H^-1). Rounding
+/// of exactly dependent normals stays near n · 1e-16; between that and 1e-10 the new diagonal
+/// entry of R would make the multipliers of the next steps unreliable.
+constexpr double kDependenceTolerance = 1e-10;
+
+/// Applies the rotation [c s; -s c] to columns i and j of m:
+///   col_i <- c col_i + s col_j,   col_j <- c col_j - s col_i.
+void rotateColumns(Matrix& m, Index i, Index j, double c, double s) {
+  double* a = m.col(i).data();
+  double* b = m.col(j).data();
+  const Index rows = m.rows();
+  for (Index k = 0; k < rows; ++k) {
+    const double ak = a[k];
+    const double bk = b[k];
+    a[k] = c * ak + s * bk;
+    b[k] = c * bk - s * ak;
+  }
+}
+
+/// c, s with [c s; -s c] [a; b] = [h; 0], h = |(a, b)|; returns h. Requires (a, b) != 0.
+double givens(double a, double b, double& c, double& s) {
+  const double h = std::hypot(a, b);
+  c = a / h;
+  s = b / h;
+  return h;
+}
+
+std::string sizeText(Index rows, Index cols) {
+  return std::to_string(rows) + " × " + std::to_string(cols);
+}
+
+}  // namespace
+
+struct DenseQpSolver::Workspace {
+  /// One active constraint: its id (see below), side (+1: lower side or equality, -1: upper
+  /// side) and whether it is an equality (never dropped, multiplier of any sign).
+  struct Entry {
+    Index id = 0;
+    double sign = 1.0;
+    bool equality = false;
+  };
+  /// Per constraint id: not active (a candidate), active at a side, or never a candidate
+  /// (a linearly dependent equality, or a zero row).
+  static constexpr signed char kInactive = 0;
+  static constexpr signed char kExcluded = 2;
+
+  // Set by setup().
+  Index n = 0;
+  Matrix hessian;   // as the caller gave it, to recognise it in solve()
+  Matrix j_factor;  // J = L^-T (upper triangular)
+
+  // The problem being solved (valid during run()). Constraint ids: [0, me) rows of eq_matrix,
+  // [me, me + mi) rows of ineq_matrix, [me + mi, me + mi + n) variable bounds.
+  const DenseQp* qp = nullptr;
+  Index me = 0;
+  Index mi = 0;
+  bool has_lower = false;
+  bool has_upper = false;
+  Vector eq_norm, ineq_norm;  // Euclidean norms of the rows
+
+  // Iteration state.
+  Matrix j_hat;  // J Q
+  Matrix r;      // R in the leading q × q upper triangle
+  std::vector<Entry> active;  // the q active constraints, in the column order of R
+  Index q = 0;
+  Vector u;  // multipliers of the active constraints (leading q), for the unit normals
+  Vector x, x0, d, z, step, work, activity;
+  std::vector<signed char> side;  // per constraint id: kInactive, +1 / -1 (active), kExcluded
+  std::vector<Index> dependent_equalities;
+
+  void setup(const Eigen::Ref<const Matrix>& h);
+  void run(const DenseQp& problem, const DenseQpOptions& options, Clock::time_point deadline,
+           DenseQpSolution& solution);
+
+  [[nodiscard]] Index numConstraints() const { return me + mi + n; }
+  [[nodiscard]] bool isEqRow(Index id) const { return id < me; }
+  [[nodiscard]] bool isIneqRow(Index id) const { return id >= me && id < me + mi; }
+
+  /// n^T v for the unit normal of constraint id at side sign.
+  [[nodiscard]] double normalDot(Index id, double sign, const Vector& v) const {
+    if (isEqRow(id)) return sign * qp->eq_matrix.row(id).dot(v) / eq_norm[id];
+    if (isIneqRow(id)) return sign * qp->ineq_matrix.row(id - me).dot(v) / ineq_norm[id - me];
+    return sign * v[id - me - mi];
+  }
+  /// b of constraint id at side sign (the equalities, fixed rows and variables take sign +1).
+  [[nodiscard]] double rhs(Index id, double sign) const {
+    if (isEqRow(id)) return qp->eq_rhs[id] / eq_norm[id];
+    if (isIneqRow(id)) {
+      const Index j = id - me;
+      return sign > 0 ? qp->ineq_lower[j] / ineq_norm[j] : -qp->ineq_upper[j] / ineq_norm[j];
+    }
+    const Index k = id - me - mi;
+    return sign > 0 ? qp->lower[k] : -qp->upper[k];
+  }
+  /// Whether constraint id has a (finite) side sign.
+  [[nodiscard]] bool hasSide(Index id, double sign) const {
+    if (isEqRow(id)) return true;
+    if (isIneqRow(id)) {
+      const Index j = id - me;
+      return sign > 0 ? qp->ineq_lower[j] > -kInf : qp->ineq_upper[j] < kInf;
+    }
+    const Index k = id - me - mi;
+    return sign > 0 ? has_lower && qp->lower[k] > -kInf : has_upper && qp->upper[k] < kInf;
+  }
+
+  /// d = Jhat^T n for constraint id at side sign.
+  void computeD(Index id, double sign) {
+    if (isEqRow(id)) {
+      work = qp->eq_matrix.row(id).transpose() * (sign / eq_norm[id]);
+      d.noalias() = j_hat.transpose() * work;
+    } else if (isIneqRow(id)) {
+      work = qp->ineq_matrix.row(id - me).transpose() * (sign / ineq_norm[id - me]);
+      d.noalias() = j_hat.transpose() * work;
+    } else {
+      d = sign * j_hat.row(id - me - mi).transpose();
+    }
+  }
+  /// Whether the normal of the last computeD lies in the span of the active normals.
+  [[nodiscard]] bool dependsOnActive() const {
+    if (q == n) return true;
+    return d.tail(n - q).norm() <= kDependenceTolerance * d.norm();
+  }
+
+  /// Appends constraint `entry` (its d from computeD) to the factorisation with multiplier
+  /// `multiplier`.
+  void add(const Entry& entry, double multiplier) {
+    double c = 0.0;
+    double s = 0.0;
+    for (Index i = n - 1; i > q; --i) {
+      if (d[i] == 0.0) continue;  // sparse normals (bounds) need few rotations
+      d[i - 1] = givens(d[i - 1], d[i], c, s);
+      d[i] = 0.0;
+      rotateColumns(j_hat, i - 1, i, c, s);
+    }
+    r.col(q).head(q + 1) = d.head(q + 1);
+    active[static_cast<std::size_t>(q)] = entry;
+    u[q] = multiplier;
+    side[static_cast<std::size_t>(entry.id)] = static_cast<signed char>(entry.sign);
+    ++q;
+  }
+
+  /// Removes the active constraint at position k.
+  void drop(Index k) {
+    side[static_cast<std::size_t>(active[static_cast<std::size_t>(k)].id)] = kInactive;
+    for (Index j = k; j + 1 < q; ++j) {
+      r.col(j).head(j + 2) = r.col(j + 1).head(j + 2);
+      active[static_cast<std::size_t>(j)] = active[static_cast<std::size_t>(j + 1)];
+      u[j] = u[j + 1];
+    }
+    --q;
+    // Columns k..q-1 now have one entry below the diagonal (R is upper Hessenberg there).
+    double c = 0.0;
+    double s = 0.0;
+    for (Index j = k; j < q; ++j) {
+      const double below = r(j + 1, j);
+      if (below == 0.0) continue;
+      r(j, j) = givens(r(j, j), below, c, s);
+      r(j + 1, j) = 0.0;
+      for (Index col = j + 1; col < q; ++col) {
+        const double a = r(j, col);
+        const double b = r(j + 1, col);
+        r(j, col) = c * a + s * b;
+        r(j + 1, col) = c * b - s * a;
+      }
+      rotateColumns(j_hat, j, j + 1, c, s);
+    }
+  }
+
+  /// x and u from scratch for the active set: the minimum of the objective with the active
+  /// constraints as equalities, x = x0 + J1 w, u = R^-1 w with w = R^-T (b - N^T x0). Used for
+  /// the start point and to polish the answer (the iterates accumulate rounding of the steps).
+  void solveOnActiveSet() {
+    x = x0;
+    if (q == 0) return;
+    auto w = work.head(q);
+    for (Index i = 0; i < q; ++i) {
+      const Entry& e = active[static_cast<std::size_t>(i)];
+      w[i] = rhs(e.id, e.sign) - normalDot(e.id, e.sign, x0);
+    }
+    const auto rq = r.topLeftCorner(q, q).triangularView<Eigen::Upper>();
+    rq.transpose().solveInPlace(w);
+    x.noalias() += j_hat.leftCols(q) * w;
+    auto uq = u.head(q);
+    uq = w;
+    rq.solveInPlace(uq);
+  }
+
+  /// The most violated inactive inequality beyond the tolerance (by its distance, the normals
+  /// being unit vectors); false if there is none.
+  bool mostViolated(double tolerance, Entry& violated) {
+    double worst = 0.0;
+    bool found = false;
+    auto consider = [&](Index id, double sign, double distance, double bound) {
+      if (distance > tolerance * (1.0 + std::abs(bound)) && distance > worst) {
+        worst = distance;
+        violated = {id, sign, false};
+        found = true;
+      }
+    };
+    if (mi > 0) activity.noalias() = qp->ineq_matrix * x;
+    for (Index j = 0; j < mi; ++j) {
+      const Index id = me + j;
+      if (side[static_cast<std::size_t>(id)] != kInactive) continue;
+      const double norm = ineq_norm[j];
+      const double lo = qp->ineq_lower[j];
+      const double hi = qp->ineq_upper[j];
+      if (lo > -kInf) consider(id, 1.0, (lo - activity[j]) / norm, lo / norm);
+      if (hi < kInf) consider(id, -1.0, (activity[j] - hi) / norm, hi / norm);
+    }
+    if (has_lower || has_upper) {
+      for (Index k = 0; k < n; ++k) {
+        const Index id = me + mi + k;
+        if (side[static_cast<std::size_t>(id)] != kInactive) continue;
+        if (has_lower && qp->lower[k] > -kInf) consider(id, 1.0, qp->lower[k] - x[k], qp->lower[k]);
+        if (has_upper && qp->upper[k] < kInf) consider(id, -1.0, x[k] - qp->upper[k], qp->upper[k]);
+      }
+    }
+    return found;
+  }
+
+  [[nodiscard]] std::string describe(const Entry& e) const {
+    if (isEqRow(e.id)) return "equality row " + std::to_string(e.id);
+    const std::string which = e.sign > 0 ? "lower" : "upper";
+    if (isIneqRow(e.id)) return "row " + std::to_string(e.id - me) + " (" + which + " side)";
+    return "variable " + std::to_string(e.id - me - mi) + " (" + which + " bound)";
+  }
+
+  void writeSolution(SolveStatus status, const Entry* pending, double pending_multiplier,
+                     DenseQpSolution& solution);
+};
+
+void DenseQpSolver::Workspace::setup(const Eigen::Ref<const Matrix>& h) {
+  require(h.rows() > 0 && h.rows() == h.cols(),
+          "DenseQp: the Hessian must be square and non-empty, got " + sizeText(h.rows(), h.cols()));
+  require(h.allFinite(), "DenseQp: the Hessian has NaN or infinite entries");
+  const double scale = h.cwiseAbs().maxCoeff();
+  const double asymmetry = (h - h.transpose()).cwiseAbs().maxCoeff();
+  require(asymmetry <= kSymmetryTolerance * scale,
+          "DenseQp: the Hessian is not symmetric (max |H_ij - H_ji| = " + std::to_string(asymmetry) + ")");
+  const Matrix symmetric = 0.5 * (h + h.transpose());
+  const Eigen::LLT<Matrix> llt(symmetric);
+  const bool factored = llt.info() == Eigen::Success;
+  require(factored && llt.matrixLLT().diagonal().array().square().minCoeff() >
+                          kDefinitenessTolerance * symmetric.diagonal().maxCoeff(),
+          "DenseQp: the Hessian is not positive definite (Cholesky factorisation failed)");
+  const Index size = h.rows();
+  Matrix j_inverse_factor = Matrix::Identity(size, size);
+  llt.matrixU().solveInPlace(j_inverse_factor);  // L^T J = I
+
+  n = size;
+  hessian = h;
+  j_factor = std::move(j_inverse_factor);
+  j_hat.resize(n, n);
+  r.setZero(n, n);
+  active.assign(static_cast<std::size_t>(n), Entry{});
+  u.setZero(n);
+  x.setZero(n);
+  x0.setZero(n);
+  d.setZero(n);
+  z.setZero(n);
+  step.setZero(n);
+  work.setZero(n);
+}
+
+namespace {
+
+// The checks run on every solve: the messages are built only when a check fails, so that a
+// valid call allocates nothing.
+[[noreturn]] void invalid(const std::string& message) { throw Error(ErrorCode::InvalidInput, message); }
+
+void requireSize(Index actual, Index expected, const char* what) {
+  if (actual != expected) {
+    invalid(std::string("DenseQp: ") + what + " has " + std::to_string(actual) + " entries, expected " +
+            std::to_string(expected));
+  }
+}
+
+void requireColumns(const Matrix& m, Index n, const char* what) {
+  if (m.rows() > 0 && m.cols() != n) {
+    invalid(std::string("DenseQp: ") + what + " is " + sizeText(m.rows(), m.cols()) + ", expected " +
+            std::to_string(n) + " columns");
+  }
+}
+
+/// lo <= hi, no NaN, no lower side +inf or upper side -inf, for row or variable i.
+void requireSides(double lo, double hi, const char* what, Index i) {
+  if (std::isnan(lo) || std::isnan(hi)) invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has a NaN bound");
+  if (lo == kInf || hi == -kInf) {
+    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has a lower side of +inf or an upper side of -inf");
+  }
+  if (lo > hi) {
+    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has lower " + std::to_string(lo) + " > upper " +
+            std::to_string(hi));
+  }
+}
+
+void validate(const DenseQp& qp, Index n, const DenseQpOptions& options) {
+  requireSize(qp.gradient.size(), n, "gradient");
+  if (!qp.gradient.allFinite()) invalid("DenseQp: the gradient has NaN or infinite entries");
+
+  requireColumns(qp.eq_matrix, n, "eq_matrix");
+  requireSize(qp.eq_rhs.size(), qp.eq_matrix.rows(), "eq_rhs");
+  if (!qp.eq_matrix.allFinite() || !qp.eq_rhs.allFinite()) invalid("DenseQp: eq_matrix or eq_rhs has NaN or infinite entries");
+
+  const Index mi = qp.ineq_matrix.rows();
+  requireColumns(qp.ineq_matrix, n, "ineq_matrix");
+  requireSize(qp.ineq_lower.size(), mi, "ineq_lower");
+  requireSize(qp.ineq_upper.size(), mi, "ineq_upper");
+  if (!qp.ineq_matrix.allFinite()) invalid("DenseQp: ineq_matrix has NaN or infinite entries");
+  for (Index j = 0; j < mi; ++j) requireSides(qp.ineq_lower[j], qp.ineq_upper[j], "inequality row", j);
+
+  const bool has_lower = qp.lower.size() > 0;
+  const bool has_upper = qp.upper.size() > 0;
+  if (has_lower) requireSize(qp.lower.size(), n, "lower");
+  if (has_upper) requireSize(qp.upper.size(), n, "upper");
+  if (has_lower || has_upper) {
+    for (Index k = 0; k < n; ++k) {
+      requireSides(has_lower ? qp.lower[k] : -kInf, has_upper ? qp.upper[k] : kInf, "variable", k);
+    }
+  }
+
+  if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance))) {
+    invalid("DenseQpOptions::tolerance must be positive and finite, got " + std::to_string(options.tolerance));
+  }
+  if (options.max_iterations < 0) invalid("DenseQpOptions::max_iterations must be >= 0");
+  if (!(options.time_limit_seconds >= 0.0)) invalid("DenseQpOptions::time_limit_seconds must be >= 0 (kInf: none)");
+  for (const QpActiveConstraint& c : options.warm_start) {
+    const bool row = c.kind == QpConstraintKind::Row;
+    const Index count = row ? mi : n;
+    if (c.index < 0 || c.index >= count) {
+      invalid(std::string("DenseQpOptions::warm_start: ") + (row ? "row " : "variable ") + std::to_string(c.index) +
+              " does not exist (there are " + std::to_string(count) + ")");
+    }
+  }
+}
+
+Clock::time_point effectiveDeadline(const DenseQpOptions& options, Clock::time_point start) {
+  // Beyond a year the budget is "none" (and would overflow the clock's duration type).
+  constexpr double kNoLimitSeconds = 3.2e7;
+  if (!(options.time_limit_seconds < kNoLimitSeconds)) return options.deadline;
+  const auto budget =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
+  return std::min(options.deadline, start + budget);
+}
+
+}  // namespace
+
+void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions& options,
+                                   Clock::time_point deadline, DenseQpSolution& solution) {
+  qp = &problem;
+  me = problem.eq_matrix.rows();
+  mi = problem.ineq_matrix.rows();
+  has_lower = problem.lower.size() > 0;
+  has_upper = problem.upper.size() > 0;
+  const double tolerance = options.tolerance;
+  side.assign(static_cast<std::size_t>(numConstraints()), kInactive);
+  dependent_equalities.clear();
+  q = 0;
+  solution.warm_start_kept = 0;
+
+  auto infeasible = [&](const std::string& message) {
+    writeSolution(SolveStatus::Infeasible, nullptr, 0.0, solution);
+    solution.info.message = message;
+  };
+
+  // Zero rows are no constraints at all, or unsatisfiable.
+  eq_norm.resize(me);
+  for (Index i = 0; i < me; ++i) {
+    eq_norm[i] = problem.eq_matrix.row(i).norm();
+    if (eq_norm[i] > 0.0) continue;
+    side[static_cast<std::size_t>(i)] = kExcluded;
+    if (std::abs(problem.eq_rhs[i]) > tolerance) return infeasible("equality row " + std::to_string(i) + " is 0 = b with b != 0");
+  }
+  ineq_norm.resize(mi);
+  for (Index j = 0; j < mi; ++j) {
+    ineq_norm[j] = problem.ineq_matrix.row(j).norm();
+    if (ineq_norm[j] > 0.0) continue;
+    side[static_cast<std::size_t>(me + j)] = kExcluded;
+    if (problem.ineq_lower[j] > tolerance || problem.ineq_upper[j] < -tolerance) {
+      return infeasible("row " + std::to_string(j) + " is zero and excludes 0");
+    }
+  }
+  activity.resize(mi);
+
+  // Unconstrained minimum x0 = -H^-1 g = -J J^T g.
+  work.noalias() = j_factor.transpose() * problem.gradient;
+  x0.noalias() = -(j_factor * work);
+  j_hat = j_factor;
+
+  // Equalities first; they stay active. One that depends on earlier ones is checked below.
+  auto addEquality = [&](Index id) {
+    if (side[static_cast<std::size_t>(id)] != kInactive) return;
+    computeD(id, 1.0);
+    if (dependsOnActive()) {
+      side[static_cast<std::size_t>(id)] = kExcluded;
+      dependent_equalities.push_back(id);
+    } else {
+      add({id, 1.0, true}, 0.0);
+    }
+  };
+  for (Index i = 0; i < me; ++i) addEquality(i);
+  for (Index j = 0; j < mi; ++j) {
+    if (problem.ineq_lower[j] == problem.ineq_upper[j]) addEquality(me + j);
+  }
+  if (has_lower && has_upper) {
+    for (Index k = 0; k < n; ++k) {
+      if (problem.lower[k] == problem.upper[k]) addEquality(me + mi + k);
+    }
+  }
+  const Index num_equalities = q;
+
+  // Warm start: the given constraints as equalities, then drop the most negative multiplier
+  // until all are >= 0 (each drop re-solves on the smaller set).
+  for (const QpActiveConstraint& c : options.warm_start) {
+    const Index id = c.kind == QpConstraintKind::Row ? me + c.index : me + mi + c.index;
+    const double sign = c.upper ? -1.0 : 1.0;
+    if (side[static_cast<std::size_t>(id)] != kInactive || !hasSide(id, sign)) continue;
+    computeD(id, sign);
+    if (dependsOnActive()) continue;
+    add({id, sign, false}, 0.0);
+  }
+  solveOnActiveSet();
+  while (q > num_equalities) {
+    Index most_negative = -1;
+    double lowest = 0.0;
+    for (Index i = num_equalities; i < q; ++i) {
+      if (u[i] < lowest) {
+        lowest = u[i];
+        most_negative = i;
+      }
+    }
+    if (most_negative < 0) break;
+    drop(most_negative);
+    solveOnActiveSet();
+  }
+  solution.warm_start_kept = q - num_equalities;
+
+  for (const Index id : dependent_equalities) {
+    const double b = rhs(id, 1.0);
+    if (std::abs(normalDot(id, 1.0, x) - b) > tolerance * (1.0 + std::abs(b))) {
+      return infeasible(describe({id, 1.0, true}) + " contradicts the equalities it depends on");
+    }
+  }
+
+  // The dual iterations.
+  int iterations = 0;
+  Entry pending;
+  bool have_pending = false;
+  double pending_multiplier = 0.0;
+  SolveStatus status = SolveStatus::NumericalFailure;
+  std::string message;
+  while (true) {
+    if (Clock::now() >= deadline) {
+      status = SolveStatus::TimeLimit;
+      message = "deadline passed after " + std::to_string(iterations) + " iterations";
+      break;
+    }
+    if (!have_pending) {
+      if (!mostViolated(tolerance, pending)) {
+        solveOnActiveSet();
+        for (Index i = num_equalities; i < q; ++i) u[i] = std::max(u[i], 0.0);
+        if (!mostViolated(tolerance, pending)) {
+          status = SolveStatus::Optimal;
+          break;
+        }
+      }
+      have_pending = true;
+      pending_multiplier = 0.0;
+    }
+    if (iterations >= options.max_iterations) {
+      status = SolveStatus::IterationLimit;
+      message = "iteration limit " + std::to_string(options.max_iterations) + " reached";
+      break;
+    }
+    ++iterations;
+
+    computeD(pending.id, pending.sign);
+    const bool dependent = dependsOnActive();
+    double full_step = kInf;  // t2
+    if (!dependent) {
+      const double slack = normalDot(pending.id, pending.sign, x) - rhs(pending.id, pending.sign);
+      full_step = std::max(0.0, -slack / d.tail(n - q).squaredNorm());
+      z.noalias() = j_hat.rightCols(n - q) * d.tail(n - q);
+    }
+    auto rq = step.head(q);
+    rq = d.head(q);
+    if (q > 0) r.topLeftCorner(q, q).triangularView<Eigen::Upper>().solveInPlace(rq);
+    double partial_step = kInf;  // t1
+    Index blocking = -1;
+    for (Index i = 0; i < q; ++i) {
+      if (active[static_cast<std::size_t>(i)].equality || !(rq[i] > 0.0)) continue;
+      const double ratio = std::max(u[i], 0.0) / rq[i];
+      if (ratio < partial_step) {
+        partial_step = ratio;
+        blocking = i;
+      }
+    }
+    if (std::isnan(full_step) || !rq.allFinite()) {
+      status = SolveStatus::NumericalFailure;
+      message = "step for " + describe(pending) + " is not finite";
+      break;
+    }
+    if (partial_step == kInf && full_step == kInf) {
+      status = SolveStatus::Infeasible;
+      message = describe(pending) + " cannot be satisfied together with the active constraints";
+      break;
+    }
+
+    const double t = std::min(partial_step, full_step);
+    u.head(q) -= t * rq;
+    pending_multiplier += t;
+    if (full_step < kInf) x += t * z;
+    if (full_step <= partial_step) {
+      add(pending, pending_multiplier);
+      have_pending = false;
+    } else {
+      u[blocking] = 0.0;
+      drop(blocking);
+    }
+  }
+
+  writeSolution(status, have_pending && status != SolveStatus::Infeasible ? &pending : nullptr, pending_multiplier,
+                solution);
+  solution.info.iterations = iterations;
+  solution.info.message = std::move(message);
+}
+
+void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pending,
+                                             double pending_multiplier, DenseQpSolution& solution) {
+  const DenseQp& p = *qp;
+  SolveInfo& info = solution.info;
+  info.status = status;
+  info.solver = "dense-qp-gi";
+  info.message.clear();
+  info.iterations = 0;
+  info.num_variables = n;
+  info.num_constraints = me + mi;
+  info.num_nonzeros = (me + mi) * n;
+  info.max_primal_residual = 0.0;
+  info.max_dual_residual = 0.0;
+  info.relative_gap = 0.0;
+  solution.active_set.clear();
+  if (status == SolveStatus::Infeasible) {
+    info.objective = 0.0;
+    solution.x.resize(0);
+    solution.eq_multipliers.resize(0);
+    solution.ineq_multipliers.resize(0);
+    solution.bound_multipliers.resize(0);
+    return;
+  }
+
+  solution.x = x;
+  solution.eq_multipliers.setZero(me);
+  solution.ineq_multipliers.setZero(mi);
+  solution.bound_multipliers.setZero(n);
+  // Multipliers of the unit normals back to the caller's rows and sides.
+  auto assign = [&](const Entry& e, double multiplier) {
+    if (isEqRow(e.id)) {
+      solution.eq_multipliers[e.id] = e.sign * multiplier / eq_norm[e.id];
+    } else if (isIneqRow(e.id)) {
+      solution.ineq_multipliers[e.id - me] = e.sign * multiplier / ineq_norm[e.id - me];
+    } else {
+      solution.bound_multipliers[e.id - me - mi] = e.sign * multiplier;
+    }
+  };
+  for (Index i = 0; i < q; ++i) {
+    const Entry& e = active[static_cast<std::size_t>(i)];
+    assign(e, u[i]);
+    if (e.equality) continue;
+    const bool row = isIneqRow(e.id);
+    solution.active_set.push_back({row ? QpConstraintKind::Row : QpConstraintKind::Bound,
+                                   row ? e.id - me : e.id - me - mi, e.sign < 0});
+  }
+  if (pending != nullptr) assign(*pending, pending_multiplier);
+
+  // Objective, residuals and the gap on the caller's data.
+  work.noalias() = hessian * x;
+  info.objective = 0.5 * x.dot(work) + p.gradient.dot(x);
+  double primal = 0.0;
+  double wrong_sign = 0.0;
+  double complementarity = 0.0;
+  for (Index i = 0; i < me; ++i) primal = std::max(primal, std::abs(p.eq_matrix.row(i).dot(x) - p.eq_rhs[i]));
+  if (mi > 0) activity.noalias() = p.ineq_matrix * x;
+  auto twoSided = [&](double value, double lo, double hi, double multiplier) {
+    primal = std::max({primal, lo - value, value - hi});
+    if (multiplier > 0.0) {
+      if (lo > -kInf) complementarity += multiplier * (value - lo);
+      else wrong_sign = std::max(wrong_sign, multiplier);
+    } else if (multiplier < 0.0) {
+      if (hi < kInf) complementarity += multiplier * (value - hi);
+      else wrong_sign = std::max(wrong_sign, -multiplier);
+    }
+  };
+  for (Index j = 0; j < mi; ++j) {
+    twoSided(activity[j], p.ineq_lower[j], p.ineq_upper[j], solution.ineq_multipliers[j]);
+  }
+  for (Index k = 0; k < n; ++k) {
+    twoSided(x[k], has_lower ? p.lower[k] : -kInf, has_upper ? p.upper[k] : kInf, solution.bound_multipliers[k]);
+  }
+  // Stationarity H x + g - A_eq^T y_eq - A_in^T y_in - y_bound.
+  work += p.gradient;
+  work -= solution.bound_multipliers;
+  if (me > 0) work.noalias() -= p.eq_matrix.transpose() * solution.eq_multipliers;
+  if (mi > 0) work.noalias() -= p.ineq_matrix.transpose() * solution.ineq_multipliers;
+  info.max_primal_residual = primal;
+  info.max_dual_residual = std::max(work.cwiseAbs().maxCoeff(), wrong_sign);
+  info.relative_gap = std::abs(complementarity) / (1.0 + std::abs(info.objective));
+}
+
+DenseQpSolver::DenseQpSolver() = default;
+
+DenseQpSolver::DenseQpSolver(const Eigen::Ref<const Matrix>& hessian) { setup(hessian); }
+
+DenseQpSolver::DenseQpSolver(const DenseQpSolver& other)
+    : workspace_(other.workspace_ ? std::make_unique<Workspace>(*other.workspace_) : nullptr) {}
+
+DenseQpSolver& DenseQpSolver::operator=(const DenseQpSolver& other) {
+  if (this != &other) workspace_ = other.workspace_ ? std::make_unique<Workspace>(*other.workspace_) : nullptr;
+  return *this;
+}
+
+DenseQpSolver::DenseQpSolver(DenseQpSolver&&) noexcept = default;
+DenseQpSolver& DenseQpSolver::operator=(DenseQpSolver&&) noexcept = default;
+DenseQpSolver::~DenseQpSolver() = default;
+
+void DenseQpSolver::setup(const Eigen::Ref<const Matrix>& hessian) {
+  auto fresh = std::make_unique<Workspace>();
+  fresh->setup(hessian);
+  workspace_ = std::move(fresh);
+}
+
+Index DenseQpSolver::numVariables() const { return workspace_ ? workspace_->n : 0; }
+
+DenseQpSolution DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options) {
+  DenseQpSolution solution;
+  solve(qp, options, solution);
+  return solution;
+}
+
+void DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options, DenseQpSolution& solution) {
+  const Clock::time_point start = Clock::now();
+  const Stopwatch clock;
+  double setup_seconds = 0.0;
+  if (qp.hessian.size() > 0) {
+    const Index order = numVariables();
+    if (qp.hessian.rows() != order || qp.hessian.cols() != order || qp.hessian != workspace_->hessian) {
+      setup(qp.hessian);
+      setup_seconds = clock.seconds();
+    }
+  } else {
+    if (numVariables() == 0) invalid("DenseQpSolver::solve: no Hessian (DenseQp::hessian is empty and setup() was not called)");
+  }
+  validate(qp, numVariables(), options);
+  workspace_->run(qp, options, effectiveDeadline(options, start), solution);
+  workspace_->qp = nullptr;
+  solution.info.build_seconds = setup_seconds;
+  solution.info.solve_seconds = clock.seconds() - setup_seconds;
+}
+
+DenseQpSolution solveDenseQp(const DenseQp& qp, const DenseQpOptions& options) {
+  return DenseQpSolver().solve(qp, options);
+}
+
+}  // namespace safeset

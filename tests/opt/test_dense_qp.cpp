@@ -1,0 +1,642 @@
+// Dense QP (Goldfarb–Idnani) tests. Every answer is checked by its KKT conditions, recomputed
+// here on the caller's data (stationarity, feasibility, multiplier signs, complementarity: for a
+// strictly convex QP they prove optimality); the objectives of random instances are compared
+// with Clp's QP solver, used only here as an oracle (it takes one triangle of H: given the full
+// matrix it would double the off-diagonal entries, measured on a 2 × 2 example).
+#include <gtest/gtest.h>
+
+#include <ClpSimplex.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "safeset/core/decompositions.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/opt/dense_qp.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+using test::codeOf;
+using test::invalidInputMessage;
+
+Matrix mat(Index rows, Index cols, std::initializer_list<double> values) {
+  Matrix m(rows, cols);
+  auto it = values.begin();
+  for (Index i = 0; i < rows; ++i) {
+    for (Index j = 0; j < cols; ++j) m(i, j) = *it++;
+  }
+  return m;
+}
+
+Vector vec(std::initializer_list<double> values) {
+  Vector v(static_cast<Index>(values.size()));
+  Index i = 0;
+  for (const double value : values) v[i++] = value;
+  return v;
+}
+
+/// min 0.5 |x - target|^2 scaled by diag(weights): H = diag(w), g = -w .* target.
+DenseQp weightedDistance(const Vector& weights, const Vector& target) {
+  DenseQp qp;
+  qp.hessian = weights.asDiagonal();
+  qp.gradient = -weights.cwiseProduct(target);
+  return qp;
+}
+
+void addRow(DenseQp& qp, const Vector& a, double lo, double hi) {
+  const Index m = qp.ineq_matrix.rows();
+  Matrix rows(m + 1, a.size());
+  if (m > 0) rows.topRows(m) = qp.ineq_matrix;
+  rows.row(m) = a.transpose();
+  qp.ineq_matrix = rows;
+  qp.ineq_lower.conservativeResize(m + 1);
+  qp.ineq_upper.conservativeResize(m + 1);
+  qp.ineq_lower[m] = lo;
+  qp.ineq_upper[m] = hi;
+}
+
+void addEquality(DenseQp& qp, const Vector& a, double b) {
+  const Index m = qp.eq_matrix.rows();
+  Matrix rows(m + 1, a.size());
+  if (m > 0) rows.topRows(m) = qp.eq_matrix;
+  rows.row(m) = a.transpose();
+  qp.eq_matrix = rows;
+  qp.eq_rhs.conservativeResize(m + 1);
+  qp.eq_rhs[m] = b;
+}
+
+/// Checks the KKT conditions of an Optimal answer with relative tolerance `tol`: the answer
+/// is then the unique optimum up to that accuracy.
+void expectKkt(const DenseQp& qp, const DenseQpSolution& sol, double tol = 1e-9) {
+  ASSERT_EQ(sol.info.status, SolveStatus::Optimal) << sol.info.message;
+  const Index n = qp.gradient.size();
+  const Index me = qp.eq_matrix.rows();
+  const Index mi = qp.ineq_matrix.rows();
+  ASSERT_EQ(sol.x.size(), n);
+  ASSERT_EQ(sol.eq_multipliers.size(), me);
+  ASSERT_EQ(sol.ineq_multipliers.size(), mi);
+  ASSERT_EQ(sol.bound_multipliers.size(), n);
+  const Vector& x = sol.x;
+  const double xscale = 1.0 + x.lpNorm<Eigen::Infinity>();
+
+  Vector residual = qp.hessian * x + qp.gradient - sol.bound_multipliers;
+  if (me > 0) residual -= qp.eq_matrix.transpose() * sol.eq_multipliers;
+  if (mi > 0) residual -= qp.ineq_matrix.transpose() * sol.ineq_multipliers;
+  const double gscale = 1.0 + qp.gradient.lpNorm<Eigen::Infinity>() + qp.hessian.lpNorm<Eigen::Infinity>() * xscale;
+  EXPECT_LE(residual.lpNorm<Eigen::Infinity>(), tol * gscale) << "stationarity";
+
+  for (Index i = 0; i < me; ++i) {
+    const double scale = 1.0 + std::abs(qp.eq_rhs[i]) + qp.eq_matrix.row(i).lpNorm<1>() * xscale;
+    EXPECT_LE(std::abs(qp.eq_matrix.row(i).dot(x) - qp.eq_rhs[i]), tol * scale) << "equality " << i;
+  }
+  // One two-sided constraint lo <= value <= hi with multiplier y and row scale.
+  auto checkSide = [&](double value, double lo, double hi, double y, double scale, const char* what, Index i) {
+    EXPECT_GE(value, lo - tol * (scale + std::abs(lo))) << what << " " << i << " below its lower side";
+    EXPECT_LE(value, hi + tol * (scale + std::abs(hi))) << what << " " << i << " above its upper side";
+    const double yscale = tol * (1.0 + sol.ineq_multipliers.lpNorm<Eigen::Infinity>() +
+                                 sol.bound_multipliers.lpNorm<Eigen::Infinity>());
+    if (y > yscale) {
+      EXPECT_LE(std::abs(value - lo), tol * (scale + std::abs(lo))) << what << " " << i << ": y > 0 off the lower side";
+    } else if (y < -yscale) {
+      EXPECT_LE(std::abs(value - hi), tol * (scale + std::abs(hi))) << what << " " << i << ": y < 0 off the upper side";
+    }
+  };
+  for (Index j = 0; j < mi; ++j) {
+    const double scale = 1.0 + qp.ineq_matrix.row(j).lpNorm<1>() * xscale;
+    checkSide(qp.ineq_matrix.row(j).dot(x), qp.ineq_lower[j], qp.ineq_upper[j], sol.ineq_multipliers[j], scale,
+              "row", j);
+  }
+  for (Index k = 0; k < n; ++k) {
+    const double lo = qp.lower.size() > 0 ? qp.lower[k] : -kInf;
+    const double hi = qp.upper.size() > 0 ? qp.upper[k] : kInf;
+    checkSide(x[k], lo, hi, sol.bound_multipliers[k], xscale, "variable", k);
+  }
+  // The active set is where the multipliers live, each at its side.
+  for (const QpActiveConstraint& c : sol.active_set) {
+    const bool row = c.kind == QpConstraintKind::Row;
+    const double y = row ? sol.ineq_multipliers[c.index] : sol.bound_multipliers[c.index];
+    if (c.upper) {
+      EXPECT_LE(y, 0.0) << (row ? "row " : "variable ") << c.index;
+    } else {
+      EXPECT_GE(y, 0.0) << (row ? "row " : "variable ") << c.index;
+    }
+  }
+  EXPECT_LE(sol.info.max_primal_residual, tol * gscale);
+  EXPECT_LE(sol.info.max_dual_residual, tol * gscale);
+  EXPECT_EQ(sol.info.solver, "dense-qp-gi");
+  const double objective = 0.5 * x.dot(qp.hessian * x) + qp.gradient.dot(x);
+  EXPECT_NEAR(sol.info.objective, objective, 1e-12 * (1.0 + std::abs(objective)));
+}
+
+/// Random strictly convex QP, feasible by construction around a random point x_f: two-sided
+/// rows with random gaps (a fifth of the sides infinite), equalities through x_f, bounds around
+/// it; the unconstrained minimum lies far outside, so many constraints end up active.
+DenseQp randomQp(Index n, Index me, Index mi, bool bounds, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> gap(0.05, 1.0);
+  std::uniform_real_distribution<double> coin(0.0, 1.0);
+  auto gaussian = [&](Index rows, Index cols) {
+    Matrix m(rows, cols);
+    for (Index j = 0; j < cols; ++j) {
+      for (Index i = 0; i < rows; ++i) m(i, j) = normal(rng);
+    }
+    return m;
+  };
+  DenseQp qp;
+  const Matrix factor = gaussian(n, n);
+  qp.hessian = factor * factor.transpose() / static_cast<double>(n) + 0.1 * Matrix::Identity(n, n);
+  const Vector feasible = gaussian(n, 1);
+  qp.gradient = -qp.hessian * (feasible + 3.0 * gaussian(n, 1));
+  qp.eq_matrix = gaussian(me, n);
+  qp.eq_rhs = qp.eq_matrix * feasible;
+  qp.ineq_matrix = gaussian(mi, n);
+  const Vector activity = qp.ineq_matrix * feasible;
+  qp.ineq_lower.resize(mi);
+  qp.ineq_upper.resize(mi);
+  for (Index j = 0; j < mi; ++j) {
+    qp.ineq_lower[j] = coin(rng) < 0.2 ? -kInf : activity[j] - gap(rng);
+    qp.ineq_upper[j] = coin(rng) < 0.2 ? kInf : activity[j] + gap(rng);
+  }
+  if (bounds) {
+    qp.lower.resize(n);
+    qp.upper.resize(n);
+    for (Index k = 0; k < n; ++k) {
+      qp.lower[k] = coin(rng) < 0.2 ? -kInf : feasible[k] - 2.0 * gap(rng);
+      qp.upper[k] = coin(rng) < 0.2 ? kInf : feasible[k] + 2.0 * gap(rng);
+    }
+  }
+  return qp;
+}
+
+/// The optimal objective by Clp's QP (primal simplex on the quadratic objective); NaN if Clp
+/// does not report optimality.
+double clpObjective(const DenseQp& qp) {
+  const int n = static_cast<int>(qp.gradient.size());
+  const int me = static_cast<int>(qp.eq_matrix.rows());
+  const int mi = static_cast<int>(qp.ineq_matrix.rows());
+  auto clpInf = [](double v) { return std::isinf(v) ? (v > 0 ? COIN_DBL_MAX : -COIN_DBL_MAX) : v; };
+  std::vector<CoinBigIndex> start(static_cast<std::size_t>(n + 1), 0);
+  std::vector<int> rows;
+  std::vector<double> values;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < me; ++i) {
+      rows.push_back(i);
+      values.push_back(qp.eq_matrix(i, j));
+    }
+    for (int i = 0; i < mi; ++i) {
+      rows.push_back(me + i);
+      values.push_back(qp.ineq_matrix(i, j));
+    }
+    start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(rows.size());
+  }
+  std::vector<double> row_lower, row_upper, col_lower, col_upper;
+  for (int i = 0; i < me; ++i) {
+    row_lower.push_back(qp.eq_rhs[i]);
+    row_upper.push_back(qp.eq_rhs[i]);
+  }
+  for (int i = 0; i < mi; ++i) {
+    row_lower.push_back(clpInf(qp.ineq_lower[i]));
+    row_upper.push_back(clpInf(qp.ineq_upper[i]));
+  }
+  for (int k = 0; k < n; ++k) {
+    col_lower.push_back(qp.lower.size() > 0 ? clpInf(qp.lower[k]) : -COIN_DBL_MAX);
+    col_upper.push_back(qp.upper.size() > 0 ? clpInf(qp.upper[k]) : COIN_DBL_MAX);
+  }
+  ClpSimplex model;
+  model.setLogLevel(0);
+  model.loadProblem(n, me + mi, start.data(), rows.data(), values.data(), col_lower.data(), col_upper.data(),
+                    qp.gradient.data(), row_lower.data(), row_upper.data());
+  // The lower triangle of H, column by column.
+  std::vector<CoinBigIndex> q_start(static_cast<std::size_t>(n + 1), 0);
+  std::vector<int> q_rows;
+  std::vector<double> q_values;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      q_rows.push_back(i);
+      q_values.push_back(qp.hessian(i, j));
+    }
+    q_start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(q_rows.size());
+  }
+  model.loadQuadraticObjective(n, q_start.data(), q_rows.data(), q_values.data());
+  model.primal();
+  return model.isProvenOptimal() ? model.objectiveValue() : std::nan("");
+}
+
+// ---- small hand-checked programs ------------------------------------------------------------
+
+TEST(DenseQp, UnconstrainedMinimum) {
+  const DenseQp qp = weightedDistance(vec({2.0, 4.0}), vec({1.0, -1.0}));
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-14);
+  EXPECT_NEAR(sol.x[1], -1.0, 1e-14);
+  EXPECT_NEAR(sol.info.objective, -3.0, 1e-14);
+  EXPECT_EQ(sol.info.iterations, 0);
+  EXPECT_TRUE(sol.active_set.empty());
+}
+
+TEST(DenseQp, OneActiveBound) {
+  // min (x1 - 1)^2 + (x2 - 2)^2 with x2 <= 1: x = (1, 1), H x + g = (0, -2) = y_bound.
+  DenseQp qp = weightedDistance(vec({2.0, 2.0}), vec({1.0, 2.0}));
+  qp.upper = vec({kInf, 1.0});
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-14);
+  EXPECT_NEAR(sol.x[1], 1.0, 1e-14);
+  EXPECT_NEAR(sol.bound_multipliers[1], -2.0, 1e-13);
+  EXPECT_EQ(sol.bound_multipliers[0], 0.0);
+  ASSERT_EQ(sol.active_set.size(), 1u);
+  EXPECT_EQ(sol.active_set[0], (QpActiveConstraint{QpConstraintKind::Bound, 1, true}));
+  EXPECT_EQ(sol.info.iterations, 1);
+}
+
+TEST(DenseQp, EqualityOnly) {
+  // min 0.5 |x|^2 with x1 + x2 = 2: x = (1, 1), x = A^T y gives y = 1.
+  DenseQp qp = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addEquality(qp, vec({1.0, 1.0}), 2.0);
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-14);
+  EXPECT_NEAR(sol.x[1], 1.0, 1e-14);
+  EXPECT_NEAR(sol.eq_multipliers[0], 1.0, 1e-14);
+  EXPECT_EQ(sol.info.iterations, 0);
+  EXPECT_TRUE(sol.active_set.empty());
+}
+
+TEST(DenseQp, RowAtItsUpperSideAndTwoSidedRows) {
+  // min 0.5 |x - (3, 3)|^2 with 0 <= x1 + x2 <= 2: x = (1, 1) at the upper side, y = -2.
+  DenseQp qp = weightedDistance(vec({1.0, 1.0}), vec({3.0, 3.0}));
+  addRow(qp, vec({1.0, 1.0}), 0.0, 2.0);
+  DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-14);
+  EXPECT_NEAR(sol.ineq_multipliers[0], -2.0, 1e-13);
+  ASSERT_EQ(sol.active_set.size(), 1u);
+  EXPECT_EQ(sol.active_set[0], (QpActiveConstraint{QpConstraintKind::Row, 0, true}));
+  // From the other side the lower side is active, never both.
+  qp.gradient = -vec({-3.0, -3.0});
+  sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 0.0, 1e-14);
+  EXPECT_NEAR(sol.ineq_multipliers[0], 3.0, 1e-13);
+  ASSERT_EQ(sol.active_set.size(), 1u);
+  EXPECT_FALSE(sol.active_set[0].upper);
+}
+
+TEST(DenseQp, FixedRowsAndVariablesAreEqualities) {
+  // l == u and lo == hi are equalities: multipliers of either sign, never in the active set.
+  DenseQp qp = weightedDistance(vec({1.0, 1.0, 1.0}), vec({1.0, 1.0, 1.0}));
+  addRow(qp, vec({1.0, 1.0, 0.0}), 3.0, 3.0);  // pulls x1 + x2 up from 2
+  qp.lower = vec({-kInf, -kInf, -0.5});
+  qp.upper = vec({kInf, kInf, -0.5});  // x3 = -0.5 pulls x3 down from 1
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-13);
+  EXPECT_NEAR(sol.x[0], 1.5, 1e-14);
+  EXPECT_NEAR(sol.x[2], -0.5, 1e-14);
+  EXPECT_NEAR(sol.ineq_multipliers[0], 0.5, 1e-13);
+  EXPECT_NEAR(sol.bound_multipliers[2], -1.5, 1e-13);
+  EXPECT_TRUE(sol.active_set.empty());
+  EXPECT_EQ(sol.info.iterations, 0);
+}
+
+TEST(DenseQp, DegenerateAndRedundantConstraints) {
+  // min (x1 - 2)^2 + (x2 - 2)^2 with x1 <= 1 (twice), x2 <= 1, x1 + x2 <= 2 and the implied
+  // 2 x1 + 2 x2 <= 5: three constraints meet at the optimum (1, 1); the multipliers are not
+  // unique, x is.
+  DenseQp qp = weightedDistance(vec({2.0, 2.0}), vec({2.0, 2.0}));
+  addRow(qp, vec({1.0, 0.0}), -kInf, 1.0);
+  addRow(qp, vec({1.0, 0.0}), -kInf, 1.0);
+  addRow(qp, vec({0.0, 1.0}), -kInf, 1.0);
+  addRow(qp, vec({1.0, 1.0}), -kInf, 2.0);
+  addRow(qp, vec({2.0, 2.0}), -kInf, 5.0);
+  addRow(qp, vec({0.0, 0.0}), -1.0, 1.0);  // a zero row that 0 satisfies: no constraint
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-12);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-13);
+  EXPECT_NEAR(sol.x[1], 1.0, 1e-13);
+  EXPECT_NEAR(sol.info.objective, 2.0 - 8.0, 1e-12);
+  EXPECT_LE(sol.active_set.size(), 2u);  // two independent normals span the plane
+}
+
+TEST(DenseQp, DependentEqualities) {
+  DenseQp qp = weightedDistance(vec({1.0, 1.0, 1.0}), vec({0.0, 0.0, 0.0}));
+  addEquality(qp, vec({1.0, 1.0, 0.0}), 2.0);
+  addEquality(qp, vec({2.0, 2.0, 0.0}), 4.0);  // the same plane
+  addEquality(qp, vec({0.0, 0.0, 0.0}), 0.0);  // a zero row
+  addEquality(qp, vec({1.0, 1.0, 1.0}), 3.0);
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol, 1e-12);
+  EXPECT_NEAR(sol.x[0], 1.0, 1e-13);
+  EXPECT_NEAR(sol.x[2], 1.0, 1e-13);
+
+  addEquality(qp, vec({-1.0, -1.0, 0.0}), -2.5);  // contradicts the first
+  const DenseQpSolution contradiction = solveDenseQp(qp);
+  EXPECT_EQ(contradiction.info.status, SolveStatus::Infeasible);
+  EXPECT_EQ(contradiction.x.size(), 0);
+}
+
+TEST(DenseQp, Infeasible) {
+  // x1 >= 1 and x1 <= 0 as two rows.
+  DenseQp qp = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addRow(qp, vec({1.0, 0.0}), 1.0, kInf);
+  addRow(qp, vec({1.0, 0.0}), -kInf, 0.0);
+  DenseQpSolution sol = solveDenseQp(qp);
+  EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
+  EXPECT_EQ(sol.x.size(), 0);
+  EXPECT_FALSE(sol.info.message.empty());
+
+  // x1 + x2 >= 3 with the bounds x <= 1: only a combination of three constraints is empty.
+  qp = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addRow(qp, vec({1.0, 1.0}), 3.0, kInf);
+  qp.upper = vec({1.0, 1.0});
+  sol = solveDenseQp(qp);
+  EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
+
+  // An equality against a row, and a zero row that excludes 0.
+  qp = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addEquality(qp, vec({1.0, 1.0}), 1.0);
+  addRow(qp, vec({1.0, 1.0}), 2.0, 4.0);
+  EXPECT_EQ(solveDenseQp(qp).info.status, SolveStatus::Infeasible);
+  qp = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addRow(qp, vec({0.0, 0.0}), 1.0, 2.0);
+  EXPECT_EQ(solveDenseQp(qp).info.status, SolveStatus::Infeasible);
+}
+
+TEST(DenseQp, InvalidInput) {
+  const DenseQp good = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  auto solveWith = [&](auto change) {
+    return invalidInputMessage([&] {
+      DenseQp qp = good;
+      change(qp);
+      (void)solveDenseQp(qp);
+    });
+  };
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 0.0, 0.0, -1.0}); }).find("positive definite"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 1.0, 1.0, 1.0}); }).find("positive definite"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 0.5, 0.0, 1.0}); }).find("symmetric"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0}); }).find("square"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian(0, 0) = std::nan(""); }).find("NaN"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient = vec({1.0}); }).find("gradient"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient[1] = kInf; }).find("gradient"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, std::nan("")}), 0.0, 1.0); }).find("ineq_matrix"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), 2.0, 1.0); }).find("lower"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), kInf, kInf); }).find("+inf"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), std::nan(""), 1.0); }).find("NaN"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              addRow(qp, vec({1.0, 1.0}), 0.0, 1.0);
+              qp.ineq_upper.resize(0);
+            }).find("ineq_upper"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.ineq_matrix = Matrix::Ones(1, 3);
+              qp.ineq_lower = vec({0.0});
+              qp.ineq_upper = vec({1.0});
+            }).find("columns"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.eq_matrix = Matrix::Ones(1, 2);
+              qp.eq_rhs = vec({kInf});
+            }).find("eq_rhs"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.lower = vec({0.0}); }).find("lower"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.lower = vec({0.0, 2.0});
+              qp.upper = vec({1.0, 1.0});
+            }).find("variable 1"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.upper = vec({-kInf, 1.0}); }).find("-inf"), std::string::npos);
+
+  auto withOptions = [&](auto change) {
+    return invalidInputMessage([&] {
+      DenseQpOptions options;
+      change(options);
+      (void)solveDenseQp(good, options);
+    });
+  };
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = 0.0; }).find("tolerance"), std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = std::nan(""); }).find("tolerance"), std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.max_iterations = -1; }).find("max_iterations"), std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.time_limit_seconds = -1.0; }).find("time_limit"), std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.time_limit_seconds = std::nan(""); }).find("time_limit"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.warm_start = {{QpConstraintKind::Row, 0, false}}; }).find("row 0"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.warm_start = {{QpConstraintKind::Bound, 2, true}}; })
+                .find("variable 2"),
+            std::string::npos);
+
+  DenseQpSolver empty;
+  DenseQp no_hessian = good;
+  no_hessian.hessian.resize(0, 0);
+  EXPECT_EQ(codeOf([&] { (void)empty.solve(no_hessian); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { empty.setup(Matrix(0, 0)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(empty.numVariables(), 0);
+}
+
+// ---- random instances -------------------------------------------------------------------------
+
+struct Shape {
+  Index n, me, mi;
+  bool bounds;
+  int seeds;
+};
+
+TEST(DenseQp, RandomInstancesSatisfyKktAndMatchClp) {
+  const std::vector<Shape> shapes = {{2, 0, 4, true, 20},   {5, 1, 10, true, 20},   {10, 0, 30, false, 10},
+                                     {10, 3, 30, true, 10}, {20, 2, 60, true, 6},   {40, 5, 150, true, 4},
+                                     {60, 0, 300, true, 3}, {60, 10, 300, false, 3}};
+  int compared = 0;
+  for (const Shape& shape : shapes) {
+    for (int seed = 0; seed < shape.seeds; ++seed) {
+      SCOPED_TRACE(testing::Message() << "n " << shape.n << " me " << shape.me << " mi " << shape.mi << " seed " << seed);
+      const DenseQp qp = randomQp(shape.n, shape.me, shape.mi, shape.bounds, 100u * static_cast<unsigned>(shape.n) +
+                                                                                 static_cast<unsigned>(seed));
+      const DenseQpSolution sol = solveDenseQp(qp);
+      expectKkt(qp, sol);
+      if (seed < 2) {  // the oracle on a subset (its simplex is slow on the larger ones)
+        const double reference = clpObjective(qp);
+        ASSERT_FALSE(std::isnan(reference));
+        EXPECT_NEAR(sol.info.objective, reference, 1e-7 * (1.0 + std::abs(reference)));
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 16);
+}
+
+TEST(DenseQp, BadlyScaledRowsAndHessian) {
+  // Rows scaled by 1e-4 .. 1e4 and a Hessian with eigenvalues from 1e-3 to 1e3: the unit
+  // normals make the answer independent of the row scaling.
+  DenseQp qp = randomQp(15, 2, 40, true, 7);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> exponent(-4.0, 4.0);
+  for (Index j = 0; j < qp.ineq_matrix.rows(); ++j) {
+    const double scale = std::pow(10.0, exponent(rng));
+    qp.ineq_matrix.row(j) *= scale;
+    qp.ineq_lower[j] *= scale;
+    qp.ineq_upper[j] *= scale;
+  }
+  const DenseQpSolution unscaled_answer = solveDenseQp(randomQp(15, 2, 40, true, 7));
+  const DenseQpSolution sol = solveDenseQp(qp);
+  expectKkt(qp, sol);
+  EXPECT_LE((sol.x - unscaled_answer.x).lpNorm<Eigen::Infinity>(), 1e-9);
+
+  Vector spectrum(15);
+  for (Index i = 0; i < 15; ++i) spectrum[i] = std::pow(10.0, -3.0 + 6.0 * static_cast<double>(i) / 14.0);
+  const Matrix rotation = Eigen::HouseholderQR<Matrix>(randomQp(15, 0, 0, false, 9).hessian).householderQ();
+  qp.hessian = rotation * spectrum.asDiagonal() * rotation.transpose();
+  qp.hessian = 0.5 * (qp.hessian + qp.hessian.transpose()).eval();
+  expectKkt(qp, solveDenseQp(qp), 1e-8);
+}
+
+// ---- reuse, warm start, limits -----------------------------------------------------------------
+
+TEST(DenseQp, SolverReusesItsFactorisation) {
+  const DenseQp first = randomQp(20, 2, 60, true, 11);
+  DenseQpSolver solver(first.hessian);
+  EXPECT_EQ(solver.numVariables(), 20);
+  DenseQp data = first;
+  data.hessian.resize(0, 0);  // the Hessian of setup()
+  DenseQpSolution sol;
+  std::mt19937 rng(12);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 5; ++k) {
+    for (Index i = 0; i < data.gradient.size(); ++i) data.gradient[i] = 3.0 * normal(rng);
+    solver.solve(data, {}, sol);  // reuses sol's storage
+    DenseQp full = data;
+    full.hessian = first.hessian;
+    expectKkt(full, sol);
+    const DenseQpSolution reference = solveDenseQp(full);
+    EXPECT_LE((sol.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-12);
+  }
+  // A different Hessian in the problem replaces the factorisation.
+  const DenseQp other = randomQp(20, 2, 60, true, 13);
+  expectKkt(other, solver.solve(other));
+  DenseQpSolver copy = solver;
+  expectKkt(other, copy.solve(other));
+  const DenseQp smaller = randomQp(5, 0, 8, true, 14);
+  expectKkt(smaller, solver.solve(smaller));
+  EXPECT_EQ(solver.numVariables(), 5);
+}
+
+TEST(DenseQp, WarmStartFromTheOptimalActiveSetTakesNoIterations) {
+  for (unsigned seed = 0; seed < 5; ++seed) {
+    const DenseQp qp = randomQp(30, 3, 120, true, 200 + seed);
+    DenseQpSolver solver(qp.hessian);
+    const DenseQpSolution cold = solver.solve(qp);
+    expectKkt(qp, cold);
+    ASSERT_GT(cold.info.iterations, 0);
+    DenseQpOptions options;
+    options.warm_start = cold.active_set;
+    const DenseQpSolution warm = solver.solve(qp, options);
+    expectKkt(qp, warm);
+    EXPECT_LT(warm.info.iterations, cold.info.iterations);
+    EXPECT_EQ(warm.info.iterations, 0);
+    EXPECT_EQ(warm.warm_start_kept, static_cast<Index>(cold.active_set.size()));
+    EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-10);
+  }
+}
+
+TEST(DenseQp, WarmStartAlongAnMpcLikeSequence) {
+  // The same H, a slowly drifting gradient and right-hand sides, each solve started from the
+  // previous active set: every answer optimal, and fewer iterations in total than cold starts.
+  const DenseQp base = randomQp(40, 4, 160, true, 300);
+  DenseQpSolver solver(base.hessian);
+  DenseQp qp = base;
+  DenseQpOptions options;
+  DenseQpSolution warm;
+  int cold_iterations = 0;
+  int warm_iterations = 0;
+  std::mt19937 rng(301);
+  std::normal_distribution<double> normal;
+  for (int step = 0; step < 20; ++step) {
+    for (Index i = 0; i < qp.gradient.size(); ++i) qp.gradient[i] += 0.05 * normal(rng);
+    const double shift = 0.01 * normal(rng);
+    qp.ineq_lower.array() += shift;
+    qp.ineq_upper.array() += shift;
+    const DenseQpSolution cold = solver.solve(qp);
+    expectKkt(qp, cold);
+    solver.solve(qp, options, warm);
+    expectKkt(qp, warm);
+    EXPECT_LE((warm.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-9);
+    cold_iterations += cold.info.iterations;
+    warm_iterations += warm.info.iterations;
+    options.warm_start = warm.active_set;
+  }
+  EXPECT_LT(warm_iterations, cold_iterations);
+}
+
+TEST(DenseQp, WarmStartSkipsUnusableEntries) {
+  // Every side of every row and bound (both sides at once, infinite sides, dependent normals):
+  // the start keeps an independent, dual feasible subset and the answer is still optimal.
+  const DenseQp qp = randomQp(10, 2, 30, true, 400);
+  DenseQpOptions options;
+  for (Index j = 0; j < qp.ineq_matrix.rows(); ++j) {
+    options.warm_start.push_back({QpConstraintKind::Row, j, false});
+    options.warm_start.push_back({QpConstraintKind::Row, j, true});
+  }
+  for (Index k = 0; k < 10; ++k) options.warm_start.push_back({QpConstraintKind::Bound, k, true});
+  const DenseQpSolution sol = solveDenseQp(qp, options);
+  expectKkt(qp, sol);
+  EXPECT_LE(sol.warm_start_kept, 10 - 2);
+  const DenseQpSolution cold = solveDenseQp(qp);
+  EXPECT_LE((sol.x - cold.x).lpNorm<Eigen::Infinity>(), 1e-10);
+
+  // Bounds absent in this problem: the entries are skipped.
+  DenseQp no_bounds = qp;
+  no_bounds.lower.resize(0);
+  no_bounds.upper.resize(0);
+  expectKkt(no_bounds, solveDenseQp(no_bounds, options));
+}
+
+TEST(DenseQp, ExpiredDeadlineIsTimeLimit) {
+  const DenseQp qp = randomQp(20, 2, 60, true, 500);
+  DenseQpOptions options;
+  options.time_limit_seconds = 0.0;
+  DenseQpSolution sol = solveDenseQp(qp, options);
+  EXPECT_EQ(sol.info.status, SolveStatus::TimeLimit);
+  EXPECT_FALSE(sol.info.optimal());
+  EXPECT_EQ(sol.info.iterations, 0);
+  EXPECT_EQ(sol.x.size(), 20);  // the start point, reported but not claimed optimal
+
+  options = {};
+  options.deadline = std::chrono::steady_clock::now() - std::chrono::seconds(1);
+  sol = solveDenseQp(qp, options);
+  EXPECT_EQ(sol.info.status, SolveStatus::TimeLimit);
+}
+
+TEST(DenseQp, IterationLimitReturnsADualFeasibleIterate) {
+  const DenseQp qp = randomQp(20, 2, 60, true, 600);
+  const DenseQpSolution optimum = solveDenseQp(qp);
+  ASSERT_GT(optimum.info.iterations, 3);
+  DenseQpOptions options;
+  options.max_iterations = 3;
+  const DenseQpSolution sol = solveDenseQp(qp, options);
+  EXPECT_EQ(sol.info.status, SolveStatus::IterationLimit);
+  EXPECT_EQ(sol.info.iterations, 3);
+  // Each iterate minimises the objective on its active set: a lower bound of the optimum, and
+  // stationary with its (nonnegative) multipliers.
+  EXPECT_LE(sol.info.objective, optimum.info.objective + 1e-12);
+  EXPECT_GT(sol.info.max_primal_residual, 0.0);
+  EXPECT_LE(sol.info.max_dual_residual, 1e-9);
+  // Continuing from its active set reaches the optimum.
+  DenseQpOptions resume;
+  resume.warm_start = sol.active_set;
+  const DenseQpSolution resumed = solveDenseQp(qp, resume);
+  expectKkt(qp, resumed);
+  EXPECT_LE((resumed.x - optimum.x).lpNorm<Eigen::Infinity>(), 1e-10);
+}
+
+}  // namespace
+}  // namespace safeset
