@@ -69,9 +69,17 @@ void rotateColumns(Matrix& m, Index i, Index j, double c, double s) {
 /// n and of R, bounded by |J| = 1 / sqrt(lambda_min(H)), far from overflow.
 double givens(double a, double b, double& c, double& s) {
   const double h = std::sqrt(a * a + b * b);
-  c = a / h;
-  s = b / h;
+  const double inverse = 1.0 / h;
+  c = a * inverse;
+  s = b * inverse;
   return h;
+}
+
+/// No NaN or infinite entry: x * 0 is 0 exactly for finite x and NaN otherwise, and the sum
+/// vectorises (Eigen's allFinite is an early-exit loop, measured a quarter of a small solve).
+template <typename Derived>
+bool isFinite(const Eigen::DenseBase<Derived>& m) {
+  return (m.derived().array() * 0.0).sum() == 0.0;
 }
 
 std::string sizeText(Index rows, Index cols) {
@@ -106,10 +114,11 @@ struct DenseQpSolver::Workspace {
   bool has_lower = false;
   bool has_upper = false;
   Vector eq_norm, ineq_norm;  // Euclidean norms of the rows
+  Vector ineq_inverse_norm;   // 1 / ineq_norm (the violation scan multiplies)
 
   // Iteration state.
-  Matrix j_hat;  // J Q
-  Matrix r;      // R in the leading q × q upper triangle
+  Matrix j_hat;               // J Q
+  Matrix r;                   // R in the leading q × q upper triangle
   std::vector<Entry> active;  // the q active constraints, in the column order of R
   Index q = 0;
   Vector u;  // multipliers of the active constraints (leading q), for the unit normals
@@ -255,11 +264,11 @@ struct DenseQpSolver::Workspace {
     for (Index j = 0; j < mi; ++j) {
       const Index id = me + j;
       if (side[static_cast<std::size_t>(id)] != kInactive) continue;
-      const double norm = ineq_norm[j];
+      const double inverse_norm = ineq_inverse_norm[j];
       const double lo = qp->ineq_lower[j];
       const double hi = qp->ineq_upper[j];
-      if (lo > -kInf) consider(id, 1.0, (lo - activity[j]) / norm, lo / norm);
-      if (hi < kInf) consider(id, -1.0, (activity[j] - hi) / norm, hi / norm);
+      if (lo > -kInf) consider(id, 1.0, (lo - activity[j]) * inverse_norm, lo * inverse_norm);
+      if (hi < kInf) consider(id, -1.0, (activity[j] - hi) * inverse_norm, hi * inverse_norm);
     }
     if (has_lower || has_upper) {
       for (Index k = 0; k < n; ++k) {
@@ -290,7 +299,8 @@ void DenseQpSolver::Workspace::setup(const Eigen::Ref<const Matrix>& h) {
   const double scale = h.cwiseAbs().maxCoeff();
   const double asymmetry = (h - h.transpose()).cwiseAbs().maxCoeff();
   require(asymmetry <= kSymmetryTolerance * scale,
-          "DenseQp: the Hessian is not symmetric (max |H_ij - H_ji| = " + std::to_string(asymmetry) + ")");
+          "DenseQp: the Hessian is not symmetric (max |H_ij - H_ji| = " +
+              std::to_string(asymmetry) + ")");
   const Matrix symmetric = 0.5 * (h + h.transpose());
   const Eigen::LLT<Matrix> llt(symmetric);
   const bool factored = llt.info() == Eigen::Success;
@@ -320,48 +330,57 @@ namespace {
 
 // The checks run on every solve: the messages are built only when a check fails, so that a
 // valid call allocates nothing.
-[[noreturn]] void invalid(const std::string& message) { throw Error(ErrorCode::InvalidInput, message); }
+[[noreturn]] void invalid(const std::string& message) {
+  throw Error(ErrorCode::InvalidInput, message);
+}
 
 void requireSize(Index actual, Index expected, const char* what) {
   if (actual != expected) {
-    invalid(std::string("DenseQp: ") + what + " has " + std::to_string(actual) + " entries, expected " +
-            std::to_string(expected));
+    invalid(std::string("DenseQp: ") + what + " has " + std::to_string(actual) +
+            " entries, expected " + std::to_string(expected));
   }
 }
 
 void requireColumns(const Matrix& m, Index n, const char* what) {
   if (m.rows() > 0 && m.cols() != n) {
-    invalid(std::string("DenseQp: ") + what + " is " + sizeText(m.rows(), m.cols()) + ", expected " +
-            std::to_string(n) + " columns");
+    invalid(std::string("DenseQp: ") + what + " is " + sizeText(m.rows(), m.cols()) +
+            ", expected " + std::to_string(n) + " columns");
   }
 }
 
 /// lo <= hi, no NaN, no lower side +inf or upper side -inf, for row or variable i.
 void requireSides(double lo, double hi, const char* what, Index i) {
-  if (std::isnan(lo) || std::isnan(hi)) invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has a NaN bound");
+  if (std::isnan(lo) || std::isnan(hi)) {
+    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has a NaN bound");
+  }
   if (lo == kInf || hi == -kInf) {
-    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has a lower side of +inf or an upper side of -inf");
+    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) +
+            " has a lower side of +inf or an upper side of -inf");
   }
   if (lo > hi) {
-    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has lower " + std::to_string(lo) + " > upper " +
-            std::to_string(hi));
+    invalid(std::string("DenseQp: ") + what + " " + std::to_string(i) + " has lower " +
+            std::to_string(lo) + " > upper " + std::to_string(hi));
   }
 }
 
 void validate(const DenseQp& qp, Index n, const DenseQpOptions& options) {
   requireSize(qp.gradient.size(), n, "gradient");
-  if (!qp.gradient.allFinite()) invalid("DenseQp: the gradient has NaN or infinite entries");
+  if (!isFinite(qp.gradient)) invalid("DenseQp: the gradient has NaN or infinite entries");
 
   requireColumns(qp.eq_matrix, n, "eq_matrix");
   requireSize(qp.eq_rhs.size(), qp.eq_matrix.rows(), "eq_rhs");
-  if (!qp.eq_matrix.allFinite() || !qp.eq_rhs.allFinite()) invalid("DenseQp: eq_matrix or eq_rhs has NaN or infinite entries");
+  if (!isFinite(qp.eq_matrix) || !isFinite(qp.eq_rhs)) {
+    invalid("DenseQp: eq_matrix or eq_rhs has NaN or infinite entries");
+  }
 
   const Index mi = qp.ineq_matrix.rows();
   requireColumns(qp.ineq_matrix, n, "ineq_matrix");
   requireSize(qp.ineq_lower.size(), mi, "ineq_lower");
   requireSize(qp.ineq_upper.size(), mi, "ineq_upper");
-  if (!qp.ineq_matrix.allFinite()) invalid("DenseQp: ineq_matrix has NaN or infinite entries");
-  for (Index j = 0; j < mi; ++j) requireSides(qp.ineq_lower[j], qp.ineq_upper[j], "inequality row", j);
+  if (!isFinite(qp.ineq_matrix)) invalid("DenseQp: ineq_matrix has NaN or infinite entries");
+  for (Index j = 0; j < mi; ++j) {
+    requireSides(qp.ineq_lower[j], qp.ineq_upper[j], "inequality row", j);
+  }
 
   const bool has_lower = qp.lower.size() > 0;
   const bool has_upper = qp.upper.size() > 0;
@@ -374,16 +393,20 @@ void validate(const DenseQp& qp, Index n, const DenseQpOptions& options) {
   }
 
   if (!(options.tolerance > 0.0 && std::isfinite(options.tolerance))) {
-    invalid("DenseQpOptions::tolerance must be positive and finite, got " + std::to_string(options.tolerance));
+    invalid("DenseQpOptions::tolerance must be positive and finite, got " +
+            std::to_string(options.tolerance));
   }
   if (options.max_iterations < 0) invalid("DenseQpOptions::max_iterations must be >= 0");
-  if (!(options.time_limit_seconds >= 0.0)) invalid("DenseQpOptions::time_limit_seconds must be >= 0 (kInf: none)");
+  if (!(options.time_limit_seconds >= 0.0)) {
+    invalid("DenseQpOptions::time_limit_seconds must be >= 0 (kInf: none)");
+  }
   for (const QpActiveConstraint& c : options.warm_start) {
     const bool row = c.kind == QpConstraintKind::Row;
     const Index count = row ? mi : n;
     if (c.index < 0 || c.index >= count) {
-      invalid(std::string("DenseQpOptions::warm_start: ") + (row ? "row " : "variable ") + std::to_string(c.index) +
-              " does not exist (there are " + std::to_string(count) + ")");
+      invalid(std::string("DenseQpOptions::warm_start: ") + (row ? "row " : "variable ") +
+              std::to_string(c.index) + " does not exist (there are " + std::to_string(count) +
+              ")");
     }
   }
 }
@@ -392,8 +415,8 @@ Clock::time_point effectiveDeadline(const DenseQpOptions& options, Clock::time_p
   // Beyond a year the budget is "none" (and would overflow the clock's duration type).
   constexpr double kNoLimitSeconds = 3.2e7;
   if (!(options.time_limit_seconds < kNoLimitSeconds)) return options.deadline;
-  const auto budget =
-      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.time_limit_seconds));
+  const auto budget = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(options.time_limit_seconds));
   return std::min(options.deadline, start + budget);
 }
 
@@ -429,8 +452,11 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
   for (Index i = 0; i < me; ++i) {
     if (eq_norm[i] > 0.0) continue;
     side[static_cast<std::size_t>(i)] = kExcluded;
-    if (std::abs(problem.eq_rhs[i]) > tolerance) return infeasible("equality row " + std::to_string(i) + " is 0 = b with b != 0");
+    if (std::abs(problem.eq_rhs[i]) > tolerance) {
+      return infeasible("equality row " + std::to_string(i) + " is 0 = b with b != 0");
+    }
   }
+  ineq_inverse_norm = ineq_norm.cwiseInverse();
   for (Index j = 0; j < mi; ++j) {
     if (ineq_norm[j] > 0.0) continue;
     side[static_cast<std::size_t>(me + j)] = kExcluded;
@@ -579,8 +605,8 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
     }
   }
 
-  writeSolution(status, have_pending && status != SolveStatus::Infeasible ? &pending : nullptr, pending_multiplier,
-                solution);
+  writeSolution(status, have_pending && status != SolveStatus::Infeasible ? &pending : nullptr,
+                pending_multiplier, solution);
   solution.info.iterations = iterations;
   solution.info.message = std::move(message);
 }
@@ -639,23 +665,32 @@ void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pe
   double primal = 0.0;
   double wrong_sign = 0.0;
   double complementarity = 0.0;
-  for (Index i = 0; i < me; ++i) primal = std::max(primal, std::abs(p.eq_matrix.row(i).dot(x) - p.eq_rhs[i]));
+  for (Index i = 0; i < me; ++i) {
+    primal = std::max(primal, std::abs(p.eq_matrix.row(i).dot(x) - p.eq_rhs[i]));
+  }
   if (mi > 0 && !activity_current) activity.noalias() = p.ineq_matrix * x;
   auto twoSided = [&](double value, double lo, double hi, double multiplier) {
     primal = std::max({primal, lo - value, value - hi});
     if (multiplier > 0.0) {
-      if (lo > -kInf) complementarity += multiplier * (value - lo);
-      else wrong_sign = std::max(wrong_sign, multiplier);
+      if (lo > -kInf) {
+        complementarity += multiplier * (value - lo);
+      } else {
+        wrong_sign = std::max(wrong_sign, multiplier);
+      }
     } else if (multiplier < 0.0) {
-      if (hi < kInf) complementarity += multiplier * (value - hi);
-      else wrong_sign = std::max(wrong_sign, -multiplier);
+      if (hi < kInf) {
+        complementarity += multiplier * (value - hi);
+      } else {
+        wrong_sign = std::max(wrong_sign, -multiplier);
+      }
     }
   };
   for (Index j = 0; j < mi; ++j) {
     twoSided(activity[j], p.ineq_lower[j], p.ineq_upper[j], solution.ineq_multipliers[j]);
   }
   for (Index k = 0; k < n; ++k) {
-    twoSided(x[k], has_lower ? p.lower[k] : -kInf, has_upper ? p.upper[k] : kInf, solution.bound_multipliers[k]);
+    twoSided(x[k], has_lower ? p.lower[k] : -kInf, has_upper ? p.upper[k] : kInf,
+             solution.bound_multipliers[k]);
   }
   // Stationarity H x + g - A_eq^T y_eq - A_in^T y_in - y_bound; y is zero outside the active
   // constraints (and the pending one), so only their rows are subtracted.
@@ -684,7 +719,9 @@ DenseQpSolver::DenseQpSolver(const DenseQpSolver& other)
     : workspace_(other.workspace_ ? std::make_unique<Workspace>(*other.workspace_) : nullptr) {}
 
 DenseQpSolver& DenseQpSolver::operator=(const DenseQpSolver& other) {
-  if (this != &other) workspace_ = other.workspace_ ? std::make_unique<Workspace>(*other.workspace_) : nullptr;
+  if (this != &other) {
+    workspace_ = other.workspace_ ? std::make_unique<Workspace>(*other.workspace_) : nullptr;
+  }
   return *this;
 }
 
@@ -706,18 +743,20 @@ DenseQpSolution DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& op
   return solution;
 }
 
-void DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options, DenseQpSolution& solution) {
+void DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options,
+                          DenseQpSolution& solution) {
   const Clock::time_point start = Clock::now();
   const Stopwatch clock;
   double setup_seconds = 0.0;
   if (qp.hessian.size() > 0) {
     const Index order = numVariables();
-    if (qp.hessian.rows() != order || qp.hessian.cols() != order || qp.hessian != workspace_->hessian) {
+    if (qp.hessian.rows() != order || qp.hessian.cols() != order ||
+        qp.hessian != workspace_->hessian) {
       setup(qp.hessian);
       setup_seconds = clock.seconds();
     }
-  } else {
-    if (numVariables() == 0) invalid("DenseQpSolver::solve: no Hessian (DenseQp::hessian is empty and setup() was not called)");
+  } else if (numVariables() == 0) {
+    invalid("DenseQpSolver::solve: no Hessian (DenseQp::hessian is empty, no setup())");
   }
   validate(qp, numVariables(), options);
   workspace_->run(qp, options, effectiveDeadline(options, start), solution);

@@ -86,7 +86,8 @@ void expectKkt(const DenseQp& qp, const DenseQpSolution& sol, double tol = 1e-9)
   Vector residual = qp.hessian * x + qp.gradient - sol.bound_multipliers;
   if (me > 0) residual -= qp.eq_matrix.transpose() * sol.eq_multipliers;
   if (mi > 0) residual -= qp.ineq_matrix.transpose() * sol.ineq_multipliers;
-  const double gscale = 1.0 + qp.gradient.lpNorm<Eigen::Infinity>() + qp.hessian.lpNorm<Eigen::Infinity>() * xscale;
+  const double gscale =
+      1.0 + qp.gradient.lpNorm<Eigen::Infinity>() + qp.hessian.lpNorm<Eigen::Infinity>() * xscale;
   EXPECT_LE(residual.lpNorm<Eigen::Infinity>(), tol * gscale) << "stationarity";
 
   for (Index i = 0; i < me; ++i) {
@@ -94,21 +95,26 @@ void expectKkt(const DenseQp& qp, const DenseQpSolution& sol, double tol = 1e-9)
     EXPECT_LE(std::abs(qp.eq_matrix.row(i).dot(x) - qp.eq_rhs[i]), tol * scale) << "equality " << i;
   }
   // One two-sided constraint lo <= value <= hi with multiplier y and row scale.
-  auto checkSide = [&](double value, double lo, double hi, double y, double scale, const char* what, Index i) {
-    EXPECT_GE(value, lo - tol * (scale + std::abs(lo))) << what << " " << i << " below its lower side";
-    EXPECT_LE(value, hi + tol * (scale + std::abs(hi))) << what << " " << i << " above its upper side";
+  auto checkSide = [&](double value, double lo, double hi, double y, double scale, const char* what,
+                       Index i) {
+    EXPECT_GE(value, lo - tol * (scale + std::abs(lo)))
+        << what << " " << i << " below its lower side";
+    EXPECT_LE(value, hi + tol * (scale + std::abs(hi)))
+        << what << " " << i << " above its upper side";
     const double yscale = tol * (1.0 + sol.ineq_multipliers.lpNorm<Eigen::Infinity>() +
                                  sol.bound_multipliers.lpNorm<Eigen::Infinity>());
     if (y > yscale) {
-      EXPECT_LE(std::abs(value - lo), tol * (scale + std::abs(lo))) << what << " " << i << ": y > 0 off the lower side";
+      EXPECT_LE(std::abs(value - lo), tol * (scale + std::abs(lo)))
+          << what << " " << i << ": y > 0 off the lower side";
     } else if (y < -yscale) {
-      EXPECT_LE(std::abs(value - hi), tol * (scale + std::abs(hi))) << what << " " << i << ": y < 0 off the upper side";
+      EXPECT_LE(std::abs(value - hi), tol * (scale + std::abs(hi)))
+          << what << " " << i << ": y < 0 off the upper side";
     }
   };
   for (Index j = 0; j < mi; ++j) {
     const double scale = 1.0 + qp.ineq_matrix.row(j).lpNorm<1>() * xscale;
-    checkSide(qp.ineq_matrix.row(j).dot(x), qp.ineq_lower[j], qp.ineq_upper[j], sol.ineq_multipliers[j], scale,
-              "row", j);
+    checkSide(qp.ineq_matrix.row(j).dot(x), qp.ineq_lower[j], qp.ineq_upper[j],
+              sol.ineq_multipliers[j], scale, "row", j);
   }
   for (Index k = 0; k < n; ++k) {
     const double lo = qp.lower.size() > 0 ? qp.lower[k] : -kInf;
@@ -209,8 +215,8 @@ double clpObjective(const DenseQp& qp) {
   }
   ClpSimplex model;
   model.setLogLevel(0);
-  model.loadProblem(n, me + mi, start.data(), rows.data(), values.data(), col_lower.data(), col_upper.data(),
-                    qp.gradient.data(), row_lower.data(), row_upper.data());
+  model.loadProblem(n, me + mi, start.data(), rows.data(), values.data(), col_lower.data(),
+                    col_upper.data(), qp.gradient.data(), row_lower.data(), row_upper.data());
   // The lower triangle of H, column by column.
   std::vector<CoinBigIndex> q_start(static_cast<std::size_t>(n + 1), 0);
   std::vector<int> q_rows;
@@ -376,22 +382,43 @@ TEST(DenseQp, InvalidInput) {
       (void)solveDenseQp(qp);
     });
   };
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 0.0, 0.0, -1.0}); }).find("positive definite"),
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.hessian = mat(2, 2, {1.0, 0.0, 0.0, -1.0});
+            }).find("positive definite"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 1.0, 1.0, 1.0}); }).find("positive definite"),
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.hessian = mat(2, 2, {1.0, 1.0, 1.0, 1.0});
+            }).find("positive definite"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 2, {1.0, 0.5, 0.0, 1.0}); }).find("symmetric"),
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.hessian = mat(2, 2, {1.0, 0.5, 0.0, 1.0});
+            }).find("symmetric"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian = mat(2, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0}); }).find("square"),
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.hessian = mat(2, 3, {1.0, 0.0, 0.0, 0.0, 1.0, 0.0});
+            }).find("square"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian(0, 0) = std::nan(""); }).find("NaN"), std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient = vec({1.0}); }).find("gradient"), std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient[1] = kInf; }).find("gradient"), std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, std::nan("")}), 0.0, 1.0); }).find("ineq_matrix"),
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.hessian(0, 0) = std::nan(""); }).find("NaN"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), 2.0, 1.0); }).find("lower"), std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), kInf, kInf); }).find("+inf"), std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { addRow(qp, vec({1.0, 1.0}), std::nan(""), 1.0); }).find("NaN"),
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient = vec({1.0}); }).find("gradient"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) { qp.gradient[1] = kInf; }).find("gradient"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              addRow(qp, vec({1.0, std::nan("")}), 0.0, 1.0);
+            }).find("ineq_matrix"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              addRow(qp, vec({1.0, 1.0}), 2.0, 1.0);
+            }).find("lower"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              addRow(qp, vec({1.0, 1.0}), kInf, kInf);
+            }).find("+inf"),
+            std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              addRow(qp, vec({1.0, 1.0}), std::nan(""), 1.0);
+            }).find("NaN"),
             std::string::npos);
   EXPECT_NE(solveWith([](DenseQp& qp) {
               addRow(qp, vec({1.0, 1.0}), 0.0, 1.0);
@@ -415,7 +442,10 @@ TEST(DenseQp, InvalidInput) {
               qp.upper = vec({1.0, 1.0});
             }).find("variable 1"),
             std::string::npos);
-  EXPECT_NE(solveWith([](DenseQp& qp) { qp.upper = vec({-kInf, 1.0}); }).find("-inf"), std::string::npos);
+  EXPECT_NE(solveWith([](DenseQp& qp) {
+              qp.upper = vec({-kInf, 1.0});
+            }).find("-inf"),
+            std::string::npos);
 
   auto withOptions = [&](auto change) {
     return invalidInputMessage([&] {
@@ -424,16 +454,25 @@ TEST(DenseQp, InvalidInput) {
       (void)solveDenseQp(good, options);
     });
   };
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = 0.0; }).find("tolerance"), std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = std::nan(""); }).find("tolerance"), std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.max_iterations = -1; }).find("max_iterations"), std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.time_limit_seconds = -1.0; }).find("time_limit"), std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.time_limit_seconds = std::nan(""); }).find("time_limit"),
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = 0.0; }).find("tolerance"),
             std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.warm_start = {{QpConstraintKind::Row, 0, false}}; }).find("row 0"),
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.tolerance = std::nan(""); }).find("tolerance"),
             std::string::npos);
-  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.warm_start = {{QpConstraintKind::Bound, 2, true}}; })
-                .find("variable 2"),
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.max_iterations = -1; }).find("max_iterations"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) { o.time_limit_seconds = -1.0; }).find("time_limit"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) {
+              o.time_limit_seconds = std::nan("");
+            }).find("time_limit"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) {
+              o.warm_start = {{QpConstraintKind::Row, 0, false}};
+            }).find("row 0"),
+            std::string::npos);
+  EXPECT_NE(withOptions([](DenseQpOptions& o) {
+              o.warm_start = {{QpConstraintKind::Bound, 2, true}};
+            }).find("variable 2"),
             std::string::npos);
 
   DenseQpSolver empty;
@@ -453,15 +492,17 @@ struct Shape {
 };
 
 TEST(DenseQp, RandomInstancesSatisfyKktAndMatchClp) {
-  const std::vector<Shape> shapes = {{2, 0, 4, true, 20},   {5, 1, 10, true, 20},   {10, 0, 30, false, 10},
-                                     {10, 3, 30, true, 10}, {20, 2, 60, true, 6},   {40, 5, 150, true, 4},
-                                     {60, 0, 300, true, 3}, {60, 10, 300, false, 3}};
+  const std::vector<Shape> shapes = {
+      {2, 0, 4, true, 20},  {5, 1, 10, true, 20},  {10, 0, 30, false, 10}, {10, 3, 30, true, 10},
+      {20, 2, 60, true, 6}, {40, 5, 150, true, 4}, {60, 0, 300, true, 3},  {60, 10, 300, false, 3}};
   int compared = 0;
   for (const Shape& shape : shapes) {
     for (int seed = 0; seed < shape.seeds; ++seed) {
-      SCOPED_TRACE(testing::Message() << "n " << shape.n << " me " << shape.me << " mi " << shape.mi << " seed " << seed);
-      const DenseQp qp = randomQp(shape.n, shape.me, shape.mi, shape.bounds, 100u * static_cast<unsigned>(shape.n) +
-                                                                                 static_cast<unsigned>(seed));
+      SCOPED_TRACE(testing::Message() << "n " << shape.n << " me " << shape.me << " mi " << shape.mi
+                                      << " seed " << seed);
+      const DenseQp qp =
+          randomQp(shape.n, shape.me, shape.mi, shape.bounds,
+                   100u * static_cast<unsigned>(shape.n) + static_cast<unsigned>(seed));
       const DenseQpSolution sol = solveDenseQp(qp);
       expectKkt(qp, sol);
       if (seed < 2) {  // the oracle on a subset (its simplex is slow on the larger ones)
@@ -493,8 +534,11 @@ TEST(DenseQp, BadlyScaledRowsAndHessian) {
   EXPECT_LE((sol.x - unscaled_answer.x).lpNorm<Eigen::Infinity>(), 1e-9);
 
   Vector spectrum(15);
-  for (Index i = 0; i < 15; ++i) spectrum[i] = std::pow(10.0, -3.0 + 6.0 * static_cast<double>(i) / 14.0);
-  const Matrix rotation = Eigen::HouseholderQR<Matrix>(randomQp(15, 0, 0, false, 9).hessian).householderQ();
+  for (Index i = 0; i < 15; ++i) {
+    spectrum[i] = std::pow(10.0, -3.0 + 6.0 * static_cast<double>(i) / 14.0);
+  }
+  const Matrix rotation =
+      Eigen::HouseholderQR<Matrix>(randomQp(15, 0, 0, false, 9).hessian).householderQ();
   qp.hessian = rotation * spectrum.asDiagonal() * rotation.transpose();
   qp.hessian = 0.5 * (qp.hessian + qp.hessian.transpose()).eval();
   expectKkt(qp, solveDenseQp(qp), 1e-8);

@@ -12,8 +12,8 @@
 /// factor of H, computed once by setup(), and a QR factorisation of J^T N (J = L^-T, N the
 /// active normals) updated by Givens rotations. Meant for tens to a few hundred variables and
 /// up to a few hundred rows, solved repeatedly with the same H (MPC, safety filter): a solve
-/// with the dimensions of the previous one allocates no memory besides what `solution` needs
-/// the first time.
+/// into the same DenseQpSolution with the dimensions of the previous one allocates no memory
+/// (except the message of a non-optimal status). Measurements: docs/numerics.md §5.5.
 ///
 /// Multipliers follow the convention of LpSolution: at the answer
 ///   H x + g = A_eq^T y_eq + A_in^T y_in + y_bound,
@@ -91,9 +91,9 @@ struct DenseQpSolution {
   /// The answer; for IterationLimit / TimeLimit the last iterate (the minimum on its active set,
   /// generally violating other constraints, see info.max_primal_residual). Empty if Infeasible.
   Vector x;
-  Vector eq_multipliers;    ///< y_eq (me); empty with x
-  Vector ineq_multipliers;  ///< y_in (mi); empty with x
-  Vector bound_multipliers; ///< y_bound (n, zeros without bounds); empty with x
+  Vector eq_multipliers;     ///< y_eq (me); empty with x
+  Vector ineq_multipliers;   ///< y_in (mi); empty with x
+  Vector bound_multipliers;  ///< y_bound (n, zeros without bounds); empty with x
   /// Active inequalities at x, in the order they were added; a warm start for the next solve.
   std::vector<QpActiveConstraint> active_set;
   /// Entries of DenseQpOptions::warm_start that were used and survived the start (see there).
