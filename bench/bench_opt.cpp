@@ -1,12 +1,16 @@
 // Benchmarks of the opt layer: the Clp LP algorithms on a zonotope containment LP of the (2.15)
-// shape, a sum-of-logs program of the same shape (largest inner box), and the max-det IPM. Medians
-// are recorded in bench/README.md ("## opt"). Run with OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
+// shape, a sum-of-logs program of the same shape (largest inner box), the max-det IPM, the
+// structured interior point method and the dense QP solver on condensed MPC problems. Medians
+// are recorded in bench/README.md ("## opt"). Run with OPENBLAS_NUM_THREADS=1
+// (docs/numerics.md §6.4).
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <string>
 #include <vector>
 
+#include "safeset/core/decompositions.hpp"
+#include "safeset/opt/dense_qp.hpp"
 #include "safeset/opt/interior_point.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/log_sum.hpp"
@@ -419,5 +423,172 @@ BENCHMARK(BM_BlockAngularLp)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// ---- Dense QPs (Goldfarb–Idnani, opt/dense_qp.hpp, docs/numerics.md §5.5) ----------------------
+
+// Condensed tracking MPC: x_{k+1} = A x_k + B u_k with n_x = 6, n_u = 2, horizon 30 (60 inputs),
+// A = 1.01 Q (Q a random orthogonal matrix: slowly growing oscillations), B random Gaussian;
+// cost sum_k |x_k - r|^2 + 0.1 |u_k|^2 for a constant reference r = reference_scale * (random
+// Gaussian), outputs -1 <= C x_k <= 1 with C = [I; 4 random rows] (300 two-sided rows), inputs
+// -1 <= u <= 1 (bounds). The steps follow the closed loop from a state near the boundary, with a
+// Gaussian disturbance added to every state; each QP's warm start is the active set of the
+// previous step's answer.
+struct MpcSequence {
+  DenseQp qp;  // H, the rows, the bounds; gradient and row sides are those of the last step set
+  std::vector<Vector> gradient, row_lower, row_upper;
+  std::vector<DenseQpOptions> warm;  // warm start of step k: the answer of step k - 1
+};
+
+MpcSequence mpcSequence(double reference_scale, double disturbance, int steps, unsigned seed) {
+  constexpr int nx = 6, nu = 2, horizon = 30, extra_outputs = 4, ny = nx + extra_outputs;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  auto gaussian = [&](Index rows, Index cols) {
+    Matrix m(rows, cols);
+    for (Index j = 0; j < cols; ++j) {
+      for (Index i = 0; i < rows; ++i) m(i, j) = g(rng);
+    }
+    return m;
+  };
+  const Matrix a = 1.01 * Matrix(Eigen::HouseholderQR<Matrix>(gaussian(nx, nx)).householderQ());
+  const Matrix b = gaussian(nx, nu);
+  Matrix c(ny, nx);
+  c << Matrix::Identity(nx, nx), gaussian(extra_outputs, nx) / std::sqrt(static_cast<double>(nx));
+  const Vector reference = reference_scale * gaussian(nx, 1);
+  // Stacked predictions x_{1..N} = Phi x0 + Gamma u.
+  const Index n = nu * horizon;
+  Matrix gamma = Matrix::Zero(nx * horizon, n);
+  Matrix phi(nx * horizon, nx);
+  Matrix power = Matrix::Identity(nx, nx);
+  for (Index k = 0; k < horizon; ++k) {
+    if (k > 0) gamma.block(k * nx, 0, nx, k * nu) = a * gamma.block((k - 1) * nx, 0, nx, k * nu);
+    gamma.block(k * nx, k * nu, nx, nu) = b;
+    power = a * power;
+    phi.middleRows(k * nx, nx) = power;
+  }
+  MpcSequence seq;
+  seq.qp.hessian = gamma.transpose() * gamma + 0.1 * Matrix::Identity(n, n);
+  seq.qp.ineq_matrix.resize(ny * horizon, n);
+  for (Index k = 0; k < horizon; ++k) {
+    seq.qp.ineq_matrix.middleRows(k * ny, ny) = c * gamma.middleRows(k * nx, nx);
+  }
+  seq.qp.lower = Vector::Constant(n, -1.0);
+  seq.qp.upper = Vector::Constant(n, 1.0);
+  const Vector targets = reference.replicate(horizon, 1);
+
+  DenseQpSolver solver(seq.qp.hessian);
+  const Vector direction = gaussian(nx, 1);
+  Vector x0 = 0.95 * direction / (c * direction).cwiseAbs().maxCoeff();
+  DenseQpOptions options;
+  for (int step = 0; step < steps; ++step) {
+    const Vector free_response = phi * x0;
+    seq.qp.gradient = gamma.transpose() * (free_response - targets);
+    seq.qp.ineq_lower.resize(ny * horizon);
+    seq.qp.ineq_upper.resize(ny * horizon);
+    for (Index k = 0; k < horizon; ++k) {
+      const Vector output = c * free_response.segment(k * nx, nx);
+      seq.qp.ineq_lower.segment(k * ny, ny) = -Vector::Ones(ny) - output;
+      seq.qp.ineq_upper.segment(k * ny, ny) = Vector::Ones(ny) - output;
+    }
+    const DenseQpSolution answer = solver.solve(seq.qp);
+    if (!answer.info.optimal()) break;  // the sequence ends where the closed loop fails
+    seq.gradient.push_back(seq.qp.gradient);
+    seq.row_lower.push_back(seq.qp.ineq_lower);
+    seq.row_upper.push_back(seq.qp.ineq_upper);
+    seq.warm.push_back(options);
+    options.warm_start = answer.active_set;
+    x0 = a * x0 + b * answer.x.head(nu) + disturbance * gaussian(nx, 1);
+  }
+  return seq;
+}
+
+// Arguments: reference scale in tenths (5: r inside the output box, 1-4 active constraints in
+// the transients the disturbance causes; 10: r partly outside, outputs pinned to the box along
+// the horizon, 50-56 active constraints), warm start (0/1). Disturbance 0.2. One solver for the
+// sequence (set up once, as in the MPC); each benchmark iteration solves the next of the 50
+// steps, cold or from the previous step's active set.
+void BM_DenseQpMpc(benchmark::State& state) {
+  MpcSequence seq = mpcSequence(0.1 * static_cast<double>(state.range(0)), 0.2, 50, 21);
+  const bool warm = state.range(1) != 0;
+  const auto steps = seq.gradient.size();
+  if (steps < 50) state.SkipWithError("closed loop left the feasible region");
+  DenseQpSolver solver(seq.qp.hessian);
+  DenseQp& qp = seq.qp;
+  qp.hessian.resize(0, 0);  // the solver's
+  const DenseQpOptions cold;
+  DenseQpSolution sol;
+  std::size_t k = 0;
+  double iterations = 0.0, active = 0.0, kept = 0.0, residual = 0.0;
+  for (auto _ : state) {
+    qp.gradient = seq.gradient[k];
+    qp.ineq_lower = seq.row_lower[k];
+    qp.ineq_upper = seq.row_upper[k];
+    solver.solve(qp, warm ? seq.warm[k] : cold, sol);
+    benchmark::DoNotOptimize(sol.x.data());
+    if (!sol.info.optimal()) state.SkipWithError(("not optimal: " + sol.info.message).c_str());
+    iterations += sol.info.iterations;
+    active += static_cast<double>(sol.active_set.size());
+    kept += static_cast<double>(sol.warm_start_kept);
+    residual = std::max(residual, sol.info.max_primal_residual);
+    k = (k + 1) % steps;
+  }
+  const double count = static_cast<double>(state.iterations());
+  state.counters["iter"] = iterations / count;
+  state.counters["active"] = active / count;
+  state.counters["kept"] = kept / count;
+  state.counters["resid"] = residual;
+}
+BENCHMARK(BM_DenseQpMpc)
+    ->ArgNames({"ref", "warm"})
+    ->Args({5, 0})
+    ->Args({5, 1})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Unit(benchmark::kMicrosecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+
+// A random strictly convex QP with 60 variables, 300 two-sided rows (a fifth of the sides
+// infinite) and bounds, feasible around a random point, whose unconstrained minimum lies far
+// outside (as tests/opt/test_dense_qp.cpp): ~60 active constraints, the hard case.
+void BM_DenseQpRandom(benchmark::State& state) {
+  const Index n = 60, rows = 300;
+  std::mt19937 rng(31);
+  std::normal_distribution<double> g;
+  std::uniform_real_distribution<double> gap(0.05, 1.0), coin(0.0, 1.0);
+  auto gaussian = [&](Index r, Index c) {
+    Matrix m(r, c);
+    for (Index j = 0; j < c; ++j) {
+      for (Index i = 0; i < r; ++i) m(i, j) = g(rng);
+    }
+    return m;
+  };
+  DenseQp qp;
+  const Matrix factor = gaussian(n, n);
+  qp.hessian = factor * factor.transpose() / static_cast<double>(n) + 0.1 * Matrix::Identity(n, n);
+  const Vector feasible = gaussian(n, 1);
+  qp.gradient = -qp.hessian * (feasible + 3.0 * gaussian(n, 1));
+  qp.ineq_matrix = gaussian(rows, n);
+  const Vector activity = qp.ineq_matrix * feasible;
+  qp.ineq_lower.resize(rows);
+  qp.ineq_upper.resize(rows);
+  for (Index j = 0; j < rows; ++j) {
+    qp.ineq_lower[j] = coin(rng) < 0.2 ? -kInf : activity[j] - gap(rng);
+    qp.ineq_upper[j] = coin(rng) < 0.2 ? kInf : activity[j] + gap(rng);
+  }
+  qp.lower = feasible - Vector::Constant(n, 1.0);
+  qp.upper = feasible + Vector::Constant(n, 1.0);
+  DenseQpSolver solver(qp.hessian);
+  DenseQpSolution sol;
+  for (auto _ : state) {
+    solver.solve(qp, {}, sol);
+    benchmark::DoNotOptimize(sol.x.data());
+  }
+  if (!sol.info.optimal()) state.SkipWithError(("not optimal: " + sol.info.message).c_str());
+  state.counters["iter"] = sol.info.iterations;
+  state.counters["active"] = static_cast<double>(sol.active_set.size());
+  state.counters["resid"] = sol.info.max_primal_residual;
+}
+BENCHMARK(BM_DenseQpRandom)->Unit(benchmark::kMicrosecond)->MeasureProcessCPUTime()->UseRealTime();
 
 BENCHMARK_MAIN();
