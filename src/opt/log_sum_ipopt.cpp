@@ -296,13 +296,29 @@ bool unboundedAbove(const LinearProgram& lp, const std::map<int, double>& weight
   }
   LpOptions max;
   max.maximize = true;
-  constexpr double kPositive = 1e-9;
-  const LpSolution linear = solveLp(cone, max);
-  if (linear.info.optimal() && linear.info.objective > kPositive) return true;
+  // A ray counts only if its gain is well above the LP's tolerances and it satisfies the cone's
+  // rows to rounding on the recomputed products: Clp's feasibility tolerance (1e-7) admits
+  // directions with gains of 1e-8 that are no rays at all (the platoon's (3.22), k_x0 = 10,
+  // geometric mean, was once called unbounded while its sum cost is bounded).
+  constexpr double kGain = 1e-6;
+  constexpr double kRowRounding = 1e-11;
+  auto isRay = [&](const LpSolution& sol) {
+    if (!sol.info.optimal() || sol.info.objective <= kGain) return false;
+    const SparseMatrix cone_a = cone.constraintMatrix();
+    const Vector activity = cone_a * sol.x;
+    const Vector row_scale = cone_a.cwiseAbs() * Vector::Ones(cone_a.cols());
+    for (Index i = 0; i < activity.size(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const double scale = 1.0 + row_scale[i];
+      if (activity[i] < cone.rowLower()[k] - kRowRounding * scale || activity[i] > cone.rowUpper()[k] + kRowRounding * scale)
+        return false;
+    }
+    return true;
+  };
+  if (isRay(solveLp(cone, max))) return true;
   cone.addRow(row, 0.0, kInf);
   for (Index j = 0; j < n; ++j) cone.setCost(d[j], weights.count(static_cast<int>(j)) ? 1.0 : 0.0);
-  const LpSolution logs = solveLp(cone, max);
-  return logs.info.optimal() && logs.info.objective > kPositive;
+  return isRay(solveLp(cone, max));
 }
 
 // Final points beyond this magnitude trigger the exact unboundedness test above.
@@ -424,6 +440,12 @@ LogSumSolution solveLogProgram(const LinearProgram& lp, std::span<const Term> lo
       info.status = SolveStatus::NumericalFailure;
       info.message += " (local infeasibility; the linear constraints are feasible by LP)";
     }
+  }
+  if (info.status == SolveStatus::Unbounded && (det != nullptr || !unboundedAbove(lp, weights, col_lower))) {
+    // Diverging iterates are not a proof: without a recession direction along which the
+    // objective grows (checked by LP), they are a failure (e.g. an empty log domain).
+    info.status = SolveStatus::NumericalFailure;
+    info.message += " (diverging iterates; no recession direction of ascent found by LP)";
   }
   if (info.status == SolveStatus::Infeasible || info.status == SolveStatus::Unbounded ||
       nlp->solution().size() != n) {

@@ -118,6 +118,26 @@ TEST(LogSum, InfeasibleAndUnbounded) {
   EXPECT_NEAR(big.x[v], 1e7, 1.0);
 }
 
+TEST(LogSum, EmptyLogDomainIsInfeasibleWithBothBackends) {
+  // Feasible rows, but the only feasible point is x = 0 (x >= 0, x0 + x1 <= 0): the
+  // objective is -inf everywhere. A linking row makes Automatic take the structured method.
+  LinearProgram lp;
+  const Index x0 = lp.addVariable(0.0, kInf);
+  const Index x1 = lp.addVariable(0.0, kInf);
+  const Index r = lp.addRow({{x0, 1.0}, {x1, 1.0}}, -kInf, 0.0);
+  lp.markLinking(r);
+  const std::vector<Term> logs = {{x0, 1.0}, {x1, 1.0}};
+  for (const LogSumBackend backend : {LogSumBackend::Automatic, LogSumBackend::Ipopt}) {
+    LogSumOptions options;
+    options.backend = backend;
+    const LogSumSolution sol = maximizeLogSum(lp, logs, options);
+    EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
+    EXPECT_NE(sol.info.message.find("no feasible point has every log argument > 0"), std::string::npos)
+        << sol.info.message;
+    EXPECT_EQ(sol.x.size(), 0);
+  }
+}
+
 TEST(LogSum, RejectsInvalidInput) {
   LinearProgram lp;
   const Index x = lp.addVariable(-1.0, 0.0);

@@ -62,7 +62,12 @@ struct LogSumSolution {
 /// Solves the program above. `log_terms` lists (variable, weight) pairs, weight > 0 and
 /// finite; a variable may appear more than once (weights add). Every log variable gets the
 /// lower bound max(lower, 0) (the domain of log); InvalidInput if its upper bound is <= 0,
-/// if a weight is not positive, or an index is out of range.
+/// if a weight is not positive, or an index is out of range. When no back-end finds an
+/// optimum, or its optimum has a log argument <= 1e-6 (possibly a point of the
+/// tolerance-relaxed domain only), an LP checks the log domain (max over the constraints of the smallest log
+/// argument): if that is <= 1e-9 the objective is -inf on the whole feasible set and the
+/// status is Infeasible, the message giving the LP's value. Unbounded only with a recession
+/// direction verified by LP (Ipopt's diverging iterates alone are a NumericalFailure).
 [[nodiscard]] LogSumSolution maximizeLogSum(const LinearProgram& lp,
                                             std::span<const Term> log_terms,
                                             const LogSumOptions& options = {});
@@ -83,7 +88,8 @@ struct LogDetTerm {
 /// the normal equations on B's rows, docs/numerics.md §5.6), else or as its fallback Ipopt
 /// with the exact Hessian, whose iterates with B not positive definite are rejected (Ipopt
 /// shortens the step). The start has B = I unless options.initial_point is given. Unboundedness is not detected (bounded
-/// feasible sets are the caller's precondition). Errors as maximizeLogSum.
+/// feasible sets are the caller's precondition). Errors and the log domain check as
+/// maximizeLogSum (with B_ii > 0, necessary for B > 0, among the arguments).
 [[nodiscard]] LogSumSolution maximizeLogDetLogSum(const LinearProgram& lp, std::span<const Term> log_terms,
                                                   const LogDetTerm& log_det,
                                                   const LogSumOptions& options = {});
