@@ -82,6 +82,22 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   InitialSetParameterization init;
   init.kind = InitialSetParameterization::Kind::GeneratorScaled;
   init.fixed_generators = options.fixed_generators;  // (3.20b), (3.22b), (3.23b)
+  // Log det, box and the geometric mean (up to a constant factor) do not depend on the lengths
+  // of G_fixed's columns, only the sum does. For the others each column is scaled by a power
+  // of 2 (exact) to |g|_inf in [0.5, 1), so that the scalings s are of order one: a PCA
+  // reduction of a set with zero generators leaves columns of 3e-10 next to 0.1 (Table 3.7,
+  // N = 2), whose optimal s_j ~ 1e9 the structured method could not reach (its dual residual
+  // stalled) and Ipopt reached in 188 iterations (6.3 s). The set G diag(s) is the same.
+  double log_geomean_factor = 0.0;
+  if (options.cost != VolumeCost::Sum) {
+    for (Index j = 0; j < init.fixed_generators.cols(); ++j) {
+      int exponent = 0;
+      (void)std::frexp(init.fixed_generators.col(j).cwiseAbs().maxCoeff(), &exponent);
+      init.fixed_generators.col(j) *= std::ldexp(1.0, -exponent);
+      log_geomean_factor += static_cast<double>(exponent) * std::log(2.0);
+    }
+    log_geomean_factor /= static_cast<double>(init.fixed_generators.cols());
+  }
   // s >= 0 for (3.20b)/(3.22b); s >= min_scaling > 0 for (3.23), where (2.15) needs s > 0.
   init.min_scaling = method.terminal == Terminal::SelfReturn ? options.min_scaling : 0.0;
   ReachProgramOptions reach;
@@ -103,6 +119,9 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   const double build_seconds = start.seconds();
   const Stopwatch solve_start;
   s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
+  // The geometric mean of the caller's s: the column g_j 2^-e_j carries s'_j = 2^e_j s_j.
+  if (options.cost == VolumeCost::GeometricMean && s.solution.info.optimal())
+    s.solution.cost *= std::exp(-log_geomean_factor);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
   s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;

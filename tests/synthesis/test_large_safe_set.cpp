@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <random>
 #include <vector>
 
@@ -214,6 +216,35 @@ TEST(LargeSafeSet, DiscreteTimeModel) {
     const SafeSetResult r = largeSelfReturning(problem, o);
     EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
     monteCarlo(plant, problem, r, 3, 12);
+  }
+}
+
+TEST(LargeSafeSet, ScaleInvariantCostsIgnoreColumnLengths) {
+  // Log det, box and geometric mean do not depend on the lengths of G_fixed's columns: with
+  // columns shrunk to 1e-10 (as a reduction leaves rounding noise) the program, internally
+  // normalised, gives the same cost (geometric mean: scaled by the factors' geometric mean).
+  const DoubleIntegrator& d = doubleIntegrator();
+  for (const VolumeCost cost : {VolumeCost::LogDet, VolumeCost::GeometricMean, VolumeCost::Box}) {
+    LargeSafeSetOptions o = baseOptions(3);
+    o.cost = cost;
+    const SafeSetResult plain = largeZeroTerminal(d.problem, d.recurrent, o);
+    ASSERT_EQ(o.fixed_generators.cols(), 10);
+    Vector factor(10);
+    factor << 1.0, 1e-10, 1.0, 1.0, 3e-10, 1.0, 1.0, 1e3, 1.0, 1.0;
+    o.fixed_generators = o.fixed_generators * factor.asDiagonal();
+    const SafeSetResult scaled = largeZeroTerminal(d.problem, d.recurrent, o);
+    const double expected =
+        cost == VolumeCost::GeometricMean
+            ? plain.cost / std::exp(factor.array().log().mean())
+            : plain.cost;
+    EXPECT_NEAR(scaled.cost, expected, 1e-6 * (1.0 + std::abs(expected))) << toString(cost);
+    // The geometric mean's maximiser s is unique (strictly concave in s), hence the set; log det
+    // and box fix only the ellipsoid or the box inside it.
+    if (cost == VolumeCost::GeometricMean) {
+      EXPECT_NEAR(scaled.safe_set.intervalHull().radius().maxCoeff(),
+                  plain.safe_set.intervalHull().radius().maxCoeff(), 1e-6);
+    }
+    EXPECT_TRUE(scaled.certificate.holds) << scaled.certificate.summary;
   }
 }
 

@@ -24,7 +24,10 @@ struct LargeSafeSetOptions {
   VolumeCost cost = VolumeCost::Sum;
   Matrix fixed_generators;     ///< G_fixed, n_x × m, required, nonzero columns
   /// Lower bound of s in (3.23), must be positive (s > 0, needed by (2.15)); (3.20)/(3.22)
-  /// always use s >= 0 (Theorem 3.13's feasible point s = 0 needs it).
+  /// always use s >= 0 (Theorem 3.13's feasible point s = 0 needs it). With a cost other than
+  /// sum the program scales each column of G_fixed by a power of 2 to |g|_inf in [0.5, 1)
+  /// (those costs do not depend on column lengths; it keeps s of order one), and this bounds
+  /// the scalings of those normalised columns.
   double min_scaling = 1e-6;
   Index disturbance_order = 1;            ///< DisturbanceFeedback (ReachProgramOptions)
   Index max_disturbance_generators = 0;   ///< StateFeedback disturbance part cap
