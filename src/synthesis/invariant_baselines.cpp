@@ -18,11 +18,11 @@
 namespace safeset {
 namespace {
 
-/// W_D = Π_x W~ as a zero-centred zonotope: a centre c ≠ 0 becomes one more generator, which
-/// encloses W_D (c + G λ = [G c] [λ; 1]), so an RPI set for the enclosure is RPI for W_D.
-/// Line 7 of Alg. 2.1 scales about the origin, which needs the zero centre.
-Matrix centredDisturbanceGenerators(const SampledModel& model) {
-  const Zonotope w = model.W_D().withoutZeroGenerators();
+/// W as a zero-centred zonotope: a centre c ≠ 0 becomes one more generator, which encloses W
+/// (c + G λ = [G c] [λ; 1]), so an RPI set for the enclosure is RPI for W. Line 7 of Alg. 2.1
+/// scales about the origin, which needs the zero centre.
+Matrix centredDisturbanceGenerators(const Zonotope& disturbance) {
+  const Zonotope w = disturbance.withoutZeroGenerators();
   if (w.center().cwiseAbs().maxCoeff() == 0.0) return w.generators();
   Matrix g(w.dim(), w.numGenerators() + 1);
   g << w.generators(), w.center();
@@ -256,22 +256,22 @@ double measure(const SmallPolytope& S, Index n) {
 
 }  // namespace
 
-SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& options) {
-  const Stopwatch start;
-  const SampledModel& model = problem.model;
-  const Index nx = model.nx();
-  requireProblemShape(problem, "alg2.1", true);
+RpiOuterBound rpiOuterBound(const Matrix& dynamics, const Zonotope& disturbance, const RpiBoundOptions& options) {
+  const Index nx = dynamics.rows();
+  require(dynamics.rows() == dynamics.cols() && nx > 0, "alg2.1: the dynamics matrix must be square, non-empty");
+  require(disturbance.dim() == nx, "alg2.1: the disturbance set has dimension " + std::to_string(disturbance.dim()) +
+                                       ", the dynamics matrix " + std::to_string(nx));
+  requireFinite(dynamics, "alg2.1: dynamics matrix");
   require(std::isfinite(options.epsilon) && options.epsilon > 0.0, "alg2.1: epsilon must be finite and > 0");
   require(options.max_iterations >= 1, "alg2.1: max_iterations must be >= 1");
-  const Matrix closed_loop = model.A_D + model.B_D * problem.K;
-  const double rho = spectralRadius(closed_loop);
-  require(rho < 1.0, "alg2.1: K is not stabilizing, spectral radius of A_D + B_D K is " + std::to_string(rho));
-  const Matrix w = centredDisturbanceGenerators(model);
+  const double rho = spectralRadius(dynamics);
+  require(rho < 1.0, "alg2.1: the dynamics matrix is not Schur, its spectral radius is " + std::to_string(rho));
+  const Matrix w = centredDisturbanceGenerators(disturbance);
   require(w.cols() > 0 && Eigen::FullPivLU<Matrix>(w).rank() == nx,
-          "alg2.1: W_D = Pi_x W~ must be full-dimensional (the origin in its interior) for line 7");
-  const DisturbanceScaling scaling_of(w, options.certify.containment);
+          "alg2.1: the disturbance set must be full-dimensional (the origin in its interior) for line 7");
+  const DisturbanceScaling scaling_of(w, options.containment);
 
-  // Lines 1-10. `power` = A^{i-1} W_D's generators, S^{(i+1)} = ⊕_{j<i} A^j W_D.
+  // Lines 1-10. `power` = A^{i-1} W's generators, S^{(i+1)} = ⊕_{j<i} A^j W.
   int i = 0;
   double alpha = kInf;
   double beta = 0.0;
@@ -284,9 +284,9 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
                                                " after max_iterations = " + std::to_string(options.max_iterations));
     ++i;
     Matrix grown(nx, sum.cols() + power.cols());
-    grown << sum, power;  // line 8: S^{(i+1)} = S^{(i)} ⊕ A^{i-1} W_D
+    grown << sum, power;  // line 8: S^{(i+1)} = S^{(i)} ⊕ A^{i-1} W
     sum = std::move(grown);
-    power = closed_loop * power;  // A^i W_D
+    power = dynamics * power;  // A^i W
     alpha = scaling_of(power);    // line 7
     beta = sum.cwiseAbs().rowwise().sum().maxCoeff();  // line 9: S^{(i+1)} ⊆ β [-1, 1] (centre 0)
     if (i % 20 == 0) {
@@ -297,30 +297,52 @@ SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& opt
   }
   require(alpha < 1.0, "alg2.1: alpha >= 1");  // implied by the loop condition (eps/(eps+beta) <= 1)
 
-  SafeSetResult result;
-  result.method = "alg2.1";
+  RpiOuterBound out;
   // Line 11 with the factor 1/(1-α) enlarged by 1e-9 (relative): with exactly 1/(1-α) the RPI
-  // condition holds with equality, so the certificate's (2.15) margin is zero up to rounding
+  // condition holds with equality, so a (2.15) check of it has a zero margin up to rounding
   // (-4e-14 was seen); any s >= 1/(1-α) keeps A S ⊕ W ⊆ S, a larger one with a positive margin.
   constexpr double kRpiInflation = 1.0 + 1e-9;
-  result.safe_set = Zonotope(Vector::Zero(nx), sum * (kRpiInflation / (1.0 - alpha)));  // line 11
-  result.controller.kind = ControllerKind::StateFeedback;
-  result.controller.K = problem.K;
-  result.controller.after = AfterSequence::StateFeedback;
-  result.disturbance_set = model.W_aug;
-  result.return_step = 1;
-  result.scaling = kRpiInflation / (1.0 - alpha);
-  result.cost = 0.0;
-  result.values["iterations"] = i;
-  result.values["alpha"] = alpha;
-  result.values["beta"] = beta;
-  result.values["generators"] = static_cast<double>(sum.cols());
-  result.timing.model_seconds = start.seconds();
+  out.scaling = kRpiInflation / (1.0 - alpha);
+  out.set = Zonotope(Vector::Zero(nx), sum * out.scaling);  // line 11
+  out.iterations = i;
+  out.alpha = alpha;
+  out.beta = beta;
   {
     std::ostringstream s;
     s << "alg2.1: converged after " << i << " iterations, alpha = " << alpha << ", " << sum.cols() << " generators";
     reportProgress(options.progress, s.str());
   }
+  return out;
+}
+
+SafeSetResult rpiOuter(const SafeSetProblem& problem, const RpiOuterOptions& options) {
+  const Stopwatch start;
+  const SampledModel& model = problem.model;
+  requireProblemShape(problem, "alg2.1", true);
+  const Matrix closed_loop = model.A_D + model.B_D * problem.K;
+  const double rho = spectralRadius(closed_loop);
+  require(rho < 1.0, "alg2.1: K is not stabilizing, spectral radius of A_D + B_D K is " + std::to_string(rho));
+  require(Eigen::FullPivLU<Matrix>(centredDisturbanceGenerators(model.W_D())).rank() == model.nx(),
+          "alg2.1: W_D = Pi_x W~ must be full-dimensional (the origin in its interior) for line 7");
+  const RpiOuterBound bound = rpiOuterBound(
+      closed_loop, model.W_D(),
+      {options.epsilon, options.max_iterations, options.certify.containment, options.progress});
+
+  SafeSetResult result;
+  result.method = "alg2.1";
+  result.safe_set = bound.set;
+  result.controller.kind = ControllerKind::StateFeedback;
+  result.controller.K = problem.K;
+  result.controller.after = AfterSequence::StateFeedback;
+  result.disturbance_set = model.W_aug;
+  result.return_step = 1;
+  result.scaling = bound.scaling;
+  result.cost = 0.0;
+  result.values["iterations"] = bound.iterations;
+  result.values["alpha"] = bound.alpha;
+  result.values["beta"] = bound.beta;
+  result.values["generators"] = static_cast<double>(bound.set.numGenerators());
+  result.timing.model_seconds = start.seconds();
 
   detail::certifyTimed(problem, result, nullptr, options.certify);
   result.timing.total_seconds = start.seconds();

@@ -22,6 +22,7 @@ BELOW = {
     "reach": ["sets"],
     "synthesis": ["reach"],
     "control": ["synthesis"],
+    "mpc": ["control"],
     "traffic": ["core"],
     "formats": ["control", "traffic"],
     "jobs": ["formats"],

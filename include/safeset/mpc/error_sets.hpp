@@ -1,0 +1,53 @@
+#pragma once
+/// Estimation-error sets of Sec. 4.3.1 and (4.20):
+///   E(t_{k+1}) = (A_D − L C_D) E(t_k) ⊕ W_D ⊕ (−L V_D),  E(t_0) ∋ 0 given            (4.3b)
+///   E_∞ ⊇ E(t_∞): RPI outer bound of the mRPI set of (4.3a) by Alg. 2.1 (Sec. 4.5: ε = 0.01)
+///   β* = min{β >= 0 : E(t_N) ⊆ (1 + β) E_∞} by (2.15)                                  (4.20)
+/// Then x(t_k) ∈ {x̂(t_k)} ⊕ E(t_k) (4.4a) for every k, with E(t_k) := (1 + β*) E_∞ for k > N.
+#include <vector>
+
+#include "safeset/mpc/observer.hpp"
+#include "safeset/sets/containment.hpp"
+#include "safeset/synthesis/invariant_baselines.hpp"
+
+namespace safeset {
+
+/// (4.3b) for k = 0..steps: returns E(t_0), ..., E(t_steps) (exact, no order reduction: gen(E(t_k))
+/// = gen(E(t_0)) + k gen(W_D ⊕ (−L V_D))). Throws InvalidInput if dim(E(t_0)) != n_x, steps < 0,
+/// or E(t_0) does not contain the origin (LP (2.1); Sec. 4.3.1 requires it).
+[[nodiscard]] std::vector<Zonotope> errorSequence(const LuenbergerObserver& observer, const Zonotope& initial_error,
+                                                  int steps);
+
+struct ErrorSetOptions {
+  /// Alg. 2.1 on (A_D − L C_D, W_D ⊕ (−L V_D)); ε = 0.01 as in Sec. 4.5 (the default).
+  RpiBoundOptions rpi;
+  /// The (4.20) LP and the re-checks (2.15).
+  ContainmentOptions containment;
+};
+
+struct ErrorSets {
+  std::vector<Zonotope> transient;  ///< E(t_0), ..., E(t_N) by (4.3b)
+  /// E_∞ = Alg. 2.1 of the error dynamics, centre 0; certified RPI:
+  /// (A_D − L C_D) E_∞ ⊕ W_D ⊕ (−L V_D) ⊆ E_∞ by (2.15).
+  Zonotope invariant;
+  RpiOuterBound rpi;                ///< Alg. 2.1's diagnostics (iterations, α, β)
+  /// β* of (4.20): max(0, s* − 1) with s* the minimal (2.15) scaling of E(t_N) in E_∞,
+  /// enlarged by 1e-9 (relative) when positive so that the re-check has a margin.
+  double beta = 0.0;
+  /// (1 + β*) E_∞ ⊇ E(t_N), certified by (2.15) with these numbers; RPI (scaling an RPI set
+  /// of a disturbance set containing 0 by 1 + β* >= 1 keeps it RPI), hence ⊇ E(t_{N+i}) ∀ i.
+  Zonotope bound;
+
+  [[nodiscard]] int horizon() const { return static_cast<int>(transient.size()) - 1; }
+  /// E(t_k): transient[k] for k <= N, `bound` beyond (Sec. 4.4.4). Precondition k >= 0.
+  [[nodiscard]] const Zonotope& at(int k) const;
+};
+
+/// E(t_0..t_N), E_∞ and β* for the horizon N (k_∞ = N, Sec. 4.5). Throws as errorSequence and
+/// rpiOuterBound (e.g. InvalidInput if W_D ⊕ (−L V_D) is not full-dimensional), InvalidInput
+/// if horizon < 0, NotCertified if the RPI condition of E_∞ or E(t_N) ⊆ (1 + β*) E_∞ cannot be
+/// certified by (2.15), SolverFailure if an LP fails.
+[[nodiscard]] ErrorSets computeErrorSets(const LuenbergerObserver& observer, const Zonotope& initial_error,
+                                         int horizon, const ErrorSetOptions& options = {});
+
+}  // namespace safeset
