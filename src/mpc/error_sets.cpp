@@ -3,9 +3,28 @@
 #include <cmath>
 #include <string>
 
+#include <Eigen/LU>
+
 #include "safeset/core/error.hpp"
 
 namespace safeset {
+namespace {
+
+/// D itself if its generators span R^n, else D ⊕ η <0, diag(r)> with r the radius of D's
+/// interval hull (its largest entry where an entry is zero): Alg. 2.1's line 7 needs a
+/// full-dimensional disturbance, and an RPI set for a larger disturbance set is RPI for D.
+Zonotope fullDimensional(const Zonotope& disturbance, double eta) {
+  const Index n = disturbance.dim();
+  if (disturbance.numGenerators() >= n && Eigen::FullPivLU<Matrix>(disturbance.generators()).rank() == n)
+    return disturbance;
+  Vector radius = disturbance.intervalHull().radius();
+  const double largest = radius.maxCoeff() > 0.0 ? radius.maxCoeff() : 1.0;
+  for (Index i = 0; i < n; ++i)
+    if (radius(i) == 0.0) radius(i) = largest;
+  return disturbance + Zonotope(Vector::Zero(n), Matrix((eta * radius).asDiagonal()));
+}
+
+}  // namespace
 
 std::vector<Zonotope> errorSequence(const LuenbergerObserver& observer, const Zonotope& initial_error, int steps) {
   require(steps >= 0, "error sets: the number of steps must be >= 0");
@@ -32,15 +51,33 @@ ErrorSets computeErrorSets(const LuenbergerObserver& observer, const Zonotope& i
   require(horizon >= 0, "error sets: the horizon N must be >= 0");
   ErrorSets out;
   out.transient = errorSequence(observer, initial_error, horizon);
-  out.rpi = rpiOuterBound(observer.errorDynamics(), observer.errorDisturbance(), options.rpi);
-  out.invariant = out.rpi.set;
+  require(std::isfinite(options.box_enlargement) && options.box_enlargement > 0.0,
+          "error sets: box_enlargement must be finite and > 0");
+  require(std::isfinite(options.invariant_inflation) && options.invariant_inflation >= 0.0,
+          "error sets: invariant_inflation must be finite and >= 0");
+  out.rpi = rpiOuterBound(observer.errorDynamics(), fullDimensional(observer.errorDisturbance(), options.box_enlargement),
+                          options.rpi);
+  out.invariant = (1.0 + options.invariant_inflation) * out.rpi.set;
 
   ContainmentOptions check = options.containment;
   check.minimize_scaling = false;
-  const Zonotope image = observer.errorDynamics() * out.invariant + observer.errorDisturbance();
-  const ZonotopeContainment rpi_check = containedIn(image, out.invariant, check);
+  const auto rpiCheck = [&](const Zonotope& set) {
+    return containedIn(observer.errorDynamics() * set + observer.errorDisturbance(), set, check);
+  };
+  if (options.invariant_order > 0.0 &&
+      static_cast<double>(out.invariant.numGenerators()) > options.invariant_order * static_cast<double>(out.invariant.dim())) {
+    const Zonotope reduced = reduce(out.invariant, options.invariant_order, options.reduction);
+    const ZonotopeContainment reduced_check = rpiCheck(reduced);
+    if (reduced_check.contained && !reduced_check.within_tolerance) {
+      out.invariant = reduced;
+      out.reduced = true;
+    }
+  }
+  const ZonotopeContainment rpi_check = rpiCheck(out.invariant);
   if (!rpi_check.contained || rpi_check.within_tolerance)
-    throw Error(ErrorCode::NotCertified, "error sets: the RPI condition of E_inf could not be certified by (2.15)");
+    throw Error(ErrorCode::NotCertified, "error sets: the RPI condition of E_inf could not be certified by (2.15) "
+                                         "(scaling " + std::to_string(rpi_check.scaling) + ", correction bound " +
+                                         std::to_string(rpi_check.correction_bound) + ")");
 
   // (4.20): E_∞ = <0, G>, so (1 + β) E_∞ = <0, (1 + β) G> and with Γ' = Γ / (1 + β) the
   // constraints of (2.15) become G1 = G Γ, −c1 = G γ, |[Γ γ]| 1 <= 1 + β — the LP of the

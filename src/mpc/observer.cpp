@@ -77,7 +77,13 @@ Vector LuenbergerObserver::update(const Vector& xhat, const Vector& u, const Vec
   requireFinite(xhat, "observer update: xhat");
   requireFinite(u, "observer update: u");
   requireFinite(y, "observer update: y");
-  return A_D_ * xhat + B_D_ * u + L_ * (y - output_.C_D * xhat);
+  // Evaluated term by term into one vector: the single fused expression trips GCC's
+  // -Wnull-dereference inside Eigen (a false positive, but warnings are errors).
+  const Vector innovation = y - output_.C_D * xhat;
+  Vector next = A_D_ * xhat;
+  next.noalias() += B_D_ * u;
+  next.noalias() += L_ * innovation;
+  return next;
 }
 
 }  // namespace safeset

@@ -8,6 +8,7 @@
 
 #include "safeset/mpc/observer.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/sets/reduce.hpp"
 #include "safeset/synthesis/invariant_baselines.hpp"
 
 namespace safeset {
@@ -23,14 +24,33 @@ struct ErrorSetOptions {
   RpiBoundOptions rpi;
   /// The (4.20) LP and the re-checks (2.15).
   ContainmentOptions containment;
+  /// Alg. 2.1 needs a full-dimensional disturbance; W_D ⊕ (−L V_D) is not when n_w + n_y < n_x
+  /// (the platoon: one disturbance and six outputs for nine states). It is then run on
+  /// W_D ⊕ (−L V_D) ⊕ η <0, diag(r)>, r the radius of its interval hull (sound: an RPI set of a
+  /// larger disturbance set is RPI for the smaller one). η = box_enlargement > 0.
+  double box_enlargement = 1e-3;
+  /// E_∞ = (1 + δ) · Alg. 2.1's set, δ = invariant_inflation >= 0. Alg. 2.1's own factor
+  /// 1/(1 − α) makes the RPI condition hold with a relative margin of ~1e-9, below the
+  /// accuracy of the (2.15) LP that re-checks it (it returned scaling 1.000000 on a random
+  /// plant); scaling an RPI set by 1 + δ keeps it RPI (W ⊆ (1 + δ) W as 0 ∈ W) and leaves a
+  /// margin of about δ (1 − α).
+  double invariant_inflation = 1e-6;
+  /// Alg. 2.1's set has i · gen(W_D ⊕ (−L V_D)) generators (858 on the platoon), which every
+  /// later program carries. If invariant_order > 0 and E_∞ has more than invariant_order · n_x
+  /// generators, its reduction (sets/reduce.hpp, `reduction`; an enclosure) replaces it when
+  /// the RPI condition of the reduced set itself is certified by (2.15) — RPI is all the bound
+  /// (1 + β*) E_∞ ⊇ E(t_{N+i}) needs. Otherwise the unreduced set is kept. 0 keeps it always.
+  double invariant_order = 0.0;
+  ReductionMethod reduction = ReductionMethod::Girard;
 };
 
 struct ErrorSets {
   std::vector<Zonotope> transient;  ///< E(t_0), ..., E(t_N) by (4.3b)
-  /// E_∞ = Alg. 2.1 of the error dynamics, centre 0; certified RPI:
+  /// E_∞ = (1 + δ) · Alg. 2.1 of the error dynamics, centre 0; certified RPI:
   /// (A_D − L C_D) E_∞ ⊕ W_D ⊕ (−L V_D) ⊆ E_∞ by (2.15).
   Zonotope invariant;
   RpiOuterBound rpi;                ///< Alg. 2.1's diagnostics (iterations, α, β)
+  bool reduced = false;             ///< E_∞ is the certified reduction (ErrorSetOptions::invariant_order)
   /// β* of (4.20): max(0, s* − 1) with s* the minimal (2.15) scaling of E(t_N) in E_∞,
   /// enlarged by 1e-9 (relative) when positive so that the re-check has a margin.
   double beta = 0.0;
