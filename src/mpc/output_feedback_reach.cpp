@@ -27,6 +27,8 @@ UncontrollableTube uncontrollableReach(const SampledModel& model, const Matrix& 
   requireGain(model, K, "uncontrollable reach");
   require(start >= 0, "uncontrollable reach: the start index k must be >= 0");
   require(steps >= 0, "uncontrollable reach: steps must be >= 0");
+  require(options.estimation_error.dim() == 0,
+          "uncontrollable reach: options.estimation_error must be empty (the tube adds E(t_{k+i}) itself)");
   require(errors.bound.dim() == model.nx() && errors.horizon() >= 0 &&
               errors.transient.front().dim() == model.nx(),
           "uncontrollable reach: the error sets must have dimension n_x = " + std::to_string(model.nx()));

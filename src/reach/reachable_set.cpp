@@ -21,6 +21,11 @@ void requireGain(const SampledModel& model, const Matrix& K, const char* what) {
   requireFinite(K, std::string(what) + ": K");
 }
 
+/// [{0}; −K E] for the estimation error E of output feedback (DisturbanceReachOptions).
+Zonotope inputError(const SampledModel& model, const Matrix& K, const DisturbanceReachOptions& options) {
+  return Zonotope::origin(model.nx()).cartesianProduct(Matrix(-K) * options.estimation_error);
+}
+
 /// Π_x e^{Ã dt} Z~ (⊕ Π_x W~ if with_disturbance), re-augmented with the new input u = K x:
 /// one step of (3.5b) followed by (3.5a) with zero correction.
 Zonotope stepUnchecked(const SampledModel& model, const Matrix& K, const Zonotope& augmented,
@@ -34,10 +39,25 @@ Zonotope stepUnchecked(const SampledModel& model, const Matrix& K, const Zonotop
       state = reduce(state, static_cast<double>(options.max_generators) / static_cast<double>(nx),
                      options.reduction);
   }
-  return augmentWithFeedback(state, K);
+  Zonotope next = augmentWithFeedback(state, K);
+  if (with_disturbance && options.estimation_error.dim() > 0) next = next + inputError(model, K, options);
+  return next;
+}
+
+void requireEstimationError(const SampledModel& model, const DisturbanceReachOptions& options, const char* what) {
+  require(options.estimation_error.dim() == 0 || options.estimation_error.dim() == model.nx(),
+          std::string(what) + ": the estimation error set has dimension " +
+              std::to_string(options.estimation_error.dim()) + ", expected 0 or n_x = " + std::to_string(model.nx()));
 }
 
 }  // namespace
+
+Zonotope disturbanceStart(const SampledModel& model, const Matrix& K, const DisturbanceReachOptions& options) {
+  requireGain(model, K, "disturbanceStart");
+  requireEstimationError(model, options, "disturbanceStart");
+  const Zonotope origin = Zonotope::origin(model.naug());
+  return options.estimation_error.dim() == 0 ? origin : origin + inputError(model, K, options);
+}
 
 Zonotope reachTimePoint(const SampledModel& model, const Zonotope& augmented_initial) {
   requireAugmented(model, augmented_initial, "reachTimePoint");
@@ -74,6 +94,7 @@ Zonotope nextClosedLoopTimePoint(const SampledModel& model, const Matrix& K, con
   requireAugmented(model, augmented, "nextClosedLoopTimePoint");
   require(options.max_generators == 0 || options.max_generators >= model.nx(),
           "nextClosedLoopTimePoint: options.max_generators must be 0 or >= n_x");
+  requireEstimationError(model, options, "nextClosedLoopTimePoint");
   return stepUnchecked(model, K, augmented, with_disturbance, options);
 }
 
@@ -83,10 +104,11 @@ ReachSequence disturbanceReach(const SampledModel& model, const Matrix& K, int s
   require(steps >= 0, "disturbanceReach: steps must be >= 0");
   require(options.max_generators == 0 || options.max_generators >= model.nx(),
           "disturbanceReach: options.max_generators must be 0 or >= n_x");
+  requireEstimationError(model, options, "disturbanceReach");
   ReachSequence seq;
   seq.time_point.reserve(static_cast<size_t>(steps) + 1);
   seq.time_interval.reserve(static_cast<size_t>(steps));
-  seq.time_point.push_back(Zonotope::origin(model.naug()));
+  seq.time_point.push_back(disturbanceStart(model, K, options));
   for (int k = 0; k < steps; ++k) {
     const Zonotope& current = seq.time_point.back();
     // Exactly zero columns (e.g. conv_over's centre difference at k = 0) carry no set.

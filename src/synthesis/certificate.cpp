@@ -80,7 +80,7 @@ StreamedStateFeedback streamStateFeedback(const SampledModel& model, const SafeS
   const SafeSetController& ctl = result.controller;
   StreamedStateFeedback out;
   out.homogeneous = initialHomogeneous(result);
-  out.disturbance = Zonotope::origin(model.naug());
+  out.disturbance = disturbanceStart(model, ctl.K, options);
   for (int k = 0; k < steps; ++k) {
     Vector slack;
     if (model.continuous()) {
@@ -253,8 +253,11 @@ ReachSequence controllerReach(const SafeSetProblem& problem, const SafeSetResult
   if (ctl.kind == ControllerKind::StateFeedback || L == 0) {
     DisturbanceReachOptions options;
     options.max_generators = max_disturbance_generators;
+    options.estimation_error = problem.estimation_error;
     return stateFeedbackReach(model, result, steps, options);
   }
+  require(problem.estimation_error.dim() == 0,
+          "controllerReach: output feedback (an estimation error set) is not supported for disturbance feedback");
   return disturbanceFeedbackReach(model, result, steps);
 }
 
@@ -263,7 +266,7 @@ Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& r
   const SampledModel& model = problem.model;
   const HPolytope& X = problem.state_constraints;
   const HPolytope& U = problem.input_constraints;
-  requireProblemShape(problem, "certifySafeSet", false);
+  requireProblemShape(problem, "certifySafeSet", false, true);
   require(result.safe_set.dim() == model.nx(), "certifySafeSet: safe_set has dimension " +
                                                    std::to_string(result.safe_set.dim()) + ", expected n_x = " +
                                                    std::to_string(model.nx()));
@@ -299,6 +302,7 @@ Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& r
                                 : (recurrent_set ? "(3.14b,c) at t_k, k=" : "R~(t_k) in X x U k=");
   DisturbanceReachOptions dist;
   dist.max_generators = options.max_disturbance_generators;
+  dist.estimation_error = problem.estimation_error;
   Zonotope final_state;
   Zonotope final_disturbance;  // state feedback: the disturbance part at t_steps (Prop. 3.9 chain)
   if (ctl.kind == ControllerKind::StateFeedback || L == 0) {

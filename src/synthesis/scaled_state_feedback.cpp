@@ -17,7 +17,7 @@ namespace {
 void validate(const SafeSetProblem& problem, const SafeSetResult& small, const ScaledStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
   const SafeSetController& ctl = small.controller;
-  requireProblemShape(problem, "alg3.3", false);  // K: the small set's controller.K, below
+  requireProblemShape(problem, "alg3.3", false, true);  // K: the small set's controller.K, below
   require(small.safe_set.dim() == model.nx(), "alg3.3: the small safe set has dimension " +
                                                   std::to_string(small.safe_set.dim()) + ", expected n_x = " +
                                                   std::to_string(model.nx()));
@@ -58,11 +58,12 @@ ScaledConditions scaledConditions(const SafeSetProblem& problem, const SafeSetRe
   const HPolytope state_input = detail::stateInputPolytope(problem.state_constraints, problem.input_constraints);
   DisturbanceReachOptions dist_options;
   dist_options.max_generators = options.max_disturbance_generators;
+  dist_options.estimation_error = problem.estimation_error;
 
   // The disturbance part (computed once, step by step as disturbanceReach does), the part of
   // the centre and the part of the generators.
   const Zonotope& S = small.safe_set;
-  Zonotope disturbance = Zonotope::origin(model.naug());
+  Zonotope disturbance = disturbanceStart(model, K, dist_options);
   Zonotope center_part = augmentWithFeedback(Zonotope::point(S.center()), K);
   Zonotope generator_part = augmentWithFeedback(Zonotope(Vector::Zero(S.dim()), S.generators()), K);
   ScaledConditions conditions;

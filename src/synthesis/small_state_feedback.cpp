@@ -21,7 +21,7 @@ using detail::stateInputPolytope;
 
 void validate(const SafeSetProblem& problem, const SmallStateFeedbackOptions& options) {
   const SampledModel& model = problem.model;
-  requireProblemShape(problem, "alg3.1", true);
+  requireProblemShape(problem, "alg3.1", true, true);
   require(problem.state_constraints.contains(Vector::Zero(model.nx())), "alg3.1: 0 must lie in X (Lemma 3.8)");
   require(problem.input_constraints.contains(Vector::Zero(model.nu())), "alg3.1: 0 must lie in U (Lemma 3.8)");
   const double rho = spectralRadius(model.A_D + model.B_D * problem.K);
@@ -75,13 +75,14 @@ SafeSetResult smallStateFeedback(const SafeSetProblem& problem, const SmallState
   const HPolytope state_input = stateInputPolytope(problem.state_constraints, problem.input_constraints);
   DisturbanceReachOptions dist_options;
   dist_options.max_generators = options.max_disturbance_generators;
+  dist_options.estimation_error = problem.estimation_error;
 
   // Line 1: interval(X) in generator representation (2.5).
   const Zonotope box = problem.state_constraints.boxEnclosure().toZonotope();
   // Lines 2-9: Z_{0,k} (disturbance part, Theorem 3.6) and Z_{X,k} = homogeneous part of
   // interval(X) ⊕ Z_{0,k}, one step at a time. The tightening of (3.14b,c) by the disturbance
   // interval sets is recorded on the way (k < k_Kx).
-  Zonotope disturbance = Zonotope::origin(model.naug());
+  Zonotope disturbance = disturbanceStart(model, K, dist_options);
   Zonotope homogeneous = augmentWithFeedback(box, K);
   DisturbanceTightening tightening;
   int k = 0;

@@ -59,6 +59,46 @@ inline OutputFeedbackPlant platoon() {
   return p;
 }
 
+/// Quadrotor of Sec. 4.5.2 linearized around hover (CH4_CH5.md §2.3, CORA's model facts):
+/// dt = 0.15 s, wind [-0.01, 0.01]^3 on the velocities, C_D = I, V_D = [-0.003, 0.003]^12,
+/// E(t_0) = [-0.03, 0.03]^12, the Table of Sec. 4.5.2 for X and U, K = dlqr(A_D, B_D, I, 100 I)
+/// (the thesis does not say whether the LQR is CT or DT).
+inline OutputFeedbackPlant quadrotor() {
+  constexpr double g = 9.81;
+  constexpr double pi = 3.14159265358979323846;
+  LinearSystem s;
+  s.A = Matrix::Zero(12, 12);
+  for (Index i = 0; i < 3; ++i) {
+    s.A(i, i + 3) = 1.0;  // position' = velocity
+    s.A(i + 6, i + 9) = 1.0;  // angle' = angular velocity
+  }
+  s.A(3, 7) = -g;
+  s.A(4, 6) = g;
+  s.B = Matrix::Zero(12, 4);
+  s.B(5, 0) = 1.0;
+  s.B(9, 1) = 1.0;
+  s.B(10, 2) = 1.0;
+  s.B(11, 3) = 1.0;
+  s.E = Matrix::Zero(12, 3);
+  s.E(3, 0) = s.E(4, 1) = s.E(5, 2) = 1.0;
+  s.dt = 0.15;
+  OutputFeedbackPlant p;
+  p.model = discretize(s, Interval::symmetric(Vector::Constant(3, 0.01)).toZonotope());
+  p.output.C_D = Matrix::Identity(12, 12);
+  p.output.V_D = Interval::symmetric(Vector::Constant(12, 0.003)).toZonotope();
+  p.initial_error = Interval::symmetric(Vector::Constant(12, 0.03)).toZonotope();
+  Vector x_bound = Vector::Constant(12, 3.0);
+  x_bound(6) = x_bound(7) = pi / 4.0;
+  x_bound(8) = pi;
+  p.state_constraints = Interval::symmetric(x_bound).toPolytope();
+  Vector u_lower(4), u_upper(4);
+  u_lower << -9.81, -0.5, -0.5, -0.5;
+  u_upper << 2.38, 0.5, 0.5, 0.5;
+  p.input_constraints = Interval(u_lower, u_upper).toPolytope();
+  p.K = dlqr(p.model.A_D, p.model.B_D, Matrix::Identity(12, 12), 100.0 * Matrix::Identity(4, 4));
+  return p;
+}
+
 /// A random DT plant with n_x = 3, n_u = 1, n_y = 1 (generic, hence observable), ρ(A) about
 /// 1.1, W = [-0.01, 0.01]^3, V_D = [-0.01, 0.01], E(t_0) = [-0.1, 0.1]^3, X = [-5, 5]^3,
 /// U = [-5, 5] and K = dlqr(A, B, I, I).

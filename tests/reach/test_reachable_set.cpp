@@ -116,7 +116,7 @@ TEST(ReachableSet, SingleStepsReproduceTheSequences) {
   const Matrix K{{-2.0, -2.5}};
   const Zonotope x0(Vector{{0.1, -0.2}}, Matrix{{0.3, 0.1}, {0.0, 0.2}});
   const int steps = 6;
-  const DisturbanceReachOptions capped{4, ReductionMethod::Girard};
+  const DisturbanceReachOptions capped{4, ReductionMethod::Girard, {}};
   const ReachSequence d = disturbanceReach(m, K, steps, capped);
   const ReachSequence full = reachClosedLoop(m, K, x0, steps);
   Zonotope dist = Zonotope::origin(m.naug());
@@ -134,7 +134,34 @@ TEST(ReachableSet, SingleStepsReproduceTheSequences) {
   }
   EXPECT_THROW((void)nextClosedLoopTimePoint(m, K, Zonotope::origin(2), true), Error);
   EXPECT_THROW((void)nextClosedLoopTimePoint(m, Matrix{{1.0}}, dist, true), Error);
-  EXPECT_THROW((void)nextClosedLoopTimePoint(m, K, dist, true, {1, ReductionMethod::Girard}), Error);
+  EXPECT_THROW((void)nextClosedLoopTimePoint(m, K, dist, true, {1, ReductionMethod::Girard, {}}), Error);
+}
+
+// Output feedback: u = K x̂ = K x − K ξ, ξ ∈ E, adds [{0}; −K E] to the input rows of every
+// disturbance time point (t_0 included); without E nothing changes.
+TEST(ReachableSet, EstimationErrorEntersTheInputRows) {
+  const SampledModel m = discretize(continuousDoubleIntegrator(), box(Vector::Constant(2, 0.1)));
+  const Matrix K{{-2.0, -2.5}};
+  DisturbanceReachOptions options;
+  options.estimation_error = box(Vector::Constant(2, 0.05));
+  const ReachSequence with = disturbanceReach(m, K, 3, options);
+  const ReachSequence without = disturbanceReach(m, K, 3);
+  const Zonotope start = disturbanceStart(m, K, options);
+  EXPECT_TRUE(start.generators().topRows(2).isZero(0.0));
+  EXPECT_TRUE(start.generators().bottomRows(1) == Matrix(-K * options.estimation_error.generators()));
+  EXPECT_EQ(with.time_point[0].generators(), start.generators());
+  EXPECT_EQ(disturbanceStart(m, K).numGenerators(), 0);
+  Zonotope expected = start;
+  for (size_t k = 1; k < with.time_point.size(); ++k) {
+    expected = nextClosedLoopTimePoint(m, K, expected, false) + m.W_aug.project(0, 2).stack(Zonotope(
+                   Vector::Zero(1), K * m.W_aug.project(0, 2).generators())) +
+               start;
+    EXPECT_TRUE(with.time_point[k].generators().isApprox(expected.generators(), 1e-14)) << k;
+    EXPECT_EQ(with.time_point[k].numGenerators(),
+              without.time_point[k].numGenerators() + static_cast<Index>(k + 1) * 2);
+  }
+  options.estimation_error = box(Vector::Constant(3, 0.05));
+  EXPECT_THROW((void)disturbanceReach(m, K, 3, options), Error);
 }
 
 TEST(ReachableSet, DiscreteTimeModelIgnoresIntervals) {

@@ -8,6 +8,8 @@
 #include "safeset/core/error.hpp"
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/sets/interval.hpp"
+#include "safeset/synthesis/certificate.hpp"
 #include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
 #include "synthesis/msd_safe_sets.hpp"
@@ -87,6 +89,19 @@ TEST(SafeSetScaling, DoubleIntegratorGrowsAndStaysSafe) {
       ASSERT_TRUE(((problem.input_constraints.H() * u - problem.input_constraints.h()).array() <= 1e-12).all());
     ASSERT_TRUE(containsPoint(large.safe_set, t.states[static_cast<size_t>(large.return_step)]));
   }
+}
+
+TEST(SafeSetScaling, OutputFeedbackIsCertified) {
+  SafeSetProblem problem = doubleIntegrator();
+  problem.estimation_error = Interval::symmetric(Vector::Constant(2, 0.02)).toZonotope();
+  const SafeSetResult small = smallStateFeedback(problem);
+  const SafeSetResult large = scaledStateFeedback(problem, small);
+  EXPECT_TRUE(large.certificate.holds) << large.certificate.summary;
+  EXPECT_GE(*large.scaling, 1.0);
+  // The estimation error uses part of X × U: the state-feedback set, certified for this
+  // problem, has a smaller margin than for its own.
+  const SafeSetResult state_feedback = scaledStateFeedback(doubleIntegrator(), smallStateFeedback(doubleIntegrator()));
+  EXPECT_LT(certifySafeSet(problem, state_feedback).min_margin, state_feedback.certificate.min_margin);
 }
 
 TEST(SafeSetScaling, InvalidInputs) {

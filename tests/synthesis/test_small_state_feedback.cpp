@@ -124,6 +124,69 @@ TEST(SmallSafeSet, MonteCarloOfThePlant) {
   EXPECT_GT(returns, 50);
 }
 
+// Output feedback (Sec. 4.3.3): u = K x̂ with x − x̂ ∈ E. A zero-dimensional estimation error is
+// state feedback bit for bit; a real one enlarges S_Kx, is certified with E, and the true
+// plant under u = K (x − ξ), ξ ∈ E arbitrary at every sample, stays safe.
+SafeSetProblem withEstimationError(double radius) {
+  SafeSetProblem p = doubleIntegrator();
+  p.estimation_error = Interval::symmetric(Vector::Constant(2, radius)).toZonotope();
+  return p;
+}
+
+TEST(SmallSafeSet, OutputFeedbackWithoutErrorIsStateFeedback) {
+  SafeSetProblem p = doubleIntegrator();
+  p.estimation_error = Zonotope();
+  const SafeSetResult r = smallStateFeedback(p);
+  const SafeSetResult& reference = doubleIntegratorSafeSet();
+  EXPECT_TRUE(r.safe_set.center() == reference.safe_set.center());
+  EXPECT_TRUE(r.safe_set.generators() == reference.safe_set.generators());
+  EXPECT_EQ(r.return_step, reference.return_step);
+}
+
+TEST(SmallSafeSet, OutputFeedbackIsCertifiedAndSafe) {
+  const SafeSetProblem problem = withEstimationError(0.02);
+  const SafeSetResult r = smallStateFeedback(problem);
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  // The certificate uses E: the state-feedback set is not certified for this problem (its
+  // return condition has no room for −K E), the output-feedback set is.
+  EXPECT_FALSE(certifySafeSet(problem, doubleIntegratorSafeSet()).holds);
+  EXPECT_GE(r.safe_set.generators().cwiseAbs().rowwise().sum().maxCoeff(),
+            doubleIntegratorSafeSet().safe_set.generators().cwiseAbs().rowwise().sum().maxCoeff());
+
+  const test::PlantWithSets plant = test::doubleIntegratorPlant();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::bernoulli_distribution coin(0.5);
+  for (int run = 0; run < 30; ++run) {
+    const bool extreme = run % 2 == 0;
+    const auto draw = [&] { return extreme ? (coin(rng) ? 1.0 : -1.0) : uniform(rng); };
+    Vector lambda(r.safe_set.numGenerators());
+    for (Index j = 0; j < lambda.size(); ++j) lambda(j) = draw();
+    const Controller controller = [&](Index, const Vector& x) {
+      const Vector xi = problem.estimation_error.pointAt(Vector{{draw(), draw()}});
+      return Vector(problem.K * (x - xi));  // u = K x̂, x̂ = x − ξ
+    };
+    SimulationOptions sim;
+    sim.steps = 3 * r.return_step;
+    sim.substeps = 10;
+    sim.disturbance = extreme ? DisturbanceProfile::BangBang : DisturbanceProfile::RandomUniform;
+    sim.seed = 300 + static_cast<std::uint64_t>(run);
+    const Trajectory t = simulate(plant.system, plant.disturbance, r.safe_set.pointAt(lambda), controller, sim);
+    for (const Vector& x : t.substates) ASSERT_TRUE(inside(problem.state_constraints, x)) << "run " << run;
+    for (const Vector& u : t.inputs) ASSERT_TRUE(inside(problem.input_constraints, u)) << "run " << run;
+    for (size_t k = 0; k < t.states.size(); k += static_cast<size_t>(r.return_step))
+      ASSERT_TRUE(containsPoint(r.safe_set, t.states[k])) << "run " << run << " k " << k;
+  }
+}
+
+TEST(SmallSafeSet, OutputFeedbackInputsAreChecked) {
+  SafeSetProblem p = doubleIntegrator();
+  p.estimation_error = Interval::symmetric(Vector::Constant(3, 0.01)).toZonotope();
+  EXPECT_EQ(test::codeOf([&] { (void)smallStateFeedback(p); }), ErrorCode::InvalidInput);
+  p.estimation_error = Zonotope(Vector::Constant(2, 0.5), Matrix::Identity(2, 2) * 0.1);
+  EXPECT_EQ(test::codeOf([&] { (void)smallStateFeedback(p); }), ErrorCode::InvalidInput);
+}
+
 struct MsdCase {
   int N;
   double epsilon;

@@ -44,7 +44,8 @@ struct UncontrollableTube {
 /// The tube of (4.6)/(4.7) for start index k and `steps` steps. The state part is reduced as
 /// `options` says (sound: encloses; reach/reachable_set.hpp), before the next step's input is
 /// formed. Throws InvalidInput if K is not n_u × n_x or non-finite, the error sets do not have
-/// dimension n_x, start < 0 or steps < 0.
+/// dimension n_x, start < 0, steps < 0, or options.estimation_error is given (the tube adds the
+/// time-varying E(t_{k+i}) itself).
 [[nodiscard]] UncontrollableTube uncontrollableReach(const SampledModel& model, const Matrix& K,
                                                      const ErrorSets& errors, int start, int steps,
                                                      const DisturbanceReachOptions& options = {});

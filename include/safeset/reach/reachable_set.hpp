@@ -44,11 +44,22 @@ struct DisturbanceReachOptions {
   /// the next step. Must be 0 or >= n_x.
   Index max_generators = 0;
   ReductionMethod reduction = ReductionMethod::Girard;
+  /// Output feedback (Sec. 4.3.3): the input is u = K x̂(t_k) with x(t_k) − x̂(t_k) ∈ E at every
+  /// sampling time (E = (1 + β*) E_∞ of mpc/error_sets.hpp for t >= t_N), i.e. u = K x − K ξ, so
+  /// the input rows of every time-point set of the disturbance part, t_0 included, get
+  /// ⊕ (−K E) — an independent term, as in (4.6c). Dimension 0 (the default): state feedback,
+  /// nothing is added. Otherwise it must have dimension n_x.
+  Zonotope estimation_error;
 };
+
+/// The disturbance part at t_0: {0} (state feedback) or [{0}; −K E] (options.estimation_error).
+/// Preconditions as nextClosedLoopTimePoint.
+Zonotope disturbanceStart(const SampledModel& model, const Matrix& K, const DisturbanceReachOptions& options = {});
 
 /// One sampling step of the closed loop u = K x(t_k) with zero correction: the state part
 /// Π_x e^{Ã dt} Z~ = [A_D B_D] Z~ of (3.5b) (⊕ W_D = Π_x W~ if `with_disturbance`, then
-/// reduced as DisturbanceReachOptions says), re-augmented with the new input K x (3.5a).
+/// reduced as DisturbanceReachOptions says), re-augmented with the new input K x (3.5a) (⊕ [{0};
+/// −K E] if `with_disturbance` and options.estimation_error is given).
 /// The recursion of disturbanceReach (with disturbance) and of the homogeneous part of
 /// reachClosedLoop (without); for callers that propagate step by step (Alg. 3.1 line 5).
 /// Preconditions: augmented.dim() == n~, K n_u × n_x finite.
@@ -59,7 +70,7 @@ Zonotope nextClosedLoopTimePoint(const SampledModel& model, const Matrix& K, con
 /// (k = 0..N-1) of Theorem 3.6: the part of every closed-loop reachable set that does not
 /// depend on Z_x(t_0) or on the correction inputs. Synthesis computes it once and tightens
 /// the constraints by it (Prop. 4.5) instead of carrying its generators into programs.
-/// time_point[0] = {0}.
+/// time_point[0] = disturbanceStart ({0} without an estimation error).
 ReachSequence disturbanceReach(const SampledModel& model, const Matrix& K, int steps,
                                const DisturbanceReachOptions& options = {});
 

@@ -17,6 +17,9 @@
 ///                      safe_set ⊆ box(X) (2.14) and Π_x R~(t_{k_r}, box(X)) ⊆ safe_set (2.15);
 ///   after StateFeedback, L > 0 ((3.21)): Π_x R~(t_L) ⊆ recurrent->safe_set (2.15) and
 ///                      `recurrent` certified as above (Prop. 3.12 needs a safe set S_Kx of u = K x).
+/// Output feedback (problem.estimation_error = E, state feedback only): u = K x̂ with x − x̂ ∈ E,
+/// so every disturbance part carries [{0}; −K E] in its input rows (DisturbanceReachOptions), and
+/// every condition above is checked with those sets.
 #include "safeset/reach/reachable_set.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/synthesis/safe_set_result.hpp"

@@ -112,13 +112,22 @@ struct SafeSetProblem {
   HPolytope state_constraints;  ///< X ⊂ R^{n_x}
   HPolytope input_constraints;  ///< U ⊂ R^{n_u}
   Matrix K;                     ///< may be empty (0 × 0) for methods that do not use it
+  /// Output feedback (Sec. 4.3.3): the controller sees x̂ with x(t_k) − x̂(t_k) ∈ E at every
+  /// sampling time and applies u = K x̂ (E = (1 + β*) E_∞, mpc/error_sets.hpp). Dimension 0 (the
+  /// default): state feedback. Supported by alg3.1, alg3.3 and the certificate (the estimation
+  /// error joins the disturbance part, DisturbanceReachOptions::estimation_error); the other
+  /// methods reject it.
+  Zonotope estimation_error;
 };
 
 /// The shape checks every method (and certifySafeSet) starts with: X has dimension n_x, U
 /// dimension n_u and, if `needs_K`, K is a finite n_u × n_x matrix. Violations throw
 /// InvalidInput naming `method`, e.g. "alg3.1: state constraints have dimension 3, expected
-/// n_x = 2", "alg3.1: K must be given as 1x2, got 0x0", "alg3.1: K: ..." (requireFinite).
-void requireProblemShape(const SafeSetProblem& problem, std::string_view method, bool needs_K);
+/// n_x = 2", "alg3.1: K must be given as 1x2, got 0x0", "alg3.1: K: ..." (requireFinite). A
+/// problem.estimation_error throws unless `supports_output_feedback`; then it must have
+/// dimension n_x and contain the origin (Sec. 4.3.1).
+void requireProblemShape(const SafeSetProblem& problem, std::string_view method, bool needs_K,
+                         bool supports_output_feedback = false);
 
 /// Numerical safety margins of the synthesis programs (docs/numerics.md §8 "Tolerances").
 struct SynthesisTolerances {

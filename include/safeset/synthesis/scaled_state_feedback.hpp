@@ -14,6 +14,8 @@ struct ScaledStateFeedbackOptions {
   ProgressSink progress;
 };
 
+/// Output feedback (problem.estimation_error) as in Alg. 3.1 (small_state_feedback.hpp); `small`
+/// must have been computed for the same problem.
 /// Runs Alg. 3.3 on `small` (an alg3.1 result: StateFeedback, no correction, return_step =
 /// k_Kx). Result: method "alg3.3", safe_set = <c, min(I) G>, scaling = min(I), controller as
 /// `small`, return_step = k_Kx, cost = min(I), values {"alpha_upper", "bisections"}.

@@ -25,7 +25,9 @@ struct SmallStateFeedbackOptions {
   ProgressSink progress;
 };
 
-/// Runs Alg. 3.1 for problem.K. Result: method "alg3.1", safe_set = S_Kx, controller
+/// Runs Alg. 3.1 for problem.K. With problem.estimation_error = E (output feedback, Sec. 4.3.3)
+/// the controller is u = K x̂, x − x̂ ∈ E, and Z_{0,k} carries −K E in its input rows; S_Kx is
+/// then a set of true states x(t_k). Result: method "alg3.1", safe_set = S_Kx, controller
 /// StateFeedback with no correction and after = StateFeedback, return_step = k_Kx,
 /// cost = dist at k_Kx, values {"k_Kx", "order", "distance"}, notes {"reduction"}.
 /// Throws InvalidInput if 0 ∉ X or 0 ∉ U or K is missing/not stabilizing, NotCertified if no

@@ -1,0 +1,50 @@
+// The output-feedback terminal set (Sec. 4.3.3): Alg. 3.1 + Alg. 3.3 with E = (1 + β*) E_∞,
+// certified with E, on a random plant and the quadrotor of Sec. 4.5.2 (ε = 0.1).
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "plants.hpp"
+#include "safeset/core/stopwatch.hpp"
+#include "safeset/mpc/terminal_set.hpp"
+#include "safeset/synthesis/certificate.hpp"
+
+namespace safeset {
+namespace {
+
+void expectCertifiedTerminalSet(const test::OutputFeedbackPlant& p, int N, double epsilon, const char* name) {
+  const Stopwatch clock;
+  const LuenbergerObserver observer(p.model, p.output);
+  const ErrorSets errors = computeErrorSets(observer, p.initial_error, N);
+  const double error_seconds = clock.seconds();
+  OutputFeedbackTerminalOptions options;
+  options.small.epsilon = epsilon;
+  options.scaled.epsilon = epsilon;
+  const OutputFeedbackTerminal terminal =
+      outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options);
+  EXPECT_TRUE(terminal.small.certificate.holds) << terminal.small.certificate.summary;
+  EXPECT_TRUE(terminal.scaled.certificate.holds) << terminal.scaled.certificate.summary;
+  EXPECT_EQ(terminal.problem.estimation_error.numGenerators(), errors.bound.numGenerators());
+  EXPECT_GE(*terminal.scaled.scaling, 1.0);
+  // The certificate really uses E: without it the same set holds with at least the margin.
+  SafeSetProblem state_feedback = terminal.problem;
+  state_feedback.estimation_error = Zonotope();
+  const Certificate easier = certifySafeSet(state_feedback, terminal.scaled);
+  EXPECT_TRUE(easier.holds);
+  EXPECT_GE(easier.min_margin, terminal.scaled.certificate.min_margin);
+  std::cout << name << ": E_inf " << errors.rpi.iterations << " iterations, " << errors.invariant.numGenerators()
+            << " generators, beta* = " << errors.beta << " (" << error_seconds << " s); Alg. 3.1 k_Kx = "
+            << terminal.small.return_step << " (" << terminal.small.timing.total_seconds << " s), Alg. 3.3 scaling "
+            << *terminal.scaled.scaling << " (" << terminal.scaled.timing.total_seconds << " s)\n";
+}
+
+TEST(OutputFeedbackTerminalSet, RandomPlantIsCertified) {
+  expectCertifiedTerminalSet(test::randomDetectablePlant(3), 5, 0.01, "random plant");
+}
+
+TEST(OutputFeedbackTerminalSet, QuadrotorIsCertified) {
+  expectCertifiedTerminalSet(test::quadrotor(), 20, 0.1, "quadrotor");
+}
+
+}  // namespace
+}  // namespace safeset
