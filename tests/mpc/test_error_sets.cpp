@@ -157,7 +157,13 @@ TEST(ErrorSets, MonteCarloErrorsStayInsideRandomPlant) {
 }
 
 TEST(ErrorSets, MonteCarloErrorsStayInsidePlatoon) {
-  expectErrorsInside(test::platoon(), platoonErrorSets(), 10, 25);
+  // E(t_0..t_20) only (E_inf of the platoon takes ~1 min, PlatoonInvariantAndBetaAreCertified;
+  // the steps beyond N are covered on the random plant).
+  const test::OutputFeedbackPlant p = test::platoon();
+  ErrorSets transient;
+  transient.transient = errorSequence(LuenbergerObserver(p.model, p.output), p.initial_error, 20);
+  transient.bound = transient.transient.back();
+  expectErrorsInside(p, transient, 10, 20);
 }
 
 }  // namespace

@@ -3,8 +3,12 @@
 // infeasible pieces).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iostream>
+
 #include "plants.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/mpc/mpc_design.hpp"
 #include "test_support.hpp"
 
@@ -46,6 +50,32 @@ TEST(MpcDesign, CollectsTheOfflineDesign) {
   MpcProblem with_gain = problem;
   with_gain.L = d.L;
   EXPECT_TRUE(designMpc(with_gain).L == d.L);
+}
+
+TEST(MpcDesign, QuadrotorDesign) {
+  // Sec. 4.5.2: N = 20, ε = 0.1 for Alg. 3.1 and 3.3; the uncontrollable tubes are reduced to
+  // 5 n_x generators per step (sound) to keep the Γ* LPs small.
+  const test::OutputFeedbackPlant p = test::quadrotor();
+  MpcProblem problem;
+  problem.model = p.model;
+  problem.output = p.output;
+  problem.initial_error = p.initial_error;
+  problem.state_constraints = p.state_constraints;
+  problem.input_constraints = p.input_constraints;
+  problem.K = p.K;
+  problem.horizon = 20;
+  MpcDesignOptions options;
+  options.terminal.small.epsilon = 0.1;
+  options.terminal.scaled.epsilon = 0.1;
+  options.reach.max_generators = 60;
+  const Stopwatch clock;
+  const MpcDesign d = designMpc(problem, options);
+  std::cout << "quadrotor design: " << clock.seconds() << " s, Z* with " << d.terminal.scaled.safe_set.numGenerators()
+            << " generators, max ||Gamma*||_inf " << *std::max_element(d.terminal_constraint.gamma_norm.begin(),
+                                                                     d.terminal_constraint.gamma_norm.end())
+            << "\n";
+  EXPECT_TRUE(d.terminal.scaled.certificate.holds);
+  for (int k = 0; k <= 20; ++k) EXPECT_LE(d.terminal_constraint.gamma_norm[static_cast<size_t>(k)], 1.0);
 }
 
 TEST(MpcDesign, BadInputIsRejected) {
