@@ -1,5 +1,6 @@
 #include "safeset/mpc/error_sets.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -88,8 +89,10 @@ ErrorSets computeErrorSets(const LuenbergerObserver& observer, const Zonotope& i
   const ZonotopeContainment scaled = containedIn(out.transient.back(), out.invariant, lp);
   if (!std::isfinite(scaled.scaling))
     throw Error(ErrorCode::NotCertified, "error sets: (4.20) found no scaling of E_inf that contains E(t_N)");
-  constexpr double kScalingInflation = 1.0 + 1e-9;  // a margin for the re-check below
-  out.beta = scaled.scaling <= 1.0 ? 0.0 : scaled.scaling * kScalingInflation - 1.0;
+  // A relative margin of 1e-6 for the re-check below (the LP's s* is accurate to ~1e-7, the
+  // same reason as ErrorSetOptions::invariant_inflation).
+  constexpr double kScalingInflation = 1.0 + 1e-6;
+  out.beta = std::max(0.0, scaled.scaling * kScalingInflation - 1.0);
   out.bound = (1.0 + out.beta) * out.invariant;
   const ZonotopeContainment terminal_check = containedIn(out.transient.back(), out.bound, check);
   if (!terminal_check.contained || terminal_check.within_tolerance)

@@ -51,8 +51,8 @@ struct ErrorSets {
   Zonotope invariant;
   RpiOuterBound rpi;                ///< Alg. 2.1's diagnostics (iterations, α, β)
   bool reduced = false;             ///< E_∞ is the certified reduction (ErrorSetOptions::invariant_order)
-  /// β* of (4.20): max(0, s* − 1) with s* the minimal (2.15) scaling of E(t_N) in E_∞,
-  /// enlarged by 1e-9 (relative) when positive so that the re-check has a margin.
+  /// β* of (4.20): max(0, s* (1 + 1e-6) − 1) with s* the minimal (2.15) scaling of E(t_N) in
+  /// E_∞ (the factor leaves the re-check below the LP's accuracy a margin).
   double beta = 0.0;
   /// (1 + β*) E_∞ ⊇ E(t_N), certified by (2.15) with these numbers; RPI (scaling an RPI set
   /// of a disturbance set containing 0 by 1 + β* >= 1 keeps it RPI), hence ⊇ E(t_{N+i}) ∀ i.
@@ -64,9 +64,10 @@ struct ErrorSets {
 };
 
 /// E(t_0..t_N), E_∞ and β* for the horizon N (k_∞ = N, Sec. 4.5). Throws as errorSequence and
-/// rpiOuterBound (e.g. InvalidInput if W_D ⊕ (−L V_D) is not full-dimensional), InvalidInput
-/// if horizon < 0, NotCertified if the RPI condition of E_∞ or E(t_N) ⊆ (1 + β*) E_∞ cannot be
-/// certified by (2.15), SolverFailure if an LP fails.
+/// rpiOuterBound (e.g. NotCertified if Alg. 2.1 reaches max_iterations), InvalidInput if
+/// horizon < 0 or an option is out of range, NotCertified if the RPI condition of E_∞ or
+/// E(t_N) ⊆ (1 + β*) E_∞ cannot be certified by (2.15), SolverFailure if an LP fails. Cost: the
+/// (2.15) LPs grow with gen(E_∞) (platoon: 858 generators, about a minute in all).
 [[nodiscard]] ErrorSets computeErrorSets(const LuenbergerObserver& observer, const Zonotope& initial_error,
                                          int horizon, const ErrorSetOptions& options = {});
 
