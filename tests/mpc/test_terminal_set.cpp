@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "plants.hpp"
+#include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/sets/containment.hpp"
 #include "safeset/mpc/terminal_set.hpp"
 #include "safeset/synthesis/certificate.hpp"
 
@@ -40,6 +42,23 @@ void expectCertifiedTerminalSet(const test::OutputFeedbackPlant& p, int N, doubl
 
 TEST(OutputFeedbackTerminalSet, RandomPlantIsCertified) {
   expectCertifiedTerminalSet(test::randomDetectablePlant(3), 5, 0.01, "random plant");
+}
+
+TEST(OutputFeedbackTerminalSet, ReducedErrorEnclosesTheBound) {
+  const test::OutputFeedbackPlant p = test::randomDetectablePlant(3);
+  const ErrorSets errors = computeErrorSets(LuenbergerObserver(p.model, p.output), p.initial_error, 5);
+  OutputFeedbackTerminalOptions options;
+  options.error_order = 1.0;
+  const OutputFeedbackTerminal terminal =
+      outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options);
+  EXPECT_EQ(terminal.problem.estimation_error.numGenerators(), 3);
+  ContainmentOptions check;
+  check.minimize_scaling = false;
+  EXPECT_TRUE(containedIn(errors.bound, terminal.problem.estimation_error, check).contained);
+  EXPECT_TRUE(terminal.scaled.certificate.holds);
+  options.error_order = -1.0;
+  EXPECT_THROW((void)outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options),
+               Error);
 }
 
 TEST(OutputFeedbackTerminalSet, QuadrotorIsCertified) {

@@ -15,15 +15,21 @@ namespace safeset {
 struct OutputFeedbackTerminalOptions {
   SmallStateFeedbackOptions small;    ///< Alg. 3.1 (ε = 0.01 default; the quadrotor uses 0.1)
   ScaledStateFeedbackOptions scaled;  ///< Alg. 3.3
+  /// If > 0 and E has more generators, E is replaced by reduce(E, error_order, error_reduction)
+  /// (an enclosure, so still a bound of x − x̂): every step of Alg. 3.1 adds gen(E) generators
+  /// to the disturbance part (858 for the platoon's E_∞). 0 keeps E.
+  double error_order = 0.0;
+  ReductionMethod error_reduction = ReductionMethod::Girard;
 };
 
 struct OutputFeedbackTerminal {
-  SafeSetProblem problem;  ///< the problem with estimation_error = (1 + β*) E_∞
+  SafeSetProblem problem;  ///< the problem with estimation_error = (1 + β*) E_∞ (or its reduction)
   SafeSetResult small;     ///< Alg. 3.1: S_Kx̂, certified
   SafeSetResult scaled;    ///< Alg. 3.3: S*_Kx̂(t_N), certified
 };
 
-/// Throws as smallStateFeedback and scaledStateFeedback (InvalidInput on bad shapes, a K that
+/// Throws InvalidInput if error_order is negative or not finite, and as smallStateFeedback and
+/// scaledStateFeedback (InvalidInput on bad shapes, a K that
 /// is not stabilizing, X or U without 0; NotCertified if no set passes or a certificate fails).
 [[nodiscard]] OutputFeedbackTerminal outputFeedbackTerminalSet(const SampledModel& model, const HPolytope& X,
                                                                const HPolytope& U, const Matrix& K,
