@@ -123,7 +123,7 @@ TEST(ErrorSets, PlatoonInvariantAndBetaAreCertified) {
   EXPECT_TRUE(sets.invariant.center().isZero(0.0));
   EXPECT_GE(sets.beta, 0.0);
   // computeErrorSets certified both conditions; one is re-checked here independently (each
-  // (2.15) LP on the 858 generators of E_inf takes ~40 s, so not both).
+  // (2.15) LP on the ~500 generators of E_inf takes tens of seconds, so not both).
   EXPECT_TRUE(certifiedIn(observer.errorDynamics() * sets.invariant + observer.errorDisturbance(), sets.invariant));
   RecordProperty("platoon_einf_iterations", sets.rpi.iterations);
   RecordProperty("platoon_beta", std::to_string(sets.beta));

@@ -27,15 +27,19 @@ struct ErrorSetOptions {
   /// Alg. 2.1 needs a full-dimensional disturbance; W_D ⊕ (−L V_D) is not when n_w + n_y < n_x
   /// (the platoon: one disturbance and six outputs for nine states). It is then run on
   /// W_D ⊕ (−L V_D) ⊕ η <0, diag(r)>, r the radius of its interval hull (sound: an RPI set of a
-  /// larger disturbance set is RPI for the smaller one). η = box_enlargement > 0.
-  double box_enlargement = 1e-3;
+  /// larger disturbance set is RPI for the smaller one). η = box_enlargement > 0. It also sets
+  /// β*: E_∞ is only about η thick in the directions D lacks, while E(t_N) still carries a rest
+  /// of E(t_0) there. Platoon, N = 20: η = 1e-3 gave β* = 108.7 and a (1 + β*) E_∞ wider than X
+  /// (33 ms^-1 in ė_1), η = 0.1 gives β* = 0 with E_∞ within 0.33 per coordinate (19 instead of
+  /// 33 Alg. 2.1 iterations).
+  double box_enlargement = 0.1;
   /// E_∞ = (1 + δ) · Alg. 2.1's set, δ = invariant_inflation >= 0. Alg. 2.1's own factor
   /// 1/(1 − α) makes the RPI condition hold with a relative margin of ~1e-9, below the
   /// accuracy of the (2.15) LP that re-checks it (it returned scaling 1.000000 on a random
   /// plant); scaling an RPI set by 1 + δ keeps it RPI (W ⊆ (1 + δ) W as 0 ∈ W) and leaves a
   /// margin of about δ (1 − α).
   double invariant_inflation = 1e-6;
-  /// Alg. 2.1's set has i · gen(W_D ⊕ (−L V_D)) generators (858 on the platoon), which every
+  /// Alg. 2.1's set has i · gen(W_D ⊕ (−L V_D)) generators (494 on the platoon), which every
   /// later program carries. If invariant_order > 0 and E_∞ has more than invariant_order · n_x
   /// generators, its reduction (sets/reduce.hpp, `reduction`; an enclosure) replaces it when
   /// the RPI condition of the reduced set itself is certified by (2.15) — RPI is all the bound
@@ -67,7 +71,7 @@ struct ErrorSets {
 /// rpiOuterBound (e.g. NotCertified if Alg. 2.1 reaches max_iterations), InvalidInput if
 /// horizon < 0 or an option is out of range, NotCertified if the RPI condition of E_∞ or
 /// E(t_N) ⊆ (1 + β*) E_∞ cannot be certified by (2.15), SolverFailure if an LP fails. Cost: the
-/// (2.15) LPs grow with gen(E_∞) (platoon: 858 generators, about a minute in all).
+/// (2.15) LPs grow with gen(E_∞) (platoon: 494 generators, 45 s in all).
 [[nodiscard]] ErrorSets computeErrorSets(const LuenbergerObserver& observer, const Zonotope& initial_error,
                                          int horizon, const ErrorSetOptions& options = {});
 

@@ -17,7 +17,7 @@ struct OutputFeedbackTerminalOptions {
   ScaledStateFeedbackOptions scaled;  ///< Alg. 3.3
   /// If > 0 and E has more generators, E is replaced by reduce(E, error_order, error_reduction)
   /// (an enclosure, so still a bound of x − x̂): every step of Alg. 3.1 adds gen(E) generators
-  /// to the disturbance part (858 for the platoon's E_∞). 0 keeps E.
+  /// to the disturbance part (494 for the platoon's E_∞). 0 keeps E.
   double error_order = 0.0;
   ReductionMethod error_reduction = ReductionMethod::Girard;
 };
