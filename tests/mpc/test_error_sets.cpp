@@ -113,6 +113,8 @@ TEST(ErrorSets, ReducedInvariantSetIsUsedOnlyWhenCertified) {
   EXPECT_EQ(codeOf([&] { (void)computeErrorSets(observer, p.initial_error, 4, options); }), ErrorCode::InvalidInput);
 }
 
+// About 1 min (E_inf of the platoon has ~500 generators): excluded from the ASan test preset
+// (CMakePresets.json), run in the release suite.
 TEST(ErrorSets, PlatoonInvariantAndBetaAreCertified) {
   const test::OutputFeedbackPlant p = test::platoon();
   const LuenbergerObserver observer(p.model, p.output);
