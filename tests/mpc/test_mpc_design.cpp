@@ -21,8 +21,7 @@ namespace {
 using test::codeOf;
 using test::invalidInputMessage;
 
-MpcProblem randomProblem() {
-  const test::OutputFeedbackPlant p = test::randomDetectablePlant(3);
+MpcProblem problemOf(const test::OutputFeedbackPlant& p, int horizon) {
   MpcProblem problem;
   problem.model = p.model;
   problem.output = p.output;
@@ -30,9 +29,11 @@ MpcProblem randomProblem() {
   problem.state_constraints = p.state_constraints;
   problem.input_constraints = p.input_constraints;
   problem.K = p.K;
-  problem.horizon = 4;
+  problem.horizon = horizon;
   return problem;
 }
+
+MpcProblem randomProblem() { return problemOf(test::randomDetectablePlant(3), 4); }
 
 TEST(MpcDesign, CollectsTheOfflineDesign) {
   const MpcProblem problem = randomProblem();
@@ -55,18 +56,7 @@ TEST(MpcDesign, CollectsTheOfflineDesign) {
   EXPECT_TRUE(designMpc(with_gain).L == d.L);
 }
 
-MpcProblem quadrotorProblem() {
-  const test::OutputFeedbackPlant p = test::quadrotor();
-  MpcProblem problem;
-  problem.model = p.model;
-  problem.output = p.output;
-  problem.initial_error = p.initial_error;
-  problem.state_constraints = p.state_constraints;
-  problem.input_constraints = p.input_constraints;
-  problem.K = p.K;
-  problem.horizon = 20;
-  return problem;
-}
+MpcProblem quadrotorProblem() { return problemOf(test::quadrotor(), 20); }
 
 /// Sec. 4.5.2: N = 20, ε = 0.1 for Alg. 3.1 and 3.3; the uncontrollable tubes are reduced to
 /// 5 n_x generators per step (sound) to keep the Γ* LPs small.
