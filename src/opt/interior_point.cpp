@@ -82,6 +82,12 @@ constexpr double kStepFraction = 0.995;
 // Stall test: iterations without halving max(relative residuals, gap), and the merit below
 // which a stalled point is checked for acceptance.
 constexpr int kStallIterations = 10;
+// With the primal residual and the gap already converged, a dual residual that stopped halving
+// is checked after this many iterations instead: the complementarity keeps shrinking meanwhile,
+// and on (3.20) with log det (MSD N = 4, k_x0 = 15) the slacks underflowed to a non-finite
+// step 5 iterations after the dual residual had stalled at 5e-9 (the primal regularisation
+// rho dx of free variables the rows do not determine).
+constexpr int kConvergedStallIterations = 2;
 constexpr double kStallMerit = 1e-6;
 
 // ---- Presolve and scaling --------------------------------------------------------------
@@ -1079,7 +1085,9 @@ InteriorPointSolution Ipm::run() {
     if (merit < 0.5 * best_merit) {
       best_merit = merit;
       best_iter = iter;
-    } else if ((iter - best_iter >= kStallIterations && merit <= kStallMerit) || iter >= o_.max_iterations) {
+    } else if ((iter - best_iter >= kStallIterations && merit <= kStallMerit) ||
+               (pres <= tol && gap <= tol && merit <= kStallMerit && iter - best_iter >= kConvergedStallIterations) ||
+               iter >= o_.max_iterations) {
       best_iter = iter;
       if (merit <= kStallMerit && checkPoint(false)) {
         return finish(SolveStatus::Optimal, "accepted at iteration " + std::to_string(iter) +
