@@ -54,7 +54,8 @@ nlohmann::json certificateToJson(const Certificate& c) {
     checks.push_back({{"condition", check.condition},
                       {"test", check.test},
                       {"margin", finiteOrNull(check.margin)},
-                      {"holds", check.holds}});
+                      {"holds", check.holds},
+                      {"within_tolerance", check.within_tolerance}});
   }
   return {{"holds", c.holds}, {"min_margin", finiteOrNull(c.min_margin)}, {"summary", c.summary},
           {"checks", std::move(checks)}};
@@ -297,6 +298,10 @@ SafeSetResult safeSetResultFromJson(const nlohmann::json& j, const std::string& 
         const nlohmann::json& h = member(c, p, "holds");
         if (!h.is_boolean()) fail(sub(p, "holds"), "expected true or false");
         check.holds = h.get<bool>();
+        if (const nlohmann::json* w = optionalMember(c, "within_tolerance")) {
+          if (!w->is_boolean()) fail(sub(p, "within_tolerance"), "expected true or false");
+          check.within_tolerance = w->get<bool>();
+        }
         r.certificate.checks.push_back(std::move(check));
       }
     }

@@ -3,6 +3,7 @@
 #include "safeset/opt/lp_solver.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -70,6 +71,19 @@ double remaining(const LpOptions& options, const Stopwatch& start) {
 }
 
 }  // namespace
+
+bool answeredByStructuredBarrier(const SolveInfo& info) {
+  const std::size_t last = info.solver.rfind('>');  // "a>b": b gave the answer
+  return info.solver.compare(last == std::string::npos ? 0 : last + 1, std::string::npos, "structured-ipm") == 0;
+}
+
+LpOptions vertexSolutionOptions(LpOptions options) {
+  if (options.algorithm == LpAlgorithm::Automatic) {
+    options.structured_min_nonzeros = std::numeric_limits<Index>::max();
+    options.crossover = true;
+  }
+  return options;
+}
 
 LpSolution solveLp(const LinearProgram& lp, const LpOptions& options) {
   detail::validateLpOptions(options);

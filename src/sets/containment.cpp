@@ -448,6 +448,17 @@ ZonotopeContainment containedIn(const Zonotope& inner, const Zonotope& outer,
   ZonotopeContainment result = verify(cert.gamma.leftCols(m1), cert.gamma.col(m1));
   result.info = cert.info;
   if (result.contained) return result;
+  // A flat outer set is accepted on a witness as given, and the structured method's witness is
+  // interior (the centre of a degenerate optimal face), not exact in the flat directions; a
+  // vertex witness (Clp) is tried before the verdict (docs/numerics.md §5.7).
+  if (flat.value_or(false) && answeredByStructuredBarrier(cert.info) && options.lp.algorithm == LpAlgorithm::Automatic) {
+    const CertificateSolution vertex = solveCertificateLp(g1, offset, g2, scaled, vertexSolutionOptions(options.lp));
+    if (vertex.gamma.size() != 0) {
+      ZonotopeContainment c = verify(vertex.gamma.leftCols(m1), vertex.gamma.col(m1));
+      c.info = vertex.info;
+      if (c.contained) return c;
+    }
+  }
   if (std::optional<ZonotopeContainment> c = fallback()) return *c;
   if (!cert.info.optimal()) {
     std::string what = "zonotope containment (2.15): LP ";

@@ -176,21 +176,21 @@ class CheckList {
   explicit CheckList(Certificate& certificate) : certificate_(certificate) {}
 
   void polytope(const std::string& condition, double margin) {
-    certificate_.checks.push_back({condition, "2.14", margin, margin >= 0.0});
+    certificate_.checks.push_back({condition, "2.14", margin, margin >= 0.0, false});
   }
   /// A check that holds only within ContainmentOptions::tol (a flat outer set) says so.
   void zonotope(const std::string& condition, const ZonotopeContainment& c) {
     certificate_.checks.push_back({c.within_tolerance ? condition + " (flat outer set: residual within tol)" : condition,
-                                   "2.15", 1.0 - c.scaling, c.contained});
+                                   "2.15", 1.0 - c.scaling, c.contained, c.within_tolerance});
   }
   /// A structural condition of the controller (no containment test; margin 0 or -1, not
   /// counted in min_margin).
   void structure(const std::string& condition, bool holds) {
-    certificate_.checks.push_back({condition, "structure", holds ? 0.0 : -1.0, holds});
+    certificate_.checks.push_back({condition, "structure", holds ? 0.0 : -1.0, holds, false});
   }
   void nested(const std::string& prefix, const Certificate& nested) {
     for (const CertificateCheck& c : nested.checks)
-      certificate_.checks.push_back({prefix + c.condition, c.test, c.margin, c.holds});
+      certificate_.checks.push_back({prefix + c.condition, c.test, c.margin, c.holds, c.within_tolerance});
   }
 
  private:

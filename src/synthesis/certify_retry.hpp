@@ -10,6 +10,7 @@
 #include "safeset/core/error.hpp"
 #include "safeset/core/progress.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/opt/lp_solver.hpp"
 #include "safeset/synthesis/certificate.hpp"
 
 namespace safeset::detail {
@@ -58,6 +59,40 @@ void certifyWithBackoffRetries(const SafeSetProblem& problem, SafeSetResult& res
     certifyCatchingSolverFailure(problem, result, recurrent, options);
   }
   result.values["backoff"] = backoff;
+}
+
+/// An interior-point optimum of a degenerate LP is the centre of its optimal face. Where the
+/// safe set is flat (a check holds only within the containment tolerance), that centre leaves
+/// the flat directions ~1e-11 wide instead of 0, and a controller without u = K x to pull the
+/// state back lets rounding drift out of the affine hull of the set: the platoon (3.15) set
+/// from the structured method lost 20 of 200 runs of 300 steps after ~250 steps, the one from
+/// Clp (a vertex, flat to rounding) none (docs/numerics.md §5.7). True when `result` is such
+/// an answer of the structured method under LpAlgorithm::Automatic; the caller re-solves with
+/// vertexSolutionOptions.
+inline bool needsVertexResolve(const SafeSetResult& result, const LpOptions& lp) {
+  return lp.algorithm == LpAlgorithm::Automatic && result.certificate.holds &&
+         result.certificate.anyWithinTolerance() && answeredByStructuredBarrier(result.solver.last);
+}
+
+/// If needsVertexResolve: `resolve(vertexSolutionOptions(lp))` re-solves the program and, if
+/// it is solved, adopts the answer into `result` and returns true; the answer is certified
+/// again and kept if it holds, else the interior one stays (the time spent counts either way).
+template <class Resolve>
+void resolveAtVertexIfFlat(const SafeSetProblem& problem, SafeSetResult& result, const LpOptions& lp,
+                           const CertifyOptions& options, const ProgressSink& progress, const std::string& method,
+                           Resolve resolve) {
+  if (!needsVertexResolve(result, lp)) return;
+  reportProgress(progress, method + ": the set is flat and the structured method's optimum interior; "
+                                    "re-solving with Clp for a vertex");
+  SafeSetResult interior = result;
+  if (resolve(vertexSolutionOptions(lp))) certifyCatchingSolverFailure(problem, result, nullptr, options);
+  if (result.certificate.holds && !answeredByStructuredBarrier(result.solver.last)) return;
+  const SynthesisTiming timing = result.timing;
+  const int programs = result.solver.programs, iterations = result.solver.iterations;
+  result = std::move(interior);
+  result.timing = timing;
+  result.solver.programs = programs;
+  result.solver.iterations = iterations;
 }
 
 }  // namespace safeset::detail

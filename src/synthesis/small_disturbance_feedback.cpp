@@ -177,6 +177,15 @@ SafeSetResult smallDisturbanceFeedback(const SafeSetProblem& problem,
         if (again.feasible) adopt(again);
         return again.feasible;
       });
+  detail::resolveAtVertexIfFlat(problem, result, options.lp, options.certify, options.progress, "alg3.2",
+                                [&](const LpOptions& lp) {
+                                  SmallDisturbanceFeedbackOptions vertex = options;
+                                  vertex.lp = lp;
+                                  const ScaledAttempt again = solveScaled(problem, fixed.generators(), scaling_point,
+                                                                          vertex, result.values["backoff"], book);
+                                  if (again.feasible) adopt(again);
+                                  return again.feasible;
+                                });
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "alg3.2: the safe set failed its certificate: " + result.certificate.summary);

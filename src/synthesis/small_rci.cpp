@@ -108,8 +108,8 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
 
   SafeSetResult result;
   result.method = "cop3.15";
-  const auto attempt = [&](Index m, double backoff) {
-    RciAttempt a = solveRci(problem, m, scaling_point, options, backoff);
+  const auto attempt_with = [&](Index m, double backoff, const SmallRciOptions& with) {
+    RciAttempt a = solveRci(problem, m, scaling_point, with, backoff);
     result.timing.model_seconds += a.model_seconds;
     result.timing.solve_seconds += a.info.solve_seconds + a.info.build_seconds;
     if (a.info.num_variables > 0) {
@@ -123,6 +123,7 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
                                                      : std::string(toString(a.info.status))));
     return a;
   };
+  const auto attempt = [&](Index m, double backoff) { return attempt_with(m, backoff, options); };
 
   std::optional<RciAttempt> best;
   Index best_m = 0;
@@ -188,6 +189,14 @@ SafeSetResult smallRci(const SafeSetProblem& problem, const SmallRciOptions& opt
         if (again.feasible) adopt(again);
         return again.feasible;
       });
+  detail::resolveAtVertexIfFlat(problem, result, options.lp, options.certify, options.progress, "cop3.15",
+                                [&](const LpOptions& lp) {
+                                  SmallRciOptions vertex = options;
+                                  vertex.lp = lp;
+                                  const RciAttempt again = attempt_with(best_m, result.values["backoff"], vertex);
+                                  if (again.feasible) adopt(again);
+                                  return again.feasible;
+                                });
   result.timing.total_seconds = start.seconds();
   if (!result.certificate.holds)
     throw Error(ErrorCode::NotCertified, "cop3.15: the RCI set with " + std::to_string(best_m) +

@@ -163,7 +163,7 @@ SafeSetResult scalarRecurrent(double K = -0.25) {
   r.certificate.holds = true;
   r.certificate.min_margin = 0.65;
   r.certificate.summary = "by hand";
-  r.certificate.checks.push_back({"(3.14a) return at k=1", "2.15", 0.65, true});
+  r.certificate.checks.push_back({"(3.14a) return at k=1", "2.15", 0.65, true, true});
   r.values["k_Kx"] = 1;
   r.notes["reduction"] = "pca";
   return r;
@@ -230,6 +230,9 @@ TEST(SynthResultFile, WritesAndReadsBackEveryControllerField) {
   EXPECT_EQ(b.controller.terminal->values.at("k_Kx"), 1.0);
   EXPECT_EQ(b.controller.terminal->notes.at("reduction"), "pca");
   ASSERT_EQ(b.controller.terminal->certificate.checks.size(), 1u);
+  EXPECT_TRUE(b.controller.terminal->certificate.checks[0].within_tolerance);
+  EXPECT_TRUE(b.controller.terminal->certificate.anyWithinTolerance());
+  EXPECT_FALSE(b.certificate.anyWithinTolerance());
   EXPECT_EQ(b.return_step, 2);
   EXPECT_EQ(*b.scaling, 1.5);
   EXPECT_EQ(b.cost, 3.25);

@@ -328,6 +328,41 @@ TEST(LpSolver, RejectedCertificateIsRetried) {
   EXPECT_NEAR(repaired.info.objective, reference.info.objective, 1e-9);
 }
 
+// min x + y s.t. x + y >= 1 (a linking row), 0 <= x, y <= 1: the optimal face is a segment.
+// The structured method answers its centre, the vertex options a vertex (docs/numerics.md §5.7).
+TEST(LpSolver, VertexSolutionOptionsAvoidTheInteriorOptimum) {
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(2, 0.0, 1.0);
+  lp.setCost(v[0], 1.0);
+  lp.setCost(v[1], 1.0);
+  lp.addRow({{v[0], 1.0}, {v[1], 1.0}}, 1.0, kInf);
+  lp.markLinking(0);
+  LpOptions automatic;
+  automatic.structured_min_nonzeros = 0;  // this tiny program takes the structured method
+  const LpSolution interior = solveLp(lp, automatic);
+  ASSERT_TRUE(interior.info.optimal()) << interior.info.message;
+  EXPECT_TRUE(answeredByStructuredBarrier(interior.info)) << interior.info.solver;
+  EXPECT_NEAR(interior.x(0), 0.5, 1e-6);
+  EXPECT_NEAR(interior.x(1), 0.5, 1e-6);
+
+  const LpSolution vertex = solveLp(lp, vertexSolutionOptions(automatic));
+  ASSERT_TRUE(vertex.info.optimal()) << vertex.info.message;
+  EXPECT_FALSE(answeredByStructuredBarrier(vertex.info)) << vertex.info.solver;
+  EXPECT_NEAR(vertex.info.objective, 1.0, 1e-9);
+  EXPECT_NEAR(std::min(vertex.x(0), vertex.x(1)), 0.0, 1e-12);
+
+  SolveInfo fallback;
+  fallback.solver = "clp-barrier>structured-ipm";
+  EXPECT_TRUE(answeredByStructuredBarrier(fallback));
+  fallback.solver = "structured-ipm>clp-barrier";
+  EXPECT_FALSE(answeredByStructuredBarrier(fallback));
+  // Other algorithms are the caller's choice and stay.
+  LpOptions forced;
+  forced.algorithm = LpAlgorithm::StructuredBarrier;
+  EXPECT_EQ(vertexSolutionOptions(forced).algorithm, LpAlgorithm::StructuredBarrier);
+  EXPECT_EQ(vertexSolutionOptions(forced).structured_min_nonzeros, forced.structured_min_nonzeros);
+}
+
 TEST(LpSolver, IterationLimitIsReported) {
   std::mt19937 rng(7);
   const LinearProgram lp = randomLp(rng, 200, 120, 0.3);

@@ -99,6 +99,15 @@ struct LpSolution {
 /// residual passed the acceptance test above.
 [[nodiscard]] LpSolution solveLp(const LinearProgram& lp, const LpOptions& options = {});
 
+/// True when the structured method gave the answer `info` describes (info.solver
+/// "structured-ipm", or "<first attempt>>structured-ipm"): an interior optimum, which on a
+/// degenerate program is the centre of the optimal face, not a vertex.
+[[nodiscard]] bool answeredByStructuredBarrier(const SolveInfo& info);
+
+/// `options` for a vertex (basic) solution where the algorithm is Automatic: Clp without the
+/// structured method, its barrier followed by the crossover. Other algorithms are kept.
+[[nodiscard]] LpOptions vertexSolutionOptions(LpOptions options);
+
 /// Max violation of rows and bounds of `lp` at `x` (absolute, unscaled data); also returns
 /// the row activity A x through `row_activity` if it is non-null.
 [[nodiscard]] double maxPrimalResidual(const LinearProgram& lp, const Eigen::Ref<const Vector>& x,

@@ -55,6 +55,9 @@ struct CertificateCheck {
   /// (2.15): 1 - s* (s* the uniform scaling of the certified containment).
   double margin = 0.0;
   bool holds = false;
+  /// (2.15) into a flat outer set, which holds only within ContainmentOptions::tol (sets/
+  /// containment.hpp): the set spans (almost) nothing in some direction.
+  bool within_tolerance = false;
 };
 
 struct Certificate {
@@ -62,6 +65,13 @@ struct Certificate {
   double min_margin = 0.0;  ///< minimum over checks (+inf if there are none)
   bool holds = false;       ///< every check holds
   std::string summary;      ///< one line, e.g. "62 checks hold, min margin 1.2e-3"
+
+  /// Some check holds only within the containment tolerance (a flat outer set).
+  [[nodiscard]] bool anyWithinTolerance() const {
+    for (const CertificateCheck& c : checks)
+      if (c.within_tolerance) return true;
+    return false;
+  }
 };
 
 /// Aggregated solver use of one method run (several programs for iterative methods).
