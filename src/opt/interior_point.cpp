@@ -27,6 +27,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -89,6 +90,11 @@ constexpr int kStallIterations = 10;
 // rho dx of free variables the rows do not determine).
 constexpr int kConvergedStallIterations = 2;
 constexpr double kStallMerit = 1e-6;
+// A stalled point that still fails the acceptance checks this many iterations after the merit
+// last halved ends the solve (NumericalFailure), so that the fallback gets the time: the
+// platoon (3.22) geometric-mean program (k_x0 = 10) sat at a dual residual of 9e-7 for 200
+// iterations (~270 s) before Ipopt solved it.
+constexpr int kGiveUpStallIterations = 30;
 
 // ---- Presolve and scaling --------------------------------------------------------------
 
@@ -805,7 +811,19 @@ InteriorPointSolution Ipm::finish(SolveStatus status, std::string message) {
     sol_.row_duals.resize(0);
     sol_.reduced_costs.resize(0);
   }
-  if (kkt_) sol_.structure = kkt_->stats();
+  if (kkt_) {
+    sol_.structure = kkt_->stats();
+    // Where the time went, for the result files and reports (one line, no newline).
+    const InteriorPointStructure& st = sol_.structure;
+    char where[256];
+    std::snprintf(where, sizeof where,
+                  " [%s Newton system, %lld blocks, %lld linking rows; analysis %.2f s, factorisations %.2f s, "
+                  "solves %.2f s]",
+                  st.newton == InteriorPointNewton::Supernodal ? "supernodal" : "block", static_cast<long long>(st.num_blocks),
+                  static_cast<long long>(st.num_linking_rows), st.analysis_seconds,
+                  st.block_seconds + st.schur_seconds + st.factor_seconds, st.solve_seconds);
+    info.message += where;
+  }
   return std::move(sol_);
 }
 
@@ -1024,6 +1042,7 @@ InteriorPointSolution Ipm::run() {
   int rejections = 0;
   double best_merit = kInf;
   int best_iter = 0;
+  int improved_iter = 0;  // the last iteration that halved the merit
   std::string last;
   for (int iter = 0;; ++iter) {
     info.iterations = iter;
@@ -1085,6 +1104,7 @@ InteriorPointSolution Ipm::run() {
     if (merit < 0.5 * best_merit) {
       best_merit = merit;
       best_iter = iter;
+      improved_iter = iter;
     } else if ((iter - best_iter >= kStallIterations && merit <= kStallMerit) ||
                (pres <= tol && gap <= tol && merit <= kStallMerit && iter - best_iter >= kConvergedStallIterations) ||
                iter >= o_.max_iterations) {
@@ -1093,6 +1113,15 @@ InteriorPointSolution Ipm::run() {
         return finish(SolveStatus::Optimal, "accepted at iteration " + std::to_string(iter) +
                                                 " (residuals stalled at " + formatNumber(pres) + " / " +
                                                 formatNumber(dres) + ", gap " + formatNumber(gap) + ")");
+      }
+      if (merit <= kStallMerit && iter - improved_iter >= kGiveUpStallIterations && iter < o_.max_iterations) {
+        sol_.x = originalX(x_);
+        info.max_primal_residual = maxPrimalResidual(lp_, sol_.x, &sol_.row_activity);
+        info.objective = objectiveAt(sol_.x, nullptr);
+        return finish(SolveStatus::NumericalFailure,
+                      "stalled from iteration " + std::to_string(improved_iter) + " to " + std::to_string(iter) +
+                          " at residuals " + formatNumber(pres) + " / " + formatNumber(dres) + ", gap " +
+                          formatNumber(gap) + ", and the point fails the acceptance checks");
       }
     }
     auto lastPoint = [&] {
