@@ -3,7 +3,7 @@ project(safeset VERSION 0.1.0 LANGUAGES CXX)
 
 # Safe sets with safety-preserving controllers for linear sampled-data systems.
 # Layers (lower never includes higher; tests/layering_check.py enforces it on every include):
-#   core < opt < sets < reach < synthesis < control < mpc (Ch. 4; < filter, Ch. 5); traffic (Ch. 6)
+#   core < opt < sets < reach < synthesis < control < mpc (Ch. 4); control < filter (Ch. 5); traffic (Ch. 6)
 #   needs only core;
 #   formats (spec and result files) above both; jobs (one per command, the method registry) and
 #   plot (figures from result files) above formats, beside each other; apps/ (CLI) and python/ on top.
@@ -78,11 +78,13 @@ safeset_layer(synthesis DEPS safeset_reach)
 safeset_layer(control DEPS safeset_synthesis)
 # Chapter 4: observer, estimation-error sets and the offline parts of the output-feedback MPC.
 safeset_layer(mpc DEPS safeset_control)
+# Chapter 5: set-membership identification and the safety filter.
+safeset_layer(filter DEPS safeset_control)
 # Chapter 6 needs only core: occupancy polygons and CommonRoad scenarios are their own world.
 safeset_layer(traffic DEPS safeset_core Boost::headers PRIVATE_DEPS pugixml::pugixml)
 # yaml-cpp and nlohmann_json are PUBLIC: formats/spec_node.hpp exposes YAML::Node and the result
 # headers nlohmann::json.
-safeset_layer(formats DEPS safeset_control safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json
+safeset_layer(formats DEPS safeset_control safeset_filter safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json
   PRIVATE_DEPS fmt::fmt)
 target_compile_definitions(safeset_formats PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
 safeset_layer(jobs DEPS safeset_formats PRIVATE_DEPS fmt::fmt)
@@ -112,7 +114,7 @@ endif()
 # Installed package: headers, the layer libraries, the CLI and a CMake config, so that
 # find_package(safeset) + target_link_libraries(app safeset::safeset) works (tests/package/).
 install(TARGETS safeset safeset_core safeset_opt safeset_sets safeset_reach safeset_synthesis safeset_control
-                safeset_mpc safeset_traffic safeset_formats safeset_jobs safeset_plot safeset_cli
+                safeset_mpc safeset_filter safeset_traffic safeset_formats safeset_jobs safeset_plot safeset_cli
   EXPORT safesetTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

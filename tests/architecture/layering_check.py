@@ -23,8 +23,9 @@ BELOW = {
     "synthesis": ["reach"],
     "control": ["synthesis"],
     "mpc": ["control"],
+    "filter": ["control"],
     "traffic": ["core"],
-    "formats": ["control", "traffic"],
+    "formats": ["control", "filter", "traffic"],
     "jobs": ["formats"],
     "plot": ["formats"],
 }
