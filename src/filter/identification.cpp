@@ -240,10 +240,12 @@ IdentifiedModel identifyZonotope(const TransitionData& data, const Identificatio
       lp.addRow({{lambda[k * p + j], 1.0}, {lambda_max[j], 1.0}}, 0.0, kInf);
     }
   }
-  // Measured on the 3-D example (N = 100, p = 70): dual simplex 5 s, primal 13 s, barrier
-  // (Automatic's choice at this size) 4-48 s on the loaded machine (docs/numerics.md §11.3).
+  // Dual simplex with a tighter feasibility tolerance (docs/numerics.md §11.1: the barrier was
+  // slower, and with Clp's default 1e-7 the answers for the 2-D example failed the residual
+  // acceptance of lp_solver.hpp).
   LpOptions lp_options;
   lp_options.algorithm = LpAlgorithm::DualSimplex;
+  lp_options.primal_tolerance = 1e-9;
   const LpSolution sol = solveLp(lp, lp_options);
   requireSolved(sol.info, "(5.7)");
   IdentifiedModel model;
