@@ -1,0 +1,49 @@
+#pragma once
+/// The offline design of the robust safety filter (Sec. 5.4.1, 5.4.2 and the settings of
+/// Sec. 5.5) for an identified DT model M* = (Â_D, B̂_D, Ŵ_D):
+///   1. Alg. 3.1 for K: a small safe set S_Kx must exist (Prop. 3.12's hypothesis);
+///   2. (3.20) with cost 1ᵀs and the k_{x,0} search of Sec. 5.5 (k_{x,0} = 1, 2, .. until the
+///      cost is unchanged, or max_steps = 50); the final k_{x,0} is kept for all updates;
+///   3. the columns of G_fixed with s*_i < 0.05 are erased and (3.20) is re-solved at that
+///      k_{x,0} with the rest (an erased column only shrinks the set; the re-solve keeps the
+///      optimum of the smaller program and certifies it);
+///   4. <c_P, G_P> = reduce(Â Ŵ ⊕ Ŵ, 1) (PCA), (5.9d): G_P does not depend on the step, so it
+///      and G_P⁻¹ are computed once for (5.9)/(5.10) (Lemma 5.5).
+/// Every set is certified by the synthesis layer (certificate.hpp).
+#include <optional>
+
+#include "safeset/synthesis/safe_set_result.hpp"
+#include "safeset/synthesis/small_state_feedback.hpp"
+
+namespace safeset {
+
+struct FilterDesignOptions {
+  Matrix fixed_generators;           ///< G_fixed of (3.20), n_x × p, nonzero columns
+  int max_steps = 50;                ///< last k_{x,0} of the search (Sec. 5.5)
+  /// "Unchanged" cost of the search: |J_k − J_{k−1}| < cost_tolerance (the auto_steps rule of
+  /// LargeSafeSetOptions; the thesis gives no tolerance, CH4_CH5.md §5 item 20).
+  double cost_tolerance = 1e-6;
+  double erase_below = 0.05;         ///< erase G_fixed columns with s*_i below this (Sec. 5.5)
+  SmallStateFeedbackOptions small;   ///< Alg. 3.1 (ε = 0.01, CH4_CH5.md §5 item 21)
+  ProgressSink progress;
+};
+
+struct FilterDesign {
+  SafeSetResult recurrent;      ///< S_Kx of Alg. 3.1
+  SafeSetResult safe_set;       ///< (3.20): Z_x*(t_0) and Z_u^{*,o}(·) (3.21), after erasing
+  int steps = 0;                ///< the final k_{x,0}
+  Matrix fixed_generators;      ///< G_fixed after erasing (the directions of updates)
+  Index erased_generators = 0;
+  Vector c_P_offset;            ///< centre of Â Ŵ ⊕ Ŵ (c_P = Â²x + ÂB̂u + B̂ū + this)
+  Matrix G_P;                   ///< (5.9d), n_x × n_x
+  /// G_P⁻¹ if G_P is invertible (condition < 1e10); empty when Â Ŵ ⊕ Ŵ is (nearly) flat,
+  /// e.g. W_D = {0}: then P is a point and (5.10) reduces to λ_{x,0} = −γ.
+  std::optional<Matrix> G_P_inverse;
+};
+
+/// Runs the design. `problem` is the identified DT model with X, U and K (requireProblemShape
+/// with K). Throws what smallStateFeedback and largeZeroTerminal throw (no S_Kx: NotCertified
+/// or Infeasible), InvalidInput on bad options or a CT model.
+[[nodiscard]] FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesignOptions& options);
+
+}  // namespace safeset

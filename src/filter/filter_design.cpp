@@ -1,0 +1,92 @@
+#include "safeset/filter/filter_design.hpp"
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+#include "safeset/core/decompositions.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/sets/reduce.hpp"
+#include "safeset/synthesis/large_safe_set.hpp"
+
+namespace safeset {
+
+namespace {
+
+// G_P with a condition number above this is treated as flat (no G_P⁻¹), as parameter_fit's
+// direct path does (docs/numerics.md §8).
+constexpr double kMaxInvertibleCondition = 1e10;
+
+// s*_i of Z_x*(t_0) = <c, G_fixed diag(s*)>: the column length ratio.
+Vector scalingsOf(const Zonotope& safe_set, const Matrix& fixed_generators) {
+  if (safe_set.numGenerators() != fixed_generators.cols()) {
+    throw Error(ErrorCode::Internal, "filter design: (3.20) returned " + std::to_string(safe_set.numGenerators()) +
+                                         " generators for " + std::to_string(fixed_generators.cols()) + " directions");
+  }
+  Vector s(fixed_generators.cols());
+  for (Index i = 0; i < s.size(); ++i) s[i] = safe_set.generators().col(i).norm() / fixed_generators.col(i).norm();
+  return s;
+}
+
+}  // namespace
+
+FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesignOptions& options) {
+  require(!problem.model.continuous(), "filter design: the model must be discrete-time (an identified model)");
+  requireProblemShape(problem, "filter design", true);
+  require(options.max_steps >= 1, "filter design: max_steps must be >= 1");
+  require(options.erase_below >= 0.0, "filter design: erase_below must be >= 0");
+
+  FilterDesign design;
+  SmallStateFeedbackOptions small = options.small;
+  small.progress = options.progress;
+  design.recurrent = smallStateFeedback(problem, small);  // Alg. 3.1
+
+  LargeSafeSetOptions large;
+  large.auto_steps = true;
+  large.steps = 1;
+  large.max_steps = options.max_steps;
+  large.cost_tolerance = options.cost_tolerance;
+  large.cost = VolumeCost::Sum;
+  large.fixed_generators = options.fixed_generators;
+  large.progress = options.progress;
+  SafeSetResult first = largeZeroTerminal(problem, design.recurrent, large);  // (3.20)
+  design.steps = first.return_step;
+
+  const Vector s = scalingsOf(first.safe_set, options.fixed_generators);
+  std::vector<Index> kept;
+  for (Index i = 0; i < s.size(); ++i) {
+    if (s[i] >= options.erase_below) kept.push_back(i);
+  }
+  require(!kept.empty(), "filter design: every s*_i of (3.20) is below erase_below = " +
+                             std::to_string(options.erase_below));
+  design.erased_generators = s.size() - static_cast<Index>(kept.size());
+  design.fixed_generators = options.fixed_generators(Eigen::all, kept);
+  if (design.erased_generators == 0) {
+    design.safe_set = std::move(first);
+  } else {
+    large.auto_steps = false;
+    large.steps = design.steps;
+    large.fixed_generators = design.fixed_generators;
+    design.safe_set = largeZeroTerminal(problem, design.recurrent, large);
+  }
+
+  // (5.9d): Z̄_x(t_{k+2}) = {Â²x + ÂB̂u + B̂ū} ⊕ ÂŴ ⊕ Ŵ; its reduction keeps the centre, so
+  // only the generators of ÂŴ ⊕ Ŵ decide G_P.
+  const Zonotope& w = problem.model.disturbance;
+  const Zonotope w_d = problem.model.system.E * w;
+  const Zonotope two_steps = problem.model.A_D * w_d + w_d;
+  const Zonotope p = reduce(two_steps, 1.0, ReductionMethod::Pca);
+  design.c_P_offset = p.center();
+  design.G_P = p.generators();
+  if (design.G_P.cols() == design.G_P.rows()) {
+    const Eigen::JacobiSVD<Matrix> svd(design.G_P);
+    const Vector& sv = svd.singularValues();
+    if (sv.size() > 0 && sv[sv.size() - 1] > 0.0 && sv[0] / sv[sv.size() - 1] < kMaxInvertibleCondition) {
+      design.G_P_inverse = design.G_P.inverse();
+    }
+  }
+  return design;
+}
+
+}  // namespace safeset

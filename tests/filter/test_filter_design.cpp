@@ -1,0 +1,106 @@
+// The offline safety-filter design (Sec. 5.4.1/5.4.2, settings of Sec. 5.5) on models identified
+// from data of the 2-D and 3-D examples of Sec. 5.5.
+#include "safeset/filter/filter_design.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "safeset/core/error.hpp"
+#include "safeset/filter/identification.hpp"
+#include "safeset/reach/sampled_model.hpp"
+#include "safeset/sets/interval.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+
+namespace safeset {
+namespace {
+
+// x, u uniform in the boxes X, U, w uniform in [-w, w]^n (Sec. 5.5: "sampled uniformly").
+TransitionData uniformData(const Matrix& A, const Matrix& B, const Interval& X, const Interval& U, double w,
+                           Index N, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const Index nx = A.rows(), nu = B.cols();
+  TransitionData d{Matrix(nx, N), Matrix(nu, N), Matrix(nx, N)};
+  for (Index k = 0; k < N; ++k) {
+    for (Index i = 0; i < nx; ++i) d.x(i, k) = X.lower()[i] + (X.upper()[i] - X.lower()[i]) * unit(rng);
+    for (Index i = 0; i < nu; ++i) d.u(i, k) = U.lower()[i] + (U.upper()[i] - U.lower()[i]) * unit(rng);
+    Vector noise(nx);
+    for (Index i = 0; i < nx; ++i) noise[i] = w * (2.0 * unit(rng) - 1.0);
+    d.x_next.col(k) = A * d.x.col(k) + B * d.u.col(k) + noise;
+  }
+  return d;
+}
+
+SafeSetProblem identifiedProblem(const TransitionData& data, const Interval& X, const Interval& U, const Matrix& K) {
+  IdentificationOptions options;
+  options.method = IdentificationMethod::Box;
+  const IdentifiedModel m = identifyModel(data, options);
+  LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(m.A_D.rows(), m.A_D.rows()), 0.1};
+  return SafeSetProblem{discretize(system, m.W), X.toPolytope(), U.toPolytope(), K, Zonotope()};
+}
+
+// Sec. 5.5.1 (600 samples, 20 half-circle generators, K = [-4.12, -5.32]) with a small
+// disturbance W_D = [-0.01, 0.01]^2 instead of {0}: for noise-free data S_Kx is (nearly) a
+// point and the hand-over (3.21) into it fails the certificate by the LP's residual (6e-8).
+TEST(FilterDesign, MassSpringDamperWithSmallDisturbance) {
+  const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
+  const Interval U(Vector{{-2.5}}, Vector{{2.5}});
+  const TransitionData data =
+      uniformData(Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}}, X, U, 0.01, 600, 1);
+  const SafeSetProblem problem = identifiedProblem(data, X, U, Matrix{{-4.12, -5.32}});
+  FilterDesignOptions options;
+  options.fixed_generators = halfCircleGenerators(20);
+  options.max_steps = 15;  // keeps the test fast; the example searches up to 50
+  const FilterDesign design = designSafetyFilter(problem, options);
+  EXPECT_TRUE(design.recurrent.certificate.holds);
+  EXPECT_TRUE(design.safe_set.certificate.holds);
+  EXPECT_GE(design.steps, 1);
+  EXPECT_LE(design.steps, 15);
+  EXPECT_EQ(design.fixed_generators.cols() + design.erased_generators, 20);
+  EXPECT_EQ(design.safe_set.safe_set.numGenerators(), design.fixed_generators.cols());
+  ASSERT_TRUE(design.G_P_inverse.has_value());
+  EXPECT_LT((design.G_P * *design.G_P_inverse - Matrix::Identity(2, 2)).lpNorm<Eigen::Infinity>(), 1e-9);
+}
+
+// Sec. 5.5.2: the unstable 3-D system with W_D = [-0.04, 0.04]^3, K of (5.11); 20 directions on
+// the half sphere instead of 70 (the test stays fast; the 70 are the example's).
+TEST(FilterDesign, UnstableThreeDimensionalSystem) {
+  const Interval X = Interval::symmetric(Vector::Ones(3));
+  const Interval U = Interval::symmetric(Vector::Ones(2));
+  const Matrix A{{-0.5, 1.4, 0.4}, {-0.9, 0.3, -1.5}, {1.1, 1.0, -0.4}};
+  const Matrix B{{0.1, -0.3}, {-0.1, -0.7}, {0.7, -1.0}};
+  const TransitionData data = uniformData(A, B, X, U, 0.04, 100, 2);
+  const Matrix K{{-2.45, -1.29, -2.40}, {-0.61, -0.03, -2.18}};
+  const SafeSetProblem problem = identifiedProblem(data, X, U, K);
+  FilterDesignOptions options;
+  options.fixed_generators = halfSphereGenerators(3, 20, 1);
+  options.max_steps = 15;
+  const FilterDesign design = designSafetyFilter(problem, options);
+  EXPECT_TRUE(design.safe_set.certificate.holds);
+  const Vector s = design.safe_set.safe_set.generators().colwise().norm().transpose();
+  EXPECT_GE(s.minCoeff(), 0.0);
+  ASSERT_TRUE(design.G_P_inverse.has_value());
+  EXPECT_LT((design.G_P * *design.G_P_inverse - Matrix::Identity(3, 3)).lpNorm<Eigen::Infinity>(), 1e-9);
+  // G_P encloses Â Ŵ ⊕ Ŵ: its box is at least the sum of both radii in every coordinate.
+  const Vector radius = problem.model.disturbance.intervalHull().radius();
+  const Vector p_radius = design.G_P.cwiseAbs().rowwise().sum();
+  EXPECT_TRUE((p_radius.array() >= radius.array()).all());
+}
+
+TEST(FilterDesign, RejectsContinuousModelsAndMissingGain) {
+  const Interval X = Interval::symmetric(Vector::Ones(1));
+  LinearSystem ct{TimeDomain::Continuous, Matrix{{0.0}}, Matrix{{1.0}}, Matrix{{1.0}}, 0.1};
+  SafeSetProblem problem{discretize(ct, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope()), X.toPolytope(),
+                         X.toPolytope(), Matrix{{-1.0}}, Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = Matrix::Ones(1, 1);
+  EXPECT_THROW((void)designSafetyFilter(problem, options), Error);
+  LinearSystem dt{TimeDomain::Discrete, Matrix{{0.5}}, Matrix{{1.0}}, Matrix{{1.0}}, 1.0};
+  problem.model = discretize(dt, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope());
+  problem.K = Matrix();
+  EXPECT_THROW((void)designSafetyFilter(problem, options), Error);
+}
+
+}  // namespace
+}  // namespace safeset
