@@ -7,8 +7,11 @@
 
 #include <string>
 
+#include "safeset/filter/filter_design.hpp"
 #include "safeset/filter/identification.hpp"
 #include "safeset/formats/transition_csv.hpp"
+#include "safeset/reach/sampled_model.hpp"
+#include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
 
 namespace {
@@ -73,6 +76,29 @@ void BM_VolumeVsSamples(benchmark::State& state) {
 }
 BENCHMARK(BM_VolumeVsSamples)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(600)
     ->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The offline filter design of Sec. 5.5.2 on the model (5.6) identifies from the 3-D data: K of
+// (5.11), 70 directions on the half sphere, k_x0 search up to 50, erasing s < 0.05.
+void BM_FilterDesignUnstable3d(benchmark::State& state) {
+  IdentificationOptions id_options;
+  const IdentifiedModel m = identifyModel(exampleData(3), id_options);
+  const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(3, 3), 0.1};
+  const SafeSetProblem problem{discretize(system, m.W), Interval::symmetric(Vector::Ones(3)).toPolytope(),
+                               Interval::symmetric(Vector::Ones(2)).toPolytope(),
+                               Matrix{{-2.45, -1.29, -2.40}, {-0.61, -0.03, -2.18}}, Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = halfSphereGenerators(3, 70, 1);
+  FilterDesign design;
+  for (auto _ : state) {
+    design = designSafetyFilter(problem, options);
+    benchmark::DoNotOptimize(design);
+  }
+  state.counters["k_x0"] = design.steps;
+  state.counters["erased"] = static_cast<double>(design.erased_generators);
+  state.counters["generators"] = static_cast<double>(design.fixed_generators.cols());
+  state.counters["cost"] = design.safe_set.cost;
+}
+BENCHMARK(BM_FilterDesignUnstable3d)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <utility>
 
 #include "source_dir.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/spec_node.hpp"
 #include "safeset/formats/transition_csv.hpp"
 #include "safeset/jobs/synth_job.hpp"
+#include "safeset/jobs/synthesis_methods.hpp"
 #include "safeset/sets/interval.hpp"
 
 namespace safeset {
@@ -65,6 +67,19 @@ TEST(IdentifyJob, WrittenSpecIsAcceptedBySynth) {
   const SynthJobResult synth = computeSynthJob(parseSpec(r.spec.text, "identified.yaml"), {});
   ASSERT_TRUE(synth.result.has_value());
   EXPECT_TRUE(synth.result->certificate.holds);
+}
+
+// Every example template with its data set gives a spec whose synthesis section parses.
+TEST(IdentifyJob, ExampleTemplatesGiveSynthSpecs) {
+  for (const auto& [csv, tmpl] : {std::pair{"msd_2d_noisy.csv", "msd_2d_template.yaml"},
+                                  std::pair{"unstable_3d.csv", "unstable_3d_template.yaml"}}) {
+    IdentifyJobOptions options;
+    options.template_text = readTextFile(examplePath(tmpl));
+    options.template_source = tmpl;
+    const IdentifyJobResult r = computeIdentifyJob(loadTransitionCsv(examplePath(csv)), options);
+    const SynthesisSpec section = parseSynthesisSection(r.spec.spec);
+    EXPECT_EQ(section.method, "cop3.20") << tmpl;
+  }
 }
 
 TEST(IdentifyJob, GeneratorRules) {

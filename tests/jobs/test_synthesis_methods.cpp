@@ -105,6 +105,9 @@ TEST(SynthesisMethods, EveryExampleSpecParses) {
   int parsed = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(test::sourceDir() + "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
+    // Templates of `safeset identify` are specs only with the identified model
+    // (IdentifyJob.ExampleTemplatesGiveSynthSpecs).
+    if (entry.path().filename().string().ends_with("_template.yaml")) continue;
     const ProblemSpec spec = loadSpec(entry.path().string());
     if (spec.sections.count("synthesis") == 0) continue;
     const SynthesisSpec section = parseSynthesisSection(spec);
