@@ -12,6 +12,9 @@
 #include "bindings.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
+#include "safeset/formats/spec_node.hpp"
+#include "safeset/formats/transition_csv.hpp"
+#include "safeset/jobs/identify_job.hpp"
 #include "safeset/jobs/reach_job.hpp"
 #include "safeset/jobs/simulate_job.hpp"
 #include "safeset/formats/spec.hpp"
@@ -150,6 +153,60 @@ py::object simulate(const py::object& spec_object, const py::object& result_obje
   return report_dict;
 }
 
+/// Training data: a CSV path, or a dict of arrays with one sample per row.
+TransitionData toTransitionData(const py::object& data) {
+  if (isPathLike(data)) return loadTransitionCsv(fsPath(data));
+  if (!py::isinstance<py::dict>(data)) throw py::type_error("data: expected a CSV path or a dict {'x', 'u', 'x_next'}");
+  const py::dict d = data.cast<py::dict>();
+  const auto rows = [&](const char* key) -> Matrix {
+    require(d.contains(key), std::string("data: missing key '") + key + "' (expected 'x', 'u', 'x_next')");
+    return d[key].cast<Matrix>().transpose();
+  };
+  for (const auto& item : d) {
+    const std::string key = py::str(item.first);
+    require(key == "x" || key == "u" || key == "x_next", "data: unknown key '" + key + "' (expected 'x', 'u', 'x_next')");
+  }
+  return TransitionData{rows("x"), rows("u"), rows("x_next")};
+}
+
+py::object identify(const py::object& data_object, const std::string& method, const std::string& generators,
+                    const py::object& template_object, double dt) {
+  const TransitionData data = toTransitionData(data_object);
+  IdentifyJobOptions options;
+  options.method = identificationMethodFromString(method);
+  options.generators = generators;
+  options.dt = dt;
+  if (py::isinstance<py::dict>(template_object)) {
+    options.template_text = toJsonText(template_object);
+    options.template_source = "template";
+  } else if (isPathLike(template_object)) {
+    options.template_source = fsPath(template_object);
+    options.template_text = readTextFile(options.template_source);
+  } else if (!template_object.is_none()) {
+    throw py::type_error("template: expected None, a dict or a path");
+  }
+  IdentifyJobResult result;
+  {
+    const py::gil_scoped_release release;
+    result = computeIdentifyJob(data, options);
+  }
+  const IdentifiedModel& m = result.model;
+  py::dict out;
+  out["method"] = toString(m.method);
+  out["A_D"] = m.A_D;
+  out["B_D"] = m.B_D;
+  out["W"] = m.W;
+  out["volume"] = m.volume ? py::cast(*m.volume) : py::none();
+  out["state_scaling"] = m.state_scaling ? py::cast(*m.state_scaling) : py::none();
+  out["conformance"] = py::dict(py::arg("samples") = m.conformance.samples,
+                                py::arg("max_parameter_norm") = m.conformance.max_parameter_norm,
+                                py::arg("margin") = m.conformance.margin(), py::arg("tolerance") = m.conformance.tolerance);
+  out["seconds"] = m.seconds;
+  out["spec_text"] = result.spec.text;
+  out["spec"] = std::make_shared<ProblemSpec>(result.spec.spec);
+  return out;
+}
+
 void bindSpec(py::module_& m) {
   py::class_<ProblemSpec, std::shared_ptr<ProblemSpec>>(m, "Spec", R"doc(
 A parsed, validated problem spec (the format of a spec file, docs/spec.md).
@@ -202,6 +259,13 @@ void bindJobs(py::module_& m) {
         "Monte-Carlo runs of the plant under a synthesize() result (`safeset simulate`); returns the report dict, "
         "with the first `trajectories` runs under 'trajectories'. check: raise NotCertifiedError (the CLI's "
         "message, the report as .report) if any run violates the guarantee.");
+  m.def("identify", &identify, py::arg("data"), py::arg("method") = "box", py::arg("generators") = "",
+        py::arg("template") = py::none(), py::arg("dt") = 1.0,
+        "Set-membership identification of a conformant DT model (`safeset identify`, Sec. 5.3). data: a CSV path "
+        "or a dict {'x': N x n_x, 'u': N x n_u, 'x_next': N x n_x} (one sample per row); method: box | "
+        "parallelotope | zonotope | lls; generators: G_fixed rule of zonotope; template: None, dict or path of the "
+        "other spec sections. Returns a dict: method, A_D, B_D, W (Zonotope), volume, state_scaling, conformance, "
+        "seconds, spec_text (the YAML the CLI writes) and spec (it parsed, a Spec for synthesize()).");
 }
 
 }  // namespace safeset::python
