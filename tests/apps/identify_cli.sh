@@ -57,6 +57,16 @@ YAML
 "$safeset" synth "$tmp/msd.yaml" --out "$tmp/msd.json" -q || fail "synth on the identified spec"
 [[ -s "$tmp/msd.json" ]] || fail "no synth result"
 
+# ... and with an initial set in the template, to reach.
+cat > "$tmp/reach_template.yaml" <<'YAML'
+constraints: {state: {lower: [-1, -1, -1], upper: [1, 1, 1]}, input: {lower: [-1, -1], upper: [1, 1]}}
+feedback: {K: [[-2.45, -1.29, -2.40], [-0.61, -0.03, -2.18]]}
+initial_set: {lower: [-0.1, -0.1, -0.1], upper: [0.1, 0.1, 0.1]}
+YAML
+"$safeset" identify "$ex/unstable_3d.csv" --template "$tmp/reach_template.yaml" --dt 0.1 --out "$tmp/u3.yaml" -q \
+  || fail "identify unstable_3d"
+"$safeset" reach "$tmp/u3.yaml" --steps 5 --out "$tmp/u3.json" -q || fail "reach on the identified spec"
+
 # Bad data and options.
 printf 'x1,u1,x1_next\n1,2,3\n4,5\n' > "$tmp/ragged.csv"
 expect 2 "ragged.csv: line 3: has 2 fields, the header has 3" identify "$tmp/ragged.csv" --out "$tmp/o.yaml"
