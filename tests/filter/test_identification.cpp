@@ -117,6 +117,24 @@ TEST(Identification, VolumesGrowTowardsTheTrueDisturbanceSet) {
   EXPECT_GT(previous_par, 0.85 * trueVolume(p));
 }
 
+// A sheared parallelotope W = T [-0.1, 0.1]^2 with T symmetric positive definite (the class of
+// Prop. 5.2; a 45° rotation of a square is not in it), samples at its corners: (5.5) recovers
+// it (area det T · 0.04 = 0.03), the box (5.6) needs its interval hull ([-0.15, 0.15]^2, 0.09).
+TEST(Identification, ParallelotopeRecoversAShearedDisturbanceSet) {
+  std::mt19937_64 rng(8);
+  const Plant p = randomPlant(2, 1, 0.1, rng);
+  TransitionData d = sample(p, 200, DisturbanceKind::Corners, rng);
+  const Matrix T{{1.0, 0.5}, {0.5, 1.0}};
+  const Matrix w = d.x_next - p.A * d.x - p.B * d.u;
+  d.x_next = p.A * d.x + p.B * d.u + T * w;
+  const IdentifiedModel par = identify(d, IdentificationMethod::Parallelotope);
+  const IdentifiedModel box = identify(d, IdentificationMethod::Box);
+  EXPECT_TRUE(par.conformance.holds());
+  EXPECT_NEAR(*par.volume, 0.75 * trueVolume(p), 1e-6);
+  EXPECT_NEAR(*box.volume, 2.25 * trueVolume(p), 1e-6);
+  EXPECT_LT((par.A_D - p.A).lpNorm<Eigen::Infinity>(), 1e-6);
+}
+
 TEST(Identification, ZonotopeWithIdentityGeneratorsEqualsBox) {
   std::mt19937_64 rng(3);
   const Plant p = randomPlant(3, 2, 0.04, rng);
