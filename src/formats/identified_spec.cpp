@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -13,9 +14,17 @@ namespace safeset {
 
 namespace {
 
+// The shortest decimal that reads back as the same double (std::to_chars), emitted as a plain
+// scalar: exact like 17 digits, but 0.1 stays "0.1".
+std::string shortest(double value) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
 void emitRow(YAML::Emitter& out, const Eigen::Ref<const Vector>& v) {
   out << YAML::Flow << YAML::BeginSeq;
-  for (Index i = 0; i < v.size(); ++i) out << v[i];
+  for (Index i = 0; i < v.size(); ++i) out << shortest(v[i]);
   out << YAML::EndSeq;
 }
 
@@ -48,7 +57,6 @@ IdentifiedSpec identifiedSpec(const IdentifiedModel& model, double dt, const std
   require(std::isfinite(dt) && dt > 0.0, "identify: dt must be a finite number > 0");
   const Index nx = model.A_D.rows();
   YAML::Emitter out;
-  out.SetDoublePrecision(17);
   out << YAML::BeginMap;
   out << YAML::Key << "system" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "time" << YAML::Value << "discrete";
@@ -58,7 +66,7 @@ IdentifiedSpec identifiedSpec(const IdentifiedModel& model, double dt, const std
   emitMatrix(out, model.B_D);
   out << YAML::Key << "E" << YAML::Value;
   emitMatrix(out, Matrix::Identity(nx, nx));
-  out << YAML::Key << "dt" << YAML::Value << dt;
+  out << YAML::Key << "dt" << YAML::Value << shortest(dt);
   out << YAML::EndMap;
   out << YAML::Key << "disturbance" << YAML::Value << YAML::BeginMap;
   out << YAML::Key << "center" << YAML::Value;

@@ -11,8 +11,8 @@
 /// (synthesis, ...); `system` and `disturbance` are written by identify and are errors there.
 /// The text is parsed back by parseSpec before it is returned, so every file written is a
 /// valid spec; with constraints, feedback and a synthesis section in the template it is
-/// accepted by `safeset synth` as it is. Numbers are written with 17 significant digits
-/// (the model read back is bit for bit the identified one).
+/// accepted by `safeset synth` as it is. Numbers are written as the shortest decimals that
+/// read back as the same doubles (the model read back is bit for bit the identified one).
 #include <optional>
 #include <string>
 #include <string_view>
