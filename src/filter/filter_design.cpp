@@ -2,11 +2,13 @@
 
 #include <Eigen/Dense>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
+#include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/synthesis/large_safe_set.hpp"
 
@@ -40,7 +42,18 @@ FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesig
   FilterDesign design;
   SmallStateFeedbackOptions small = options.small;
   small.progress = options.progress;
-  design.recurrent = smallStateFeedback(problem, small);  // Alg. 3.1
+  // Alg. 3.1 for Ŵ ⊕ [-δ, δ]^n_w (docs/numerics.md §11.4): an S_Kx that is recurrent for the
+  // larger disturbance is recurrent for Ŵ (monotonicity), and it absorbs the rounding of the
+  // zero terminal constraint (3.20c) that the hand-over check (3.21) sees when Ŵ is tiny.
+  require(std::isfinite(options.recurrent_margin) && options.recurrent_margin >= 0.0,
+          "filter design: recurrent_margin must be finite and >= 0");
+  SafeSetProblem recurrent_problem = problem;
+  if (options.recurrent_margin > 0.0) {
+    const Index nw = problem.model.system.nw();
+    const Zonotope margin(Vector::Zero(nw), options.recurrent_margin * Matrix::Identity(nw, nw));
+    recurrent_problem.model = discretize(problem.model.system, problem.model.disturbance + margin);
+  }
+  design.recurrent = smallStateFeedback(recurrent_problem, small);  // Alg. 3.1
 
   LargeSafeSetOptions large;
   large.auto_steps = true;

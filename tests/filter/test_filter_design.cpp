@@ -40,14 +40,12 @@ SafeSetProblem identifiedProblem(const TransitionData& data, const Interval& X, 
   return SafeSetProblem{discretize(system, m.W), X.toPolytope(), U.toPolytope(), K, Zonotope()};
 }
 
-// Sec. 5.5.1 (600 samples, 20 half-circle generators, K = [-4.12, -5.32]) with a small
-// disturbance W_D = [-0.01, 0.01]^2 instead of {0}: for noise-free data S_Kx is (nearly) a
-// point and the hand-over (3.21) into it fails the certificate by the LP's residual (6e-8).
-TEST(FilterDesign, MassSpringDamperWithSmallDisturbance) {
+// Sec. 5.5.1: W_D = {0}, 600 samples, 20 half-circle generators, K = [-4.12, -5.32].
+TEST(FilterDesign, MassSpringDamperWithoutDisturbance) {
   const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
   const Interval U(Vector{{-2.5}}, Vector{{2.5}});
   const TransitionData data =
-      uniformData(Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}}, X, U, 0.01, 600, 1);
+      uniformData(Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}}, X, U, 0.0, 600, 1);
   const SafeSetProblem problem = identifiedProblem(data, X, U, Matrix{{-4.12, -5.32}});
   FilterDesignOptions options;
   options.fixed_generators = halfCircleGenerators(20);
@@ -59,8 +57,24 @@ TEST(FilterDesign, MassSpringDamperWithSmallDisturbance) {
   EXPECT_LE(design.steps, 15);
   EXPECT_EQ(design.fixed_generators.cols() + design.erased_generators, 20);
   EXPECT_EQ(design.safe_set.safe_set.numGenerators(), design.fixed_generators.cols());
-  ASSERT_TRUE(design.G_P_inverse.has_value());
-  EXPECT_LT((design.G_P * *design.G_P_inverse - Matrix::Identity(2, 2)).lpNorm<Eigen::Infinity>(), 1e-9);
+  EXPECT_LT(design.G_P.cwiseAbs().maxCoeff(), 1e-8);  // Â Ŵ ⊕ Ŵ is (nearly) a point
+  // The certified S_Kx of the enlarged disturbance is recurrent for Ŵ as well.
+  EXPECT_TRUE(design.recurrent.certificate.holds);
+}
+
+// Without the margin, S_Kx of the noise-free model is a near-point, and the hand-over (3.21)
+// into it fails the certificate by the rounding of the zero terminal constraint.
+TEST(FilterDesign, NoiseFreeModelNeedsTheRecurrentMargin) {
+  const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
+  const Interval U(Vector{{-2.5}}, Vector{{2.5}});
+  const TransitionData data =
+      uniformData(Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}}, X, U, 0.0, 600, 1);
+  const SafeSetProblem problem = identifiedProblem(data, X, U, Matrix{{-4.12, -5.32}});
+  FilterDesignOptions options;
+  options.fixed_generators = halfCircleGenerators(20);
+  options.max_steps = 15;
+  options.recurrent_margin = 0.0;
+  EXPECT_THROW((void)designSafetyFilter(problem, options), Error);
 }
 
 // Sec. 5.5.2: the unstable 3-D system with W_D = [-0.04, 0.04]^3, K of (5.11); 20 directions on

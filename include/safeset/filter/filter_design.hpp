@@ -1,7 +1,8 @@
 #pragma once
 /// The offline design of the robust safety filter (Sec. 5.4.1, 5.4.2 and the settings of
 /// Sec. 5.5) for an identified DT model M* = (Â_D, B̂_D, Ŵ_D):
-///   1. Alg. 3.1 for K: a small safe set S_Kx must exist (Prop. 3.12's hypothesis);
+///   1. Alg. 3.1 for K: a small safe set S_Kx must exist (Prop. 3.12's hypothesis); computed
+///      for Ŵ_D enlarged by recurrent_margin and re-certified for Ŵ_D;
 ///   2. (3.20) with cost 1ᵀs and the k_{x,0} search of Sec. 5.5 (k_{x,0} = 1, 2, .. until the
 ///      cost is unchanged, or max_steps = 50); the final k_{x,0} is kept for all updates;
 ///   3. the columns of G_fixed with s*_i < 0.05 are erased and (3.20) is re-solved at that
@@ -25,6 +26,9 @@ struct FilterDesignOptions {
   double cost_tolerance = 1e-6;
   double erase_below = 0.05;         ///< erase G_fixed columns with s*_i below this (Sec. 5.5)
   SmallStateFeedbackOptions small;   ///< Alg. 3.1 (ε = 0.01, CH4_CH5.md §5 item 21)
+  /// Alg. 3.1 runs for Ŵ ⊕ [-δ, δ]^n_w with δ = recurrent_margin (0 = for Ŵ itself), so that
+  /// S_Kx is not a near-point for noise-free data (docs/numerics.md §11.4).
+  double recurrent_margin = 1e-6;
   ProgressSink progress;
 };
 
