@@ -77,6 +77,29 @@ void BM_VolumeVsSamples(benchmark::State& state) {
 BENCHMARK(BM_VolumeVsSamples)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(600)
     ->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// The offline filter design of Sec. 5.5.1 on the model (5.6) identifies from the noise-free
+// 2-D data (600 samples): K = [-4.12, -5.32], 20 directions on the half circle.
+void BM_FilterDesignMsd2d(benchmark::State& state) {
+  static const TransitionData data = loadTransitionCsv(SAFESET_SOURCE_DIR "/examples/identification/msd_2d.csv");
+  const IdentifiedModel m = identifyModel(data, IdentificationOptions{});
+  const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(2, 2), 0.1};
+  const SafeSetProblem problem{discretize(system, m.W), Interval(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}}).toPolytope(),
+                               Interval::symmetric(Vector::Constant(1, 2.5)).toPolytope(), Matrix{{-4.12, -5.32}},
+                               Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = halfCircleGenerators(20);
+  FilterDesign design;
+  for (auto _ : state) {
+    design = designSafetyFilter(problem, options);
+    benchmark::DoNotOptimize(design);
+  }
+  state.counters["k_x0"] = design.steps;
+  state.counters["erased"] = static_cast<double>(design.erased_generators);
+  state.counters["generators"] = static_cast<double>(design.fixed_generators.cols());
+  state.counters["cost"] = design.safe_set.cost;
+}
+BENCHMARK(BM_FilterDesignMsd2d)->Iterations(1)->Unit(benchmark::kMillisecond);
+
 // The offline filter design of Sec. 5.5.2 on the model (5.6) identifies from the 3-D data: K of
 // (5.11), 70 directions on the half sphere, k_x0 search up to 50, erasing s < 0.05.
 void BM_FilterDesignUnstable3d(benchmark::State& state) {
