@@ -1,0 +1,128 @@
+// Benchmarks of the filter layer (Chapter 5): set-membership identification of the examples of
+// Sec. 5.5 (training data in examples/identification/, scripts/make_identification_data.py),
+// and the Fig. 5.4 measurement (identified volume vs number of samples for (5.5), (5.6) and the
+// least-squares baseline, as counters). Results in bench/README.md ("## filter"). Run with
+// OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "safeset/filter/filter_design.hpp"
+#include "safeset/filter/identification.hpp"
+#include "safeset/formats/transition_csv.hpp"
+#include "safeset/reach/sampled_model.hpp"
+#include "safeset/sets/interval.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+
+namespace {
+
+using namespace safeset;
+
+const TransitionData& exampleData(int which) {
+  static const TransitionData msd = loadTransitionCsv(SAFESET_SOURCE_DIR "/examples/identification/msd_2d_noisy.csv");
+  static const TransitionData unstable = loadTransitionCsv(SAFESET_SOURCE_DIR "/examples/identification/unstable_3d.csv");
+  return which == 2 ? msd : unstable;
+}
+
+// Args: n_x of the example (2: MSD with W_D = [-0.1, 0.1]^2, 600 samples; 3: unstable 3-D,
+// 100 samples), method. The zonotope method uses the G_fixed of Sec. 5.5 (20 directions on
+// the half circle, 70 on the half sphere).
+void BM_Identify(benchmark::State& state) {
+  const int example = static_cast<int>(state.range(0));
+  const auto method = static_cast<IdentificationMethod>(state.range(1));
+  const TransitionData& data = exampleData(example);
+  IdentificationOptions options;
+  options.method = method;
+  if (method == IdentificationMethod::Zonotope) {
+    options.generators = example == 2 ? halfCircleGenerators(20) : halfSphereGenerators(3, 70, 1);
+  }
+  IdentifiedModel model;
+  for (auto _ : state) {
+    model = identifyModel(data, options);
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetLabel(std::string(toString(method)) + " " + reference(method) + ", N = " +
+                 std::to_string(data.numSamples()));
+  state.counters["generators"] = static_cast<double>(model.W.numGenerators());
+  state.counters["margin"] = model.conformance.margin();
+  if (model.volume) state.counters["volume"] = *model.volume;
+}
+BENCHMARK(BM_Identify)
+    ->ArgsProduct({{2, 3}, {static_cast<int>(IdentificationMethod::Box), static_cast<int>(IdentificationMethod::Parallelotope),
+                            static_cast<int>(IdentificationMethod::Zonotope),
+                            static_cast<int>(IdentificationMethod::LeastSquares)}})
+    ->Unit(benchmark::kMillisecond);
+
+// Fig. 5.4: volumes of Ŵ_(5.5), Ŵ_(5.6), Ŵ_LLS from the first N samples of the 2-D data
+// (true W_D = [-0.1, 0.1]^2, volume 0.04).
+void BM_VolumeVsSamples(benchmark::State& state) {
+  const Index n = state.range(0);
+  const TransitionData& all = exampleData(2);
+  const TransitionData data{all.x.leftCols(n), all.u.leftCols(n), all.x_next.leftCols(n)};
+  double volumes[3] = {0, 0, 0};
+  const IdentificationMethod methods[3] = {IdentificationMethod::Parallelotope, IdentificationMethod::Box,
+                                           IdentificationMethod::LeastSquares};
+  for (auto _ : state) {
+    for (int i = 0; i < 3; ++i) {
+      IdentificationOptions options;
+      options.method = methods[i];
+      volumes[i] = *identifyModel(data, options).volume;
+    }
+  }
+  state.counters["vol_5.5"] = volumes[0];
+  state.counters["vol_5.6"] = volumes[1];
+  state.counters["vol_lls"] = volumes[2];
+  state.counters["vol_true"] = 0.04;
+}
+BENCHMARK(BM_VolumeVsSamples)->Arg(10)->Arg(20)->Arg(50)->Arg(100)->Arg(200)->Arg(400)->Arg(600)
+    ->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The offline filter design of Sec. 5.5.1 on the model (5.6) identifies from the noise-free
+// 2-D data (600 samples): K = [-4.12, -5.32], 20 directions on the half circle.
+void BM_FilterDesignMsd2d(benchmark::State& state) {
+  static const TransitionData data = loadTransitionCsv(SAFESET_SOURCE_DIR "/examples/identification/msd_2d.csv");
+  const IdentifiedModel m = identifyModel(data, IdentificationOptions{});
+  const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(2, 2), 0.1};
+  const SafeSetProblem problem{discretize(system, m.W), Interval(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}}).toPolytope(),
+                               Interval::symmetric(Vector::Constant(1, 2.5)).toPolytope(), Matrix{{-4.12, -5.32}},
+                               Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = halfCircleGenerators(20);
+  FilterDesign design;
+  for (auto _ : state) {
+    design = designSafetyFilter(problem, options);
+    benchmark::DoNotOptimize(design);
+  }
+  state.counters["k_x0"] = design.steps;
+  state.counters["erased"] = static_cast<double>(design.erased_generators);
+  state.counters["generators"] = static_cast<double>(design.fixed_generators.cols());
+  state.counters["cost"] = design.safe_set.cost;
+}
+BENCHMARK(BM_FilterDesignMsd2d)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// The offline filter design of Sec. 5.5.2 on the model (5.6) identifies from the 3-D data: K of
+// (5.11), 70 directions on the half sphere, k_x0 search up to 50, erasing s < 0.05.
+void BM_FilterDesignUnstable3d(benchmark::State& state) {
+  IdentificationOptions id_options;
+  const IdentifiedModel m = identifyModel(exampleData(3), id_options);
+  const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(3, 3), 0.1};
+  const SafeSetProblem problem{discretize(system, m.W), Interval::symmetric(Vector::Ones(3)).toPolytope(),
+                               Interval::symmetric(Vector::Ones(2)).toPolytope(),
+                               Matrix{{-2.45, -1.29, -2.40}, {-0.61, -0.03, -2.18}}, Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = halfSphereGenerators(3, 70, 1);
+  FilterDesign design;
+  for (auto _ : state) {
+    design = designSafetyFilter(problem, options);
+    benchmark::DoNotOptimize(design);
+  }
+  state.counters["k_x0"] = design.steps;
+  state.counters["erased"] = static_cast<double>(design.erased_generators);
+  state.counters["generators"] = static_cast<double>(design.fixed_generators.cols());
+  state.counters["cost"] = design.safe_set.cost;
+}
+BENCHMARK(BM_FilterDesignUnstable3d)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
