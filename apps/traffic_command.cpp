@@ -27,6 +27,7 @@ struct TrafficArgs {
   std::string anytime_models, traditional_models;
   double deadline_ms = -1.0;
   bool no_refine = false;
+  bool no_broad_phase = false;
   Verbosity verbosity = Verbosity::Normal;
 };
 
@@ -50,6 +51,7 @@ int runTraffic(TrafficArgs& args) {
   if (!args.traditional_models.empty()) args.job.traditional_models = parseModelList(args.traditional_models, "--traditional-models");
   if (args.deadline_ms >= 0.0) args.job.deadline_ms = args.deadline_ms;
   args.job.refine = !args.no_refine;
+  args.job.broad_phase = !args.no_broad_phase;
   args.job.figure_data = parseTrafficFigureData(args.figure_data);
   require(args.plot_step >= 0 && args.plot_step < args.job.steps,
           "--plot-step: " + std::to_string(args.plot_step) + " is not in [0, --steps)");
@@ -130,6 +132,8 @@ Command addTrafficCommand(CLI::App& app) {
   traffic->add_flag("--no-refine", args->no_refine,
                     "Alg. 6.2 returns at the verdict (no refinement, lines 19-23; as timed in Section 6.5)");
   traffic->add_flag("--parallel", job.parallel, "one thread per participant and step");
+  traffic->add_flag("--no-broad-phase", args->no_broad_phase,
+                    "build the models for every participant (default: first discard those that cannot reach the ego)");
   traffic->add_option("--planning-problem", job.planning_problem_id, "planning problem id (default: the first)");
   traffic->add_option("--ego-length", job.ego.length, "ego body length, m")->check(CLI::PositiveNumber)->capture_default_str();
   traffic->add_option("--ego-width", job.ego.width, "ego body width, m")->check(CLI::PositiveNumber)->capture_default_str();

@@ -70,7 +70,7 @@ void addFigureData(json& step, const traffic::StepVerification& s, const Traffic
 
 json verificationToJson(const traffic::ScenarioVerification& v, const TrafficJobResult& result, bool figure_data) {
   json steps = json::array();
-  int safe = 0;
+  int safe = 0, discarded = 0;
   double verdict = 0.0, total = 0.0;
   std::map<int, std::pair<double, double>> per_participant;
   for (const traffic::StepVerification& s : v.steps) {
@@ -80,6 +80,7 @@ json verificationToJson(const traffic::ScenarioVerification& v, const TrafficJob
                               {"verdict", p.collision ? "unsafe" : "safe"},
                               {"first_colliding_interval", p.collision ? json(p.first_colliding_interval) : json(nullptr)},
                               {"deadline_reached", p.deadline_reached},
+                              {"discarded", p.discarded},
                               {"parameters_changed", p.parameters_changed},
                               {"models_used", p.models_used},
                               {"models_refined", p.models_refined},
@@ -100,11 +101,14 @@ json verificationToJson(const traffic::ScenarioVerification& v, const TrafficJob
                      {"verdict_us", us(s.verdict_seconds)},
                      {"total_us", us(s.total_seconds)},
                      {"ego_us", us(s.ego_seconds)},
+                     {"discarded_participants", s.discarded_participants},
+                     {"broad_phase_us", us(s.broad_phase_seconds)},
                      {"static_collisions", s.static_collisions},
                      {"participants", std::move(participants)}};
     if (figure_data) addFigureData(step, s, result);
     steps.push_back(std::move(step));
     safe += s.safe ? 1 : 0;
+    discarded += s.discarded_participants;
     verdict += s.verdict_seconds;
     total += s.total_seconds;
   }
@@ -117,6 +121,7 @@ json verificationToJson(const traffic::ScenarioVerification& v, const TrafficJob
           {"totals",
            {{"safe_steps", safe},
             {"unsafe_steps", static_cast<int>(v.steps.size()) - safe},
+            {"discarded_participant_steps", discarded},
             {"verdict_us", us(verdict)},
             {"total_us", us(total)},
             {"mean_verdict_us_per_step", us(verdict) / n},
@@ -215,6 +220,7 @@ json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResul
       {"deadline_ms", options.deadline_ms ? json(*options.deadline_ms) : json(nullptr)},
       {"refine", options.refine},
       {"parallel", options.parallel},
+      {"broad_phase", options.broad_phase},
       {"figure_data", trafficFigureDataName(options.figure_data)},
       {"models",
        {{"anytime", modelsToJson(trafficModels(options.anytime_models, traffic::VerificationAlgorithm::Anytime))},

@@ -39,6 +39,7 @@ traffic::ScenarioVerificationOptions verificationOptions(const TrafficJobOptions
   }
   v.refine = options.refine;
   v.parallel = options.parallel;
+  v.broad_phase = options.broad_phase;
   return v;
 }
 

@@ -470,10 +470,10 @@ ParticipantPredictor::ParticipantPredictor(const Scenario& scenario, const Obsta
           who + ": speeding_factor must be >= 0 and finite");
 }
 
-bool ParticipantPredictor::updateModelParameters(const ObstacleState& observed) {
+std::pair<ParticipantConstraints, bool> ParticipantPredictor::kinematicUpdate(const ObstacleState& observed) const {
   require(finiteState(observed), "participant " + std::to_string(participant_id_) + ": observed state must be finite");
-  bool changed = !observed_;
-  ParticipantConstraints& c = constraints_;
+  ParticipantConstraints c = constraints_;
+  bool changed = false;
   const double speed = std::abs(observed.velocity);
   // C3: backward driving (negative speed, or a displacement against the heading).
   bool backward = observed.velocity < 0.0;
@@ -507,38 +507,87 @@ bool ParticipantPredictor::updateModelParameters(const ObstacleState& observed) 
     c.v_switch = a_long * speed / c.a_max;
     changed = true;
   }
+  return {c, changed};
+}
+
+ParticipantConstraints ParticipantPredictor::kinematicConstraintsAfter(const ObstacleState& observed) const {
+  return kinematicUpdate(observed).first;
+}
+
+double ParticipantPredictor::bodyRadius() const { return 0.5 * std::hypot(length_, width_); }
+
+bool ParticipantPredictor::observeDeferred(const ObstacleState& observed) {
+  auto [c, changed] = kinematicUpdate(observed);
+  changed = changed || !observed_;
+  constraints_ = c;
   state_ = observed;
   observed_ = true;
-  if (c.lane_following) {
-    computeLanes();
-    bool inside = false;
-    double tightest_limit = kInf;
-    for (std::size_t i = 0; i < tracks_.size(); ++i) {
-      if (!starts_[i].contains) continue;
-      inside = true;
-      tightest_limit = std::min(tightest_limit, tracks_[i].speed_limit);
+  deferred_.push_back({state_, constraints_});
+  return changed;
+}
+
+bool ParticipantPredictor::updateModelParameters(const ObstacleState& observed) {
+  // Replay the lane part of the deferred observations with the kinematic constraints of
+  // their time; the lane-based fields (C5, speeding factor) carry over from one to the next.
+  if (!deferred_.empty()) {
+    const ParticipantConstraints latest = constraints_;
+    for (const DeferredObservation& d : deferred_) {
+      const bool lane_following = constraints_.lane_following;
+      const double speeding_factor = constraints_.speeding_factor;
+      constraints_ = d.constraints;
+      constraints_.lane_following = lane_following;
+      constraints_.speeding_factor = speeding_factor;
+      state_ = d.state;
+      static_cast<void>(updateLanes());
     }
-    // M3 assumes the whole body within the lanes (SPOT's C5): every corner in some quad.
-    const auto inLanes = [&](const Point& q) {
-      const Box pt{q, q};
-      for (const LaneTrack& t : tracks_)
-        for (const Polygon& quad : t.quads)
-          if (boundingBox(quad).overlaps(pt) && contains(quad, q)) return true;
-      return false;
-    };
-    for (const Point& corner : orientedRectangle(state_.position, length_, width_, state_.orientation).vertices)
-      inside = inside && inLanes(corner);
-    if (!inside) {  // C5 violated: off every lane
-      c.lane_following = false;
-      tracks_.clear();
-      starts_.clear();
-      lanes_.clear();
-      changed = true;
-    } else if (std::isfinite(tightest_limit) && tightest_limit > 0.0 &&
-               speed > tightest_limit * (1.0 + c.speeding_factor)) {
-      c.speeding_factor = speed / tightest_limit - 1.0;  // C1: this participant speeds more
-      changed = true;
-    }
+    const bool lane_following = constraints_.lane_following;
+    const double speeding_factor = constraints_.speeding_factor;
+    constraints_ = latest;
+    constraints_.lane_following = lane_following;
+    constraints_.speeding_factor = speeding_factor;
+    deferred_.clear();
+  }
+  auto [c, changed] = kinematicUpdate(observed);
+  changed = changed || !observed_;
+  constraints_ = c;
+  state_ = observed;
+  observed_ = true;
+  return updateLanes() || changed;
+}
+
+bool ParticipantPredictor::updateLanes() {
+  ParticipantConstraints& c = constraints_;
+  if (!c.lane_following) return false;
+  const double speed = std::abs(state_.velocity);
+  bool changed = false;
+  computeLanes();
+  bool inside = false;
+  double tightest_limit = kInf;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    if (!starts_[i].contains) continue;
+    inside = true;
+    tightest_limit = std::min(tightest_limit, tracks_[i].speed_limit);
+  }
+  // M3 assumes the whole body within the lanes (SPOT's C5): every corner in some quad.
+  const auto inLanes = [&](const Point& q) {
+    const Box pt{q, q};
+    for (const LaneTrack& t : tracks_)
+      for (const Polygon& quad : t.quads)
+        if (boundingBox(quad).overlaps(pt) && contains(quad, q)) return true;
+    return false;
+  };
+  for (const Point& corner : orientedRectangle(state_.position, length_, width_, state_.orientation).vertices)
+    inside = inside && inLanes(corner);
+  if (!inside) {  // C5 violated: off every lane
+    c.lane_following = false;
+    tracks_.clear();
+    starts_.clear();
+    lanes_.clear();
+    changed = true;
+  } else if (std::isfinite(tightest_limit) && tightest_limit > 0.0 &&
+             speed > tightest_limit * (1.0 + c.speeding_factor)) {
+    c.speeding_factor = speed / tightest_limit - 1.0;  // C1: this participant speeds more
+    changed = true;
   }
   return changed;
 }
@@ -661,6 +710,7 @@ OccupancySet ParticipantPredictor::occupancy(OccupancyModelKind model, int j) co
                                                      width_, c.a_max, t_begin, t_end));
       break;
     case OccupancyModelKind::LaneFollowing:
+      require(deferred_.empty(), who + ": M3 needs updateModelParameters() after deferred observations");
       if (lanes_incomplete_) return OccupancySet::plane();
       return laneFollowingSet(tracks_, starts_, state_, body_radius, c, t_begin, t_end);
   }

@@ -10,6 +10,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/traffic/broad_phase.hpp"
 
 namespace safeset::traffic {
 
@@ -294,8 +295,39 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       present.push_back(p);
     }
     std::vector<ParticipantVerdict> verdicts(present.size());
-    std::vector<VerificationClock::time_point> verdict_end(present.size());
+    // Broad phase: participants that cannot reach T_k are observed and need no model.
+    std::vector<bool> discarded(present.size(), false);
+    if (options.broad_phase) {
+      const auto broad_start = VerificationClock::now();
+      const EgoCorridor corridor = egoCorridor(step.ego);
+      for (std::size_t i = 0; i < present.size(); ++i) {
+        // Past Alg. 6.2's deadline nothing more is verified: the rest count as colliding.
+        if (anytime.deadline && options.algorithm == VerificationAlgorithm::Anytime &&
+            VerificationClock::now() >= *anytime.deadline)
+          break;
+        Participant& p = participants[present[i]];
+        const ObstacleState& state = observed[present[i]];
+        if (mayInteract(state, p.predictor->kinematicConstraintsAfter(state), p.predictor->bodyRadius(), dt, models,
+                        corridor))
+          continue;
+        discarded[i] = true;
+        ParticipantVerdict& v = verdicts[i];
+        v.participant_id = p.obstacle->id;
+        v.discarded = true;
+        v.parameters_changed = p.predictor->observeDeferred(state);
+        v.models_used.assign(step.ego.size(), 0);
+        v.models_refined = v.models_used;
+        // Alg. 6.2's memory: every interval verified, as the full computation would leave it;
+        // the plane is a valid (trivial) over-approximation for the reused sets, which are
+        // never checked again (a verified interval stays verified for the fixed plan).
+        p.memory.occupancy.assign(step.ego.size(), OccupancySet::plane());
+        p.memory.collision_free.assign(step.ego.size(), true);
+        ++step.discarded_participants;
+      }
+      step.broad_phase_seconds = secondsBetween(broad_start, VerificationClock::now());
+    }
     auto run = [&](std::size_t i) {
+      if (discarded[i]) return;
       Participant& p = participants[present[i]];
       verdicts[i] = options.algorithm == VerificationAlgorithm::Traditional
                         ? traditionalVerification(*p.predictor, observed[present[i]], step.ego, models)
@@ -306,6 +338,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       std::vector<std::thread> threads;
       threads.reserve(present.size());
       for (std::size_t i = 0; i < present.size(); ++i) {
+        if (discarded[i]) continue;
         threads.emplace_back([&, i] {
           try {
             run(i);
@@ -346,7 +379,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       verdict_max = std::max(verdict_max, v.verdict_seconds);
     }
     step.verdict_seconds = (options.parallel && verdicts.size() > 1 ? verdict_max : verdict_sum) +
-                           secondsBetween(static_start, end);
+                           step.broad_phase_seconds + secondsBetween(static_start, end);
     for (const ParticipantVerdict& v : verdicts) {
       if (v.collision && (step.first_colliding_interval == 0 || v.first_colliding_interval < step.first_colliding_interval)) {
         step.first_colliding_interval = v.first_colliding_interval;

@@ -25,7 +25,8 @@ TrafficJobOptions bothOn(const std::string& name, int steps) {
 
 void expectStepShape(const nlohmann::json& step, int horizon) {
   for (const char* key : {"k", "time_step", "t", "verdict", "first_colliding_interval", "colliding_participant",
-                          "verdict_us", "total_us", "ego_us", "static_collisions", "participants"}) {
+                          "verdict_us", "total_us", "ego_us", "discarded_participants", "broad_phase_us",
+                          "static_collisions", "participants"}) {
     EXPECT_TRUE(step.contains(key)) << key;
   }
   const std::string verdict = step["verdict"];

@@ -60,6 +60,7 @@ ScenarioVerificationOptions optionsFor(VerificationAlgorithm algorithm, int step
   o.algorithm = algorithm;
   o.steps = steps;
   o.horizon = 17;
+  o.broad_phase = false;  // these tests look into the models of Alg. 6.1/6.2 (broad phase: below)
   return o;
 }
 

@@ -5,7 +5,7 @@
 /// Result file:
 ///   safeset_version, command ("traffic"),
 ///   scenario {path, benchmark_id, version, dt}, planning_problem (id),
-///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel,
+///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel, broad_phase,
 ///            figure_data ("all" | "none"), models {anytime, traditional},
 ///            ego {length, width, tracking_margin}},
 ///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
@@ -14,13 +14,13 @@
 ///   traditional / anytime (each if run) {
 ///     steps [{k, time_step, t, verdict ("safe" | "unsafe"), first_colliding_interval (j, null
 ///             if safe), colliding_participant (id, null if safe), verdict_us, total_us, ego_us,
-///             static_collisions [ids],
-///             participants [{id, verdict, first_colliding_interval, deadline_reached,
+///             discarded_participants (by the broad phase), broad_phase_us, static_collisions [ids],
+///             participants [{id, verdict, first_colliding_interval, deadline_reached, discarded,
 ///                            parameters_changed, models_used [m^(j), j = 1..N],
 ///                            models_refined [..], collision_checks, verdict_us, total_us,
 ///                            occupancy (figure data)}],
 ///             ego_occupancy, obstacle_bodies, ego_body (figure data)}],
-///     totals {safe_steps, unsafe_steps, verdict_us, total_us, mean_verdict_us_per_step,
+///     totals {safe_steps, unsafe_steps, discarded_participant_steps, verdict_us, total_us, mean_verdict_us_per_step,
 ///             mean_total_us_per_step, participants {"<id>": {verdict_us, total_us}}}},
 ///   comparison (algorithm "both") {verdicts_agree (over the steps where Alg. 6.2 finished
 ///             without reaching its deadline), compared_steps, disagreeing_steps [k],
@@ -89,6 +89,7 @@ struct TrafficJobOptions {
   std::optional<double> deadline_ms;  ///< Alg. 6.2 time budget per step (nullopt: none)
   bool refine = true;                 ///< Alg. 6.2 lines 19-23
   bool parallel = false;              ///< one thread per participant and step
+  bool broad_phase = true;            ///< ScenarioVerificationOptions::broad_phase
   std::vector<traffic::OccupancyModelKind> anytime_models;      ///< empty: M1, M2, M3
   std::vector<traffic::OccupancyModelKind> traditional_models;  ///< empty: M2, M3 (SPOT)
   traffic::ParticipantConstraints constraints;

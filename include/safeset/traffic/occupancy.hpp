@@ -152,11 +152,32 @@ class ParticipantPredictor {
   /// every reachable lane turns C5 off (M3 is then the plane). Relaxations are permanent.
   /// Returns true if a parameter changed or this is the first observation. InvalidInput for
   /// a state that is not finite.
+  /// Observations deferred by observeDeferred() are replayed first, in order (see there).
   bool updateModelParameters(const ObstacleState& observed);
+
+  /// The constraints updateModelParameters(observed) would leave for M1 and M2: this
+  /// observation's relaxations of C1 (v_max), C2, C3 and C4 applied to the current ones (the
+  /// lane-based C5 and speeding factor, which only M3 uses, are left as they are). Changes
+  /// nothing. InvalidInput for a state that is not finite.
+  [[nodiscard]] ParticipantConstraints kinematicConstraintsAfter(const ObstacleState& observed) const;
+
+  /// Broad phase (verifyScenario): observes the state with the kinematic relaxations of
+  /// updateModelParameters() (C1 v_max, C2, C3, C4; M1 and M2 are then valid for it) and defers
+  /// its lane part (reachable lanes, C5, speeding factor). The next updateModelParameters()
+  /// replays the lane part of every deferred observation in order, each with the constraints
+  /// of its own time, so the predictor ends exactly as if updateModelParameters() had been
+  /// called at every observation (same relaxations, same parameters). Until then occupancy()
+  /// of M3 is unavailable. Returns true if a kinematic parameter changed or this is the first
+  /// observation. Memory: one state per deferred observation.
+  bool observeDeferred(const ObstacleState& observed);
+
+  /// Half the diagonal of the body's bounding rectangle (m): the body enters every model by it.
+  [[nodiscard]] double bodyRadius() const;
 
   /// Q_k^(j)(M): occupancy of the body during [t_{j-1}, t_j), j = 1..N, for the last
   /// observation. M3 gives one polygon per reachable lane, or the plane once C5 was relaxed.
-  /// InvalidInput before the first observation or for j outside 1..horizon.
+  /// InvalidInput before the first observation, for j outside 1..horizon, or for M3 while
+  /// observations are deferred.
   [[nodiscard]] OccupancySet occupancy(OccupancyModelKind model, int j) const;
 
   [[nodiscard]] const ParticipantConstraints& constraints() const { return constraints_; }
@@ -184,6 +205,17 @@ class ParticipantPredictor {
     std::vector<LaneTrack> tracks;
   };
   std::map<int, CachedLanes> lane_cache_;
+  /// Observations whose lane part is deferred, with the kinematic constraints of their time.
+  struct DeferredObservation {
+    ObstacleState state;
+    ParticipantConstraints constraints;
+  };
+  std::vector<DeferredObservation> deferred_;
+  /// The kinematic part of updateModelParameters() (C1 v_max, C2, C3, C4) for `observed` after
+  /// the last observation (if any): the new constraints and whether they changed.
+  [[nodiscard]] std::pair<ParticipantConstraints, bool> kinematicUpdate(const ObstacleState& observed) const;
+  /// The lane part for state_ with constraints_: reachable lanes, C5, speeding factor.
+  bool updateLanes();
   void computeLanes();
 };
 

@@ -33,6 +33,9 @@ struct ParticipantVerdict {
   int first_colliding_interval = 0;  ///< smallest j with c^(j) = true; 0 if none
   bool deadline_reached = false;     ///< Alg. 6.2 stopped early (unverified intervals count as colliding)
   bool parameters_changed = false;   ///< updateModelParameters() returned true (no reuse)
+  /// The broad phase (broad_phase.hpp) proved that no model can meet T_k: no model was built,
+  /// `occupancy` is empty, models_used and models_refined are 0 (verifyScenario only).
+  bool discarded = false;
   /// m^(j), j = 1..N: models intersected before interval j's verdict was known (Alg. 6.1: all
   /// models; Alg. 6.2: 0 if the reused set sufficed, n_M if a collision remains).
   std::vector<int> models_used;
@@ -104,6 +107,10 @@ struct ScenarioVerificationOptions {
   std::optional<std::chrono::nanoseconds> budget;
   bool refine = true;     ///< AnytimeOptions::refine
   bool parallel = false;  ///< one thread per participant and step (pays only for slow participants)
+  /// Discard participants that cannot interact with the ego within the horizon before building
+  /// any model (broad_phase.hpp). Verdicts are the same either way (without a budget; with one,
+  /// fewer deadlines are reached); only what is computed for the discarded differs.
+  bool broad_phase = true;
 };
 
 /// One time step: the verdicts of all participants present at t_k.
@@ -117,6 +124,8 @@ struct StepVerification {
   std::vector<ParticipantVerdict> participants;  ///< dynamic obstacles observed at t_k, by id
   std::vector<int> static_collisions;            ///< static obstacle ids whose body meets some T_k^(j)
   std::vector<Polygon> ego;                      ///< T_k
+  int discarded_participants = 0;  ///< participants the broad phase discarded
+  double broad_phase_seconds = 0.0;  ///< the broad phase (part of verdict_seconds)
   double ego_seconds = 0.0;     ///< computing T_k
   double verdict_seconds = 0.0; ///< wall time until every participant's verdict (parallel: max)
   double total_seconds = 0.0;   ///< wall time of the step, including refinement
@@ -131,7 +140,12 @@ struct ScenarioVerification {
 /// Runs the algorithm for k = 0..steps-1: participants are the dynamic obstacles with a
 /// recorded state at time step first_time_step + k (an obstacle that was absent is predicted
 /// afresh, without reuse); static obstacles are fixed polygons of their body at the initial
-/// state (circles by circumscribed octagons), which need no occupancy model. InvalidInput if
+/// state (circles by circumscribed octagons), which need no occupancy model. With
+/// options.broad_phase, a participant that mayInteract() rules out for T_k is only observed
+/// (ParticipantPredictor::observeDeferred) and gets a collision-free verdict with `discarded`
+/// set; for Alg. 6.2 its memory then marks every interval as verified (collision-free), which
+/// is what the full computation would have found, so later steps reuse exactly as without the
+/// broad phase. InvalidInput if
 /// the trajectory does not cover [t_0, t_{steps-1} + N dt], or for invalid options.
 [[nodiscard]] ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajectory& trajectory,
                                                   const ScenarioVerificationOptions& options);
