@@ -1,7 +1,7 @@
 find_package(benchmark REQUIRED)
 file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER _bench EXCLUDE REGEX "/(fuzz|make)_[^/]*\\.cpp$")
-list(FILTER _bench EXCLUDE REGEX "/bench_traffic_(geometry|crowded)\\.cpp$")  # need only the traffic layer (below)
+list(FILTER _bench EXCLUDE REGEX "/bench_traffic(_geometry|_crowded)?\\.cpp$")  # need only the traffic layer (below)
 foreach(b ${_bench})
   get_filename_component(_name ${b} NAME_WE)
   add_executable(${_name} ${b})
@@ -29,10 +29,15 @@ target_link_libraries(bench_traffic_geometry PRIVATE safeset_traffic benchmark::
 target_compile_definitions(bench_traffic_geometry PRIVATE SAFESET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(bench_traffic_geometry PRIVATE ${SAFESET_WARNINGS})
 
-# Crowded synthetic highways (10..1000 participants, Alg. 6.1 / 6.2 per step): the traffic layer only.
-add_executable(bench_traffic_crowded bench_traffic_crowded.cpp)
-target_link_libraries(bench_traffic_crowded PRIVATE safeset_traffic benchmark::benchmark)
-target_compile_options(bench_traffic_crowded PRIVATE ${SAFESET_WARNINGS})
+# Alg. 6.1 / 6.2 on the bundled scenarios (Section 6.5, unsafe verdicts) and on crowded synthetic
+# highways (10..1000 participants): the traffic layer only.
+foreach(_name bench_traffic bench_traffic_crowded)
+  add_executable(${_name} ${_name}.cpp)
+  target_link_libraries(${_name} PRIVATE safeset_traffic benchmark::benchmark)
+  target_include_directories(${_name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # shared test scenarios
+  target_compile_definitions(${_name} PRIVATE SAFESET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(${_name} PRIVATE ${SAFESET_WARNINGS})
+endforeach()
 
 # Writes a crowded highway scenario to a file (not a benchmark).
 add_executable(make_crowded_scenario make_crowded_scenario.cpp)

@@ -10,16 +10,20 @@
 // step): t61_us / t62_us overall, t61_p<id> / t62_p<id> per participant, speedup and
 // speedup_p<id> = t61 / t62. Alg. 6.2 time is until its verdict (line 18); with refine = 1 the
 // refinement (lines 19-23) still runs afterwards and feeds the next step's reuse, with
-// refine = 0 the algorithm returns at the verdict (as Section 6.5 measured).
+// refine = 0 the algorithm returns at the verdict (as Section 6.5 measured). BM_SpeedUp/case/refine/
+// broad_phase: broad_phase = 0 builds the models for every participant (as the dissertation).
 // Run: ./build/release/bench/bench_traffic --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <map>
 #include <string>
 
 #include "safeset/traffic/commonroad_reader.hpp"
 #include "safeset/traffic/ego_trajectory.hpp"
 #include "safeset/traffic/verification.hpp"
+#include "traffic/bundled_plans.hpp"
 
 namespace {
 
@@ -69,7 +73,8 @@ const Loaded& load(const Case& c) {
   return it->second;
 }
 
-ScenarioVerificationOptions options(const Case& c, VerificationAlgorithm algorithm, bool refine, bool parallel) {
+ScenarioVerificationOptions options(const Case& c, VerificationAlgorithm algorithm, bool refine, bool parallel,
+                                    bool broad_phase = true) {
   ScenarioVerificationOptions o;
   o.algorithm = algorithm;
   o.steps = c.steps;
@@ -77,6 +82,7 @@ ScenarioVerificationOptions options(const Case& c, VerificationAlgorithm algorit
   o.models = algorithm == VerificationAlgorithm::Anytime ? c.anytime_models : c.traditional_models;
   o.refine = refine;
   o.parallel = parallel;
+  o.broad_phase = broad_phase;
   return o;
 }
 
@@ -93,15 +99,16 @@ void accumulate(const ScenarioVerification& v, double& overall, std::map<int, do
 void BM_SpeedUp(benchmark::State& state) {
   const Case& c = benchmarkCase(static_cast<int>(state.range(0)));
   const bool refine = state.range(1) != 0;
+  const bool broad_phase = state.range(2) != 0;
   const Loaded& data = load(c);
   double t61 = 0.0, t62 = 0.0;
   std::map<int, double> p61, p62;
   bool agree = true;
   for (auto _ : state) {
-    const ScenarioVerification a = verifyScenario(data.scenario, data.trajectory,
-                                                  options(c, VerificationAlgorithm::Traditional, refine, false));
-    const ScenarioVerification b =
-        verifyScenario(data.scenario, data.trajectory, options(c, VerificationAlgorithm::Anytime, refine, false));
+    const ScenarioVerification a = verifyScenario(
+        data.scenario, data.trajectory, options(c, VerificationAlgorithm::Traditional, refine, false, broad_phase));
+    const ScenarioVerification b = verifyScenario(data.scenario, data.trajectory,
+                                                  options(c, VerificationAlgorithm::Anytime, refine, false, broad_phase));
     accumulate(a, t61, p61);
     accumulate(b, t62, p62);
     for (std::size_t k = 0; k < a.steps.size(); ++k) agree = agree && a.steps[k].safe == b.steps[k].safe;
@@ -117,9 +124,10 @@ void BM_SpeedUp(benchmark::State& state) {
     state.counters["speedup_p" + std::to_string(id)] = t / p62[id];
   }
   state.counters["agree"] = agree ? 1.0 : 0.0;
-  state.SetLabel(std::string(c.file) + (refine ? " refine" : " stop-at-verdict"));
+  state.SetLabel(std::string(c.file) + (refine ? " refine" : " stop-at-verdict") +
+                 (broad_phase ? "" : " no-broad-phase"));
 }
-BENCHMARK(BM_SpeedUp)->ArgsProduct({{0, 1, 2}, {1, 0}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SpeedUp)->ArgsProduct({{0, 1, 2}, {1, 0}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 /// One whole run (all steps, ego occupancies included) of one algorithm, sequential or with one
 /// thread per participant and step.
@@ -140,6 +148,63 @@ void BM_Run(benchmark::State& state) {
                  (parallel ? " parallel" : ""));
 }
 BENCHMARK(BM_Run)->ArgsProduct({{1, 2}, {0, 1}, {0, 1}})->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+/// Unsafe verdicts on every bundled scenario (beyond Section 6.5): the planner (or a straight
+/// drive, testing::planOrStraight) at 1.5, 1, 0.5 or 2.5 times the initial speed or at 5, 15,
+/// 30 m/s (the first that is unsafe at some step), 8 steps, default models,
+/// refinement on. Counters over the steps both algorithms find unsafe: t61_unsafe_us and
+/// t62_unsafe_us (mean wall time per step until the verdict), ratio = t62 / t61 (target <= 1),
+/// unsafe_steps.
+void BM_UnsafeVerdicts(benchmark::State& state) {
+  static const std::vector<std::string> files = safeset::traffic::testing::bundledScenarios(SAFESET_SOURCE_DIR);
+  const std::string& file = files[static_cast<std::size_t>(state.range(0))];
+  static std::map<std::string, Loaded> cache;
+  auto it = cache.find(file);
+  if (it == cache.end()) {
+    Scenario s = readCommonRoad(file);
+    const PlanningProblem& p = s.planning_problems.front();
+    // The first speed factor whose plan is unsafe at some step.
+    ScenarioVerificationOptions probe;
+    probe.first_time_step = p.initial.time_step;
+    probe.steps = 8;
+    const double v0 = p.initial.velocity;
+    for (const double speed : {1.5 * v0, v0, 0.5 * v0, 2.5 * v0, 5.0, 15.0, 30.0}) {
+      EgoTrajectory t = safeset::traffic::testing::planOrStraight(s, p, 8, 17, speed);
+      const ScenarioVerification v = verifyScenario(s, t, probe);
+      const bool unsafe = std::any_of(v.steps.begin(), v.steps.end(), [](const StepVerification& k) { return !k.safe; });
+      if (unsafe || speed == 30.0) {
+        it = cache.emplace(file, Loaded{s, std::move(t)}).first;
+        break;
+      }
+    }
+  }
+  const Loaded& data = it->second;
+  ScenarioVerificationOptions o;
+  o.first_time_step = data.scenario.planning_problems.front().initial.time_step;
+  o.steps = 8;
+  double t61 = 0.0, t62 = 0.0;
+  int unsafe = 0;
+  for (auto _ : state) {
+    o.algorithm = VerificationAlgorithm::Traditional;
+    const ScenarioVerification a = verifyScenario(data.scenario, data.trajectory, o);
+    o.algorithm = VerificationAlgorithm::Anytime;
+    const ScenarioVerification b = verifyScenario(data.scenario, data.trajectory, o);
+    for (std::size_t k = 0; k < a.steps.size(); ++k) {
+      if (a.steps[k].safe || b.steps[k].safe) continue;
+      t61 += a.steps[k].verdict_seconds;
+      t62 += b.steps[k].verdict_seconds;
+      ++unsafe;
+    }
+    benchmark::DoNotOptimize(b.steps.data());
+  }
+  const double n = std::max(1, unsafe);
+  state.counters["t61_unsafe_us"] = 1e6 * t61 / n;
+  state.counters["t62_unsafe_us"] = 1e6 * t62 / n;
+  state.counters["ratio"] = t61 > 0.0 ? t62 / t61 : 0.0;
+  state.counters["unsafe_steps"] = unsafe / static_cast<double>(state.iterations());
+  state.SetLabel(std::filesystem::path(file).filename().string());
+}
+BENCHMARK(BM_UnsafeVerdicts)->DenseRange(0, 10)->Unit(benchmark::kMillisecond);
 
 /// The ego occupancies T_k of one step (N = 17).
 void BM_EgoOccupancy(benchmark::State& state) {

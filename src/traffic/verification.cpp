@@ -101,11 +101,15 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   const bool reuse = !verdict.parameters_changed && memory.occupancy.size() == n;
   std::vector<bool> reused_free(n, false);  // c^(j) known false without a check
   std::vector<bool> has_reused(n, false);   // O_k^(j) contains a reused set
+  std::vector<bool> collided_before(n, false);  // c^(j) was true with all models at k - 1
   if (reuse) {
     verdict.occupancy = lazyUpdate(std::move(memory.occupancy));
     for (std::size_t j = 0; j + 1 < n; ++j) has_reused[j] = !verdict.occupancy[j].whole_plane;
     if (options.ego_unchanged && memory.collision_free.size() == n) {
       for (std::size_t j = 0; j + 1 < n; ++j) reused_free[j] = memory.collision_free[j + 1];
+    }
+    if (options.ego_unchanged && memory.collided.size() == n) {
+      for (std::size_t j = 0; j + 1 < n; ++j) collided_before[j] = memory.collided[j + 1];
     }
   } else {
     verdict.occupancy.assign(n, OccupancySet::plane());
@@ -150,6 +154,15 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
       verdict.deadline_reached = true;
       break;
     }
+    if (collided_before[j]) {
+      // Collided with all models at k - 1 (same plan, same absolute interval): it most likely
+      // collides again, so the checks after the cheaper models would only cost time.
+      while (m < n_models && !expired()) addModel(j, m++);
+      if (m < n_models) {
+        verdict.deadline_reached = true;
+        break;
+      }
+    }
     collision[j] = collides(j);  // line 11
     while (collision[j] && m < n_models) {  // line 12
       if (expired()) {
@@ -159,6 +172,9 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
       addModel(j, m++);            // line 14
       collision[j] = collides(j);  // line 15
     }
+    // A collision with all models decides a_c and the first colliding interval: stop (the
+    // remaining intervals stay unverified, i.e. colliding for the next step's reuse).
+    if (collision[j] && m == n_models) break;
   }
   finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
   verdict.verdict_seconds = start.seconds();
@@ -190,7 +206,11 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   // its exact occupancy from the next state is part of the one proven collision-free here.
   memory.occupancy = verdict.occupancy;
   memory.collision_free.assign(n, false);
-  for (std::size_t j = 0; j < n; ++j) memory.collision_free[j] = !collision[j];
+  memory.collided.assign(n, false);
+  for (std::size_t j = 0; j < n; ++j) {
+    memory.collision_free[j] = !collision[j];
+    memory.collided[j] = collision[j] && verdict.models_used[j] == n_models;
+  }
   verdict.total_seconds = start.seconds();
   return verdict;
 }
@@ -322,6 +342,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
         // never checked again (a verified interval stays verified for the fixed plan).
         p.memory.occupancy.assign(step.ego.size(), OccupancySet::plane());
         p.memory.collision_free.assign(step.ego.size(), true);
+        p.memory.collided.assign(step.ego.size(), false);
         ++step.discarded_participants;
       }
       step.broad_phase_seconds = secondsBetween(broad_start, VerificationClock::now());

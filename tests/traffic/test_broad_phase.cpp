@@ -12,6 +12,7 @@
 #include "safeset/traffic/crowded_scenario.hpp"
 #include "safeset/traffic/ego_trajectory.hpp"
 #include "safeset/traffic/verification.hpp"
+#include "traffic/bundled_plans.hpp"
 
 namespace safeset::traffic {
 namespace {
@@ -180,38 +181,18 @@ int compareWithFullComputation(const Scenario& s, const EgoTrajectory& plan, int
   return discarded;
 }
 
-/// The planner's trajectory, or (goals without lanelets) straight along the initial heading.
-EgoTrajectory planOrStraight(const Scenario& s, const PlanningProblem& problem, int steps,
-                             const CenterLinePlannerOptions& planner) {
-  try {
-    return planCenterLineTrajectory(s, problem, steps, kHorizon, planner);
-  } catch (const Error&) {
-    std::vector<TrajectorySample> samples;
-    const Point e(std::cos(problem.initial.orientation), std::sin(problem.initial.orientation));
-    for (int i = 0; i <= steps + kHorizon; ++i) {
-      const double t = i * s.dt;
-      samples.push_back({(problem.initial.time_step + i) * s.dt, problem.initial.position + planner.speed * t * e,
-                         problem.initial.orientation, planner.speed});
-    }
-    return EgoTrajectory(samples);
-  }
-}
-
 TEST(BroadPhase, VerdictsAgreeWithTheFullComputationOnEveryBundledScenario) {
   int discarded = 0, scenarios = 0;
-  for (const auto& entry : std::filesystem::recursive_directory_iterator(std::string(SAFESET_SOURCE_DIR) + "/data/commonroad")) {
-    if (entry.path().extension() != ".xml") continue;
-    const Scenario s = readCommonRoad(entry.path().string());
+  for (const std::string& file : testing::bundledScenarios(SAFESET_SOURCE_DIR)) {
+    const Scenario s = readCommonRoad(file);
     if (s.planning_problems.empty()) continue;
     const PlanningProblem& problem = s.planning_problems.front();
     // The planner's plan at the initial speed and at 1.5 times it (more unsafe steps).
     for (const double factor : {1.0, 1.5}) {
-      CenterLinePlannerOptions planner;
-      planner.speed = factor * problem.initial.velocity;
       constexpr int kSteps = 8;
-      const EgoTrajectory plan = planOrStraight(s, problem, kSteps, planner);
+      const EgoTrajectory plan = testing::planOrStraight(s, problem, kSteps, kHorizon, factor * problem.initial.velocity);
       discarded += compareWithFullComputation(s, plan, problem.initial.time_step, kSteps,
-                                              entry.path().filename().string() + " x" + std::to_string(factor));
+                                              std::filesystem::path(file).filename().string() + " x" + std::to_string(factor));
     }
     ++scenarios;
   }

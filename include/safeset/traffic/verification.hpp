@@ -75,13 +75,19 @@ struct AnytimeOptions {
 struct AnytimeMemory {
   OccupancyVector occupancy;       ///< O_{k-1}; empty before the first step
   std::vector<bool> collision_free;///< c^(j) = false of the previous step (for ego_unchanged)
+  std::vector<bool> collided;      ///< c^(j) = true with all models at the previous step
 };
 
 /// Alg. 6.2 with `models` sorted by cost (cheapest first; the caller's order is kept).
 /// `memory` holds O_{k-1} on entry (empty: first step) and O_k on return. The verdict of an
 /// interval uses the reused set intersected with this step's models; an interval verified at
 /// k - 1 needs no check at k when options.ego_unchanged (its exact occupancy from the new state
-/// is part of the one proven collision-free). InvalidInput if `models` or `ego` is empty.
+/// is part of the one proven collision-free). Unsafe plans (beyond the dissertation): the
+/// verification stops at the first interval that collides with all models (the verdict and
+/// the first colliding interval are known; later intervals stay unverified, models_used 0,
+/// and are refined as usual), and an interval that collided with all models at k - 1 gets all
+/// models at once before its first check (the cheap-first checks would each fail). Neither
+/// changes a verdict. InvalidInput if `models` or `ego` is empty.
 [[nodiscard]] ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const ObstacleState& observed,
                                                      const std::vector<Polygon>& ego,
                                                      const std::vector<OccupancyModelKind>& models,
