@@ -27,13 +27,17 @@ bool segmentNear(const Point& a, const Point& b, double radius, const Polygon& p
 }
 
 /// Some M2 interval bound (capsule) meets its T_k^(j).
-bool accelerationBasedMayInteract(const ObstacleState& s, double a_max, double r, double dt, const EgoCorridor& ego) {
+bool accelerationBasedMayInteract(const ObstacleState& s, double a_max, double r, double dt, const EgoCorridor& ego,
+                                  const MeasurementError& error) {
   const std::size_t n = ego.intervals.size();
   const Point v = s.velocity * Point(std::cos(s.orientation), std::sin(s.orientation));
   const double inflate = 1.0 / std::cos(std::numbers::pi / 8.0);
   const double t_n = static_cast<double>(n) * dt;
   const double margin = kBroadPhaseMargin * (1.0 + s.position.cwiseAbs().maxCoeff() * 1e-6);
-  const auto radius = [&](double t) { return (0.5 * a_max * t * t + r) * inflate + margin; };
+  const double velocity_error = error.speed + 2.0 * std::abs(s.velocity) * std::sin(0.5 * error.heading);
+  const auto radius = [&](double t) {
+    return (0.5 * a_max * t * t + error.position + velocity_error * t + r) * inflate + margin;
+  };
   if (!boxOf(s.position, s.position + t_n * v, radius(t_n)).overlaps(ego.box)) return false;
   for (std::size_t j = 0; j < n; ++j) {
     const double t0 = static_cast<double>(j) * dt, t1 = static_cast<double>(j + 1) * dt;
@@ -74,12 +78,14 @@ EgoCorridor egoCorridor(const std::vector<Polygon>& ego) {
 }
 
 bool mayInteract(const ObstacleState& observed, const ParticipantConstraints& constraints, double body_radius,
-                 double dt, const std::vector<OccupancyModelKind>& models, const EgoCorridor& corridor) {
+                 double dt, const std::vector<OccupancyModelKind>& models, const EgoCorridor& corridor,
+                 const MeasurementError& error) {
   const auto has = [&](OccupancyModelKind m) { return std::find(models.begin(), models.end(), m) != models.end(); };
   const bool m1 = has(OccupancyModelKind::InfiniteAcceleration), m2 = has(OccupancyModelKind::AccelerationBased);
   if (!m1 && !m2) return true;
-  if (m2 && !accelerationBasedMayInteract(observed, constraints.a_max, body_radius, dt, corridor)) return false;
-  if (m1 && !infiniteAccelerationMayInteract(observed, constraints.v_max, body_radius, dt, corridor)) return false;
+  if (m2 && !accelerationBasedMayInteract(observed, constraints.a_max, body_radius, dt, corridor, error)) return false;
+  if (m1 && !infiniteAccelerationMayInteract(observed, constraints.v_max, body_radius + error.position, dt, corridor))
+    return false;
   return true;
 }
 

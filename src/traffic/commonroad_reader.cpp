@@ -525,6 +525,7 @@ Scenario Reader::read() {
   Scenario scenario;
   scenario.version = version_;
   scenario.benchmark_id = attribute(root, "benchmarkID");
+  scenario.source = root.attribute("source").as_string();
   scenario.dt = parseNumber(attribute(root, "timeStepSize"), root, "attribute 'timeStepSize'");
   if (!(scenario.dt > 0.0)) fail(root, "timeStepSize must be positive");
 

@@ -171,26 +171,31 @@ Polygon infiniteAccelerationOccupancy(const Point& position, double v_max, doubl
 }
 
 Polygon accelerationBasedOccupancy(const Point& position, double heading, double v0, double length, double width,
-                                   double a_max, double t_begin, double t_end) {
+                                   double a_max, double t_begin, double t_end, const MeasurementError& error) {
   if (v0 < 0.0) {  // driving backward: the point-mass discs only see the velocity vector
     v0 = -v0;
     heading += std::numbers::pi;
   }
   const double c = std::cos(heading), s = std::sin(heading);
   const Point e(c, s);
-  // Reference positions: hull of the end discs <p + v0 t e, a_max t^2 / 2>.
-  const Polygon d0 = circumscribedOctagon(position + v0 * t_begin * e, 0.5 * a_max * t_begin * t_begin);
-  const Polygon d1 = circumscribedOctagon(position + v0 * t_end * e, 0.5 * a_max * t_end * t_end);
+  // Reference positions: hull of the end discs <p + v0 t e, a_max t^2 / 2 + growth(t)>; with a
+  // measurement error the true velocity lies within error.speed + 2 v0 sin(error.heading / 2)
+  // of the observed one and the true position within error.position.
+  const double velocity_error = error.speed + 2.0 * v0 * std::sin(0.5 * error.heading);
+  const auto radius = [&](double t) { return 0.5 * a_max * t * t + error.position + velocity_error * t; };
+  const Polygon d0 = circumscribedOctagon(position + v0 * t_begin * e, radius(t_begin));
+  const Polygon d1 = circumscribedOctagon(position + v0 * t_end * e, radius(t_end));
   std::vector<Point> pts = d0.vertices;
   pts.insert(pts.end(), d1.vertices.begin(), d1.vertices.end());
   const Polygon reference = convexHull(std::move(pts));
   // Body footprint swept over the possible orientations.
   Polygon footprint;
-  const double ratio = v0 > 0.0 ? a_max * t_end / v0 : kInf;
-  if (ratio >= 1.0) {
+  const double v_low = v0 - error.speed;
+  const double ratio = v_low > 0.0 ? a_max * t_end / v_low : kInf;
+  const double phi = ratio < 1.0 ? std::asin(ratio) + error.heading : kInf;
+  if (phi >= 0.5 * std::numbers::pi) {  // any orientation (a half turn covers the rectangle's symmetry)
     footprint = circumscribedOctagon(Point::Zero(), 0.5 * std::hypot(length, width));
   } else {
-    const double phi = std::asin(ratio);
     const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * phi / kFootprintStep)));
     const double step = 2.0 * phi / steps;
     // Corners on arcs between sampled orientations stay inside the chords moved out by
@@ -286,10 +291,10 @@ double coordinateOf(const LaneTrack& lane, const Point& p, std::size_t* quad) {
 
 }  // namespace
 
-LaneStart locateOnLane(const LaneTrack& lane, const Point& p, double heading) {
+LaneStart locateOnLane(const LaneTrack& lane, const Point& p, double heading, bool euclidean) {
   LaneStart st;
   const std::size_t nq = lane.quads.size();
-  st.s_lo = coordinateOf(lane, p, &st.quad);
+  st.s_lo = euclidean ? std::numeric_limits<double>::quiet_NaN() : coordinateOf(lane, p, &st.quad);
   st.contains = !std::isnan(st.s_lo);
   if (st.contains) {
     // Progress rate by a one-sided difference along the heading; 0 (no lower cut beyond the
@@ -390,19 +395,23 @@ std::vector<Polygon> laneFollowingOccupancy(const LaneTrack& lane, const LaneSta
 
 OccupancySet laneFollowingSet(const std::vector<LaneTrack>& tracks, const std::vector<LaneStart>& starts,
                               const ObstacleState& state, double body_radius, const ParticipantConstraints& c,
-                              double t_begin, double t_end) {
+                              double t_begin, double t_end, const MeasurementError& error) {
   require(tracks.size() == starts.size(), "laneFollowingSet: one LaneStart per LaneTrack");
   if (!c.lane_following || !c.no_backward) return OccupancySet::plane();
   OccupancySet out;
-  const double v0 = std::max(state.velocity, 0.0);
+  const double v0 = std::max(state.velocity, 0.0) + error.speed;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
+    require(error.exact() || !starts[i].contains, "laneFollowingSet: a measurement error needs Euclidean starts");
     const double v_limit = std::min(c.v_max, tracks[i].speed_limit * (1.0 + c.speeding_factor));
-    const double reach = furthestReach(v0, v_limit, c.a_max, c.v_switch, t_end);
+    const double reach = furthestReach(v0, v_limit, c.a_max, c.v_switch, t_end) + error.position;
     const double progress_min =
         starts[i].contains ? closestReach(v0 * starts[i].progress_rate, c.a_max, t_begin) : -kInf;
     std::vector<Polygon> pieces =
         laneFollowingOccupancy(tracks[i], starts[i], state.position, body_radius, progress_min, reach);
-    for (Polygon& p : pieces) out.parts.push_back(std::move(p));
+    // With a position error C5 is judged on measured bodies: the body stays within the error of
+    // the lanes.
+    const Polygon grow = circumscribedOctagon(Point::Zero(), error.position);
+    for (Polygon& p : pieces) out.parts.push_back(error.position > 0.0 ? minkowskiSum(p, grow) : std::move(p));
   }
   // Lanes branching from shared lanelets give identical pieces for the shared part: keep one.
   auto& parts = out.parts;
@@ -419,6 +428,17 @@ OccupancySet laneFollowingSet(const std::vector<LaneTrack>& tracks, const std::v
 
 // ---------------------------------------------------------------------------------------
 // Occupancy sets
+
+void requireValidMeasurementError(const MeasurementError& error, const std::string& who) {
+  const auto check = [&](double v, const char* field, double max) {
+    require(std::isfinite(v) && v >= 0.0 && v <= max, who + ": measurement error " + field + " must be finite, >= 0" +
+                                                          (std::isfinite(max) ? " and <= pi" : "") + " (got " +
+                                                          std::to_string(v) + ")");
+  };
+  check(error.position, "position", kInf);
+  check(error.heading, "heading", std::numbers::pi);
+  check(error.speed, "speed", kInf);
+}
 
 std::string modelName(OccupancyModelKind kind) {
   switch (kind) {
@@ -454,9 +474,16 @@ bool intersects(const OccupancySet& occupancy, const Polygon& ego) {
 // ParticipantPredictor
 
 ParticipantPredictor::ParticipantPredictor(const Scenario& scenario, const Obstacle& participant,
-                                           ParticipantConstraints constraints, double dt, int horizon)
-    : scenario_(&scenario), participant_id_(participant.id), dt_(dt), horizon_(horizon), constraints_(constraints) {
+                                           ParticipantConstraints constraints, double dt, int horizon,
+                                           MeasurementError error)
+    : scenario_(&scenario),
+      participant_id_(participant.id),
+      dt_(dt),
+      horizon_(horizon),
+      constraints_(constraints),
+      error_(error) {
   const std::string who = "participant " + std::to_string(participant.id);
+  requireValidMeasurementError(error, who);
   require(std::isfinite(dt) && dt > 0.0, who + ": dt must be positive and finite");
   require(horizon >= 1, who + ": horizon must be >= 1");
   require(!participant.shape.empty(), who + ": has no body shape");
@@ -474,30 +501,35 @@ std::pair<ParticipantConstraints, bool> ParticipantPredictor::kinematicUpdate(co
   require(finiteState(observed), "participant " + std::to_string(participant_id_) + ": observed state must be finite");
   ParticipantConstraints c = constraints_;
   bool changed = false;
+  const MeasurementError& e = error_;
   const double speed = std::abs(observed.velocity);
-  // C3: backward driving (negative speed, or a displacement against the heading).
-  bool backward = observed.velocity < 0.0;
+  // C3: backward driving (negative speed, or a displacement against the heading), beyond what
+  // the measurement error explains.
+  bool backward = observed.velocity < -e.speed;
   if (observed_ && observed.time_step > state_.time_step) {
     const Point heading(std::cos(state_.orientation), std::sin(state_.orientation));
-    backward = backward || (observed.position - state_.position).dot(heading) < -1e-3;
+    backward = backward || (observed.position - state_.position).dot(heading) < -1e-3 - 2.0 * e.position;
   }
   if (backward && c.no_backward) {
     c.no_backward = false;
     changed = true;
   }
-  // C1: absolute speed bound.
-  if (speed > c.v_max) {
-    c.v_max = speed;
+  // C1: absolute speed bound (the true speed may be up to the error higher).
+  if (speed + e.speed > c.v_max) {
+    c.v_max = speed + e.speed;
     changed = true;
   }
-  // C4 / C2: observed acceleration, or estimated from the previous observation.
+  // C4 / C2: observed acceleration, or estimated from the previous observation (only what the
+  // measurement errors of both observations cannot explain).
   double a_long = std::isfinite(observed.acceleration) ? observed.acceleration : 0.0;
   double a_total = std::abs(a_long);
   if (!std::isfinite(observed.acceleration) && observed_ && observed.time_step > state_.time_step) {
     const double elapsed = (observed.time_step - state_.time_step) * dt_;
-    a_long = (observed.velocity - state_.velocity) / elapsed;
+    const double dv = observed.velocity - state_.velocity;
+    a_long = std::copysign(std::max(0.0, std::abs(dv) - 2.0 * e.speed), dv) / elapsed;
     const double turn = std::remainder(observed.orientation - state_.orientation, 2.0 * std::numbers::pi);
-    a_total = std::hypot(a_long, 0.5 * (speed + std::abs(state_.velocity)) * turn / elapsed);
+    const double turn_beyond_error = std::max(0.0, std::abs(turn) - 2.0 * e.heading);
+    a_total = std::hypot(a_long, 0.5 * (speed + std::abs(state_.velocity)) * turn_beyond_error / elapsed);
   }
   if (a_total > c.a_max) {
     c.a_max = a_total;
@@ -582,6 +614,7 @@ bool ParticipantPredictor::updateLanes() {
     c.lane_following = false;
     tracks_.clear();
     starts_.clear();
+    euclidean_starts_.clear();
     lanes_.clear();
     changed = true;
   } else if (std::isfinite(tightest_limit) && tightest_limit > 0.0 &&
@@ -599,7 +632,8 @@ void ParticipantPredictor::computeLanes() {
   lanes_incomplete_ = false;
   const ParticipantConstraints& c = constraints_;
   const double body_radius = 0.5 * std::hypot(length_, width_);
-  const double budget = furthestReach(std::abs(state_.velocity), c.v_max, c.a_max, c.v_switch, horizon_ * dt_) + body_radius;
+  const double budget = furthestReach(std::abs(state_.velocity) + error_.speed, c.v_max, c.a_max, c.v_switch, horizon_ * dt_) +
+                        body_radius + error_.position;
   // Start lanelets: those containing the reference point or a body corner, then their
   // same-direction neighbours (C5 allows changes to them), transitively near the participant.
   std::vector<int> starts;
@@ -691,6 +725,9 @@ void ParticipantPredictor::computeLanes() {
   lanes_.resize(n);
   tracks_.resize(n);
   starts_.resize(n);
+  euclidean_starts_.clear();
+  if (!error_.exact())
+    for (const LaneTrack& t : tracks_) euclidean_starts_.push_back(locateOnLane(t, state_.position, state_.orientation, true));
 }
 
 OccupancySet ParticipantPredictor::occupancy(OccupancyModelKind model, int j) const {
@@ -702,16 +739,18 @@ OccupancySet ParticipantPredictor::occupancy(OccupancyModelKind model, int j) co
   const double body_radius = 0.5 * std::hypot(length_, width_);
   OccupancySet out;
   switch (model) {
-    case OccupancyModelKind::InfiniteAcceleration:
-      out.parts.push_back(infiniteAccelerationOccupancy(state_.position, c.v_max, body_radius, t_end));
+    case OccupancyModelKind::InfiniteAcceleration:  // the true position within error_.position
+      out.parts.push_back(
+          infiniteAccelerationOccupancy(state_.position, c.v_max, body_radius + error_.position, t_end));
       break;
     case OccupancyModelKind::AccelerationBased:
       out.parts.push_back(accelerationBasedOccupancy(state_.position, state_.orientation, state_.velocity, length_,
-                                                     width_, c.a_max, t_begin, t_end));
+                                                     width_, c.a_max, t_begin, t_end, error_));
       break;
     case OccupancyModelKind::LaneFollowing:
       require(deferred_.empty(), who + ": M3 needs updateModelParameters() after deferred observations");
       if (lanes_incomplete_) return OccupancySet::plane();
+      if (!error_.exact()) return laneFollowingSet(tracks_, euclidean_starts_, state_, body_radius, c, t_begin, t_end, error_);
       return laneFollowingSet(tracks_, starts_, state_, body_radius, c, t_begin, t_end);
   }
   return out;

@@ -20,6 +20,12 @@ std::optional<ObstacleState> Obstacle::stateAt(int time_step) const {
   return *it;
 }
 
+bool isRecordedData(const Scenario& scenario) {
+  for (const char* dataset : {"NGSIM", "highD", "inD", "rounD", "exiD"})
+    if (scenario.source.find(dataset) != std::string::npos) return true;
+  return false;
+}
+
 const Lanelet* Scenario::lanelet(int id) const {
   const auto it = std::lower_bound(lanelets.begin(), lanelets.end(), id,
                                    [](const Lanelet& l, int i) { return l.id < i; });

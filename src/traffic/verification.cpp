@@ -248,6 +248,9 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
   require(options.steps >= 1, "verification: steps must be >= 1");
   require(options.horizon >= 1, "verification: horizon must be >= 1");
   require(!options.budget || options.budget->count() >= 0, "verification: the time budget must be >= 0");
+  requireValidMeasurementError(options.measurement_error, "verification");
+  for (const auto& [id, error] : options.participant_measurement_errors)
+    requireValidMeasurementError(error, "verification: participant " + std::to_string(id));
   const std::vector<OccupancyModelKind> models =
       options.models.empty() ? defaultModels(options.algorithm) : options.models;
   const double dt = scenario.dt;
@@ -307,8 +310,10 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       observed[p] = *state;
       if (!participants[p].present_before || !participants[p].predictor) {
         // First observation (or back after an absence): a fresh predictor, no reuse.
+        const auto error = options.participant_measurement_errors.find(participants[p].obstacle->id);
         participants[p].predictor = std::make_unique<ParticipantPredictor>(
-            scenario, *participants[p].obstacle, options.constraints, dt, options.horizon);
+            scenario, *participants[p].obstacle, options.constraints, dt, options.horizon,
+            error != options.participant_measurement_errors.end() ? error->second : options.measurement_error);
         participants[p].memory = {};
       }
       participants[p].present_before = true;
@@ -328,7 +333,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
         Participant& p = participants[present[i]];
         const ObstacleState& state = observed[present[i]];
         if (mayInteract(state, p.predictor->kinematicConstraintsAfter(state), p.predictor->bodyRadius(), dt, models,
-                        corridor))
+                        corridor, p.predictor->measurementError()))
           continue;
         discarded[i] = true;
         ParticipantVerdict& v = verdicts[i];

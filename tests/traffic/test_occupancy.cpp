@@ -7,12 +7,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
 
 #include "safeset/core/error.hpp"
 #include "safeset/traffic/commonroad_reader.hpp"
+#include "traffic/bundled_plans.hpp"
 
 namespace safeset::traffic {
 namespace {
@@ -526,6 +529,136 @@ TEST(ParticipantPredictor, LeavingTheRoadTurnsLaneFollowingOff) {
   EXPECT_FALSE(p.constraints().lane_following);
   EXPECT_TRUE(p.occupancy(OccupancyModelKind::LaneFollowing, 1).whole_plane);
   EXPECT_FALSE(p.occupancy(OccupancyModelKind::AccelerationBased, 1).whole_plane);
+}
+
+}  // namespace
+}  // namespace safeset::traffic
+
+namespace safeset::traffic {
+namespace {
+
+struct RecordedMisses {
+  std::size_t checked = 0, m1 = 0, m2 = 0, m3 = 0, all = 0;
+};
+
+/// Predicting at every 5th recorded state of every dynamic obstacle (all states observed in
+/// order), the recorded body corners of the next N steps outside M1, M2, M3 and their intersection.
+RecordedMisses recordedMisses(const Scenario& sc, const MeasurementError& error) {
+  RecordedMisses miss;
+  for (const Obstacle& o : sc.obstacles) {
+    if (o.role != ObstacleRole::Dynamic || o.trajectory.empty() || o.shape.rectangles.empty()) continue;
+    const double length = o.shape.rectangles.front().length, width = o.shape.rectangles.front().width;
+    ParticipantPredictor p(sc, o, {}, sc.dt, kHorizon, error);
+    std::vector<ObstacleState> states{o.initial};
+    states.insert(states.end(), o.trajectory.begin(), o.trajectory.end());
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      p.updateModelParameters(states[k]);
+      if (k % 5 != 0) continue;
+      for (std::size_t j = 0; j < static_cast<std::size_t>(kHorizon) && k + j < states.size(); ++j) {
+        const int interval = static_cast<int>(j) + 1;
+        const OccupancySet m1 = p.occupancy(OccupancyModelKind::InfiniteAcceleration, interval);
+        const OccupancySet m2 = p.occupancy(OccupancyModelKind::AccelerationBased, interval);
+        const OccupancySet m3 = p.occupancy(OccupancyModelKind::LaneFollowing, interval);
+        const OccupancySet all = intersect(intersect(m1, m2), m3);
+        const ObstacleState& s = states[k + j];
+        for (const Point& c : bodyCorners(s.position, s.orientation, length, width)) {
+          ++miss.checked;
+          miss.m1 += inSet(m1, c) ? 0 : 1;
+          miss.m2 += inSet(m2, c) ? 0 : 1;
+          miss.m3 += inSet(m3, c) ? 0 : 1;
+          miss.all += inSet(all, c) ? 0 : 1;
+        }
+      }
+    }
+  }
+  return miss;
+}
+
+/// The measurement-error bounds each bundled scenario needs for all its recorded bodies to lie
+/// in M1, M2, M3 and their intersection (docs/traffic.md, "Uncertain initial states"); exact
+/// states suffice for the others. The recorded-data default (kRecordedMeasurementError) for the
+/// NGSIM scenarios except USA_Peach, whose vehicles leave their lanes by up to 1.48 m.
+MeasurementError neededError(const std::string& benchmark_id) {
+  if (benchmark_id == "USA_Peach-3_1_T-1") return {1.5, 0.05, 0.5};
+  if (benchmark_id == "DEU_Ffb-1_3_T-1") return {0.3, 0.5, 0.5};
+  if (benchmark_id == "DEU_Guetersloh-36_1_T-1") return {0.3, 0.05, 0.5};
+  if (benchmark_id.rfind("USA_US101", 0) == 0) return kRecordedMeasurementError;
+  return {};
+}
+
+TEST(OccupancyProperty, RecordedBodiesLieInTheModelsWithTheirMeasurementError) {
+  std::size_t scenarios = 0;
+  for (const std::string& file : testing::bundledScenarios(SAFESET_SOURCE_DIR)) {
+    const Scenario sc = readCommonRoad(file);
+    const MeasurementError e = neededError(sc.benchmark_id);
+    const RecordedMisses m = recordedMisses(sc, e);
+    EXPECT_GT(m.checked, 300U) << file;
+    EXPECT_EQ(m.m1 + m.m2 + m.m3 + m.all, 0U) << file << ": m1 " << m.m1 << " m2 " << m.m2 << " m3 " << m.m3;
+    if (isRecordedData(sc) && sc.benchmark_id != "USA_Peach-3_1_T-1") {
+      EXPECT_EQ(recordedMisses(sc, kRecordedMeasurementError).all, 0U) << file;
+    }
+    // Exact states are not enough where an error is needed (the bound is not vacuous).
+    if (!e.exact()) {
+      EXPECT_GT(recordedMisses(sc, {}).all, 0U) << file;
+    }
+    ++scenarios;
+  }
+  EXPECT_EQ(scenarios, 11U);
+}
+
+// Sampled feasible motions from true initial states anywhere within the measurement-error
+// bounds of the observed state stay in M1, M2 and M1 n M2 built from the observed state.
+TEST(OccupancyProperty, M1AndM2CoverMotionsFromUncertainInitialStates) {
+  std::mt19937 rng(67);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::size_t checked = 0;
+  for (int n = 0; n < 40; ++n) {
+    PlaneParticipant observed;
+    observed.p0 = Point(200.0 * unit(rng) - 100.0, 200.0 * unit(rng) - 100.0);
+    observed.heading = 2.0 * std::numbers::pi * unit(rng);
+    observed.v0 = n % 5 == 0 ? 0.0 : 25.0 * unit(rng);
+    observed.length = 3.0 + 2.5 * unit(rng);
+    observed.width = 1.5 + 0.8 * unit(rng);
+    observed.a_max = 2.0 + 8.0 * unit(rng);
+    const MeasurementError e{1.0 * unit(rng), 0.2 * unit(rng), 2.0 * unit(rng)};
+    observed.v_max = observed.v0 + e.speed + 1.0 + 20.0 * unit(rng);
+    const double radius = 0.5 * std::hypot(observed.length, observed.width);
+    std::vector<OccupancySet> m1, m2, both;
+    for (int j = 1; j <= kHorizon; ++j) {
+      m1.push_back(single(infiniteAccelerationOccupancy(observed.p0, observed.v_max, radius + e.position, j * kDt)));
+      m2.push_back(single(accelerationBasedOccupancy(observed.p0, observed.heading, observed.v0, observed.length,
+                                                     observed.width, observed.a_max, (j - 1) * kDt, j * kDt, e)));
+      both.push_back(intersect(m1.back(), m2.back()));
+    }
+    for (int motion = 0; motion < 5; ++motion) {
+      // The true state: on the error bounds half of the time (the extreme cases), else inside.
+      PlaneParticipant truth = observed;
+      const bool extreme = motion % 2 == 0;
+      const double dir = 2.0 * std::numbers::pi * unit(rng);
+      truth.p0 += (extreme ? 1.0 : unit(rng)) * e.position * Point(std::cos(dir), std::sin(dir));
+      truth.heading += (extreme ? (unit(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * unit(rng) - 1.0) * e.heading;
+      truth.v0 = std::max(0.0, observed.v0 + (extreme ? (unit(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * unit(rng) - 1.0) * e.speed);
+      const auto corners = samplePlaneMotion(truth, rng);
+      for (std::size_t j = 0; j < corners.size(); ++j)
+        for (const Point& c : corners[j]) {
+          ASSERT_TRUE(inSet(m1[j], c)) << "M1 participant " << n << " interval " << j + 1;
+          ASSERT_TRUE(inSet(m2[j], c)) << "M2 participant " << n << " interval " << j + 1 << " v0 " << observed.v0;
+          ASSERT_TRUE(inSet(both[j], c)) << "M1 n M2 participant " << n << " interval " << j + 1;
+          ++checked;
+        }
+    }
+  }
+  EXPECT_GT(checked, 50000U);
+}
+
+TEST(Occupancy, RejectsInvalidMeasurementErrors) {
+  const Scenario sc = readCommonRoad(std::string(SAFESET_SOURCE_DIR) + "/data/commonroad/2018b/DEU_Muc-3_1_T-1.xml");
+  const Obstacle& o = sc.obstacles.front();
+  for (const MeasurementError e : {MeasurementError{-0.1, 0, 0}, MeasurementError{std::nan(""), 0, 0},
+                                   MeasurementError{0, 4.0, 0}, MeasurementError{0, 0, -1.0},
+                                   MeasurementError{0, 0, std::numeric_limits<double>::infinity()}}) {
+    EXPECT_THROW(ParticipantPredictor(sc, o, {}, sc.dt, kHorizon, e), Error);
+  }
 }
 
 }  // namespace

@@ -13,8 +13,9 @@
 ///     <p + v t e, a_max t^2 / 2> at the interval ends, Minkowski-added to a body footprint
 ///     inside the disc of radius r / cos(pi/8) (accelerationBasedOccupancy), lies in the capsule
 ///     around the segment [p + v t_{j-1} e, p + v t_j e] with radius
-///     (a_max t_j^2 / 2 + r) / cos(pi/8) (v signed: backward speeds point backward).
-///   M1: the square of half-width t_j v_max + r around p (infiniteAccelerationOccupancy).
+///     (a_max t_j^2 / 2 + r) / cos(pi/8) (v signed: backward speeds point backward); with a
+///     measurement error the disc radius grows by e_p + t_j (e_v + 2 |v| sin(e_theta / 2)).
+///   M1: the square of half-width t_j v_max + r (+ e_p) around p (infiniteAccelerationOccupancy).
 /// Without M1 and M2 among the models (M3 alone) nothing is discarded.
 #include <vector>
 
@@ -42,6 +43,6 @@ struct EgoCorridor {
 /// `models` has neither M1 nor M2. N = corridor.intervals.size().
 [[nodiscard]] bool mayInteract(const ObstacleState& observed, const ParticipantConstraints& constraints,
                                double body_radius, double dt, const std::vector<OccupancyModelKind>& models,
-                               const EgoCorridor& corridor);
+                               const EgoCorridor& corridor, const MeasurementError& error = {});
 
 }  // namespace safeset::traffic

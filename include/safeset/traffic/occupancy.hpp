@@ -43,6 +43,26 @@ struct ParticipantConstraints {
   bool lane_following = true;    ///< C5: only adjacent lanes of the same direction (M3 valid)
 };
 
+/// Bounds on the measurement error of an observed state (beyond the dissertation, whose models
+/// take exact states): the true position lies within `position` metres (Euclidean) of the
+/// observed one, the true heading within `heading` rad, the true speed within `speed` m/s.
+/// The models grow by them (docs/traffic.md, "Uncertain initial states"); all zero = exact.
+struct MeasurementError {
+  double position = 0.0;  ///< m
+  double heading = 0.0;   ///< rad, at most pi
+  double speed = 0.0;     ///< m/s
+  [[nodiscard]] bool exact() const { return position == 0.0 && heading == 0.0 && speed == 0.0; }
+};
+
+/// The default for recorded data (isRecordedData: NGSIM and the like): 0.2 m, 0.05 rad,
+/// 0.5 m/s. The NGSIM scenarios USA_US101 need 0.1 m, 0.02 rad, 0.2 m/s (docs/traffic.md,
+/// "Uncertain initial states"; USA_Peach needs 1.5 m, its vehicles leave their lanes).
+inline constexpr MeasurementError kRecordedMeasurementError{0.2, 0.05, 0.5};
+
+/// InvalidInput "<who>: measurement error <field> must be ..." unless every bound is finite and
+/// >= 0 (heading <= pi).
+void requireValidMeasurementError(const MeasurementError& error, const std::string& who);
+
 enum class OccupancyModelKind { InfiniteAcceleration /*M1*/, AccelerationBased /*M2*/, LaneFollowing /*M3*/ };
 
 [[nodiscard]] std::string modelName(OccupancyModelKind kind);  ///< "M1", "M2", "M3"
@@ -70,8 +90,13 @@ enum class OccupancyModelKind { InfiniteAcceleration /*M1*/, AccelerationBased /
 /// centred) is added by Minkowski sum with its swept footprint: it is oriented along the
 /// velocity, whose direction deviates from the heading by at most asin(a_max t_end / v0), or
 /// freely (circumradius octagon) once the speed may reach zero. Sound without C3.
+/// With a measurement error the disc radius grows by error.position + t (error.speed +
+/// 2 |v0| sin(error.heading / 2)) (the true velocity differs from the observed one by at most
+/// that; the radius stays convex in t), and the velocity direction by error.heading, with the
+/// speed bound v0 - error.speed in asin(.).
 [[nodiscard]] Polygon accelerationBasedOccupancy(const Point& position, double heading, double v0, double length,
-                                                 double width, double a_max, double t_begin, double t_end);
+                                                 double width, double a_max, double t_begin, double t_end,
+                                                 const MeasurementError& error = {});
 
 /// Cross-section geometry of one lane for M3: cross-sections C_i = [left_i, right_i] between
 /// the equally long borders, convex pieces hull(C_i, C_{i+1}) ("quads"), the centre-line
@@ -109,7 +134,8 @@ struct LaneStart {
   /// Centre-line coordinate gained per metre moved along the heading (contains; >= 0).
   double progress_rate = 0.0;
 };
-[[nodiscard]] LaneStart locateOnLane(const LaneTrack& lane, const Point& p, double heading);
+/// euclidean: as if the lane did not contain p (only Euclidean distances to the quads).
+[[nodiscard]] LaneStart locateOnLane(const LaneTrack& lane, const Point& p, double heading, bool euclidean = false);
 
 /// M3 pieces (convex) on one lane for one interval, sound for every motion whose body stays
 /// in the lane (C5), whose reference point travels a path of length <= reach_max (from
@@ -128,10 +154,16 @@ struct LaneStart {
 /// abstraction: the progress along the lane starts at the observed rate and decelerates by at
 /// most a_max), and on every lane the path length is at most furthestReach with the lane's
 /// v' = min(v_max, speed limit (1 + speeding factor)) at t_end. The plane if C5 or C3 was
-/// relaxed.
+/// relaxed. With a measurement error (not exact()) every lane gets only the Euclidean bound
+/// (pass starts located with locateOnLane(.., euclidean = true)): pieces within
+/// furthestReach(v0 + error.speed) + body_radius + error.position of the observed position, no
+/// lower cut (the true position, heading and speed only lie near the observed ones), and every
+/// piece grown by error.position (C5 weakened to: the body stays within the position error of
+/// the lanes, as lane membership is judged on measured bodies).
 [[nodiscard]] OccupancySet laneFollowingSet(const std::vector<LaneTrack>& tracks, const std::vector<LaneStart>& starts,
                                             const ObstacleState& state, double body_radius,
-                                            const ParticipantConstraints& constraints, double t_begin, double t_end);
+                                            const ParticipantConstraints& constraints, double t_begin, double t_end,
+                                            const MeasurementError& error = {});
 
 /// Prediction of one participant of a scenario. Not thread-safe per object; distinct objects
 /// may be used from different threads (the scenario is read-only).
@@ -140,8 +172,9 @@ class ParticipantPredictor {
   /// Predicts up to `horizon` intervals (N) of length `dt` seconds. `scenario` must outlive the
   /// predictor. InvalidInput for a non-positive dt or horizon, a participant without a body
   /// shape, or constraint parameters that are not positive and finite.
+  /// `error` bounds the measurement error of every observed state (InvalidInput unless valid).
   ParticipantPredictor(const Scenario& scenario, const Obstacle& participant, ParticipantConstraints constraints,
-                       double dt, int horizon);
+                       double dt, int horizon, MeasurementError error = {});
 
   /// updateModelParameters() of Alg. 6.1/6.2: takes the observed state at the current time,
   /// relaxes every constraint the observation violates and recomputes the reachable lanes:
@@ -181,6 +214,7 @@ class ParticipantPredictor {
   [[nodiscard]] OccupancySet occupancy(OccupancyModelKind model, int j) const;
 
   [[nodiscard]] const ParticipantConstraints& constraints() const { return constraints_; }
+  [[nodiscard]] const MeasurementError& measurementError() const { return error_; }
   [[nodiscard]] const std::vector<Lane>& reachableLanes() const { return lanes_; }
   [[nodiscard]] int participantId() const { return participant_id_; }
 
@@ -191,11 +225,13 @@ class ParticipantPredictor {
   double dt_ = 0.1;
   int horizon_ = 1;
   ParticipantConstraints constraints_;
+  MeasurementError error_;
   bool observed_ = false;
   ObstacleState state_;
   std::vector<Lane> lanes_;
   std::vector<LaneTrack> tracks_;   ///< one per reachable lane
   std::vector<LaneStart> starts_;   ///< the last observation on each track
+  std::vector<LaneStart> euclidean_starts_;  ///< the same located Euclidean only (measurement error)
   bool lanes_incomplete_ = false;   ///< lanes could not be extended beyond the reach: M3 = plane
   /// Lanes from each start lanelet, built for at least `min_length` metres (reused while long
   /// enough: the road network does not change).

@@ -96,6 +96,7 @@ struct PlanningProblem {
 struct Scenario {
   std::string benchmark_id;   ///< e.g. "DEU_Muc-3_1_T-1"
   std::string version;        ///< commonRoadVersion: "2018b" or "2020a"
+  std::string source;         ///< the optional `source` attribute, e.g. "Next Generation Simulation (NGSIM) ..."
   double dt = 0.1;            ///< s
   std::vector<Lanelet> lanelets;
   std::vector<Obstacle> obstacles;
@@ -103,5 +104,10 @@ struct Scenario {
   /// Lanelet by id; nullptr if absent. O(log n) (lanelets are sorted by id after reading).
   [[nodiscard]] const Lanelet* lanelet(int id) const;
 };
+
+/// Whether the obstacle states are recorded measurements (the `source` names a recorded data
+/// set: NGSIM, highD, inD, rounD, exiD), so they carry measurement error, rather than
+/// simulated or hand-made exact states.
+[[nodiscard]] bool isRecordedData(const Scenario& scenario);
 
 }  // namespace safeset::traffic

@@ -11,6 +11,7 @@
 /// interval not yet verified counts as colliding, so the verdict is "unsafe" (execute the
 /// backup) and never an unverified "safe".
 #include <chrono>
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -108,6 +109,10 @@ struct ScenarioVerificationOptions {
   int horizon = 17;         ///< N
   std::vector<OccupancyModelKind> models;  ///< empty: defaultModels(algorithm)
   ParticipantConstraints constraints;
+  /// Measurement-error bounds of the observed states (occupancy.hpp): `measurement_error` for
+  /// every participant unless `participant_measurement_errors` has its id.
+  MeasurementError measurement_error;
+  std::map<int, MeasurementError> participant_measurement_errors;
   EgoBody ego;
   /// Alg. 6.2: deadline = start of the step + budget (nullopt: none). Ignored by Alg. 6.1.
   std::optional<std::chrono::nanoseconds> budget;
