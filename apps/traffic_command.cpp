@@ -28,6 +28,8 @@ struct TrafficArgs {
   double deadline_ms = -1.0;
   bool no_refine = false;
   bool no_broad_phase = false;
+  std::string measurement_error = "auto";
+  std::vector<std::string> participant_errors;
   Verbosity verbosity = Verbosity::Normal;
 };
 
@@ -52,6 +54,14 @@ int runTraffic(TrafficArgs& args) {
   if (args.deadline_ms >= 0.0) args.job.deadline_ms = args.deadline_ms;
   args.job.refine = !args.no_refine;
   args.job.broad_phase = !args.no_broad_phase;
+  if (args.measurement_error != "auto") {
+    args.job.measurement_error = parseMeasurementError(args.measurement_error, "--measurement-error");
+  }
+  for (const std::string& p : args.participant_errors) {
+    const auto [id, error] = parseParticipantError(p, "--participant-error");
+    require(args.job.participant_measurement_errors.emplace(id, error).second,
+            "--participant-error: participant " + std::to_string(id) + " is given twice");
+  }
   args.job.figure_data = parseTrafficFigureData(args.figure_data);
   require(args.plot_step >= 0 && args.plot_step < args.job.steps,
           "--plot-step: " + std::to_string(args.plot_step) + " is not in [0, --steps)");
@@ -99,6 +109,15 @@ int runTraffic(TrafficArgs& args) {
                 << c["compared_steps"].get<int>() << " steps; speed-up of Alg. 6.2 over Alg. 6.1: "
                 << c["speedup"]["overall"].dump() << "\n";
     }
+    if (result.measurement_error_source != "exact") {
+      const traffic::MeasurementError& e = result.measurement_error;
+      std::cerr << "safeset: measurement error (" << result.measurement_error_source << "): " << e.position << " m, "
+                << e.heading << " rad, " << e.speed << " m/s\n";
+    }
+    if (result.unsafe_from_start_by_measurement_error) {
+      std::cerr << "safeset: warning: the measurement-error bounds alone make the plan unsafe from k = 0 "
+                   "(it is safe there with exact states)\n";
+    }
     std::cerr << "safeset: traffic -> " << (args.out_path == "-" ? "stdout" : args.out_path) << std::endl;
   }
   return 0;
@@ -132,6 +151,12 @@ Command addTrafficCommand(CLI::App& app) {
   traffic->add_flag("--no-refine", args->no_refine,
                     "Alg. 6.2 returns at the verdict (no refinement, lines 19-23; as timed in Section 6.5)");
   traffic->add_flag("--parallel", job.parallel, "one thread per participant and step");
+  traffic->add_option("--measurement-error", args->measurement_error,
+                      "bounds P,H,V (m, rad, m/s) on the error of every observed state; auto: 0.2,0.05,0.5 on "
+                      "recorded data (NGSIM, highD, ...), exact otherwise")
+      ->capture_default_str();
+  traffic->add_option("--participant-error", args->participant_errors,
+                      "ID:P,H,V, bounds for one participant (repeatable; overrides --measurement-error)");
   traffic->add_flag("--no-broad-phase", args->no_broad_phase,
                     "build the models for every participant (default: first discard those that cannot reach the ego)");
   traffic->add_option("--planning-problem", job.planning_problem_id, "planning problem id (default: the first)");

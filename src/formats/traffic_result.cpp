@@ -204,6 +204,20 @@ TrafficFigureData parseTrafficFigureData(const std::string& name) {
   throw Error(ErrorCode::InvalidInput, "--figure-data: '" + name + "' is not one of all, none");
 }
 
+json errorToJson(const traffic::MeasurementError& e) {
+  return {{"position", e.position}, {"heading", e.heading}, {"speed", e.speed}};
+}
+
+json measurementErrorToJson(const TrafficJobOptions& options, const TrafficJobResult& result) {
+  json j = errorToJson(result.measurement_error);
+  j["source"] = result.measurement_error_source;
+  json per = json::object();
+  for (const auto& [id, e] : options.participant_measurement_errors) per[std::to_string(id)] = errorToJson(e);
+  j["participants"] = std::move(per);
+  j["unsafe_from_start"] = result.unsafe_from_start_by_measurement_error;
+  return j;
+}
+
 json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResult& result) {
   json j;
   j["safeset_version"] = safesetVersion();
@@ -221,6 +235,7 @@ json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResul
       {"refine", options.refine},
       {"parallel", options.parallel},
       {"broad_phase", options.broad_phase},
+      {"measurement_error", measurementErrorToJson(options, result)},
       {"figure_data", trafficFigureDataName(options.figure_data)},
       {"models",
        {{"anytime", modelsToJson(trafficModels(options.anytime_models, traffic::VerificationAlgorithm::Anytime))},

@@ -33,6 +33,8 @@ traffic::ScenarioVerificationOptions verificationOptions(const TrafficJobOptions
       algorithm == traffic::VerificationAlgorithm::Anytime ? options.anytime_models : options.traditional_models,
       algorithm);
   v.constraints = options.constraints;
+  v.measurement_error = result.measurement_error;
+  v.participant_measurement_errors = options.participant_measurement_errors;
   v.ego = options.ego;
   if (options.deadline_ms) {
     v.budget = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(*options.deadline_ms));
@@ -66,6 +68,41 @@ std::vector<OccupancyModelKind> parseModelList(const std::string& list, const st
   }
   require(!models.empty(), option + ": the list is empty");
   return models;
+}
+
+traffic::MeasurementError parseMeasurementError(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    require(used > 0 && used == item.size(), option + ": '" + item + "' is not a number (expected P,H,V in m, rad, m/s)");
+    values.push_back(v);
+  }
+  require(values.size() == 3, option + ": expected three bounds P,H,V (m, rad, m/s), got '" + text + "'");
+  const traffic::MeasurementError e{values[0], values[1], values[2]};
+  traffic::requireValidMeasurementError(e, option);
+  return e;
+}
+
+std::pair<int, traffic::MeasurementError> parseParticipantError(const std::string& text, const std::string& option) {
+  const std::size_t colon = text.find(':');
+  require(colon != std::string::npos && colon > 0, option + ": expected ID:P,H,V, got '" + text + "'");
+  std::size_t used = 0;
+  int id = 0;
+  try {
+    id = std::stoi(text.substr(0, colon), &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  require(used == colon, option + ": '" + text.substr(0, colon) + "' is not a participant id");
+  return {id, parseMeasurementError(text.substr(colon + 1), option + " " + std::to_string(id))};
 }
 
 TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
@@ -102,6 +139,19 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
   }
   result.plan_seconds = plan_start.seconds();
 
+  if (options.measurement_error) {
+    traffic::requireValidMeasurementError(*options.measurement_error, "--measurement-error");
+    result.measurement_error = *options.measurement_error;
+    result.measurement_error_source = "option";
+  } else if (traffic::isRecordedData(result.scenario)) {
+    result.measurement_error = traffic::kRecordedMeasurementError;
+    result.measurement_error_source = "recorded-data default";
+  } else {
+    result.measurement_error_source = "exact";
+  }
+  for (const auto& [id, error] : options.participant_measurement_errors)
+    traffic::requireValidMeasurementError(error, "--participant-error " + std::to_string(id));
+
   if (options.algorithm != TrafficAlgorithm::Anytime) {
     result.traditional = traffic::verifyScenario(
         result.scenario, *result.trajectory,
@@ -110,6 +160,19 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
   if (options.algorithm != TrafficAlgorithm::Traditional) {
     result.anytime = traffic::verifyScenario(result.scenario, *result.trajectory,
                                              verificationOptions(options, result, traffic::VerificationAlgorithm::Anytime));
+  }
+  // Bounds so large that the plan is unsafe from the start: k = 0 unsafe, but safe with exact states.
+  const traffic::ScenarioVerification& first = result.anytime ? *result.anytime : *result.traditional;
+  const bool has_error = !result.measurement_error.exact() || !options.participant_measurement_errors.empty();
+  if (has_error && !first.steps.empty() && !first.steps.front().safe) {
+    TrafficJobOptions exact = options;
+    exact.steps = 1;
+    traffic::ScenarioVerificationOptions v = verificationOptions(
+        exact, result, result.anytime ? traffic::VerificationAlgorithm::Anytime : traffic::VerificationAlgorithm::Traditional);
+    v.measurement_error = {};
+    v.participant_measurement_errors.clear();
+    result.unsafe_from_start_by_measurement_error =
+        traffic::verifyScenario(result.scenario, *result.trajectory, v).steps.front().safe;
   }
   result.total_seconds = start.seconds();
   return result;

@@ -6,6 +6,9 @@
 ///   safeset_version, command ("traffic"),
 ///   scenario {path, benchmark_id, version, dt}, planning_problem (id),
 ///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel, broad_phase,
+///            measurement_error {position, heading, speed, source ("option" | "recorded-data
+///            default" | "exact"), participants {"<id>": {position, heading, speed}},
+///            unsafe_from_start (the bounds alone make k = 0 unsafe)},
 ///            figure_data ("all" | "none"), models {anytime, traditional},
 ///            ego {length, width, tracking_margin}},
 ///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
@@ -57,6 +60,8 @@
 #include <vector>
 
 #include "safeset/traffic/ego_trajectory.hpp"
+#include <map>
+
 #include "safeset/traffic/scenario.hpp"
 #include "safeset/traffic/verification.hpp"
 
@@ -93,6 +98,10 @@ struct TrafficJobOptions {
   std::vector<traffic::OccupancyModelKind> anytime_models;      ///< empty: M1, M2, M3
   std::vector<traffic::OccupancyModelKind> traditional_models;  ///< empty: M2, M3 (SPOT)
   traffic::ParticipantConstraints constraints;
+  /// Measurement-error bounds of the observed states; nullopt: automatic (the recorded-data
+  /// default traffic::kRecordedMeasurementError if traffic::isRecordedData, else exact).
+  std::optional<traffic::MeasurementError> measurement_error;
+  std::map<int, traffic::MeasurementError> participant_measurement_errors;  ///< by participant id
   traffic::EgoBody ego;
   traffic::CenterLinePlannerOptions planner;
   TrafficFigureData figure_data = TrafficFigureData::None;  ///< what the result file records for figures (--figure-data)
@@ -105,6 +114,11 @@ struct TrafficJobResult {
   std::optional<traffic::LaneletRoute> route;         ///< planner only
   traffic::EgoBody ego;                               ///< as in the options (for the figure)
   std::optional<traffic::ScenarioVerification> traditional, anytime;
+  traffic::MeasurementError measurement_error;   ///< the bounds used (for all but the listed participants)
+  std::string measurement_error_source;          ///< "option", "recorded-data default" or "exact"
+  /// k = 0 is unsafe with the measurement errors but safe with exact states: the bounds alone
+  /// make the plan unsafe from the start.
+  bool unsafe_from_start_by_measurement_error = false;
   double read_seconds = 0.0, plan_seconds = 0.0, total_seconds = 0.0;
 };
 

@@ -7,6 +7,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <optional>
+#include <utility>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,14 @@ namespace safeset {
 /// or an empty list.
 [[nodiscard]] std::vector<traffic::OccupancyModelKind> parseModelList(const std::string& list,
                                                                       const std::string& option = "models");
+
+/// "P,H,V" (m, rad, m/s, each finite and >= 0, H <= pi) -> measurement-error bounds;
+/// InvalidInput "<option>: ..." otherwise.
+[[nodiscard]] traffic::MeasurementError parseMeasurementError(const std::string& text, const std::string& option);
+
+/// "ID:P,H,V" -> (participant id, bounds); InvalidInput "<option>: ..." otherwise.
+[[nodiscard]] std::pair<int, traffic::MeasurementError> parseParticipantError(const std::string& text,
+                                                                              const std::string& option);
 
 /// Runs the job. InvalidInput (naming the option) for out-of-range options, a missing planning
 /// problem, or a trajectory that does not cover the verified time span; errors of the reader,
