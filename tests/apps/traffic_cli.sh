@@ -95,8 +95,8 @@ for a in ("traditional", "anytime"):
     for s in j[a]["steps"]:
         assert len(s["ego_occupancy"]) == j["options"]["horizon"] and len(s["ego_body"]) == 4
         assert s["obstacle_bodies"] and all(len(b["parts"]) > 0 for b in s["obstacle_bodies"])
-        for p in s["participants"]:
-            assert len(p["occupancy"]) == j["options"]["horizon"]
+        for p in s["participants"]:  # discarded by the broad phase: no sets
+            assert len(p["occupancy"]) == (0 if p["discarded"] else j["options"]["horizon"])
             assert all(isinstance(o["whole_plane"], bool) for o in p["occupancy"])
     for s in default[a]["steps"]:
         assert not {"ego_occupancy", "ego_body", "obstacle_bodies"} & s.keys()

@@ -21,7 +21,7 @@
 ///             participants [{id, verdict, first_colliding_interval, deadline_reached, discarded,
 ///                            parameters_changed, models_used [m^(j), j = 1..N],
 ///                            models_refined [..], collision_checks, verdict_us, total_us,
-///                            occupancy (figure data)}],
+///                            occupancy (figure data; empty if discarded)}],
 ///             ego_occupancy, obstacle_bodies, ego_body (figure data)}],
 ///     totals {safe_steps, unsafe_steps, discarded_participant_steps, verdict_us, total_us, mean_verdict_us_per_step,
 ///             mean_total_us_per_step, participants {"<id>": {verdict_us, total_us}}}},
