@@ -269,6 +269,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
     std::unique_ptr<ParticipantPredictor> predictor;
     AnytimeMemory memory;
     bool present_before = false;
+    bool memory_all_verified = false;  ///< memory = a discard's (planes, all verified)
   };
   std::vector<Participant> participants;
   std::vector<std::pair<int, std::vector<Polygon>>> statics;
@@ -281,7 +282,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       statics.emplace_back(o->id, obstacleBody(*o, o->initial));
     } else {
       result.participant_ids.push_back(o->id);
-      participants.push_back({o, nullptr, {}, false});
+      participants.push_back({o, nullptr, {}, false, false});
     }
   }
 
@@ -315,6 +316,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
             scenario, *participants[p].obstacle, options.constraints, dt, options.horizon,
             error != options.participant_measurement_errors.end() ? error->second : options.measurement_error);
         participants[p].memory = {};
+        participants[p].memory_all_verified = false;
       }
       participants[p].present_before = true;
       present.push_back(p);
@@ -344,10 +346,14 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
         v.models_refined = v.models_used;
         // Alg. 6.2's memory: every interval verified, as the full computation would leave it;
         // the plane is a valid (trivial) over-approximation for the reused sets, which are
-        // never checked again (a verified interval stays verified for the fixed plan).
-        p.memory.occupancy.assign(step.ego.size(), OccupancySet::plane());
-        p.memory.collision_free.assign(step.ego.size(), true);
-        p.memory.collided.assign(step.ego.size(), false);
+        // never checked again (a verified interval stays verified for the fixed plan). Its
+        // circular shift is itself, so a repeated discard leaves it as it is.
+        if (!p.memory_all_verified) {
+          p.memory.occupancy.assign(step.ego.size(), OccupancySet::plane());
+          p.memory.collision_free.assign(step.ego.size(), true);
+          p.memory.collided.assign(step.ego.size(), false);
+          p.memory_all_verified = true;
+        }
         ++step.discarded_participants;
       }
       step.broad_phase_seconds = secondsBetween(broad_start, VerificationClock::now());
@@ -355,6 +361,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
     auto run = [&](std::size_t i) {
       if (discarded[i]) return;
       Participant& p = participants[present[i]];
+      p.memory_all_verified = false;
       verdicts[i] = options.algorithm == VerificationAlgorithm::Traditional
                         ? traditionalVerification(*p.predictor, observed[present[i]], step.ego, models)
                         : anytimeVerification(*p.predictor, observed[present[i]], step.ego, models, p.memory, anytime);
