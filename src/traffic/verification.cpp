@@ -176,6 +176,8 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
     // remaining intervals stay unverified, i.e. colliding for the next step's reuse).
     if (collision[j] && m == n_models) break;
   }
+  // Intervals after an early stop that were verified at k - 1 stay verified.
+  for (std::size_t j = 0; j < n; ++j) collision[j] = collision[j] && !reused_free[j];
   finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
   verdict.verdict_seconds = start.seconds();
 

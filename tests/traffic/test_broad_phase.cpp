@@ -161,7 +161,7 @@ void expectSameVerdicts(const ScenarioVerification& with, const ScenarioVerifica
 
 /// Runs both algorithms with and without the broad phase; returns the discarded participant-steps.
 int compareWithFullComputation(const Scenario& s, const EgoTrajectory& plan, int first_time_step, int steps,
-                               const std::string& what) {
+                               const std::string& what, const MeasurementError& error = {}) {
   int discarded = 0;
   for (const VerificationAlgorithm a : {VerificationAlgorithm::Traditional, VerificationAlgorithm::Anytime}) {
     for (const bool refine : {true, false}) {
@@ -171,6 +171,7 @@ int compareWithFullComputation(const Scenario& s, const EgoTrajectory& plan, int
       o.first_time_step = first_time_step;
       o.steps = steps;
       o.refine = refine;
+      o.measurement_error = error;
       ScenarioVerificationOptions full = o;
       full.broad_phase = false;
       const ScenarioVerification with = verifyScenario(s, plan, o);
@@ -191,8 +192,12 @@ TEST(BroadPhase, VerdictsAgreeWithTheFullComputationOnEveryBundledScenario) {
     for (const double factor : {1.0, 1.5}) {
       constexpr int kSteps = 8;
       const EgoTrajectory plan = testing::planOrStraight(s, problem, kSteps, kHorizon, factor * problem.initial.velocity);
-      discarded += compareWithFullComputation(s, plan, problem.initial.time_step, kSteps,
-                                              std::filesystem::path(file).filename().string() + " x" + std::to_string(factor));
+      const std::string what = std::filesystem::path(file).filename().string() + " x" + std::to_string(factor);
+      discarded += compareWithFullComputation(s, plan, problem.initial.time_step, kSteps, what);
+      if (isRecordedData(s)) {  // and with the recorded-data measurement error
+        discarded += compareWithFullComputation(s, plan, problem.initial.time_step, kSteps, what + " with error",
+                                                kRecordedMeasurementError);
+      }
     }
     ++scenarios;
   }
