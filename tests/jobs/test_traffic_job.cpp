@@ -72,8 +72,12 @@ TEST(TrafficJob, IntersectionBothAlgorithmsJsonShape) {
   EXPECT_EQ(c["compared_steps"], 3);
   EXPECT_EQ(c["speedup_steps"], nlohmann::json::array({1, 2}));
   EXPECT_TRUE(c["speedup"]["overall"].is_number());
-  EXPECT_TRUE(c["speedup"]["participants"]["3"].is_number());
+  // Participant 3 is discarded by the broad phase at k = 1, 2 (no time in either algorithm).
+  EXPECT_TRUE(c["speedup"]["participants"]["2"].is_number());
+  EXPECT_TRUE(c["speedup"]["participants"]["3"].is_null());
   EXPECT_TRUE(c["speedup_with_refinement"]["overall"].is_number());
+  EXPECT_GT(j["anytime"]["totals"]["discarded_participant_steps"].get<int>(), 0);
+  EXPECT_EQ(j["options"]["measurement_error"]["source"], "exact");
 }
 
 TEST(TrafficJob, HighwayWithM2M3LaneChangeAndTrajectoryFile) {

@@ -36,6 +36,7 @@ struct MucRun {
     options.steps = 3;
     options.algorithm = TrafficAlgorithm::Both;
     options.figure_data = TrafficFigureData::All;
+    options.broad_phase = false;  // every participant has its sets in every step
     result = runTrafficJob(options);
     json = trafficResultToJson(options, result);
   }

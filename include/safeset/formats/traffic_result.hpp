@@ -29,7 +29,8 @@
 ///             without reaching its deadline), compared_steps, disagreeing_steps [k],
 ///             speedup_steps [first k, last k] (k >= 1 when steps > 1: k = 0 has nothing to
 ///             reuse; Section 6.5 measures from t_1), speedup {overall, participants {"<id>"}}
-///             (sum of Alg. 6.1 time / sum of Alg. 6.2 time until the verdict),
+///             (sum of Alg. 6.1 time / sum of Alg. 6.2 time until the verdict; null without
+///             Alg. 6.2 time, e.g. a participant discarded in every compared step),
 ///             speedup_with_refinement {overall, participants}},
 ///   timing {read_s, plan_s, total_s}
 /// Times are wall-clock microseconds of one run (benchmarks: bench/bench_traffic.cpp).
