@@ -56,13 +56,14 @@ void BM_Crowded(benchmark::State& state) {
   o.steps = kSteps;
   o.horizon = kHorizon;
   double reuse_seconds = 0.0, all_seconds = 0.0;
-  int safe_steps = 0;
+  int safe_steps = 0, discarded = 0;
   for (auto _ : state) {
     const ScenarioVerification v = verifyScenario(data.scenario, data.trajectory, o);
     for (const StepVerification& s : v.steps) {
       all_seconds += s.verdict_seconds;
       if (s.k > 0) reuse_seconds += s.verdict_seconds;
       safe_steps += s.safe ? 1 : 0;
+      discarded += s.discarded_participants;
     }
     benchmark::DoNotOptimize(v.steps.data());
   }
@@ -72,6 +73,7 @@ void BM_Crowded(benchmark::State& state) {
   state.counters["us_per_participant_step"] =
       state.counters["us_per_step"] / static_cast<double>(data.scenario.obstacles.size());
   state.counters["safe_steps"] = safe_steps / iterations;
+  state.counters["discarded"] = discarded / (iterations * kSteps);
   state.SetLabel(std::to_string(data.scenario.obstacles.size()) + " cars, " +
                  (algorithm == VerificationAlgorithm::Anytime ? "Alg. 6.2" : "Alg. 6.1") + (unsafe ? ", unsafe" : ", safe"));
 }

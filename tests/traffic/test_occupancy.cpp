@@ -211,8 +211,10 @@ struct LaneCase {
 /// Lane-following motions: centre-line progress with piecewise-constant acceleration in
 /// [-a_long, a_long] (the extremes half of the time) and speed in [0, v'], a smooth lateral motion (lane change: u moves by
 /// one lane width). Physical speed, acceleration and "body in the lanes" are checked on the
-/// sampled path; infeasible motions are skipped (counted).
-void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
+/// sampled path; infeasible motions are skipped (counted). With a measurement error the models
+/// are built from an observed state within the error of the path's true initial state (on the
+/// bounds every other motion).
+void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed, const MeasurementError& error = {}) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<LaneTrack> tracks;
@@ -278,15 +280,25 @@ void checkLaneFollowing(const LaneCase& lc, std::uint32_t seed) {
         if (std::none_of(outlines.begin(), outlines.end(), [&](const Polygon& o) { return contains(o, corner); })) ok = false;
     if (!ok) continue;
     ++feasible;
+    if (!error.exact()) {  // observe the true state with an error within the bounds
+      const bool extreme = n % 2 == 0;
+      const double dir = 6.283185307179586 * unit(rng);
+      const auto sign = [&] { return extreme ? (unit(rng) < 0.5 ? -1.0 : 1.0) : 2.0 * unit(rng) - 1.0; };
+      state.position += (extreme ? 1.0 : unit(rng)) * error.position * Point(std::cos(dir), std::sin(dir));
+      state.orientation += sign() * error.heading;
+      state.velocity = std::max(0.0, state.velocity + sign() * error.speed);
+    }
     std::vector<LaneStart> starts;
-    for (const LaneTrack& t : tracks) starts.push_back(locateOnLane(t, state.position, state.orientation));
-    ASSERT_TRUE(starts.front().contains) << lc.name;
+    for (const LaneTrack& t : tracks) starts.push_back(locateOnLane(t, state.position, state.orientation, !error.exact()));
+    if (error.exact()) {
+      ASSERT_TRUE(starts.front().contains) << lc.name;
+    }
     for (int j = 1; j <= kHorizon; ++j) {
       const double t0 = (j - 1) * kDt, t1 = j * kDt;
-      const OccupancySet m1 = single(infiniteAccelerationOccupancy(state.position, c.v_max, radius, t1));
+      const OccupancySet m1 = single(infiniteAccelerationOccupancy(state.position, c.v_max, radius + error.position, t1));
       const OccupancySet m2 = single(accelerationBasedOccupancy(state.position, state.orientation, state.velocity,
-                                                                length, width, c.a_max, t0, t1));
-      const OccupancySet m3 = laneFollowingSet(tracks, starts, state, radius, c, t0, t1);
+                                                                length, width, c.a_max, t0, t1, error));
+      const OccupancySet m3 = laneFollowingSet(tracks, starts, state, radius, c, t0, t1, error);
       ASSERT_FALSE(m3.whole_plane);
       const OccupancySet all = intersect(intersect(m1, m2), m3);
       for (int k = (j - 1) * per_interval; k <= j * per_interval; k += kCheckStride) {
@@ -319,6 +331,15 @@ TEST(OccupancyProperty, M3CoversLaneFollowingOnCurvedLanes) {
 TEST(OccupancyProperty, M3CoversChangesToTheAdjacentLane) {
   // Lane 0 at y = 0, its right neighbour (same direction) at y = -4: u from 0.5 to 1.5.
   checkLaneFollowing({"lane change", {straightLane(0.0, 10.0, 10.0), straightLane(-kLaneWidth, 10.0, 10.0)}, 0.7, true, 4.0}, 5);
+}
+
+TEST(OccupancyProperty, M3CoversLaneFollowingFromUncertainInitialStates) {
+  const MeasurementError e{0.5, 0.1, 1.0};
+  checkLaneFollowing({"straight, uncertain", {straightLane(0.0, 10.0, 2.0)}, 0.5, false, 4.9}, 11, e);
+  checkLaneFollowing({"curve r=60, uncertain", {curvedLane(60.0, 10.0)}, 0.5, false, 3.0}, 13, e);
+  checkLaneFollowing(
+      {"lane change, uncertain", {straightLane(0.0, 10.0, 10.0), straightLane(-kLaneWidth, 10.0, 10.0)}, 0.7, true, 4.0}, 15,
+      e);
 }
 
 TEST(Occupancy, M3IsTighterThanTheLane) {
