@@ -38,7 +38,8 @@ struct ParticipantVerdict {
   /// `occupancy` is empty, models_used and models_refined are 0 (verifyScenario only).
   bool discarded = false;
   /// m^(j), j = 1..N: models intersected before interval j's verdict was known (Alg. 6.1: all
-  /// models; Alg. 6.2: 0 if the reused set sufficed, n_M if a collision remains).
+  /// models; Alg. 6.2: 0 if the reused set sufficed or the interval lies after the first one
+  /// colliding with all models (not examined), n_M if a collision remains).
   std::vector<int> models_used;
   /// Models intersected into O_k^(j) when the algorithm returned (Alg. 6.2: m^(j) plus the
   /// refinement of lines 19-23 that finished before the deadline).
