@@ -10,6 +10,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/traffic/broad_phase.hpp"
 
 namespace safeset::traffic {
 
@@ -100,11 +101,15 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   const bool reuse = !verdict.parameters_changed && memory.occupancy.size() == n;
   std::vector<bool> reused_free(n, false);  // c^(j) known false without a check
   std::vector<bool> has_reused(n, false);   // O_k^(j) contains a reused set
+  std::vector<bool> collided_before(n, false);  // c^(j) was true with all models at k - 1
   if (reuse) {
     verdict.occupancy = lazyUpdate(std::move(memory.occupancy));
     for (std::size_t j = 0; j + 1 < n; ++j) has_reused[j] = !verdict.occupancy[j].whole_plane;
     if (options.ego_unchanged && memory.collision_free.size() == n) {
       for (std::size_t j = 0; j + 1 < n; ++j) reused_free[j] = memory.collision_free[j + 1];
+    }
+    if (options.ego_unchanged && memory.collided.size() == n) {
+      for (std::size_t j = 0; j + 1 < n; ++j) collided_before[j] = memory.collided[j + 1];
     }
   } else {
     verdict.occupancy.assign(n, OccupancySet::plane());
@@ -149,6 +154,15 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
       verdict.deadline_reached = true;
       break;
     }
+    if (collided_before[j]) {
+      // Collided with all models at k - 1 (same plan, same absolute interval): it most likely
+      // collides again, so the checks after the cheaper models would only cost time.
+      while (m < n_models && !expired()) addModel(j, m++);
+      if (m < n_models) {
+        verdict.deadline_reached = true;
+        break;
+      }
+    }
     collision[j] = collides(j);  // line 11
     while (collision[j] && m < n_models) {  // line 12
       if (expired()) {
@@ -158,7 +172,12 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
       addModel(j, m++);            // line 14
       collision[j] = collides(j);  // line 15
     }
+    // A collision with all models decides a_c and the first colliding interval: stop (the
+    // remaining intervals stay unverified, i.e. colliding for the next step's reuse).
+    if (collision[j] && m == n_models) break;
   }
+  // Intervals after an early stop that were verified at k - 1 stay verified.
+  for (std::size_t j = 0; j < n; ++j) collision[j] = collision[j] && !reused_free[j];
   finishVerdict(verdict, collision);  // line 18 (unverified intervals stay colliding)
   verdict.verdict_seconds = start.seconds();
 
@@ -189,7 +208,11 @@ ParticipantVerdict anytimeVerification(ParticipantPredictor& predictor, const Ob
   // its exact occupancy from the next state is part of the one proven collision-free here.
   memory.occupancy = verdict.occupancy;
   memory.collision_free.assign(n, false);
-  for (std::size_t j = 0; j < n; ++j) memory.collision_free[j] = !collision[j];
+  memory.collided.assign(n, false);
+  for (std::size_t j = 0; j < n; ++j) {
+    memory.collision_free[j] = !collision[j];
+    memory.collided[j] = collision[j] && verdict.models_used[j] == n_models;
+  }
   verdict.total_seconds = start.seconds();
   return verdict;
 }
@@ -227,6 +250,9 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
   require(options.steps >= 1, "verification: steps must be >= 1");
   require(options.horizon >= 1, "verification: horizon must be >= 1");
   require(!options.budget || options.budget->count() >= 0, "verification: the time budget must be >= 0");
+  requireValidMeasurementError(options.measurement_error, "verification");
+  for (const auto& [id, error] : options.participant_measurement_errors)
+    requireValidMeasurementError(error, "verification: participant " + std::to_string(id));
   const std::vector<OccupancyModelKind> models =
       options.models.empty() ? defaultModels(options.algorithm) : options.models;
   const double dt = scenario.dt;
@@ -245,6 +271,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
     std::unique_ptr<ParticipantPredictor> predictor;
     AnytimeMemory memory;
     bool present_before = false;
+    bool memory_all_verified = false;  ///< memory = a discard's (planes, all verified)
   };
   std::vector<Participant> participants;
   std::vector<std::pair<int, std::vector<Polygon>>> statics;
@@ -257,7 +284,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       statics.emplace_back(o->id, obstacleBody(*o, o->initial));
     } else {
       result.participant_ids.push_back(o->id);
-      participants.push_back({o, nullptr, {}, false});
+      participants.push_back({o, nullptr, {}, false, false});
     }
   }
 
@@ -286,17 +313,57 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       observed[p] = *state;
       if (!participants[p].present_before || !participants[p].predictor) {
         // First observation (or back after an absence): a fresh predictor, no reuse.
+        const auto error = options.participant_measurement_errors.find(participants[p].obstacle->id);
         participants[p].predictor = std::make_unique<ParticipantPredictor>(
-            scenario, *participants[p].obstacle, options.constraints, dt, options.horizon);
+            scenario, *participants[p].obstacle, options.constraints, dt, options.horizon,
+            error != options.participant_measurement_errors.end() ? error->second : options.measurement_error);
         participants[p].memory = {};
+        participants[p].memory_all_verified = false;
       }
       participants[p].present_before = true;
       present.push_back(p);
     }
     std::vector<ParticipantVerdict> verdicts(present.size());
-    std::vector<VerificationClock::time_point> verdict_end(present.size());
+    // Broad phase: participants that cannot reach T_k are observed and need no model.
+    std::vector<bool> discarded(present.size(), false);
+    if (options.broad_phase) {
+      const auto broad_start = VerificationClock::now();
+      const EgoCorridor corridor = egoCorridor(step.ego);
+      for (std::size_t i = 0; i < present.size(); ++i) {
+        // Past Alg. 6.2's deadline nothing more is verified: the rest count as colliding.
+        if (anytime.deadline && options.algorithm == VerificationAlgorithm::Anytime &&
+            VerificationClock::now() >= *anytime.deadline)
+          break;
+        Participant& p = participants[present[i]];
+        const ObstacleState& state = observed[present[i]];
+        if (mayInteract(state, p.predictor->kinematicConstraintsAfter(state), p.predictor->bodyRadius(), dt, models,
+                        corridor, p.predictor->measurementError()))
+          continue;
+        discarded[i] = true;
+        ParticipantVerdict& v = verdicts[i];
+        v.participant_id = p.obstacle->id;
+        v.discarded = true;
+        v.parameters_changed = p.predictor->observeDeferred(state);
+        v.models_used.assign(step.ego.size(), 0);
+        v.models_refined = v.models_used;
+        // Alg. 6.2's memory: every interval verified, as the full computation would leave it;
+        // the plane is a valid (trivial) over-approximation for the reused sets, which are
+        // never checked again (a verified interval stays verified for the fixed plan). Its
+        // circular shift is itself, so a repeated discard leaves it as it is.
+        if (!p.memory_all_verified) {
+          p.memory.occupancy.assign(step.ego.size(), OccupancySet::plane());
+          p.memory.collision_free.assign(step.ego.size(), true);
+          p.memory.collided.assign(step.ego.size(), false);
+          p.memory_all_verified = true;
+        }
+        ++step.discarded_participants;
+      }
+      step.broad_phase_seconds = secondsBetween(broad_start, VerificationClock::now());
+    }
     auto run = [&](std::size_t i) {
+      if (discarded[i]) return;
       Participant& p = participants[present[i]];
+      p.memory_all_verified = false;
       verdicts[i] = options.algorithm == VerificationAlgorithm::Traditional
                         ? traditionalVerification(*p.predictor, observed[present[i]], step.ego, models)
                         : anytimeVerification(*p.predictor, observed[present[i]], step.ego, models, p.memory, anytime);
@@ -306,6 +373,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       std::vector<std::thread> threads;
       threads.reserve(present.size());
       for (std::size_t i = 0; i < present.size(); ++i) {
+        if (discarded[i]) continue;
         threads.emplace_back([&, i] {
           try {
             run(i);
@@ -346,7 +414,7 @@ ScenarioVerification verifyScenario(const Scenario& scenario, const EgoTrajector
       verdict_max = std::max(verdict_max, v.verdict_seconds);
     }
     step.verdict_seconds = (options.parallel && verdicts.size() > 1 ? verdict_max : verdict_sum) +
-                           secondsBetween(static_start, end);
+                           step.broad_phase_seconds + secondsBetween(static_start, end);
     for (const ParticipantVerdict& v : verdicts) {
       if (v.collision && (step.first_colliding_interval == 0 || v.first_colliding_interval < step.first_colliding_interval)) {
         step.first_colliding_interval = v.first_colliding_interval;

@@ -5,7 +5,10 @@
 /// Result file:
 ///   safeset_version, command ("traffic"),
 ///   scenario {path, benchmark_id, version, dt}, planning_problem (id),
-///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel,
+///   options {steps, horizon, algorithm, deadline_ms (null: none), refine, parallel, broad_phase,
+///            measurement_error {position, heading, speed, source ("option" | "recorded-data
+///            default" | "exact"), participants {"<id>": {position, heading, speed}},
+///            unsafe_from_start (the bounds alone make k = 0 unsafe)},
 ///            figure_data ("all" | "none"), models {anytime, traditional},
 ///            ego {length, width, tracking_margin}},
 ///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
@@ -14,19 +17,20 @@
 ///   traditional / anytime (each if run) {
 ///     steps [{k, time_step, t, verdict ("safe" | "unsafe"), first_colliding_interval (j, null
 ///             if safe), colliding_participant (id, null if safe), verdict_us, total_us, ego_us,
-///             static_collisions [ids],
-///             participants [{id, verdict, first_colliding_interval, deadline_reached,
+///             discarded_participants (by the broad phase), broad_phase_us, static_collisions [ids],
+///             participants [{id, verdict, first_colliding_interval, deadline_reached, discarded,
 ///                            parameters_changed, models_used [m^(j), j = 1..N],
 ///                            models_refined [..], collision_checks, verdict_us, total_us,
-///                            occupancy (figure data)}],
+///                            occupancy (figure data; empty if discarded)}],
 ///             ego_occupancy, obstacle_bodies, ego_body (figure data)}],
-///     totals {safe_steps, unsafe_steps, verdict_us, total_us, mean_verdict_us_per_step,
+///     totals {safe_steps, unsafe_steps, discarded_participant_steps, verdict_us, total_us, mean_verdict_us_per_step,
 ///             mean_total_us_per_step, participants {"<id>": {verdict_us, total_us}}}},
 ///   comparison (algorithm "both") {verdicts_agree (over the steps where Alg. 6.2 finished
 ///             without reaching its deadline), compared_steps, disagreeing_steps [k],
 ///             speedup_steps [first k, last k] (k >= 1 when steps > 1: k = 0 has nothing to
 ///             reuse; Section 6.5 measures from t_1), speedup {overall, participants {"<id>"}}
-///             (sum of Alg. 6.1 time / sum of Alg. 6.2 time until the verdict),
+///             (sum of Alg. 6.1 time / sum of Alg. 6.2 time until the verdict; null without
+///             Alg. 6.2 time, e.g. a participant discarded in every compared step),
 ///             speedup_with_refinement {overall, participants}},
 ///   timing {read_s, plan_s, total_s}
 /// Times are wall-clock microseconds of one run (benchmarks: bench/bench_traffic.cpp).
@@ -57,6 +61,8 @@
 #include <vector>
 
 #include "safeset/traffic/ego_trajectory.hpp"
+#include <map>
+
 #include "safeset/traffic/scenario.hpp"
 #include "safeset/traffic/verification.hpp"
 
@@ -89,9 +95,14 @@ struct TrafficJobOptions {
   std::optional<double> deadline_ms;  ///< Alg. 6.2 time budget per step (nullopt: none)
   bool refine = true;                 ///< Alg. 6.2 lines 19-23
   bool parallel = false;              ///< one thread per participant and step
+  bool broad_phase = true;            ///< ScenarioVerificationOptions::broad_phase
   std::vector<traffic::OccupancyModelKind> anytime_models;      ///< empty: M1, M2, M3
   std::vector<traffic::OccupancyModelKind> traditional_models;  ///< empty: M2, M3 (SPOT)
   traffic::ParticipantConstraints constraints;
+  /// Measurement-error bounds of the observed states; nullopt: automatic (the recorded-data
+  /// default traffic::kRecordedMeasurementError if traffic::isRecordedData, else exact).
+  std::optional<traffic::MeasurementError> measurement_error;
+  std::map<int, traffic::MeasurementError> participant_measurement_errors;  ///< by participant id
   traffic::EgoBody ego;
   traffic::CenterLinePlannerOptions planner;
   TrafficFigureData figure_data = TrafficFigureData::None;  ///< what the result file records for figures (--figure-data)
@@ -104,6 +115,11 @@ struct TrafficJobResult {
   std::optional<traffic::LaneletRoute> route;         ///< planner only
   traffic::EgoBody ego;                               ///< as in the options (for the figure)
   std::optional<traffic::ScenarioVerification> traditional, anytime;
+  traffic::MeasurementError measurement_error;   ///< the bounds used (for all but the listed participants)
+  std::string measurement_error_source;          ///< "option", "recorded-data default" or "exact"
+  /// k = 0 is unsafe with the measurement errors but safe with exact states: the bounds alone
+  /// make the plan unsafe from the start.
+  bool unsafe_from_start_by_measurement_error = false;
   double read_seconds = 0.0, plan_seconds = 0.0, total_seconds = 0.0;
 };
 
