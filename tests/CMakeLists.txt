@@ -23,7 +23,7 @@ safeset_layer_tests(sets)
 safeset_layer_tests(reach)
 safeset_layer_tests(synthesis)
 safeset_layer_tests(control)
-safeset_layer_tests(mpc)
+safeset_layer_tests(mpc PkgConfig::CLP PkgConfig::IPOPT)  # the QP oracles of test_mpc_controller
 safeset_layer_tests(traffic)
 safeset_layer_tests(formats nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)
 safeset_layer_tests(jobs nlohmann_json::nlohmann_json PkgConfig::YAMLCPP)

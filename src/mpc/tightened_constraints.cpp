@@ -82,13 +82,35 @@ double TightenedConstraints::violation(int k, int i, const Vector& parameters) c
   return (A * parameters - upper.at(static_cast<size_t>(k)).at(static_cast<size_t>(i))).maxCoeff();
 }
 
-TightenedConstraints tightenConstraints(const ControllableMaps& maps, const std::vector<UncontrollableTube>& tubes,
-                                        const HPolytope& X, const HPolytope& U) {
+TightenedConstraints tightenedRows(const ControllableMaps& maps, const HPolytope& X, const HPolytope& U) {
   const int N = maps.horizon;
   const Index n = maps.interval_center.rows();
   require(X.dim() + U.dim() == n, "tightened constraints: X and U have dimensions " + std::to_string(X.dim()) +
                                       " + " + std::to_string(U.dim()) + ", expected n_x + n_u = " +
                                       std::to_string(n));
+  const HPolytope XU = stateInputPolytope(X, U);
+  const Matrix& H = XU.H();
+  const Index faces = XU.numHalfspaces();
+  TightenedConstraints out;
+  out.horizon = N;
+  out.center_bound.resize(n);
+  out.center_bound << absoluteBound(X), absoluteBound(U);
+  const Matrix upper_end = H * (maps.interval_center + maps.interval_segment);
+  const Matrix lower_end = H * (maps.interval_center - maps.interval_segment);
+  for (int i = 0; i < N; ++i) {
+    const Matrix& M = maps.time_point[static_cast<size_t>(i)];
+    Matrix A(2 * faces + 2 * n, M.cols());
+    A << upper_end * M, lower_end * M, M, -M;
+    out.coefficients.push_back(std::move(A));
+  }
+  return out;
+}
+
+TightenedConstraints tightenConstraints(const ControllableMaps& maps, const std::vector<UncontrollableTube>& tubes,
+                                        const HPolytope& X, const HPolytope& U) {
+  const int N = maps.horizon;
+  TightenedConstraints out = tightenedRows(maps, X, U);
+  const Index n = maps.interval_center.rows();
   require(tubes.size() == static_cast<size_t>(N) + 1,
           "tightened constraints: expected the tubes of the start indices 0..N (" + std::to_string(N + 1) + "), got " +
               std::to_string(tubes.size()));
@@ -99,21 +121,8 @@ TightenedConstraints tightenConstraints(const ControllableMaps& maps, const std:
   const HPolytope XU = stateInputPolytope(X, U);
   const Matrix& H = XU.H();
   const Index faces = XU.numHalfspaces();
-
-  TightenedConstraints out;
-  out.horizon = N;
-  out.center_bound.resize(n);
-  out.center_bound << absoluteBound(X), absoluteBound(U);
   // The offline box of the controllable interval part: |H| R_F r per face.
   const Vector box_tightening = H.cwiseAbs() * (maps.interval_box_weights * out.center_bound);
-  const Matrix upper_end = H * (maps.interval_center + maps.interval_segment);
-  const Matrix lower_end = H * (maps.interval_center - maps.interval_segment);
-  for (int i = 0; i < N; ++i) {
-    const Matrix& M = maps.time_point[static_cast<size_t>(i)];
-    Matrix A(2 * faces + 2 * n, M.cols());
-    A << upper_end * M, lower_end * M, M, -M;
-    out.coefficients.push_back(std::move(A));
-  }
   out.upper.resize(tubes.size());
   for (size_t k = 0; k < tubes.size(); ++k) {
     for (int i = 0; i < N; ++i) {

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <random>
 
+#include "designs.hpp"
 #include "plants.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
@@ -19,19 +20,9 @@ namespace safeset {
 namespace {
 
 using test::codeOf;
+using test::problemOf;
+using test::quadrotorDesign;
 using test::invalidInputMessage;
-
-MpcProblem problemOf(const test::OutputFeedbackPlant& p, int horizon) {
-  MpcProblem problem;
-  problem.model = p.model;
-  problem.output = p.output;
-  problem.initial_error = p.initial_error;
-  problem.state_constraints = p.state_constraints;
-  problem.input_constraints = p.input_constraints;
-  problem.K = p.K;
-  problem.horizon = horizon;
-  return problem;
-}
 
 MpcProblem randomProblem() { return problemOf(test::randomDetectablePlant(3), 4); }
 
@@ -54,27 +45,6 @@ TEST(MpcDesign, CollectsTheOfflineDesign) {
   MpcProblem with_gain = problem;
   with_gain.L = d.L;
   EXPECT_TRUE(designMpc(with_gain).L == d.L);
-}
-
-MpcProblem quadrotorProblem() { return problemOf(test::quadrotor(), 20); }
-
-/// Sec. 4.5.2: N = 20, ε = 0.1 for Alg. 3.1 and 3.3; the uncontrollable tubes are reduced to
-/// 5 n_x generators per step (sound) to keep the Γ* LPs small.
-const MpcDesign& quadrotorDesign() {
-  static const MpcDesign design = [] {
-    MpcDesignOptions options;
-    options.terminal.small.epsilon = 0.1;
-    options.terminal.scaled.epsilon = 0.1;
-    options.reach.max_generators = 60;
-    const Stopwatch clock;
-    MpcDesign d = designMpc(quadrotorProblem(), options);
-    std::cout << "quadrotor design: " << clock.seconds() << " s, Z* with " << d.terminal.scaled.safe_set.numGenerators()
-              << " generators, max ||Gamma*||_inf "
-              << *std::max_element(d.terminal_constraint.gamma_norm.begin(), d.terminal_constraint.gamma_norm.end())
-              << "\n";
-    return d;
-  }();
-  return design;
 }
 
 TEST(MpcDesign, QuadrotorDesign) {

@@ -39,6 +39,12 @@ struct TightenedConstraints {
   [[nodiscard]] double violation(int k, int i, const Vector& parameters) const;
 };
 
+/// The coefficient rows and r of every step (`upper` left empty): they depend only on the maps,
+/// X and U (used by tightenConstraints and to rebuild a saved design). Throws InvalidInput on
+/// dimension mismatches or an unbounded/empty X or U.
+[[nodiscard]] TightenedConstraints tightenedRows(const ControllableMaps& maps, const HPolytope& X,
+                                                 const HPolytope& U);
+
 /// Throws InvalidInput on dimension mismatches, a tube list that is not k = 0..N with N steps
 /// each, or an unbounded/empty X or U (InvalidInput of HPolytope::boxEnclosure).
 [[nodiscard]] TightenedConstraints tightenConstraints(const ControllableMaps& maps,

@@ -1,0 +1,575 @@
+#include "safeset/mpc/mpc_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "safeset/core/decompositions.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/core/stopwatch.hpp"
+
+namespace safeset {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kUnitRoundoff = std::numeric_limits<double>::epsilon() / 2.0;
+
+/// γ_m = m u / (1 − m u): the relative error bound of a sum of m floating-point products
+/// (Higham, Accuracy and Stability of Numerical Algorithms, Lemma 3.1).
+double accumulationBound(Index m) {
+  const double mu = static_cast<double>(m) * kUnitRoundoff;
+  return mu / (1.0 - mu);
+}
+
+/// A right inverse Y of the terminal generators G restricted to the columns `free` (G_free Y ≈
+/// I), with the bounds that turn it into an exact one: Z = Y (G_free Y)^{-1} satisfies
+/// ||Z||_∞ <= norm / (1 − alpha) (docs/numerics.md §10.6).
+struct GammaCorrection {
+  std::vector<Index> free;  ///< columns of G_Z* with a positive (4.19b) box
+  Matrix y;                 ///< |free| × n_x
+  double norm = kInf;       ///< ||Y||_∞ (max row sum of |Y|), rounded up
+  double alpha = kInf;      ///< upper bound of ||I − G_free Y||_∞, < 1/2
+};
+
+GammaCorrection gammaCorrection(const Matrix& G, const Vector& box) {
+  GammaCorrection out;
+  for (Index j = 0; j < G.cols(); ++j)
+    if (box(j) > 0.0) out.free.push_back(j);
+  const auto attempt = [&](const std::vector<Index>& columns) {
+    if (static_cast<Index>(columns.size()) < G.rows()) return false;
+    Matrix a(G.rows(), static_cast<Index>(columns.size()));
+    for (size_t c = 0; c < columns.size(); ++c) a.col(static_cast<Index>(c)) = G.col(columns[c]);
+    const Eigen::JacobiSVD<Matrix> svd(a, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Vector& sigma = svd.singularValues();
+    if (!(sigma(sigma.size() - 1) > 1e-12 * sigma(0))) return false;
+    Matrix y = svd.matrixV() * sigma.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+    const Matrix residual = Matrix::Identity(a.rows(), a.rows()) - a * y;
+    const Matrix magnitude = a.cwiseAbs() * y.cwiseAbs();
+    const double alpha = (residual.cwiseAbs().rowwise().sum().maxCoeff() +
+                          accumulationBound(a.cols() + 1) * (1.0 + magnitude.rowwise().sum().maxCoeff())) *
+                         (1.0 + 1e-12);
+    if (!(alpha < 0.5)) return false;
+    out.y = std::move(y);
+    out.norm = out.y.cwiseAbs().rowwise().sum().maxCoeff() * (1.0 + 1e-12);
+    out.alpha = alpha;
+    return true;
+  };
+  if (attempt(out.free)) return out;
+  // Fewer free columns than needed: all columns absorb the correction (the check then passes
+  // only where the box allows it).
+  std::vector<Index> all(static_cast<size_t>(G.cols()));
+  for (Index j = 0; j < G.cols(); ++j) all[static_cast<size_t>(j)] = j;
+  out.free = all;
+  if (attempt(all)) return out;
+  throw Error(ErrorCode::InvalidInput,
+              "mpc controller: the generators of the terminal set Z* do not have full row rank, so the terminal "
+              "constraint (4.19a) cannot be checked");
+}
+
+/// A QP row of the tightened constraints: the original rows (of the block of step i) that give
+/// its upper and its lower side (-1 for none; the lower one is the negation of the upper one).
+struct TightenedRow {
+  int step = 0;
+  Index upper = -1;
+  Index lower = -1;
+};
+
+}  // namespace
+
+const char* toString(MpcPlanSource source) {
+  switch (source) {
+    case MpcPlanSource::Initial: return "initial";
+    case MpcPlanSource::Optimized: return "optimized";
+    case MpcPlanSource::Infeasible: return "infeasible";
+    case MpcPlanSource::DeadlineMissed: return "deadline_missed";
+    case MpcPlanSource::CheckFailed: return "check_failed";
+    case MpcPlanSource::Terminal: return "terminal";
+  }
+  return "?";
+}
+
+struct MpcController::State {
+  MpcDesign design;
+  MpcControllerOptions options;
+  LuenbergerObserver observer;
+  Matrix terminal_feedback;  ///< K of mode 2
+
+  int N = 0;
+  Index nx = 0, nu = 0, ng = 0;
+  Index n_fixed = 0;   ///< nx + nu: [x̂; c_u(t_0)]
+  Index n_free = 0;    ///< (N − 1) nu
+  Index n_var = 0;     ///< n_free + ng + (N − 1)
+  Index gamma_offset = 0, tau_offset = 0;
+
+  // Tightened rows, split per step i into the fixed part A_i^f and the free part A_i^z.
+  std::vector<Matrix> fixed_part;
+  std::vector<TightenedRow> tightened;
+  std::vector<std::vector<Index>> qp_row_of;        ///< [i][original row] -> QP row or -1
+  std::vector<std::vector<Index>> fixed_rows;       ///< [i]: original rows without a free variable
+  std::vector<double> tightened_norm;               ///< ||a_z||_2 per QP row
+  Index epigraph_offset = 0, contraction_row = 0;
+  // x̄(t_i) = X_i^f f + X_i^z z (i = 1..N) with f = [x̂; c_u(t_0)]; X_N = the terminal state map.
+  std::vector<Matrix> state_fixed;
+  std::vector<Matrix> state_free;
+  Matrix gradient_map;  ///< g = gradient_map f
+  std::vector<GammaCorrection> gamma_correction;  ///< per start index 0..N
+  std::vector<double> contraction_floor;          ///< Σ_i (α + max_j r_j(t_i)) per start index
+  Matrix terminal_abs;  ///< |T| (x̄(t_N) = T p)
+  Matrix generators_abs;  ///< |G_Z*|
+
+  Matrix hessian;
+  DenseQp qp;  ///< without its Hessian (the solver holds its factor)
+  DenseQpSolver solver;
+  DenseQpSolution solution;
+
+  // Running state.
+  bool started = false;
+  int k = 0;
+  Vector xhat;
+  std::vector<Vector> plan;    ///< c*_u(t_i|t_j), i = 0..
+  std::vector<double> costs;   ///< d_x(t_i|t_j), i = 1..N−1
+  bool terminal = false;
+  int switch_step = -1;
+  std::vector<QpActiveConstraint> warm;  ///< active set of the last accepted plan
+  int warm_step = 0;                     ///< the step it belongs to
+  MpcStepInfo last;
+
+  State(MpcDesign d, const MpcControllerOptions& o)
+      : design(std::move(d)), options(o), observer(design.observer()) {}
+
+  void build();
+  [[nodiscard]] std::vector<QpActiveConstraint> shiftedWarmStart(int steps) const;
+  /// Solves the QP of start index k for x̂, c_u(t_0) = c0 and the previous sum (kInf: none);
+  /// on success writes the plan and its d_x.
+  MpcPlanSource optimize(int step_index, const Vector& xhat_k, const Vector& c0, double previous_sum, Clock::time_point deadline,
+                         std::vector<Vector>& new_plan, std::vector<double>& new_costs, int& iterations);
+  [[nodiscard]] bool gammaCheck(int start, const Vector& p, const Vector& gamma) const;
+};
+
+void MpcController::State::build() {
+  const MpcControllerOptions& o = options;
+  require(std::isfinite(o.alpha) && o.alpha > 0.0, "mpc controller: alpha must be > 0");
+  require(std::isfinite(o.state_weight) && o.state_weight > 0.0, "mpc controller: state_weight must be > 0");
+  require(std::isfinite(o.input_weight) && o.input_weight > 0.0, "mpc controller: input_weight must be > 0");
+  require(std::isfinite(o.terminal_weight) && o.terminal_weight >= 0.0, "mpc controller: terminal_weight must be >= 0");
+  require(std::isfinite(o.auxiliary_weight) && o.auxiliary_weight > 0.0,
+          "mpc controller: auxiliary_weight must be > 0");
+  require(std::isfinite(o.row_margin) && o.row_margin > 0.0 && o.row_margin <= 1e-3,
+          "mpc controller: row_margin must be in (0, 1e-3]");
+  require(!std::isnan(o.deadline_seconds) && o.deadline_seconds > 0.0,
+          "mpc controller: the deadline must be > 0 seconds");
+  const SafeSetController& terminal_controller = design.terminal.scaled.controller;
+  require(terminal_controller.kind == ControllerKind::StateFeedback && terminal_controller.correction.empty(),
+          "mpc controller: mode 2 needs the terminal set's plain state feedback u = K x^ (Alg. 3.3)");
+  terminal_feedback = terminal_controller.K.size() > 0 ? terminal_controller.K : design.K;
+
+  N = design.horizon;
+  require(N >= 2, "mpc controller: the horizon N must be >= 2 (the QP optimizes c_u(t_1..t_{N-1}))");
+  nx = design.model.nx();
+  nu = design.model.nu();
+  const TerminalConstraint& tc = design.terminal_constraint;
+  ng = tc.terminal_set.numGenerators();
+  n_fixed = nx + nu;
+  n_free = static_cast<Index>(N - 1) * nu;
+  gamma_offset = n_free;
+  tau_offset = n_free + ng;
+  n_var = tau_offset + (N - 1);
+
+  // Tightened rows (4.13d, e) for i = 1..N−1; rows without a free variable are checks.
+  const TightenedConstraints& tcons = design.constraints;
+  fixed_part.resize(static_cast<size_t>(N));
+  qp_row_of.assign(static_cast<size_t>(N), {});
+  fixed_rows.assign(static_cast<size_t>(N), {});
+  std::vector<Matrix> free_part(static_cast<size_t>(N));
+  for (int i = 0; i < N; ++i) {
+    const Matrix& A = tcons.coefficients[static_cast<size_t>(i)];
+    fixed_part[static_cast<size_t>(i)] = A.leftCols(n_fixed);
+    free_part[static_cast<size_t>(i)] = A.rightCols(n_free);
+    const Matrix& Az = free_part[static_cast<size_t>(i)];
+    const Matrix& Af = fixed_part[static_cast<size_t>(i)];
+    std::vector<Index>& row_of = qp_row_of[static_cast<size_t>(i)];
+    row_of.assign(static_cast<size_t>(A.rows()), -1);
+    for (Index r = 0; r < A.rows(); ++r) {
+      if (i == 0 || Az.row(r).cwiseAbs().maxCoeff() == 0.0) {
+        fixed_rows[static_cast<size_t>(i)].push_back(r);
+        continue;
+      }
+      if (row_of[static_cast<size_t>(r)] >= 0) continue;  // the lower side of an earlier row
+      TightenedRow row{i, r, -1};
+      for (Index s = r + 1; s < A.rows(); ++s)
+        if (row_of[static_cast<size_t>(s)] < 0 && Az.row(s) == -Az.row(r) && Af.row(s) == -Af.row(r)) {
+          row.lower = s;
+          break;
+        }
+      row_of[static_cast<size_t>(r)] = static_cast<Index>(tightened.size());
+      if (row.lower >= 0) row_of[static_cast<size_t>(row.lower)] = static_cast<Index>(tightened.size());
+      tightened.push_back(row);
+    }
+  }
+  const Index n_tight = static_cast<Index>(tightened.size());
+  epigraph_offset = n_tight;
+  contraction_row = n_tight + 2 * nx * (N - 1);
+  const Index n_rows = contraction_row + 1;
+
+  // x̄(t_i) maps, i = 1..N (index i − 1).
+  for (int i = 1; i <= N; ++i) {
+    const Matrix X = i < N ? Matrix(design.maps.time_point[static_cast<size_t>(i)].topRows(nx))
+                           : design.maps.terminal_state;
+    state_fixed.push_back(X.leftCols(n_fixed));
+    state_free.push_back(X.rightCols(n_free));
+  }
+
+  // The cost J_MPC of Sec. 4.5 in z: ½ zᵀ H z + (gradient_map f)ᵀ z.
+  Matrix Hc = 2.0 * o.input_weight * Matrix::Identity(n_free, n_free);
+  gradient_map = Matrix::Zero(n_free, n_fixed);
+  for (int i = 1; i <= N; ++i) {
+    const double w = i < N ? o.state_weight : o.terminal_weight;
+    const Matrix& Xz = state_free[static_cast<size_t>(i - 1)];
+    Hc += 2.0 * w * Xz.transpose() * Xz;
+    gradient_map += 2.0 * w * Xz.transpose() * state_fixed[static_cast<size_t>(i - 1)];
+  }
+  const double auxiliary = o.auxiliary_weight * Hc.diagonal().maxCoeff();
+  hessian = Matrix::Zero(n_var, n_var);
+  hessian.topLeftCorner(n_free, n_free) = 0.5 * (Hc + Hc.transpose());
+  hessian.bottomRightCorner(n_var - n_free, n_var - n_free).diagonal().setConstant(auxiliary);
+  qp.gradient = Vector::Zero(n_var);
+
+  // Constant coefficients: tightened rows, epigraph rows, the contraction row, (4.19a).
+  qp.ineq_matrix = Matrix::Zero(n_rows, n_var);
+  qp.ineq_lower = Vector::Constant(n_rows, -kInf);
+  qp.ineq_upper = Vector::Constant(n_rows, kInf);
+  tightened_norm.resize(static_cast<size_t>(n_tight));
+  for (Index q = 0; q < n_tight; ++q) {
+    const TightenedRow& row = tightened[static_cast<size_t>(q)];
+    qp.ineq_matrix.row(q).head(n_free) = free_part[static_cast<size_t>(row.step)].row(row.upper);
+    tightened_norm[static_cast<size_t>(q)] = qp.ineq_matrix.row(q).norm();
+  }
+  for (int i = 1; i < N; ++i)
+    for (Index j = 0; j < nx; ++j)
+      for (int s = 0; s < 2; ++s) {
+        const Index q = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2 + s;
+        const double sign = s == 0 ? 1.0 : -1.0;
+        qp.ineq_matrix.row(q).head(n_free) = sign * state_free[static_cast<size_t>(i - 1)].row(j);
+        qp.ineq_matrix(q, tau_offset + i - 1) = -1.0;
+      }
+  qp.ineq_matrix.row(contraction_row).tail(N - 1).setOnes();
+  qp.eq_matrix = Matrix::Zero(nx, n_var);
+  qp.eq_matrix.leftCols(n_free) = state_free.back();
+  qp.eq_matrix.middleCols(gamma_offset, ng) = tc.terminal_set.generators();
+  qp.eq_rhs = Vector::Zero(nx);
+  qp.lower = Vector::Constant(n_var, -kInf);
+  qp.upper = Vector::Constant(n_var, kInf);
+  solver.setup(hessian);
+
+  for (const Vector& box : tc.gamma_bound) gamma_correction.push_back(gammaCorrection(tc.terminal_set.generators(), box));
+  for (const UncontrollableRadii& r : design.radii) {
+    double floor = 0.0;
+    for (int i = 1; i < N; ++i) floor += o.alpha + r.radius[static_cast<size_t>(i)].maxCoeff();
+    contraction_floor.push_back(floor);
+  }
+  terminal_abs = design.maps.terminal_state.cwiseAbs();
+  generators_abs = tc.terminal_set.generators().cwiseAbs();
+}
+
+std::vector<QpActiveConstraint> MpcController::State::shiftedWarmStart(int steps) const {
+  std::vector<QpActiveConstraint> out;
+  if (!options.warm_start) return out;
+  for (const QpActiveConstraint& c : warm) {
+    if (c.kind == QpConstraintKind::Bound) {
+      out.push_back(c);  // the box of γ: same variable
+      continue;
+    }
+    if (c.index == contraction_row) {
+      out.push_back(c);
+    } else if (c.index >= epigraph_offset) {
+      const Index shifted = c.index - 2 * nx * steps;
+      if (shifted >= epigraph_offset) out.push_back({QpConstraintKind::Row, shifted, c.upper});
+    } else {
+      const TightenedRow& row = tightened[static_cast<size_t>(c.index)];
+      const int step = row.step - steps;
+      if (step < 1) continue;
+      const Index original = c.upper ? row.upper : row.lower;
+      const Index q = qp_row_of[static_cast<size_t>(step)][static_cast<size_t>(original)];
+      if (q < 0) continue;
+      out.push_back({QpConstraintKind::Row, q, tightened[static_cast<size_t>(q)].upper == original});
+    }
+  }
+  return out;
+}
+
+bool MpcController::State::gammaCheck(int start, const Vector& p, const Vector& gamma) const {
+  const TerminalConstraint& tc = design.terminal_constraint;
+  const Vector& box = tc.gamma_bound[static_cast<size_t>(start)];
+  const Vector clamped = gamma.cwiseMax(-box).cwiseMin(box);
+  const Vector& cz = tc.terminal_set.center();
+  const Vector& cr = tc.uncontrollable_center[static_cast<size_t>(start)];
+  const Vector xbar = design.maps.terminal_state * p;
+  const Vector residual = cz - cr - xbar - tc.terminal_set.generators() * clamped;
+  // Rounding of the residual's evaluation (twice the bound of each accumulated product).
+  const double g = 2.0 * accumulationBound(std::max(p.size(), ng) + 4);
+  const Vector rounding =
+      g * (cz.cwiseAbs() + cr.cwiseAbs() + terminal_abs * p.cwiseAbs() + generators_abs * clamped.cwiseAbs());
+  const double residual_norm = (residual.cwiseAbs() + rounding).maxCoeff();
+  const GammaCorrection& corr = gamma_correction[static_cast<size_t>(start)];
+  const double correction = corr.norm * residual_norm / (1.0 - corr.alpha) * (1.0 + 1e-12);
+  std::vector<bool> is_free(static_cast<size_t>(ng), false);
+  for (const Index j : corr.free) is_free[static_cast<size_t>(j)] = true;
+  for (Index j = 0; j < ng; ++j) {
+    const double used = std::abs(clamped(j)) + (is_free[static_cast<size_t>(j)] ? correction : 0.0);
+    if (!(used <= box(j))) return false;
+  }
+  return true;
+}
+
+MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_k, const Vector& c0, double previous_sum,
+                                             Clock::time_point deadline, std::vector<Vector>& new_plan,
+                                             std::vector<double>& new_costs, int& iterations) {
+  const int start = std::min(step_index, N);
+  const size_t ks = static_cast<size_t>(start);
+  const double alpha = options.alpha;
+  const double margin = options.row_margin;
+  Vector f(n_fixed);
+  f << xhat_k, c0;
+  iterations = 0;
+  // (4.11) cannot hold if even zero centres miss it: d_x(t_i) >= α + max_j r_j(t_i) for every
+  // plan, so Σ_i (α + max_j r_j(t_i)) >= Σ d_x(·|t_{k−1}) − α proves the QP infeasible.
+  if (std::isfinite(previous_sum) && !(contraction_floor[ks] < previous_sum - alpha)) return MpcPlanSource::Infeasible;
+
+  // Right-hand sides; fixed rows are checked (no tolerance).
+  std::vector<Vector> fixed_value(static_cast<size_t>(N));
+  for (int i = 0; i < N; ++i) {
+    fixed_value[static_cast<size_t>(i)] = fixed_part[static_cast<size_t>(i)] * f;
+    const Vector& b = design.constraints.upper[ks][static_cast<size_t>(i)];
+    for (const Index r : fixed_rows[static_cast<size_t>(i)])
+      if (!(fixed_value[static_cast<size_t>(i)](r) <= b(r))) return MpcPlanSource::Infeasible;
+  }
+  for (size_t q = 0; q < tightened.size(); ++q) {
+    const TightenedRow& row = tightened[q];
+    const Vector& b = design.constraints.upper[ks][static_cast<size_t>(row.step)];
+    const Vector& v = fixed_value[static_cast<size_t>(row.step)];
+    const double scale = tightened_norm[q] + 1.0;
+    const double upper = b(row.upper) - v(row.upper);
+    qp.ineq_upper(static_cast<Index>(q)) = upper - margin * (std::abs(upper) + scale);
+    if (row.lower >= 0) {
+      const double lower = v(row.lower) - b(row.lower);
+      qp.ineq_lower(static_cast<Index>(q)) = lower + margin * (std::abs(lower) + scale);
+    }
+  }
+  const UncontrollableRadii& radii = design.radii[ks];
+  for (int i = 1; i < N; ++i) {
+    const Vector xf = state_fixed[static_cast<size_t>(i - 1)] * f;
+    const Vector& c = radii.center[static_cast<size_t>(i)];
+    const Vector& r = radii.radius[static_cast<size_t>(i)];
+    for (Index j = 0; j < nx; ++j) {
+      const Index q = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2;
+      const double scale = state_free[static_cast<size_t>(i - 1)].row(j).norm() + 2.0;
+      const double plus = -xf(j) - c(j) - r(j) - alpha;
+      const double minus = xf(j) + c(j) - r(j) - alpha;
+      qp.ineq_upper(q) = plus - margin * (std::abs(plus) + scale);
+      qp.ineq_upper(q + 1) = minus - margin * (std::abs(minus) + scale);
+    }
+  }
+  qp.ineq_upper(contraction_row) =
+      std::isfinite(previous_sum)
+          ? previous_sum - alpha - margin * (std::abs(previous_sum) + std::sqrt(static_cast<double>(N - 1)) + 1.0)
+          : kInf;
+  const TerminalConstraint& tc = design.terminal_constraint;
+  qp.eq_rhs = tc.terminal_set.center() - tc.uncontrollable_center[ks] - state_fixed.back() * f;
+  const Vector& box = tc.gamma_bound[ks];
+  for (Index j = 0; j < ng; ++j) {
+    const double b = std::max(0.0, box(j) - margin * (box(j) + 1.0));
+    qp.lower(gamma_offset + j) = -b;
+    qp.upper(gamma_offset + j) = b;
+  }
+  qp.gradient.head(n_free) = gradient_map * f;
+
+  DenseQpOptions qp_options = options.qp;
+  qp_options.time_limit_seconds = kInf;
+  qp_options.deadline = deadline;
+  qp_options.warm_start = shiftedWarmStart(step_index - warm_step);
+  // A deadline that has passed (before or during the solve) makes the answer unusable: it would
+  // arrive after t_{k+1}, when c_u(t_1|t_k) is due (Sec. 4.4.1: aborted, treated as infeasible).
+  if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
+  solver.solve(qp, qp_options, solution);  // qp.hessian is empty: the factorised one of build()
+  iterations = solution.info.iterations;
+  switch (solution.info.status) {
+    case SolveStatus::Optimal: break;
+    case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;
+    case SolveStatus::TimeLimit:
+    case SolveStatus::IterationLimit: return MpcPlanSource::DeadlineMissed;
+    default: return MpcPlanSource::CheckFailed;
+  }
+
+  // A-posteriori checks on p = [x̂; c_u(t_0..t_{N−1})] with the design's numbers.
+  Vector p(n_fixed + n_free);
+  p << f, solution.x.head(n_free);
+  for (int i = 1; i < N; ++i)
+    if (!(design.constraints.violation(start, i, p) <= 0.0)) return MpcPlanSource::CheckFailed;
+  std::vector<double> plan_costs(static_cast<size_t>(N - 1));
+  double sum = 0.0;
+  for (int i = 1; i < N; ++i) {
+    const Vector xbar = state_fixed[static_cast<size_t>(i - 1)] * f +
+                        state_free[static_cast<size_t>(i - 1)] * p.tail(n_free);
+    const Vector d = (xbar + radii.center[static_cast<size_t>(i)]).cwiseAbs() + radii.radius[static_cast<size_t>(i)];
+    const double dx = alpha + d.maxCoeff();  // (4.10) with (2.8g)
+    if (!(dx > alpha)) return MpcPlanSource::CheckFailed;
+    plan_costs[static_cast<size_t>(i - 1)] = dx;
+    sum += dx;
+  }
+  if (std::isfinite(previous_sum) && !(sum - previous_sum < -alpha)) return MpcPlanSource::CheckFailed;  // (4.11)
+  if (!gammaCheck(start, p, solution.x.segment(gamma_offset, ng))) return MpcPlanSource::CheckFailed;
+  if (Clock::now() > deadline) return MpcPlanSource::DeadlineMissed;
+
+  new_plan.assign(static_cast<size_t>(N), Vector());
+  new_plan[0] = c0;
+  for (int i = 1; i < N; ++i) new_plan[static_cast<size_t>(i)] = p.segment(n_fixed + (i - 1) * nu, nu);
+  new_costs = std::move(plan_costs);
+  return MpcPlanSource::Optimized;
+}
+
+MpcController::MpcController(MpcDesign design, const MpcControllerOptions& options)
+    : state_(std::make_unique<State>(std::move(design), options)) {
+  state_->build();
+}
+
+MpcController::MpcController(const MpcController& other) : state_(std::make_unique<State>(*other.state_)) {}
+MpcController& MpcController::operator=(const MpcController& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+MpcController::MpcController(MpcController&&) noexcept = default;
+MpcController& MpcController::operator=(MpcController&&) noexcept = default;
+MpcController::~MpcController() = default;
+
+void MpcController::reset(const Vector& initial_estimate) {
+  State& s = *state_;
+  require(initial_estimate.size() == s.nx && initial_estimate.allFinite(),
+          "mpc controller: x^(t_0) must have n_x = " + std::to_string(s.nx) + " finite entries");
+  s.started = false;
+  s.warm.clear();
+  s.warm_step = 0;
+  std::vector<Vector> plan;
+  std::vector<double> costs;
+  int iterations = 0;
+  const MpcPlanSource source =
+      s.optimize(0, initial_estimate, Vector::Zero(s.nu), kInf, Clock::time_point::max(), plan, costs, iterations);
+  if (source != MpcPlanSource::Optimized) {
+    if (source == MpcPlanSource::CheckFailed && s.solution.info.status == SolveStatus::NumericalFailure)
+      throw Error(ErrorCode::SolverFailure, "mpc controller: the QP of the initial plan failed (" +
+                                                s.solution.info.message + ")");
+    throw Error(ErrorCode::Infeasible, std::string("mpc controller: no feasible initial plan c_u(.|t_0) for x^(t_0) (") +
+                                           (source == MpcPlanSource::Infeasible ? "QP (4.13) infeasible"
+                                                                                : "its answer failed the checks") +
+                                           ")");
+  }
+  s.plan = std::move(plan);
+  s.costs = std::move(costs);
+  s.warm = s.solution.active_set;
+  s.xhat = initial_estimate;
+  s.k = 0;
+  s.terminal = false;
+  s.switch_step = -1;
+  s.started = true;
+  s.last = MpcStepInfo{};
+  s.last.qp_iterations = iterations;
+}
+
+Vector MpcController::step(const Vector& measurement) {
+  const double budget = state_->options.deadline_seconds;
+  const Clock::time_point now = Clock::now();
+  const Clock::time_point deadline =
+      std::isinf(budget) ? Clock::time_point::max()
+                         : now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
+  return step(measurement, deadline);
+}
+
+Vector MpcController::step(const Vector& measurement, Clock::time_point deadline) {
+  State& s = *state_;
+  require(s.started, "mpc controller: step() before reset()");
+  require(measurement.size() == s.observer.ny() && measurement.allFinite(),
+          "mpc controller: y(t_k) must have n_y = " + std::to_string(s.observer.ny()) + " finite entries");
+  const Stopwatch total;
+  MpcStepInfo info;
+  info.k = s.k;
+  info.estimate = s.xhat;
+
+  // Alg. 4.1 line 2: mode 1 while d_x(t_1|t_{k−1}) > α (the plan of t_0 for k = 0).
+  if (!s.terminal && s.k > 0 && !(s.costs.front() > s.options.alpha)) {
+    s.terminal = true;
+    s.switch_step = s.k;
+    s.plan.clear();
+    s.warm.clear();
+  }
+  info.terminal_mode = s.terminal;
+  Vector u;
+  if (s.terminal) {
+    u = s.terminal_feedback * s.xhat;  // line 16 with Alg. 3.3's controller
+    info.source = MpcPlanSource::Terminal;
+  } else {
+    const Vector c0 = s.k == 0 ? s.plan.front() : s.plan[1];  // (4.8)
+    u = s.design.K * s.xhat + c0;                              // line 3
+    if (s.k == 0) {
+      info.source = MpcPlanSource::Initial;
+      info.qp_iterations = s.last.qp_iterations;
+    } else {
+      double previous_sum = 0.0;
+      for (const double d : s.costs) previous_sum += d;
+      const Stopwatch qp_clock;
+      std::vector<Vector> plan;
+      std::vector<double> costs;
+      info.source = s.optimize(s.k, s.xhat, c0, previous_sum, deadline, plan, costs, info.qp_iterations);
+      info.qp_seconds = qp_clock.seconds();
+      if (info.source == MpcPlanSource::Optimized) {  // lines 5–6
+        s.plan = std::move(plan);
+        s.costs = std::move(costs);
+        s.warm = s.solution.active_set;
+        s.warm_step = s.k;
+      } else {  // lines 8–9: (4.9) and (4.12)
+        s.plan.erase(s.plan.begin());
+        s.costs.erase(s.costs.begin());
+        s.costs.push_back(0.0);
+      }
+    }
+  }
+  info.input = u;
+  {
+    const Stopwatch observer_clock;
+    s.xhat = s.observer.update(s.xhat, u, measurement);
+    info.observer_seconds = observer_clock.seconds();
+  }
+  for (const double d : s.costs) info.cost_sum += d;
+  if (s.terminal) info.cost_sum = 0.0;
+  ++s.k;
+  info.bookkeeping_seconds = std::max(0.0, total.seconds() - info.qp_seconds - info.observer_seconds);
+  s.last = std::move(info);
+  return u;
+}
+
+const MpcDesign& MpcController::design() const { return state_->design; }
+const MpcControllerOptions& MpcController::options() const { return state_->options; }
+MpcQpSize MpcController::qpSize() const {
+  const State& s = *state_;
+  MpcQpSize size;
+  size.variables = s.n_var;
+  size.equalities = s.qp.eq_matrix.rows();
+  size.inequalities = s.qp.ineq_matrix.rows();
+  for (const auto& rows : s.fixed_rows) size.fixed_rows += static_cast<Index>(rows.size());
+  return size;
+}
+int MpcController::time() const { return state_->k; }
+const Vector& MpcController::estimate() const { return state_->xhat; }
+bool MpcController::terminalMode() const { return state_->terminal; }
+int MpcController::switchStep() const { return state_->switch_step; }
+const std::vector<Vector>& MpcController::plan() const { return state_->plan; }
+const std::vector<double>& MpcController::costs() const { return state_->costs; }
+const MpcStepInfo& MpcController::lastStep() const { return state_->last; }
+DenseQp MpcController::lastQp() const {
+  DenseQp qp = state_->qp;
+  qp.hessian = state_->hessian;
+  return qp;
+}
+const DenseQpSolution& MpcController::lastQpSolution() const { return state_->solution; }
+
+}  // namespace safeset

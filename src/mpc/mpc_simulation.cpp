@@ -1,0 +1,85 @@
+#include "safeset/mpc/mpc_simulation.hpp"
+
+#include <algorithm>
+#include <random>
+#include <string>
+
+#include "safeset/core/error.hpp"
+#include "safeset/sets/containment.hpp"
+
+namespace safeset {
+namespace {
+
+/// c + G λ with λ uniform in [-1, 1] or a vertex (λ_j = ±1).
+Vector drawPoint(const Zonotope& z, std::mt19937_64& rng, bool extreme) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Vector lambda(z.numGenerators());
+  for (Index j = 0; j < lambda.size(); ++j) {
+    const double u = uniform(rng);
+    lambda(j) = extreme ? (u < 0.0 ? -1.0 : 1.0) : u;
+  }
+  return z.center() + z.generators() * lambda;
+}
+
+/// h_i − H_i x >= −1e-9 (1 + |h_i|) for every row (the test of `safeset simulate`).
+bool withinRows(const HPolytope& P, const Vector& x) {
+  return ((P.H() * x - P.h()).array() <= 1e-9 * (1.0 + P.h().array().abs())).all();
+}
+
+}  // namespace
+
+MpcRunResult simulateMpcRun(MpcController& controller, const Vector& x0, const MpcRunOptions& options) {
+  const MpcDesign& d = controller.design();
+  require(options.steps >= 1, "mpc run: steps must be >= 1");
+  require(options.substeps >= 1, "mpc run: substeps must be >= 1");
+  require(options.profile == DisturbanceProfile::RandomUniform || options.profile == DisturbanceProfile::BangBang,
+          "mpc run: the profile must be random uniform or bang-bang");
+  require(x0.size() == d.model.nx() && x0.allFinite(),
+          "mpc run: x(t_0) must have n_x = " + std::to_string(d.model.nx()) + " finite entries");
+  const bool extreme = options.profile == DisturbanceProfile::BangBang;
+  std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
+  const Vector xhat0 = x0 - drawPoint(d.errors.at(0), rng, extreme);
+  controller.reset(xhat0);
+
+  const HPolytope& X = d.terminal.problem.state_constraints;
+  const HPolytope& U = d.terminal.problem.input_constraints;
+  MpcRunResult out;
+  out.steps.reserve(static_cast<size_t>(options.steps));
+  std::vector<Vector> estimates;
+  const Controller loop = [&](Index k, const Vector& x) {
+    const Vector xhat = controller.estimate();
+    if (options.check_estimation_error && !containsPoint(d.errors.at(static_cast<int>(k)), x - xhat))
+      ++out.error_violations;
+    if (options.record) estimates.push_back(xhat);
+    const Vector y = d.output.C_D * x + drawPoint(d.output.V_D, rng, extreme);
+    const bool overrun = std::find(options.overrun_steps.begin(), options.overrun_steps.end(), static_cast<int>(k)) !=
+                         options.overrun_steps.end();
+    const Vector u = overrun ? controller.step(y, std::chrono::steady_clock::time_point::min()) : controller.step(y);
+    MpcStepInfo info = controller.lastStep();
+    if (!options.record) {
+      info.input = Vector();
+      info.estimate = Vector();
+    }
+    ++out.sources[static_cast<size_t>(info.source)];
+    out.steps.push_back(std::move(info));
+    return u;
+  };
+  SimulationOptions sim;
+  sim.steps = options.steps;
+  sim.substeps = options.substeps;
+  sim.disturbance = options.profile;
+  sim.seed = options.seed;
+  Trajectory t = simulate(d.model.system, d.model.disturbance, x0, loop, sim);
+  for (const Vector& x : t.substates)
+    if (!withinRows(X, x)) ++out.state_violations;
+  for (const Vector& u : t.inputs)
+    if (!withinRows(U, u)) ++out.input_violations;
+  out.switch_step = controller.switchStep();
+  if (options.record) {
+    out.trajectory = std::move(t);
+    out.estimates = std::move(estimates);
+  }
+  return out;
+}
+
+}  // namespace safeset

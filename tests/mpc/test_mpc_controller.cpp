@@ -1,0 +1,193 @@
+// The online controller (Alg. 4.1): closed loops of the true plant (exact CT sub-steps) on the
+// quadrotor of Sec. 4.5.2 and a random DT plant, with random uniform and bang-bang disturbances
+// and noise; forced fallbacks (expired deadlines, an always infeasible contraction); the QP of
+// one step against Clp's QP solver as an oracle; bad input.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+#include <random>
+
+#include "designs.hpp"
+#include "ipopt_qp_oracle.hpp"
+#include "opt/qp_oracles.hpp"
+#include "plants.hpp"
+#include "safeset/core/error.hpp"
+#include "safeset/mpc/mpc_controller.hpp"
+#include "safeset/mpc/mpc_simulation.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+using test::codeOf;
+
+const MpcDesign& randomDesign() {
+  static const MpcDesign design = designMpc(test::problemOf(test::randomDetectablePlant(3), 6));
+  return design;
+}
+
+int count(const MpcRunResult& r, MpcPlanSource s) { return r.sources[static_cast<size_t>(s)]; }
+
+/// A random x(t_0) with x̂(t_0) feasible: a point of the terminal set scaled by `scale`.
+Vector randomStart(const MpcDesign& d, std::mt19937& rng, double scale) {
+  return scale * test::randomPoint(d.terminal.scaled.safe_set, rng, false);
+}
+
+struct Totals {
+  int runs = 0, violations = 0, switched = 0, optimized = 0, fallbacks = 0, deadline = 0, terminal = 0;
+};
+
+Totals runMany(const MpcDesign& d, const MpcControllerOptions& options, int runs, int steps, double scale,
+               const std::vector<int>& overrun_steps = {}) {
+  MpcController controller(d, options);
+  std::mt19937 rng(7);
+  Totals t;
+  for (int run = 0; run < runs; ++run) {
+    MpcRunOptions o;
+    o.steps = steps;
+    o.seed = 100 + static_cast<std::uint64_t>(run);
+    o.profile = run % 2 == 0 ? DisturbanceProfile::RandomUniform : DisturbanceProfile::BangBang;
+    o.overrun_steps = overrun_steps;
+    const MpcRunResult r = simulateMpcRun(controller, randomStart(d, rng, scale), o);
+    ++t.runs;
+    t.violations += r.violations();
+    EXPECT_EQ(r.violations(), 0) << "run " << run << ": state " << r.state_violations << ", input "
+                                 << r.input_violations << ", error " << r.error_violations;
+    if (r.switch_step >= 0) ++t.switched;
+    t.optimized += count(r, MpcPlanSource::Optimized);
+    t.fallbacks += count(r, MpcPlanSource::Infeasible) + count(r, MpcPlanSource::CheckFailed) +
+                   count(r, MpcPlanSource::DeadlineMissed);
+    t.deadline += count(r, MpcPlanSource::DeadlineMissed);
+    t.terminal += count(r, MpcPlanSource::Terminal);
+    // Mode 2 starts only after N − 1 fallbacks in a row (the shifted plan is used up).
+    if (r.switch_step >= 0) {
+      const int N = d.horizon;
+      EXPECT_GE(r.switch_step, N);
+      for (int k = r.switch_step - N + 1; k < r.switch_step; ++k)
+        EXPECT_NE(r.steps[static_cast<size_t>(k)].source, MpcPlanSource::Optimized) << "run " << run << " k " << k;
+    }
+  }
+  std::cout << t.runs << " runs: " << t.optimized << " optimized, " << t.fallbacks << " fallback (" << t.deadline
+            << " deadline) steps, " << t.switched << " switched to mode 2, " << t.terminal << " mode-2 steps\n";
+  return t;
+}
+
+TEST(MpcController, ClosedLoopRandomPlantIsSafeAndSwitches) {
+  const Totals t = runMany(randomDesign(), {}, 20, 40, 0.8);
+  EXPECT_EQ(t.violations, 0);
+  EXPECT_GT(t.optimized, 0);
+  EXPECT_GT(t.fallbacks, 0);  // the contraction (4.11) ends the optimized phase
+  EXPECT_EQ(t.switched, t.runs);
+  EXPECT_GT(t.terminal, 0);
+}
+
+TEST(MpcController, ClosedLoopQuadrotorIsSafe) {
+  const Totals t = runMany(test::quadrotorDesign(), {}, 4, 110, 0.9);
+  EXPECT_EQ(t.violations, 0);
+  EXPECT_GT(t.optimized, 0);
+  EXPECT_GT(t.switched, 0);
+}
+
+TEST(MpcController, ForcedDeadlineOverrunsAreSafe) {
+  const Totals t = runMany(test::quadrotorDesign(), {}, 4, 40, 0.9, {1, 2, 5, 6, 7, 8, 9});
+  EXPECT_EQ(t.violations, 0);
+  EXPECT_GE(t.deadline, 4 * 7);
+  const Totals r = runMany(randomDesign(), {}, 10, 30, 0.8, {1, 3, 4});
+  EXPECT_EQ(r.violations, 0);
+  EXPECT_GE(r.deadline, 10 * 3);
+}
+
+TEST(MpcController, InfeasibleQpsRunTheShiftedPlanThenMode2) {
+  // α = 100 makes every contraction row (4.11) infeasible: the initial plan runs to its end.
+  MpcControllerOptions options;
+  options.alpha = 100.0;
+  const MpcDesign& d = test::quadrotorDesign();
+  MpcController controller(d, options);
+  std::mt19937 rng(3);
+  MpcRunOptions o;
+  o.steps = 40;
+  o.profile = DisturbanceProfile::BangBang;
+  const MpcRunResult r = simulateMpcRun(controller, randomStart(d, rng, 0.5), o);
+  EXPECT_EQ(r.violations(), 0);
+  EXPECT_EQ(r.switch_step, d.horizon);
+  EXPECT_EQ(count(r, MpcPlanSource::Optimized), 0);
+  EXPECT_EQ(count(r, MpcPlanSource::Infeasible) + count(r, MpcPlanSource::CheckFailed), d.horizon - 1);
+  EXPECT_EQ(count(r, MpcPlanSource::Terminal), 40 - d.horizon);
+}
+
+// The QP of (4.13) is checked by its KKT conditions on the caller's data (a proof of optimality
+// for a strictly convex QP) on the quadrotor, and against Ipopt (an independent interior point
+// method) on the random plant's smaller instances (Ipopt needed 40 s per quadrotor QP). Clp's
+// QP solver is no oracle here: it returned objectives off by up to 25 (49.6 vs -1.09 at k = 0)
+// on the quadrotor's QPs while the KKT residuals of the dense QP's answers were 1e-15.
+TEST(MpcController, QpIsOptimalAndWarmStartAgrees) {
+  const MpcDesign& d = test::quadrotorDesign();
+  MpcControllerOptions cold_options;
+  cold_options.warm_start = false;
+  MpcController warm(d), cold(d, cold_options);
+  std::mt19937 rng(11);
+  const Vector x0 = randomStart(d, rng, 0.9);
+  warm.reset(x0);
+  cold.reset(x0);
+  std::cout << "QP: " << warm.qpSize().variables << " variables, " << warm.qpSize().inequalities << " rows, "
+            << warm.qpSize().equalities << " equalities, " << warm.qpSize().fixed_rows << " fixed rows\n";
+  int warm_iterations = 0, cold_iterations = 0, compared = 0;
+  for (int k = 0; k < 6; ++k) {
+    const Vector y = d.output.C_D * warm.estimate();  // the plan's own prediction, no noise
+    const Vector uw = warm.step(y);
+    const Vector uc = cold.step(y);
+    EXPECT_LE((uw - uc).cwiseAbs().maxCoeff(), 1e-6) << "k " << k;
+    if (warm.lastStep().source != MpcPlanSource::Optimized) continue;
+    warm_iterations += warm.lastStep().qp_iterations;
+    cold_iterations += cold.lastStep().qp_iterations;
+    test::expectKkt(warm.lastQp(), warm.lastQpSolution(), 1e-9);
+    ++compared;
+  }
+  EXPECT_GT(compared, 0);
+  std::cout << "iterations over " << compared << " QPs: warm " << warm_iterations << ", cold " << cold_iterations
+            << "\n";
+  EXPECT_LE(warm_iterations, cold_iterations);
+}
+
+TEST(MpcController, QpMatchesIpoptOracle) {
+  const MpcDesign& d = randomDesign();
+  MpcController controller(d);
+  controller.reset(0.5 * d.terminal.scaled.safe_set.center());
+  int compared = 0;
+  for (int k = 0; k < 4; ++k) {
+    (void)controller.step(d.output.C_D * controller.estimate());
+    if (controller.lastStep().source != MpcPlanSource::Optimized) continue;
+    const DenseQp qp = controller.lastQp();
+    test::expectKkt(qp, controller.lastQpSolution(), 1e-9);
+    const std::optional<double> reference = test::ipoptObjective(qp);
+    ASSERT_TRUE(reference.has_value()) << "Ipopt did not solve the QP of step " << k;
+    const double objective = controller.lastQpSolution().info.objective;
+    EXPECT_NEAR(objective, *reference, 1e-6 * (1.0 + std::abs(*reference))) << "k " << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 0);
+}
+
+TEST(MpcController, BadInput) {
+  const MpcDesign& d = randomDesign();
+  MpcControllerOptions bad;
+  bad.deadline_seconds = 0.0;
+  EXPECT_EQ(codeOf([&] { MpcController c(d, bad); }), ErrorCode::InvalidInput);
+  bad.deadline_seconds = -1.0;
+  EXPECT_EQ(codeOf([&] { MpcController c(d, bad); }), ErrorCode::InvalidInput);
+  MpcControllerOptions bad_alpha;
+  bad_alpha.alpha = 0.0;
+  EXPECT_EQ(codeOf([&] { MpcController c(d, bad_alpha); }), ErrorCode::InvalidInput);
+  MpcController c(d);
+  EXPECT_EQ(codeOf([&] { (void)c.step(Vector::Zero(1)); }), ErrorCode::InvalidInput);  // before reset
+  EXPECT_EQ(codeOf([&] { c.reset(Vector::Zero(2)); }), ErrorCode::InvalidInput);
+  // x̂(t_0) far outside X: no feasible initial plan.
+  EXPECT_EQ(codeOf([&] { c.reset(Vector::Constant(3, 4.9)); }), ErrorCode::Infeasible);
+  c.reset(Vector::Zero(3));
+  EXPECT_EQ(codeOf([&] { (void)c.step(Vector::Zero(2)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)c.step(Vector::Constant(1, std::nan(""))); }), ErrorCode::InvalidInput);
+}
+
+}  // namespace
+}  // namespace safeset
