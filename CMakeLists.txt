@@ -82,7 +82,7 @@ safeset_layer(mpc DEPS safeset_control)
 safeset_layer(traffic DEPS safeset_core Boost::headers PRIVATE_DEPS pugixml::pugixml)
 # yaml-cpp and nlohmann_json are PUBLIC: formats/spec_node.hpp exposes YAML::Node and the result
 # headers nlohmann::json.
-safeset_layer(formats DEPS safeset_control safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json
+safeset_layer(formats DEPS safeset_mpc safeset_traffic PkgConfig::YAMLCPP nlohmann_json::nlohmann_json
   PRIVATE_DEPS fmt::fmt)
 target_compile_definitions(safeset_formats PRIVATE SAFESET_VERSION="${PROJECT_VERSION}")
 safeset_layer(jobs DEPS safeset_formats PRIVATE_DEPS fmt::fmt)

@@ -31,5 +31,6 @@ Command addSynthCommand(CLI::App& app);
 Command addSimulateCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addTrafficCommand(CLI::App& app);
+Command addMpcCommand(CLI::App& app);
 
 }  // namespace safeset::cli

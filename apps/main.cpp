@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       safeset::cli::addSimulateCommand(app),
       safeset::cli::addPlotCommand(app),
       safeset::cli::addTrafficCommand(app),
+      safeset::cli::addMpcCommand(app),
   };
 
   // CLI11 would report an unknown command as "A subcommand is required".

@@ -25,8 +25,9 @@ void requireOrdered(const SpecNode& node, const Vector& lower, const Vector& upp
   }
 }
 
-/// {lower, upper} (box) or {H, h} (half-spaces), both in R^n. Empty polytopes are rejected.
-HPolytope parsePolytope(const SpecNode& node, Index n) {
+}  // namespace
+
+HPolytope parseSpecPolytope(const SpecNode& node, Index n) {
   node.requireMapWithKeys({"lower", "upper", "H", "h"});
   const bool box = node.has("lower") || node.has("upper");
   const bool halfspaces = node.has("H") || node.has("h");
@@ -45,8 +46,7 @@ HPolytope parsePolytope(const SpecNode& node, Index n) {
   return polytope;
 }
 
-/// {lower, upper} (box, generators diag(radius) (2.5)) or {center, generators}, both in R^n.
-Zonotope parseZonotope(const SpecNode& node, Index n) {
+Zonotope parseSpecZonotope(const SpecNode& node, Index n) {
   node.requireMapWithKeys({"lower", "upper", "center", "generators"});
   const bool box = node.has("lower") || node.has("upper");
   const bool gens = node.has("center") || node.has("generators");
@@ -62,6 +62,8 @@ Zonotope parseZonotope(const SpecNode& node, Index n) {
   Matrix generators = node.at("generators").columnList(n, "generator");
   return Zonotope(std::move(center), std::move(generators));
 }
+
+namespace {
 
 /// 0 ∈ W by the parameter LP (2.1); it throws Infeasible exactly when the point is outside.
 bool zonotopeContainsOrigin(const Zonotope& z) {
@@ -158,12 +160,12 @@ ProblemSpec parseSpec(const std::string& text, std::string_view source_name) {
 
   if (auto constraints = root.find("constraints")) {
     constraints->requireMapWithKeys({"state", "input"});
-    if (auto x = constraints->find("state")) spec.state_constraints = parsePolytope(*x, nx);
-    if (auto u = constraints->find("input")) spec.input_constraints = parsePolytope(*u, nu);
+    if (auto x = constraints->find("state")) spec.state_constraints = parseSpecPolytope(*x, nx);
+    if (auto u = constraints->find("input")) spec.input_constraints = parseSpecPolytope(*u, nu);
   }
 
   const SpecNode w = root.at("disturbance");
-  spec.disturbance = parseZonotope(w, nw);
+  spec.disturbance = parseSpecZonotope(w, nw);
   if (spec.system.time == TimeDomain::Continuous && !zonotopeContainsOrigin(spec.disturbance)) {
     // The reachable disturbance set W~ of docs/numerics.md §1.3 is valid only for 0 ∈ W (Section 2.3).
     w.fail("must contain the origin for a continuous-time system");
@@ -172,7 +174,7 @@ ProblemSpec parseSpec(const std::string& text, std::string_view source_name) {
   // Optional: only reach and the state-feedback methods use K (they name it when it is missing).
   if (auto feedback = root.find("feedback")) spec.feedback = parseFeedback(*feedback, nx, nu);
 
-  if (auto initial = root.find("initial_set")) spec.initial_set = parseZonotope(*initial, nx);
+  if (auto initial = root.find("initial_set")) spec.initial_set = parseSpecZonotope(*initial, nx);
 
   if (auto names = root.find("names")) {
     names->requireMapWithKeys({"states", "inputs", "disturbances"});

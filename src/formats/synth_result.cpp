@@ -8,6 +8,7 @@
 #include "safeset/formats/json_format.hpp"
 #include "safeset/formats/synth_result.hpp"
 #include "safeset/formats/version.hpp"
+#include "json_fields.hpp"
 
 namespace safeset {
 
@@ -73,49 +74,6 @@ nlohmann::json controllerToJson(const SafeSetController& c) {
 }
 
 // ---- reading ------------------------------------------------------------------------------
-
-/// Field paths: a file's root is "<file>: ", children are joined with '.'.
-std::string sub(const std::string& path, const std::string& key) {
-  if (path.empty() || (path.size() >= 2 && path.compare(path.size() - 2, 2, ": ") == 0)) return path + key;
-  return path + "." + key;
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& problem) {
-  const bool root = path.size() >= 2 && path.compare(path.size() - 2, 2, ": ") == 0;
-  throw Error(ErrorCode::InvalidInput, (root ? path : path + ": ") + problem);
-}
-
-const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const char* key) {
-  if (!j.is_object()) fail(path, "expected an object");
-  const auto it = j.find(key);
-  if (it == j.end()) fail(sub(path, key), "missing field");
-  return *it;
-}
-
-const nlohmann::json* optionalMember(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it == j.end() || it->is_null() ? nullptr : &*it;
-}
-
-std::string stringAt(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_string()) fail(path, std::string("expected a string, got ") + j.type_name());
-  return j.get<std::string>();
-}
-
-double numberAt(const nlohmann::json& j, const std::string& path) {
-  if (!j.is_number()) fail(path, std::string("expected a number, got ") + j.type_name());
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) fail(path, "is not finite");
-  return v;
-}
-
-int integerAt(const nlohmann::json& j, const std::string& path, int min, int max) {
-  const double v = numberAt(j, path);
-  if (v != std::floor(v) || v < min || v > max) {
-    fail(path, "expected an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
-  }
-  return static_cast<int>(v);
-}
 
 SafeSetController controllerFromJson(const nlohmann::json& j, const std::string& path, Index nx, Index& nu) {
   if (!j.is_object()) fail(path, "expected an object");

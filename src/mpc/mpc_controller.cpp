@@ -333,6 +333,9 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   Vector f(n_fixed);
   f << xhat_k, c0;
   iterations = 0;
+  // A deadline that has passed (before or during the solve) makes the answer unusable: it would
+  // arrive after t_{k+1}, when c_u(t_1|t_k) is due (Sec. 4.4.1: aborted, treated as infeasible).
+  if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
   // (4.11) cannot hold if even zero centres miss it: d_x(t_i) >= α + max_j r_j(t_i) for every
   // plan, so Σ_i (α + max_j r_j(t_i)) >= Σ d_x(·|t_{k−1}) − α proves the QP infeasible.
   if (std::isfinite(previous_sum) && !(contraction_floor[ks] < previous_sum - alpha)) return MpcPlanSource::Infeasible;
@@ -389,8 +392,6 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   qp_options.time_limit_seconds = kInf;
   qp_options.deadline = deadline;
   qp_options.warm_start = shiftedWarmStart(step_index - warm_step);
-  // A deadline that has passed (before or during the solve) makes the answer unusable: it would
-  // arrive after t_{k+1}, when c_u(t_1|t_k) is due (Sec. 4.4.1: aborted, treated as infeasible).
   if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
   solver.solve(qp, qp_options, solution);  // qp.hessian is empty: the factorised one of build()
   iterations = solution.info.iterations;

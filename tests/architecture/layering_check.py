@@ -24,7 +24,7 @@ BELOW = {
     "control": ["synthesis"],
     "mpc": ["control"],
     "traffic": ["core"],
-    "formats": ["control", "traffic"],
+    "formats": ["mpc", "traffic"],
     "jobs": ["formats"],
     "plot": ["formats"],
 }

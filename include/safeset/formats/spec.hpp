@@ -52,7 +52,7 @@ struct FeedbackSpec {
 
 /// Sections the parser keeps unparsed for later commands (everything else unknown is an error).
 inline constexpr std::string_view kReservedSpecSections[] = {"synthesis", "simulation", "control", "filter",
-                                                             "plot"};
+                                                             "plot", "mpc"};
 
 struct ProblemSpec {
   std::string source;                            ///< file name used in messages
@@ -71,6 +71,12 @@ struct ProblemSpec {
   /// field paths, so the command that owns a section parses it with the same error messages.
   std::map<std::string, SpecNode> sections;
 };
+
+/// {lower, upper} (box, (2.6)) or {H, h} (half-spaces) in R^n, for the constraint fields and the
+/// sections parsed later; empty polytopes are rejected (InvalidInput naming the node).
+[[nodiscard]] HPolytope parseSpecPolytope(const SpecNode& node, Index n);
+/// {lower, upper} (box, generators diag(radius) (2.5)) or {center, generators} in R^n.
+[[nodiscard]] Zonotope parseSpecZonotope(const SpecNode& node, Index n);
 
 /// Parses a spec from text. `source_name` prefixes every message (e.g. the file name).
 /// Throws Error(InvalidInput) with a one-line message naming the field path on any problem:
