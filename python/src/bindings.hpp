@@ -21,6 +21,8 @@ void bindErrors(py::module_& m);
 void bindSets(py::module_& m);
 /// Spec, reach, synthesize, simulate (the CLI's jobs; results as dicts).
 void bindJobs(py::module_& m);
+/// mpc (the `safeset mpc` job) and MpcController (the online controller of Alg. 4.1).
+void bindMpc(py::module_& m);
 /// plot (plot/plot.hpp): result dicts -> SVG.
 void bindPlot(py::module_& m);
 

@@ -9,5 +9,6 @@ PYBIND11_MODULE(_safeset, m) {
   safeset::python::bindErrors(m);
   safeset::python::bindSets(m);
   safeset::python::bindJobs(m);
+  safeset::python::bindMpc(m);
   safeset::python::bindPlot(m);
 }
