@@ -35,7 +35,7 @@ def test_controller_build_save_load_step(example, tmp_path):
         y = C @ controller.estimate
         u1, u2 = controller.step(y), loaded.step(y)
         np.testing.assert_allclose(u1, u2, atol=1e-12)
-        assert spec.input_constraints.contains(u1) if hasattr(spec.input_constraints, "contains") else True
+        assert spec.input_constraints.contains(u1, 1e-9)
     assert controller.time == 10
     assert controller.last_step["source"] in ("optimized", "infeasible", "check_failed", "terminal")
 

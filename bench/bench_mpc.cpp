@@ -1,0 +1,84 @@
+// The online step of the robust output-feedback MPC (Alg. 4.1, mpc/mpc_controller.hpp) on the
+// quadrotor of Sec. 4.5.2 (examples/mpc/quadrotor.yaml; the design is built once, its time is
+// reported by BM_MpcDesignQuadrotor). Each iteration is one step(y(t_k)) of a closed loop of the
+// sampled plant x+ = A_D x + B_D u + w_D with random w_D ∈ W_D and noise; a run restarts every
+// 134 steps (20 s). Counters: the QP sizes, the share of steps that ran the QP, and the
+// median / p99 / max step time in microseconds (the targets: max <= 1 ms, median
+// <= 0.2 ms).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "safeset/core/stopwatch.hpp"
+#include "safeset/formats/mpc_result.hpp"
+#include "safeset/formats/mpc_spec.hpp"
+#include "safeset/mpc/mpc_controller.hpp"
+
+namespace {
+
+using namespace safeset;
+
+const MpcSpec& quadrotorSpec() {
+  static const MpcSpec spec = parseMpcSpec(loadSpec(std::string(SAFESET_SOURCE_DIR) + "/examples/mpc/quadrotor.yaml"));
+  return spec;
+}
+
+const MpcDesign& quadrotorDesign() {
+  static const MpcDesign design = designMpc(quadrotorSpec().problem, quadrotorSpec().design);
+  return design;
+}
+
+Vector randomPoint(const Zonotope& z, std::mt19937& rng) {
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  Vector lambda(z.numGenerators());
+  for (Index j = 0; j < lambda.size(); ++j) lambda(j) = uniform(rng);
+  return z.center() + z.generators() * lambda;
+}
+
+void BM_MpcDesignQuadrotor(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(designMpc(quadrotorSpec().problem, quadrotorSpec().design));
+}
+BENCHMARK(BM_MpcDesignQuadrotor)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_MpcStepQuadrotor(benchmark::State& state) {
+  const MpcDesign& d = quadrotorDesign();
+  MpcControllerOptions options = quadrotorSpec().controller;
+  options.deadline_seconds = kInf;  // measure the full solve
+  MpcController controller(d, options);
+  const Zonotope W = d.model.W_aug.project(0, d.model.nx());
+  std::mt19937 rng(1);
+  const Vector x0 = quadrotorSpec().initial_state;
+  Vector x = x0;
+  controller.reset(x0 - randomPoint(d.errors.at(0), rng));
+  std::vector<double> times;
+  long qp_steps = 0;
+  for (auto _ : state) {
+    if (controller.time() == 134) {
+      x = x0;
+      controller.reset(x0 - randomPoint(d.errors.at(0), rng));
+    }
+    const Vector y = d.output.C_D * x + randomPoint(d.output.V_D, rng);
+    const Stopwatch clock;
+    const Vector u = controller.step(y);
+    times.push_back(clock.seconds());
+    if (controller.lastStep().source != MpcPlanSource::Terminal && controller.lastStep().source != MpcPlanSource::Initial)
+      ++qp_steps;
+    x = d.model.A_D * x + d.model.B_D * u + randomPoint(W, rng);
+  }
+  const TimeStats s = timeStats(times);
+  const MpcQpSize size = controller.qpSize();
+  state.counters["qp_variables"] = static_cast<double>(size.variables);
+  state.counters["qp_rows"] = static_cast<double>(size.inequalities);
+  state.counters["qp_equalities"] = static_cast<double>(size.equalities);
+  state.counters["qp_share"] = static_cast<double>(qp_steps) / static_cast<double>(times.size());
+  state.counters["median_us"] = s.median * 1e6;
+  state.counters["p99_us"] = s.p99 * 1e6;
+  state.counters["max_us"] = s.max * 1e6;
+}
+BENCHMARK(BM_MpcStepQuadrotor)->Unit(benchmark::kMicrosecond)->Iterations(134 * 20);
+
+}  // namespace
+
+BENCHMARK_MAIN();
