@@ -3,6 +3,7 @@
 // controller (jobs/mpc_job.hpp); exit 5 on any violation.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -10,11 +11,13 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "plot_args.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/formats/json_format.hpp"
 #include "safeset/formats/mpc_result.hpp"
 #include "safeset/formats/spec.hpp"
 #include "safeset/jobs/mpc_job.hpp"
+#include "safeset/plot/plot.hpp"
 
 namespace safeset::cli {
 namespace {
@@ -31,7 +34,8 @@ struct MpcArgs {
   double deadline_ms = 0.0;  ///< 0: not given
   bool deadline_given = false;
   std::vector<int> overrun_steps;
-  int trajectories = 0;
+  int trajectories = -1;  ///< -1: not given (0, or min(R, 50) with --plot)
+  PlotArgs plot;
   Verbosity verbosity = Verbosity::Normal;
 };
 
@@ -42,6 +46,9 @@ int runMpc(const MpcArgs& args) {
     return printError("--deadline-ms must be > 0, got " + std::to_string(args.deadline_ms),
                       static_cast<int>(ErrorCode::InvalidInput));
   const ProblemSpec spec = loadSpec(args.spec_path);
+  const PlotOptions plot_options = plotOptionsFromArgs(args.plot);
+  const bool plotting = !args.plot.out_path.empty();
+  if (plotting) requirePlotDims(plot_options, spec.system.nx());
   MpcJobOptions options;
   options.runs = args.runs;
   options.steps = args.steps;
@@ -50,13 +57,17 @@ int runMpc(const MpcArgs& args) {
   if (args.deadline_given) options.deadline_seconds = args.deadline_ms * 1e-3;
   options.overrun_steps = args.overrun_steps;
   options.controller_path = args.controller_in;
-  options.keep_runs = args.trajectories;
+  options.keep_runs = args.trajectories >= 0 ? args.trajectories : (plotting ? std::min(args.runs, 50) : 0);
   if (args.verbosity != Verbosity::Quiet)
     options.progress = [](const std::string& line) { std::cerr << "safeset: mpc: " << line << std::endl; };
   const MpcJobResult result = runMpcJob(spec, options);
   if (!args.controller_out.empty())
     writeJsonFile(mpcControllerToJson(result.design, result.controller), args.controller_out, -1);
-  if (!args.out_path.empty()) writeJsonFile(mpcResultToJson(spec, result), args.out_path);
+  if (!args.out_path.empty() || plotting) {
+    const nlohmann::json j = mpcResultToJson(spec, result);
+    if (!args.out_path.empty()) writeJsonFile(j, args.out_path);
+    if (plotting) writeSvgFile(plotResultsSvg({j}, plot_options, &spec, {"mpc result"}), args.plot.out_path);
+  }
 
   std::ostream& summary = args.out_path == "-" ? std::cerr : std::cout;
   if (args.verbosity != Verbosity::Quiet || result.totalViolations() > 0) {
@@ -110,6 +121,9 @@ Command addMpcCommand(CLI::App& app) {
   mpc->add_option("--controller", args->controller_in, "use this controller file instead of designing");
   mpc->add_option("--trajectories", args->trajectories, "keep states, estimates and inputs of the first K runs")
       ->check(CLI::Range(0, 10000000));
+  mpc->add_option("--plot", args->plot.out_path,
+                  "also draw the terminal set and x, x^ of the kept runs (default 50) into this SVG file (Fig. 4.4)");
+  addDimsOption(*mpc, args->plot);
   addVerbosityFlags(*mpc, args->verbosity, "");
   return {mpc, [args] { return runMpc(*args); }};
 }

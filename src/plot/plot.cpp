@@ -273,6 +273,50 @@ void addSimulateReport(Figure& fig, const nlohmann::json& j, const PlotOptions& 
   if (any_violating) fig.legendEntry("trajectory with a violation", bad);
 }
 
+/// `safeset mpc` result (Fig. 4.4): the terminal set Z* and the recorded runs, x solid and the
+/// estimate x̂ dashed, both at the sampling times.
+void addMpcResult(Figure& fig, const nlohmann::json& j, const std::string& source) {
+  if (fig.title.empty()) fig.title = "output-feedback MPC: terminal set, x and x^ of the runs";
+  require(j.contains("design") && j["design"].is_object() && j["design"].contains("terminal_set"),
+          source + ": design.terminal_set: missing");
+  const Zonotope terminal = zonotopeFromJson(j["design"]["terminal_set"], source + ": design.terminal_set");
+  fig.noteDimension(terminal.dim(), source);
+  fig.add(kSafeLayer, zonotopeShape(terminal, Style::filledOutlined(kSafeFill, 0.6, kSafeStroke, 1.0)));
+  fig.add(kOutlineLayer, zonotopeShape(terminal, Style::outlined(kSafeStroke, 1.6)));
+  fig.legendEntry("terminal set Z*(t_N)", Style::outlined(kSafeStroke, 1.6));
+  const auto it = j.find("trajectories");
+  if (it == j.end() || !it->is_array() || it->empty()) return;
+  Style line = Style::outlined(kTrajectory, 0.8);
+  line.stroke_opacity = 0.75;
+  Style estimate = Style::outlined(kTerminalStroke, 0.8);
+  estimate.dash = "3 2";
+  const Style start = Style::filled(kTrajectory);
+  for (std::size_t r = 0; r < it->size(); ++r) {
+    const nlohmann::json& t = (*it)[r];
+    const std::string path = source + ": trajectories[" + std::to_string(r) + "]";
+    for (const char* key : {"states", "estimates"}) {
+      require(t.is_object() && t.contains(key) && (*t.find(key)).is_array(), path + "." + key + ": expected a list");
+      const nlohmann::json& states = t[key];
+      Shape s;
+      s.kind = Shape::Kind::Path;
+      for (const std::size_t i : thinned(states.size(), kMaxDrawnPathPoints)) {
+        s.path.push_back(vectorFromJson(states[i], path + "." + key + "[" + std::to_string(i) + "]"));
+        fig.noteDimension(s.path.back().size(), path);
+      }
+      s.style = std::string(key) == "states" ? line : estimate;
+      if (s.path.size() >= 2) fig.add(kPathLayer, std::move(s));
+    }
+    Shape m;
+    m.kind = Shape::Kind::Marker;
+    m.path = {vectorFromJson(t["states"][0], path + ".states[0]")};
+    m.style = start;
+    fig.add(kMarkerLayer, std::move(m));
+  }
+  fig.legendEntry(std::to_string(it->size()) + " runs: x(t_k)", line);
+  fig.legendEntry("x^(t_k)", estimate);
+  fig.legendEntry("x(t_0)", start);
+}
+
 void requireDims(Index i, Index j, Index n, const std::string& what) {
   require(i >= 0 && j >= 0 && i < n && j < n,
           what + ": dimensions " + std::to_string(i + 1) + "," + std::to_string(j + 1) + " out of range (the state has " +
@@ -364,9 +408,11 @@ void addFile(Figure& fig, const nlohmann::json& j, const PlotOptions& options, c
     addSynthResult(fig, j, options, spec, source);
   } else if (command == "simulate") {
     addSimulateReport(fig, j, options, source);
+  } else if (command == "mpc") {
+    addMpcResult(fig, j, source);
   } else {
     throw Error(ErrorCode::InvalidInput,
-                source + ": command: '" + command + "' cannot be plotted (expected reach, synth, simulate or traffic)");
+                source + ": command: '" + command + "' cannot be plotted (expected reach, synth, simulate, mpc or traffic)");
   }
 }
 

@@ -42,6 +42,10 @@ if ! "$safeset" mpc "$example" --runs 6 --steps 30 --out "$tmp/r2.json" --contro
      --overrun-steps 2,3,4 -q; then
   echo "FAIL: mpc with --controller"; failures=$((failures + 1))
 fi
+if ! "$safeset" mpc "$example" --runs 3 --steps 20 --controller "$tmp/ctrl.json" --plot "$tmp/fig.svg" -q \
+     || ! grep -q "terminal set Z" "$tmp/fig.svg" || ! grep -q "3 runs: x(t_k)" "$tmp/fig.svg"; then
+  echo "FAIL: mpc --plot"; failures=$((failures + 1))
+fi
 /usr/bin/python3 - "$tmp/r1.json" "$tmp/r2.json" <<'PY' || failures=$((failures + 1))
 import json, sys
 r1, r2 = (json.load(open(p)) for p in sys.argv[1:3])
@@ -73,6 +77,7 @@ expect 2 "does not match the spec: A_D differs" mpc "$tmp/other.yaml" --controll
 edit horizon 's/  horizon: 6/  horizon: 7/'
 expect 2 "does not match the spec: N = 6" mpc "$tmp/horizon.yaml" --controller "$tmp/ctrl.json" --out "$tmp/o.json"
 expect 6 "missing.json" mpc "$example" --controller "$tmp/missing.json" --out "$tmp/o.json"
+expect 2 "--dims" mpc "$example" --runs 1 --plot "$tmp/o.svg" --dims 1,3
 
 if [[ $failures -ne 0 ]]; then
   echo "$failures failure(s)"
