@@ -36,6 +36,7 @@ struct MpcArgs {
   std::vector<int> overrun_steps;
   int trajectories = -1;  ///< -1: not given (0, or min(R, 50) with --plot)
   PlotArgs plot;
+  std::string series_path;  ///< --plot-series
   Verbosity verbosity = Verbosity::Normal;
 };
 
@@ -47,8 +48,8 @@ int runMpc(const MpcArgs& args) {
                       static_cast<int>(ErrorCode::InvalidInput));
   const ProblemSpec spec = loadSpec(args.spec_path);
   const PlotOptions plot_options = plotOptionsFromArgs(args.plot);
-  const bool plotting = !args.plot.out_path.empty();
-  if (plotting) requirePlotDims(plot_options, spec.system.nx());
+  const bool plotting = !args.plot.out_path.empty() || !args.series_path.empty();
+  if (!args.plot.out_path.empty()) requirePlotDims(plot_options, spec.system.nx());
   MpcJobOptions options;
   options.runs = args.runs;
   options.steps = args.steps;
@@ -66,7 +67,10 @@ int runMpc(const MpcArgs& args) {
   if (!args.out_path.empty() || plotting) {
     const nlohmann::json j = mpcResultToJson(spec, result);
     if (!args.out_path.empty()) writeJsonFile(j, args.out_path);
-    if (plotting) writeSvgFile(plotResultsSvg({j}, plot_options, &spec, {"mpc result"}), args.plot.out_path);
+    if (!args.plot.out_path.empty())
+      writeSvgFile(plotResultsSvg({j}, plot_options, &spec, {"mpc result"}), args.plot.out_path);
+    if (!args.series_path.empty())
+      writeSvgFile(plotMpcTimeSeriesSvg(j, &spec, plot_options, "mpc result"), args.series_path);
   }
 
   std::ostream& summary = args.out_path == "-" ? std::cerr : std::cout;
@@ -122,8 +126,10 @@ Command addMpcCommand(CLI::App& app) {
   mpc->add_option("--trajectories", args->trajectories, "keep states, estimates and inputs of the first K runs")
       ->check(CLI::Range(0, 10000000));
   mpc->add_option("--plot", args->plot.out_path,
-                  "also draw the terminal set and x, x^ of the kept runs (default 50) into this SVG file (Fig. 4.4)");
+                  "also draw the terminal set and x, x^ of the kept runs (default 50 with a plot) into this SVG file (Fig. 4.4)");
   addDimsOption(*mpc, args->plot);
+  mpc->add_option("--plot-series", args->series_path,
+                  "also draw the time series of x, x^ and u of the kept runs into this SVG file (Fig. 4.5)");
   addVerbosityFlags(*mpc, args->verbosity, "");
   return {mpc, [args] { return runMpc(*args); }};
 }

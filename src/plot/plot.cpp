@@ -512,6 +512,92 @@ void requireTrafficAlone(const std::vector<nlohmann::json>& files, const std::ve
 
 }  // namespace
 
+std::string plotMpcTimeSeriesSvg(const nlohmann::json& result, const ProblemSpec* spec, const PlotOptions& options,
+                                 const std::string& source) {
+  require(result.is_object() && stringEntry(result, "command") == "mpc", source + ": command: expected an mpc result");
+  const auto it = result.find("trajectories");
+  require(it != result.end() && it->is_array() && !it->empty(),
+          source + ": trajectories: missing (run mpc with --trajectories K or --plot-series)");
+  require(result.contains("design") && result["design"].contains("dt") && result["design"]["dt"].is_number(),
+          source + ": design.dt: missing");
+  const double dt = result["design"]["dt"].get<double>();
+  const std::size_t runs = std::min(it->size(), static_cast<std::size_t>(options.max_trajectories));
+  require(runs >= 1, "plot: max_trajectories must be >= 1 for a time series");
+  // x(t_k), x^(t_k) and u(t_k) of every run, by run.
+  std::vector<std::vector<Vector>> states, estimates, inputs;
+  for (std::size_t r = 0; r < runs; ++r) {
+    const nlohmann::json& t = (*it)[r];
+    const std::string path = source + ": trajectories[" + std::to_string(r) + "]";
+    const auto read = [&](const char* key) {
+      require(t.is_object() && t.contains(key) && t[key].is_array() && !t[key].empty(),
+              path + "." + key + ": expected a nonempty list");
+      std::vector<Vector> out;
+      for (std::size_t i = 0; i < t[key].size(); ++i)
+        out.push_back(vectorFromJson(t[key][i], path + "." + key + "[" + std::to_string(i) + "]"));
+      return out;
+    };
+    states.push_back(read("states"));
+    estimates.push_back(read("estimates"));
+    inputs.push_back(read("inputs"));
+  }
+  const Index nx = states.front().front().size();
+  const Index nu = inputs.front().front().size();
+  const int panels = static_cast<int>(nx + nu);
+  require(panels <= 100, "plot: at most 100 panels");
+  const int cols = options.columns > 0 ? options.columns : std::min(panels, 3);
+  const int rows = (panels + cols - 1) / cols;
+  SvgFigure svg(rows, cols, options.panel_width, options.panel_height * 0.6);
+  svg.setTitle(options.title.empty() ? "output-feedback MPC: time series of the runs" : options.title);
+  Style line = Style::outlined(kTrajectory, 0.8);
+  line.stroke_opacity = 0.75;
+  Style estimate = Style::outlined(kTerminalStroke, 0.8);
+  estimate.dash = "3 2";
+  Style bound = Style::outlined(kConstraintStroke, 1.2);
+  bound.dash = "6 3";
+  const auto names = [&](const std::optional<std::vector<std::string>>& given, Index i, const char* prefix) {
+    return given && static_cast<std::size_t>(i) < given->size() ? (*given)[static_cast<std::size_t>(i)]
+                                                                  : prefix + std::to_string(i + 1);
+  };
+  for (int p = 0; p < panels; ++p) {
+    SvgPanel& panel = svg.panel(p / cols, p % cols);
+    panel.setAspect(Aspect::Free);
+    const bool is_state = p < nx;
+    const Index c = is_state ? p : p - nx;
+    const std::string label = is_state ? names(spec ? spec->state_names : std::nullopt, c, "x_")
+                                       : names(spec ? spec->input_names : std::nullopt, c, "u_");
+    panel.setAxisLabels("t [s]", label);
+    const auto series = [&](const std::vector<Vector>& values, const Style& style) {
+      std::vector<Point2> points;
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        require(values[k].size() == (is_state ? nx : nu), source + ": trajectories: vectors of different sizes");
+        points.push_back({dt * static_cast<double>(k), values[k](c)});
+      }
+      if (points.size() >= 2) panel.polyline(points, style);
+    };
+    for (std::size_t r = 0; r < runs; ++r) {
+      if (is_state) {
+        series(states[r], line);
+        series(estimates[r], estimate);
+      } else {
+        series(inputs[r], line);
+      }
+    }
+    // The box bounds of X or U, where the spec's polytope has them.
+    const std::optional<HPolytope>& set = spec ? (is_state ? spec->state_constraints : spec->input_constraints)
+                                                : std::optional<HPolytope>();
+    if (set && set->dim() == (is_state ? nx : nu)) {
+      const double t_end = dt * static_cast<double>(states.front().size() - 1);
+      const Interval box = set->boxEnclosure();
+      for (const double v : {box.lower()(c), box.upper()(c)})
+        if (std::isfinite(v)) panel.polyline({{0.0, v}, {t_end, v}}, bound);
+    }
+  }
+  svg.addLegendEntry(std::to_string(runs) + " runs: x(t_k), u(t_k)", line);
+  svg.addLegendEntry("x^(t_k)", estimate);
+  if (spec) svg.addLegendEntry("bounds of X and U", bound);
+  return svg.render();
+}
+
 std::string plotResultsSvg(const std::vector<nlohmann::json>& files, const PlotOptions& options,
                            const ProblemSpec* spec, const std::vector<std::string>& sources,
                            const traffic::Scenario* scenario) {

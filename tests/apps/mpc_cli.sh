@@ -42,8 +42,10 @@ if ! "$safeset" mpc "$example" --runs 6 --steps 30 --out "$tmp/r2.json" --contro
      --overrun-steps 2,3,4 -q; then
   echo "FAIL: mpc with --controller"; failures=$((failures + 1))
 fi
-if ! "$safeset" mpc "$example" --runs 3 --steps 20 --controller "$tmp/ctrl.json" --plot "$tmp/fig.svg" -q \
-     || ! grep -q "terminal set Z" "$tmp/fig.svg" || ! grep -q "3 runs: x(t_k)" "$tmp/fig.svg"; then
+if ! "$safeset" mpc "$example" --runs 3 --steps 20 --controller "$tmp/ctrl.json" --plot "$tmp/fig.svg" \
+     --plot-series "$tmp/series.svg" -q \
+     || ! grep -q "terminal set Z" "$tmp/fig.svg" || ! grep -q "3 runs: x(t_k)" "$tmp/fig.svg" \
+     || ! grep -q "3 runs: x(t_k), u(t_k)" "$tmp/series.svg" || ! grep -q "t \[s\]" "$tmp/series.svg"; then
   echo "FAIL: mpc --plot"; failures=$((failures + 1))
 fi
 /usr/bin/python3 - "$tmp/r1.json" "$tmp/r2.json" <<'PY' || failures=$((failures + 1))

@@ -257,5 +257,27 @@ TEST(Plot, SimulateReportThinsLongTrajectoriesAndPlotsThem) {
   EXPECT_NE(svg.find(">position</text>"), std::string::npos);
 }
 
+TEST(Plot, MpcResultAndItsTimeSeries) {
+  const nlohmann::json j = nlohmann::json::parse(R"({
+    "command": "mpc",
+    "design": {"dt": 0.5, "terminal_set": {"center": [0, 0], "generators": [[1, 0], [0, 1]]}},
+    "trajectories": [{"run": 0, "states": [[1, 2], [0.5, 1], [0, 0]], "estimates": [[1.1, 2], [0.4, 1], [0, 0.1]],
+                      "inputs": [[-1], [-0.5]]}]})");
+  const std::string figure = plotResultSvg(j, PlotOptions{}, nullptr, "mpc.json");
+  EXPECT_NE(figure.find("terminal set Z*(t_N)"), std::string::npos);
+  EXPECT_NE(figure.find("1 runs: x(t_k)"), std::string::npos);
+  const std::string series = plotMpcTimeSeriesSvg(j, nullptr, PlotOptions{}, "mpc.json");
+  EXPECT_NE(series.find("t [s]"), std::string::npos);
+  EXPECT_NE(series.find("x_2"), std::string::npos);
+  EXPECT_NE(series.find("u_1"), std::string::npos);
+  nlohmann::json bare = j;
+  bare.erase("trajectories");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotMpcTimeSeriesSvg(bare, nullptr, PlotOptions{}, "mpc.json"); })
+                .find("mpc.json: trajectories: missing"),
+            std::string::npos);
+  EXPECT_EQ(test::codeOf([&] { (void)plotMpcTimeSeriesSvg(nlohmann::json::object(), nullptr, PlotOptions{}); }),
+            ErrorCode::InvalidInput);
+}
+
 }  // namespace
 }  // namespace safeset

@@ -80,6 +80,14 @@ struct PlotOptions {
                                          const std::vector<std::string>& sources = {},
                                          const traffic::Scenario* scenario = nullptr);
 
+/// Time series of an `safeset mpc` result's kept runs (Fig. 4.5): one panel per state (x solid,
+/// x̂ dashed) and per input over t = k dt, with the box bounds of the spec's X and U dashed
+/// (spec may be null; its names label the panels). Uses title, columns, panel_width,
+/// panel_height (× 0.6) and max_trajectories of `options`. InvalidInput "<source>: ..." for a
+/// file that is not an mpc result or has no trajectories.
+[[nodiscard]] std::string plotMpcTimeSeriesSvg(const nlohmann::json& result, const ProblemSpec* spec,
+                                               const PlotOptions& options, const std::string& source = "result");
+
 /// Parses "i,j" (state numbers counted from 1, as in x_1) into a 0-based pair. InvalidInput
 /// naming `what` (e.g. "--dims") if malformed or i == j; the upper bound is checked when plotting.
 [[nodiscard]] std::pair<Index, Index> parseDimsPair(const std::string& text, const std::string& what = "--dims");
