@@ -32,5 +32,6 @@ Command addSimulateCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addTrafficCommand(CLI::App& app);
 Command addIdentifyCommand(CLI::App& app);
+Command addMpcCommand(CLI::App& app);
 
 }  // namespace safeset::cli

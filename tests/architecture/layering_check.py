@@ -25,7 +25,7 @@ BELOW = {
     "mpc": ["control"],
     "filter": ["control"],
     "traffic": ["core"],
-    "formats": ["control", "filter", "traffic"],
+    "formats": ["mpc", "filter", "traffic"],
     "jobs": ["formats"],
     "plot": ["formats"],
 }
