@@ -157,6 +157,34 @@ void SafeSetControllerRuntime::reset(const Vector& x0) {
   s.started = true;
 }
 
+void SafeSetControllerRuntime::reset(const Vector& x0, const Vector& lambda_x0) {
+  State& s = *state_;
+  require(x0.size() == s.model->nx(),
+          "controller: x(t_0) has " + std::to_string(x0.size()) + " entries, expected n_x = " +
+              std::to_string(s.model->nx()));
+  requireFinite(x0, "controller: x(t_0)");
+  const Zonotope& z = s.root->safe_set;
+  require(lambda_x0.size() == z.numGenerators(), "controller: lambda_x0 has " + std::to_string(lambda_x0.size()) +
+                                                     " entries, expected gen(safe set) = " +
+                                                     std::to_string(z.numGenerators()));
+  requireFinite(lambda_x0, "controller: lambda_x0");
+  require(lambda_x0.lpNorm<Eigen::Infinity>() <= 1.0 + tolerance,
+          "controller: lambda_x0 has ||lambda||_inf > 1 + tolerance");
+  const Vector residual = x0 - z.center() - z.generators() * lambda_x0;
+  const double scale = 1.0 + x0.lpNorm<Eigen::Infinity>() + z.center().lpNorm<Eigen::Infinity>() +
+                       (z.numGenerators() > 0 ? z.generators().cwiseAbs().maxCoeff() : 0.0);
+  // The accuracy of the fit (2.1) (sets/parameter_fit.hpp): 1e-10 relative.
+  require(residual.lpNorm<Eigen::Infinity>() <= 1e-10 * scale,
+          "controller: lambda_x0 is not a parameter vector of x(t_0) (residual " +
+              std::to_string(residual.lpNorm<Eigen::Infinity>()) + ")");
+  s.stages.clear();
+  Stage stage;
+  stage.result = s.root;
+  stage.lambda_x0 = lambda_x0.cwiseMax(-1.0).cwiseMin(1.0);
+  s.stages.push_back(std::move(stage));
+  s.started = true;
+}
+
 Vector SafeSetControllerRuntime::input(const Vector& x) {
   State& s = *state_;
   if (!s.started) throw Error(ErrorCode::InvalidInput, "controller: input() called before reset()");

@@ -121,6 +121,27 @@ TEST(SafeSetController, StateFeedbackCorrectionThenRestart) {
   EXPECT_EQ(codeOf([&] { (void)runtime.input(Vector::Constant(1, 2.5)); }), ErrorCode::NotCertified);
 }
 
+TEST(SafeSetController, GivenParameterVectorIsCheckedAndUsed) {
+  // S = <0.1, 2> as above; λ_{x,0} = 0.5 is the parameter of x = 1.1 (e.g. from (5.10)).
+  const SampledModel model = scalarModel();
+  SafeSetResult r;
+  r.safe_set = Zonotope(Vector::Constant(1, 0.1), Matrix{{2.0}});
+  r.controller.kind = ControllerKind::StateFeedback;
+  r.controller.K = Matrix{{-0.5}};
+  r.controller.correction.push_back(Zonotope(Vector::Constant(1, 0.05), Matrix{{0.2}}));
+  r.controller.after = AfterSequence::Restart;
+  r.return_step = 1;
+  SafeSetControllerRuntime runtime(model, r);
+  runtime.reset(Vector::Constant(1, 1.1), Vector::Constant(1, 0.5));
+  EXPECT_NEAR(runtime.input(Vector::Constant(1, 1.1))(0), -0.55 + 0.05 + 0.1, 1e-15);
+  const Vector x = Vector::Constant(1, 1.1);
+  EXPECT_EQ(codeOf([&] { runtime.reset(x, Vector::Constant(1, 0.4)); }), ErrorCode::InvalidInput);  // wrong λ
+  EXPECT_EQ(codeOf([&] { runtime.reset(Vector::Constant(1, 2.5), Vector::Constant(1, 1.2)); }),
+            ErrorCode::InvalidInput);  // |λ| > 1
+  EXPECT_EQ(codeOf([&] { runtime.reset(x, Vector::Zero(2)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { runtime.reset(x, Vector::Constant(1, std::nan(""))); }), ErrorCode::InvalidInput);
+}
+
 TEST(SafeSetController, InfNormParameterOfANonSquareGeneratorMatrix) {
   // Z = <0, [[1, 0, 1], [0, 1, 1]]>: for x = (1, 1) the minimiser of ||λ||_inf is (0.5, 0.5, 0.5)
   // (unique), so u = c_0 + [0 0 1] λ = 0.3 + 0.5.

@@ -24,6 +24,12 @@ class SafeSetControllerRuntime {
   /// Starts at t_0 with the measured x(t_0). Throws InvalidInput (message names the distance)
   /// if x(t_0) is not in the safe set (within `tolerance` of the parameter bound |λ| <= 1).
   void reset(const Vector& x0);
+  /// Starts at t_0 with a given parameter vector λ_{x,0} of x(t_0) in the safe set instead of
+  /// fitting one by (2.1), e.g. the closed form (5.10) of the safety filter. Throws
+  /// InvalidInput on a size mismatch or non-finite entries, and if λ_{x,0} is not valid:
+  /// ||λ||_∞ > 1 + `tolerance` or ||x(t_0) − c − G λ||_∞ > 1e-10 (1 + ||x(t_0)||_∞ + ||c||_∞ +
+  /// ||G||_∞) (the accuracy of the fit (2.1), sets/parameter_fit.hpp). The excess over 1 is clipped.
+  void reset(const Vector& x0, const Vector& lambda_x0);
   /// Input for the measured state x(t_k) at the next sampling step (the first call after
   /// reset() is for x(t_0) itself). Throws NotCertified if a required parameter vector does
   /// not exist (the state left a set the guarantee says it cannot leave) — a violation

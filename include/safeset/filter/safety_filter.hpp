@@ -1,0 +1,132 @@
+#pragma once
+/// The online robust safety filter, Alg. 5.1 (Sec. 5.4.2, 5.4.3), for a FilterDesign of the
+/// identified DT model M* = (Â_D, B̂_D, Ŵ_D). At step k, given the measured x(t_k) and the
+/// desired input ũ(t_{k+1}) of the next step, step() returns u(t_k) and then solves (5.9):
+///   - u(t_k) = ū*(t_k), the input (5.9) verified one step earlier (ū*(t_0) = u(t_0) of reset());
+///   - if ū*(t_k) = ∅ ((5.9) was infeasible), the backup: the stored (3.20) controller (3.4),
+///     (3.21) started at t_k with λ_{x,0} by (5.10) from the (5.9) solution made for t_k
+///     (two steps earlier); it keeps running until (5.9) is feasible again;
+///   - (5.9) for x(t_k), u(t_k), ũ(t_{k+1}): the input ū(t_{k+1}) ∈ U closest to ũ(t_{k+1}) in
+///     the 2-norm with reduce(Z̄_x(t_{k+2}), 1) ⊆ Z_x*(t_0) by (5.9e)–(5.9g), a DenseQp
+///     (docs/numerics.md §11.5);
+///   - the conformance check (Def. 5.1) of the sample (x(t_{k−1}), u(t_{k−1}), x(t_k)):
+///     ŵ = x(t_k) − Â x(t_{k−1}) − B̂ u(t_{k−1}) ∈ E Ŵ_D.
+/// A violation is reported (SafetyFilterStep::conformant, violations()); the update of the
+/// model (Sec. 5.4.4) is not done here: an updater reads violations(), builds a new
+/// FilterDesign and a new SafetyFilter. Without conformance the guarantee (Thm. 5.6) is void:
+/// the filter keeps running, and a backup start whose state is outside Z_x*(t_0) throws
+/// NotCertified (from SafeSetControllerRuntime).
+///
+/// Thm. 5.6 assumes x(t_0) ∈ Z_x*(t_0), {Â x(t_0) + B̂ u(t_0)} ⊕ Ŵ ⊆ Z_x*(t_0) and (5.9)
+/// feasible at k = 0; these are not checked (a backup at k = 1 fits λ_{x,0} by (2.1) instead
+/// of (5.10), and throws NotCertified if x(t_1) is outside Z_x*(t_0)).
+///
+/// `problem` and `design` must outlive the filter. One filter per plant; not thread-safe.
+#include <memory>
+#include <vector>
+
+#include "safeset/control/safe_set_controller.hpp"
+#include "safeset/filter/filter_design.hpp"
+#include "safeset/opt/dense_qp.hpp"
+#include "safeset/sets/parameter_fit.hpp"
+
+namespace safeset {
+
+struct SafetyFilterOptions {
+  /// Accepted violation of (5.9b, e, f, g) by the QP's answer, checked a posteriori:
+  /// |[Γ γ]| 1 <= 1 + tolerance, H_U ū <= h_U + tolerance (1 + |h_U|), and the equalities
+  /// (5.9e, f) to tolerance (1 + the largest entry of G_x*, c_x*, G_P, c_P). A larger violation
+  /// counts as infeasible (backup). > 0.
+  double tolerance = 1e-9;
+  /// Conformance: ŵ ∈ E Ŵ_D if its parameter vector (2.1) has ||λ||_∞ <= 1 + this. >= 0.
+  double conformance_tolerance = 1e-9;
+};
+
+/// What one step() did.
+struct SafetyFilterStep {
+  Vector input;             ///< u(t_k), to be applied until t_{k+1}
+  bool backup = false;      ///< u(t_k) came from the backup controller (ū*(t_k) = ∅)
+  bool backup_start = false;///< the backup started at this step
+  /// u(t_k) differs from the desired ũ(t_k) given one step earlier (false at k = 0).
+  bool intervened = false;
+  bool solved = false;      ///< (5.9) for ũ(t_{k+1}) was feasible: ū*(t_{k+1}) is set
+  bool conformant = true;   ///< the sample ending at x(t_k) is in the model (true at k = 0)
+  double conformance_scaling = 0.0;  ///< ||λ||_∞ of ŵ in E Ŵ_D (+inf off its hull; 0 at k = 0)
+};
+
+/// A sample (x(t_{k−1}), u(t_{k−1}), x(t_k)) the model M* does not explain (Def. 5.1).
+struct ConformanceViolation {
+  int step = 0;  ///< k
+  Vector state, input, next_state;
+  Vector residual;       ///< ŵ = x(t_k) − Â x(t_{k−1}) − B̂ u(t_{k−1})
+  double scaling = 0.0;  ///< ||λ||_∞ of ŵ in E Ŵ_D (> 1 + conformance_tolerance)
+};
+
+struct SafetyFilterCounts {
+  int steps = 0;
+  int interventions = 0;    ///< steps with SafetyFilterStep::intervened
+  int backup_steps = 0;     ///< steps with u(t_k) from the backup
+  int backup_starts = 0;
+  int backup_fits = 0;      ///< backup starts whose λ_{x,0} came from (2.1), not (5.10)
+  int infeasible = 0;       ///< (5.9) infeasible (or its answer failed the a-posteriori check)
+  int conformance_violations = 0;
+};
+
+class SafetyFilter {
+ public:
+  /// `problem` is the identified model with X, U (and K) the design was made for. Throws
+  /// InvalidInput if the design does not fit it (dimensions of Z_x*(t_0), G_P, c_P) or on bad
+  /// options.
+  SafetyFilter(const SafeSetProblem& problem, const FilterDesign& design, const SafetyFilterOptions& options = {});
+
+  /// Alg. 5.1 line 1: ū*(t_0) = u(t_0) and k = 0. InvalidInput if u(t_0) has the wrong size,
+  /// is not finite or not in U (tolerance 1e-9 (1 + |h_U|)).
+  void reset(const Vector& u0);
+
+  /// One step of Alg. 5.1 at k: x = x(t_k), desired_next = ũ(t_{k+1}) (outside U it is
+  /// projected like any unsafe input). InvalidInput before reset(), on wrong sizes or
+  /// non-finite entries; NotCertified if a backup must start from a state outside Z_x*(t_0).
+  SafetyFilterStep step(const Vector& x, const Vector& desired_next);
+  /// step(x, desired_next).input.
+  [[nodiscard]] Vector filter(const Vector& x, const Vector& desired_next) { return step(x, desired_next).input; }
+
+  [[nodiscard]] const SafetyFilterCounts& counts() const { return counts_; }
+  /// Every non-conformant sample so far, in order: the input of an update (Sec. 5.4.4).
+  [[nodiscard]] const std::vector<ConformanceViolation>& violations() const { return violations_; }
+
+ private:
+  /// One answer of (5.9) made at step j: ū*(t_{j+1}) and γ*, Γ*, c_P* of t_{j+2}.
+  struct Solution {
+    bool feasible = false;
+    Vector input;   ///< ū*(t_{j+1})
+    Vector gamma;   ///< γ*(t_{j+2}), p
+    Matrix Gamma;   ///< Γ*(t_{j+2}), p × gen(G_P)
+    Vector c_P;     ///< c_P*(t_{j+2})
+  };
+
+  void solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out);
+  bool acceptSolution(const Vector& qp_x, const Vector& c_fixed, Solution& out) const;
+  void checkConformance(const Vector& x, SafetyFilterStep& result);
+  void startBackup(const Vector& x);
+
+  const SafeSetProblem* problem_;
+  const FilterDesign* design_;
+  SafetyFilterOptions options_;
+  SafeSetControllerRuntime backup_;
+  std::shared_ptr<const ZonotopeParameterFitter> conformance_fitter_;  ///< for E Ŵ_D
+  DenseQpSolver solver_;
+  DenseQp qp_;
+  DenseQpSolution qp_solution_;
+  Matrix A2_, AB_;  ///< Â², Â B̂ of (5.9c)
+
+  bool started_ = false;
+  int k_ = 0;
+  bool in_backup_ = false;
+  Vector last_state_, last_input_, last_desired_;
+  Solution last_;      ///< made at k − 1: ū*(t_k), parameters of t_{k+1}
+  Solution before_;    ///< made at k − 2: parameters of t_k
+  SafetyFilterCounts counts_;
+  std::vector<ConformanceViolation> violations_;
+};
+
+}  // namespace safeset

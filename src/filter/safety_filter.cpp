@@ -1,0 +1,257 @@
+#include "safeset/filter/safety_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "safeset/core/error.hpp"
+#include "safeset/core/linalg.hpp"
+
+namespace safeset {
+
+namespace {
+
+// Weight of Γ, γ and their bounds T, t in the Hessian of (5.9): DenseQp needs it positive
+// definite, and the cost is only ||ū − ũ||² (docs/numerics.md §11.5).
+constexpr double kAuxiliaryWeight = 1e-6;
+// Membership in U of u(t_0): H_U u <= h_U + this (1 + |h_U|).
+constexpr double kInputTolerance = 1e-9;
+
+double maxAbs(const Matrix& m) { return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff(); }
+
+bool inPolytope(const HPolytope& p, const Vector& v, double tolerance) {
+  const Vector lhs = p.H() * v;
+  for (Index i = 0; i < lhs.size(); ++i) {
+    if (lhs[i] > p.h()[i] + tolerance * (1.0 + std::abs(p.h()[i]))) return false;
+  }
+  return true;
+}
+
+std::string count(Index n) { return std::to_string(n); }
+
+}  // namespace
+
+SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& design, const SafetyFilterOptions& options)
+    : problem_(&problem),
+      design_(&design),
+      options_(options),
+      backup_(problem.model, design.safe_set) {
+  require(std::isfinite(options.tolerance) && options.tolerance > 0.0, "safety filter: tolerance must be > 0");
+  require(std::isfinite(options.conformance_tolerance) && options.conformance_tolerance >= 0.0,
+          "safety filter: conformance_tolerance must be >= 0");
+  const SampledModel& m = problem.model;
+  require(!m.continuous(), "safety filter: the model must be discrete-time (an identified model)");
+  const Index nx = m.nx(), nu = m.nu();
+  const Zonotope& z = design.safe_set.safe_set;
+  require(z.dim() == nx, "safety filter: Z_x*(t_0) has dimension " + count(z.dim()) + ", expected n_x = " + count(nx));
+  require(design.G_P.rows() == nx, "safety filter: G_P has " + count(design.G_P.rows()) + " rows, expected n_x = " +
+                                       count(nx));
+  require(design.c_P_offset.size() == nx,
+          "safety filter: c_P offset has " + count(design.c_P_offset.size()) + " entries, expected n_x = " + count(nx));
+  require(problem.input_constraints.dim() == nu,
+          "safety filter: U has dimension " + count(problem.input_constraints.dim()) + ", expected n_u = " + count(nu));
+  if (design.G_P_inverse) {
+    require(design.G_P_inverse->rows() == design.G_P.cols() && design.G_P_inverse->cols() == nx,
+            "safety filter: G_P^-1 does not match G_P");
+  }
+  A2_ = m.A_D * m.A_D;
+  AB_ = m.A_D * m.B_D;
+  conformance_fitter_ = std::make_shared<const ZonotopeParameterFitter>(m.system.E * m.disturbance);
+
+  // (5.9) as a QP in v = [ū; vec Γ; γ; vec T; t] (Γ column-major), |Γ| <= T, |γ| <= t:
+  //   min 0.5 ||ū||² − ũᵀū + 0.5 ρ ||(Γ, γ, T, t)||²
+  //   (5.9e) G_x Γ = G_P;  (5.9f) G_x γ + B̂ ū = c_x − Â²x − ÂB̂u − c_P offset;
+  //   (5.9g) T 1 + t <= 1;  (5.9b) H_U ū <= h_U.
+  const Index p = z.numGenerators(), g = design.G_P.cols();
+  const Index off_Gamma = nu, off_gamma = nu + p * g, off_T = off_gamma + p, off_t = off_T + p * g;
+  const Index nv = off_t + p;
+  Vector diag = Vector::Constant(nv, kAuxiliaryWeight);
+  diag.head(nu).setOnes();
+  qp_.hessian = diag.asDiagonal();
+  qp_.gradient = Vector::Zero(nv);
+  const Matrix& G = z.generators();
+  qp_.eq_matrix = Matrix::Zero(nx * g + nx, nv);
+  qp_.eq_rhs = Vector::Zero(nx * g + nx);
+  for (Index j = 0; j < g; ++j) {
+    qp_.eq_matrix.block(j * nx, off_Gamma + j * p, nx, p) = G;  // (5.9e), column j
+    qp_.eq_rhs.segment(j * nx, nx) = design.G_P.col(j);
+  }
+  qp_.eq_matrix.block(nx * g, off_gamma, nx, p) = G;  // (5.9f)
+  qp_.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
+  const Index n_abs = p * g + p;
+  const Index nU = problem.input_constraints.numHalfspaces();
+  const Index rows = 2 * n_abs + p + nU;
+  qp_.ineq_matrix = Matrix::Zero(rows, nv);
+  qp_.ineq_lower = Vector::Constant(rows, -kInf);
+  qp_.ineq_upper = Vector::Constant(rows, kInf);
+  for (Index a = 0; a < n_abs; ++a) {  // T − Γ >= 0, T + Γ >= 0 (and t ∓ γ); Γ and γ are contiguous
+    qp_.ineq_matrix(2 * a, off_T + a) = 1.0;
+    qp_.ineq_matrix(2 * a, off_Gamma + a) = -1.0;
+    qp_.ineq_matrix(2 * a + 1, off_T + a) = 1.0;
+    qp_.ineq_matrix(2 * a + 1, off_Gamma + a) = 1.0;
+    qp_.ineq_lower[2 * a] = 0.0;
+    qp_.ineq_lower[2 * a + 1] = 0.0;
+  }
+  for (Index i = 0; i < p; ++i) {  // (5.9g): Σ_j |Γ_ij| + |γ_i| <= 1
+    const Index r = 2 * n_abs + i;
+    for (Index j = 0; j < g; ++j) qp_.ineq_matrix(r, off_T + j * p + i) = 1.0;
+    qp_.ineq_matrix(r, off_t + i) = 1.0;
+    qp_.ineq_upper[r] = 1.0;
+  }
+  qp_.ineq_matrix.block(2 * n_abs + p, 0, nU, nu) = problem.input_constraints.H();  // (5.9b)
+  qp_.ineq_upper.tail(nU) = problem.input_constraints.h();
+  qp_.lower = Vector::Constant(nv, -kInf);
+  qp_.upper = Vector::Constant(nv, kInf);
+  solver_.setup(qp_.hessian);
+  qp_.hessian.resize(0, 0);  // solve() then uses the factor of setup(), without comparing H
+}
+
+void SafetyFilter::reset(const Vector& u0) {
+  const Index nu = problem_->model.nu();
+  require(u0.size() == nu, "safety filter: u(t_0) has " + count(u0.size()) + " entries, expected n_u = " + count(nu));
+  requireFinite(u0, "safety filter: u(t_0)");
+  require(inPolytope(problem_->input_constraints, u0, kInputTolerance), "safety filter: u(t_0) is not in U");
+  started_ = true;
+  k_ = 0;
+  in_backup_ = false;
+  last_ = Solution{};
+  last_.feasible = true;  // Alg. 5.1 line 1: ū*(t_0) = u(t_0)
+  last_.input = u0;
+  before_ = Solution{};
+  last_state_.resize(0);
+  last_input_.resize(0);
+  last_desired_.resize(0);
+  counts_ = SafetyFilterCounts{};
+  violations_.clear();
+}
+
+void SafetyFilter::checkConformance(const Vector& x, SafetyFilterStep& result) {
+  const SampledModel& m = problem_->model;
+  const Vector residual = x - m.A_D * last_state_ - m.B_D * last_input_;  // Def. 5.1
+  const ParameterFit fit = conformance_fitter_->fit(residual);
+  result.conformance_scaling = fit.found ? fit.scaling : std::numeric_limits<double>::infinity();
+  result.conformant = fit.found && fit.scaling <= 1.0 + options_.conformance_tolerance;
+  if (!result.conformant) {
+    ++counts_.conformance_violations;
+    violations_.push_back(ConformanceViolation{k_, last_state_, last_input_, x, residual, result.conformance_scaling});
+  }
+}
+
+void SafetyFilter::startBackup(const Vector& x) {
+  ++counts_.backup_starts;
+  // (5.10) with the (5.9) solution made two steps earlier for t_k: x(t_k) ∈ P(t_k) ⊆ Z_x*(t_0).
+  // At k = 1 there is none (ū*(t_0) = u(t_0) was not computed by (5.9)).
+  if (before_.feasible && before_.gamma.size() == design_->safe_set.safe_set.numGenerators() && design_->G_P_inverse) {
+    const Vector lambda = -before_.gamma + before_.Gamma * (*design_->G_P_inverse * (x - before_.c_P));
+    try {
+      backup_.reset(x, lambda);
+      return;
+    } catch (const Error&) {
+      // Not a parameter vector of x to the accuracy of (2.1) (e.g. a non-conformant sample
+      // left P(t_k)): fit one instead, which throws if x is outside Z_x*(t_0).
+    }
+  }
+  ++counts_.backup_fits;
+  backup_.reset(x);
+}
+
+SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
+  require(started_, "safety filter: step() called before reset()");
+  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  require(x.size() == nx, "safety filter: x(t_k) has " + count(x.size()) + " entries, expected n_x = " + count(nx));
+  requireFinite(x, "safety filter: x(t_k)");
+  require(desired_next.size() == nu, "safety filter: the desired input has " + count(desired_next.size()) +
+                                         " entries, expected n_u = " + count(nu));
+  requireFinite(desired_next, "safety filter: the desired input");
+
+  SafetyFilterStep result;
+  if (k_ > 0) checkConformance(x, result);
+
+  if (last_.feasible) {  // Alg. 5.1 lines 4-6
+    result.input = last_.input;
+    in_backup_ = false;
+  } else {  // lines 7-12
+    if (!in_backup_) {
+      startBackup(x);
+      in_backup_ = true;
+      result.backup_start = true;
+    }
+    result.input = backup_.input(x);  // (3.4), (3.21)
+    result.backup = true;
+    ++counts_.backup_steps;
+  }
+  result.intervened = last_desired_.size() == nu && (result.input - last_desired_).cwiseAbs().maxCoeff() > 0.0;
+  if (result.intervened) ++counts_.interventions;
+
+  Solution next;
+  solveFilterProgram(x, result.input, desired_next, next);  // line 15
+  result.solved = next.feasible;
+  if (!next.feasible) ++counts_.infeasible;
+  before_ = std::move(last_);
+  last_ = std::move(next);
+
+  last_state_ = x;
+  last_input_ = result.input;
+  last_desired_ = desired_next;
+  ++k_;
+  ++counts_.steps;
+  return result;
+}
+
+void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out) {
+  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  const Index g = design_->G_P.cols();
+  const Zonotope& z = design_->safe_set.safe_set;
+  // (5.9c, f): c_P = Â²x + ÂB̂u + B̂ū + centre(ÂŴ ⊕ Ŵ); the part without ū is fixed here.
+  const Vector c_fixed = A2_ * x + AB_ * u + design_->c_P_offset;
+  qp_.eq_rhs.segment(nx * g, nx) = z.center() - c_fixed;
+  qp_.gradient.head(nu) = -desired;
+
+  // First ū = ũ: if (5.9) is feasible with it, the desired input passes unchanged.
+  if (inPolytope(problem_->input_constraints, desired, 0.0)) {
+    qp_.lower.head(nu) = desired;
+    qp_.upper.head(nu) = desired;
+    solver_.solve(qp_, DenseQpOptions{}, qp_solution_);
+    qp_.lower.head(nu).setConstant(-kInf);
+    qp_.upper.head(nu).setConstant(kInf);
+    if (qp_solution_.info.status == SolveStatus::Optimal) {
+      Vector v = qp_solution_.x;
+      v.head(nu) = desired;
+      if (acceptSolution(v, c_fixed, out)) return;
+    }
+  }
+  solver_.solve(qp_, DenseQpOptions{}, qp_solution_);  // (5.9a): the projection
+  out.feasible = qp_solution_.info.status == SolveStatus::Optimal && acceptSolution(qp_solution_.x, c_fixed, out);
+}
+
+bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Solution& out) const {
+  const SampledModel& m = problem_->model;
+  const Index nu = m.nu();
+  const Zonotope& z = design_->safe_set.safe_set;
+  const Index p = z.numGenerators(), g = design_->G_P.cols();
+  const Vector u_bar = v.head(nu);
+  const Matrix Gamma = v.segment(nu, p * g).reshaped(p, g);
+  const Vector gamma = v.segment(nu + p * g, p);
+  const Vector c_P = c_fixed + m.B_D * u_bar;
+  const double tol = options_.tolerance;
+  // (5.9b)
+  if (!inPolytope(problem_->input_constraints, u_bar, tol)) return false;
+  // (5.9g)
+  const Vector row_sums = Gamma.cwiseAbs().rowwise().sum() + gamma.cwiseAbs();
+  if (p > 0 && row_sums.maxCoeff() > 1.0 + tol) return false;
+  // (5.9e, f)
+  const double scale = 1.0 + std::max({maxAbs(z.generators()), z.center().cwiseAbs().maxCoeff(), maxAbs(design_->G_P),
+                                       c_P.cwiseAbs().maxCoeff()});
+  const Matrix e_residual = z.generators() * Gamma - design_->G_P;
+  const Vector f_residual = z.generators() * gamma - (z.center() - c_P);
+  if (maxAbs(e_residual) > tol * scale || f_residual.cwiseAbs().maxCoeff() > tol * scale) return false;
+  out.feasible = true;
+  out.input = u_bar;
+  out.gamma = gamma;
+  out.Gamma = Gamma;
+  out.c_P = c_P;
+  return true;
+}
+
+}  // namespace safeset

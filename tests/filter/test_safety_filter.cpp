@@ -1,0 +1,180 @@
+// The online safety filter (Alg. 5.1) in closed loop with the 2-D mass-spring-damper of
+// Sec. 5.5.1, here with the disturbance W_D = [-0.01, 0.01]^2 and the true model as the
+// identified one (conformant by construction), under adversarial desired inputs.
+#include "safeset/filter/safety_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "safeset/core/error.hpp"
+#include "safeset/reach/sampled_model.hpp"
+#include "safeset/sets/interval.hpp"
+#include "safeset/synthesis/generator_rules.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+using test::codeOf;
+
+constexpr double kW = 0.01;  // true W_D = [-kW, kW]^2
+
+const Matrix& plantA() {
+  static const Matrix A{{1.0, 0.1}, {-0.3, 0.8}};
+  return A;
+}
+const Matrix& plantB() {
+  static const Matrix B{{0.0}, {0.1}};
+  return B;
+}
+
+struct Example {
+  SafeSetProblem problem;
+  FilterDesign design;
+};
+
+// One design for all tests (the design is the slow part, test_filter_design tests it).
+const Example& example() {
+  static const std::unique_ptr<Example> e = [] {
+    const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
+    const Interval U(Vector{{-2.5}}, Vector{{2.5}});
+    LinearSystem system{TimeDomain::Discrete, plantA(), plantB(), Matrix::Identity(2, 2), 0.1};
+    auto out = std::make_unique<Example>();
+    out->problem = SafeSetProblem{discretize(system, Interval::symmetric(Vector::Constant(2, kW)).toZonotope()),
+                                  X.toPolytope(), U.toPolytope(), Matrix{{-4.12, -5.32}}, Zonotope()};
+    FilterDesignOptions options;
+    options.fixed_generators = halfCircleGenerators(20);
+    options.max_steps = 15;
+    out->design = designSafetyFilter(out->problem, options);
+    return out;
+  }();
+  return *e;
+}
+
+struct RunTotals {
+  int state_violations = 0;
+  int input_violations = 0;
+  SafetyFilterCounts counts;
+};
+
+// Closed loop on the true plant, w uniform in the true W_D; `desired(k, rng)` gives ũ(t_k).
+template <class Desired>
+RunTotals closedLoop(int runs, int steps, unsigned seed, Desired desired) {
+  const Example& e = example();
+  const HPolytope& X = e.problem.state_constraints;
+  const HPolytope& U = e.problem.input_constraints;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  RunTotals totals;
+  for (int run = 0; run < runs; ++run) {
+    SafetyFilter filter(e.problem, e.design);
+    filter.reset(Vector::Zero(1));
+    Vector x = Vector::Zero(2);
+    for (int k = 0; k < steps; ++k) {
+      const Vector u = filter.filter(x, desired(k + 1, rng));
+      if (!U.contains(u, 1e-9)) ++totals.input_violations;
+      const Vector w{{kW * unit(rng), kW * unit(rng)}};
+      x = plantA() * x + plantB() * u + w;
+      if (!X.contains(x, 1e-9)) ++totals.state_violations;
+    }
+    const SafetyFilterCounts& c = filter.counts();
+    totals.counts.steps += c.steps;
+    totals.counts.interventions += c.interventions;
+    totals.counts.backup_steps += c.backup_steps;
+    totals.counts.backup_starts += c.backup_starts;
+    totals.counts.backup_fits += c.backup_fits;
+    totals.counts.infeasible += c.infeasible;
+    totals.counts.conformance_violations += c.conformance_violations;
+  }
+  return totals;
+}
+
+TEST(SafetyFilter, BangBangDesiredInputNeverLeavesX) {
+  // ũ at the bounds of U with random signs: unsafe near the boundary of X.
+  const RunTotals t = closedLoop(20, 150, 7, [](int, std::mt19937_64& rng) {
+    return Vector::Constant(1, std::bernoulli_distribution(0.5)(rng) ? 2.5 : -2.5);
+  });
+  EXPECT_EQ(t.state_violations, 0);
+  EXPECT_EQ(t.input_violations, 0);
+  EXPECT_EQ(t.counts.conformance_violations, 0);
+  EXPECT_EQ(t.counts.steps, 20 * 150);
+  EXPECT_GT(t.counts.interventions, 0);
+  EXPECT_EQ(t.counts.backup_fits, 0);  // every backup started from (5.10)
+}
+
+TEST(SafetyFilter, SlowMaximalInputIsModifiedBeforeX2LeavesX) {
+  // ũ = 2.5 for 20 steps, then -2.5: drives x toward the corners of X.
+  const RunTotals t = closedLoop(10, 200, 11, [](int k, std::mt19937_64&) {
+    return Vector::Constant(1, (k / 20) % 2 == 0 ? 2.5 : -2.5);
+  });
+  EXPECT_EQ(t.state_violations, 0);
+  EXPECT_EQ(t.input_violations, 0);
+  EXPECT_GT(t.counts.interventions, 0);
+}
+
+TEST(SafetyFilter, SafeDesiredInputPassesUnchanged) {
+  const Example& e = example();
+  SafetyFilter filter(e.problem, e.design);
+  filter.reset(Vector::Zero(1));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Vector x = Vector::Zero(2);
+  for (int k = 0; k < 100; ++k) {
+    const Vector desired = Vector::Constant(1, 0.3 * std::sin(0.1 * (k + 1)));
+    const SafetyFilterStep s = filter.step(x, desired);
+    EXPECT_FALSE(s.intervened);
+    EXPECT_FALSE(s.backup);
+    EXPECT_TRUE(s.solved);
+    EXPECT_TRUE(s.conformant);
+    if (k > 0) {
+      EXPECT_EQ(s.input(0), 0.3 * std::sin(0.1 * k));  // ũ(t_k), bit for bit
+    }
+    const Vector w{{kW * unit(rng), kW * unit(rng)}};
+    x = plantA() * x + plantB() * s.input + w;
+  }
+  EXPECT_EQ(filter.counts().interventions, 0);
+}
+
+TEST(SafetyFilter, NonConformantSampleIsReported) {
+  const Example& e = example();
+  SafetyFilter filter(e.problem, e.design);
+  filter.reset(Vector::Zero(1));
+  Vector x = Vector::Zero(2);
+  const Vector u = filter.filter(x, Vector::Zero(1));
+  const Vector w{{0.0, 3.0 * kW}};  // outside W_D
+  x = plantA() * x + plantB() * u + w;
+  const SafetyFilterStep s = filter.step(x, Vector::Zero(1));
+  EXPECT_FALSE(s.conformant);
+  EXPECT_NEAR(s.conformance_scaling, 3.0, 1e-9);
+  ASSERT_EQ(filter.violations().size(), 1U);
+  EXPECT_EQ(filter.violations()[0].step, 1);
+  EXPECT_LT((filter.violations()[0].residual - w).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(filter.counts().conformance_violations, 1);
+}
+
+TEST(SafetyFilter, BadInputIsInvalidInput) {
+  const Example& e = example();
+  SafetyFilter filter(e.problem, e.design);
+  const double nan = std::nan("");
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(2), Vector::Zero(1)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { filter.reset(Vector::Constant(1, 3.0)); }), ErrorCode::InvalidInput);  // not in U
+  EXPECT_EQ(codeOf([&] { filter.reset(Vector::Zero(2)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { filter.reset(Vector::Constant(1, nan)); }), ErrorCode::InvalidInput);
+  filter.reset(Vector::Zero(1));
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(3), Vector::Zero(1)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(2), Vector::Zero(2)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector{{nan, 0.0}}, Vector::Zero(1)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(2), Vector::Constant(1, nan)); }), ErrorCode::InvalidInput);
+  SafetyFilterOptions bad;
+  bad.tolerance = 0.0;
+  EXPECT_EQ(codeOf([&] { SafetyFilter f(e.problem, e.design, bad); }), ErrorCode::InvalidInput);
+  FilterDesign wrong = e.design;
+  wrong.G_P = Matrix::Identity(3, 3);
+  EXPECT_EQ(codeOf([&] { SafetyFilter f(e.problem, wrong); }), ErrorCode::InvalidInput);
+}
+
+}  // namespace
+}  // namespace safeset
