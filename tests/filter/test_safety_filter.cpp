@@ -10,6 +10,7 @@
 #include <random>
 
 #include "safeset/core/error.hpp"
+#include "safeset/filter/identification.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
@@ -153,6 +154,52 @@ TEST(SafetyFilter, NonConformantSampleIsReported) {
   EXPECT_EQ(filter.violations()[0].step, 1);
   EXPECT_LT((filter.violations()[0].residual - w).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_EQ(filter.counts().conformance_violations, 1);
+}
+
+// Sec. 5.5.1 as in the dissertation: W_D = {0}, the model identified by (5.6) from 600 uniform
+// samples, x(t_0) = [-0.7, 1], u(t_0) = -0.2, ũ(t_k) = 2 sin(0.01πk) + 0.5 sin(0.12πk), k <= 200.
+// Fig. 5.3a: the filter modifies ũ at most in the first two steps. The k_{x,0} search runs to 50
+// as in the example (it stops at 29, 3 of the 20 directions kept).
+TEST(SafetyFilter, MassSpringDamperOfSection551) {
+  const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
+  const Interval U(Vector{{-2.5}}, Vector{{2.5}});
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  TransitionData data{Matrix(2, 600), Matrix(1, 600), Matrix(2, 600)};
+  for (Index k = 0; k < 600; ++k) {
+    for (Index i = 0; i < 2; ++i) data.x(i, k) = X.lower()[i] + (X.upper()[i] - X.lower()[i]) * unit(rng);
+    data.u(0, k) = -2.5 + 5.0 * unit(rng);
+    data.x_next.col(k) = plantA() * data.x.col(k) + plantB() * data.u.col(k);
+  }
+  IdentificationOptions identification;
+  identification.method = IdentificationMethod::Box;
+  const IdentifiedModel m = identifyModel(data, identification);
+  LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(2, 2), 0.1};
+  const SafeSetProblem problem{discretize(system, m.W), X.toPolytope(), U.toPolytope(), Matrix{{-4.12, -5.32}},
+                               Zonotope()};
+  FilterDesignOptions options;
+  options.fixed_generators = halfCircleGenerators(20);
+  options.max_steps = 50;
+  const FilterDesign design = designSafetyFilter(problem, options);
+  SafetyFilter filter(problem, design);
+  filter.reset(Vector::Constant(1, -0.2));
+  Vector x{{-0.7, 1.0}};
+  int last_intervention = -1;
+  for (int k = 0; k <= 200; ++k) {
+    const double t = k + 1;
+    const Vector desired = Vector::Constant(1, 2.0 * std::sin(0.01 * M_PI * t) + 0.5 * std::sin(0.12 * M_PI * t));
+    const SafetyFilterStep s = filter.step(x, desired);
+    if (s.intervened) last_intervention = k;
+    EXPECT_TRUE(U.contains(s.input, 1e-9));
+    x = plantA() * x + plantB() * s.input;
+    EXPECT_TRUE(X.toPolytope().contains(x, 1e-9)) << "step " << k;
+  }
+  EXPECT_EQ(filter.counts().conformance_violations, 0);
+  EXPECT_EQ(filter.counts().backup_steps, 0);
+  // Measured: no intervention at all (ũ(t_1) = 0.25 keeps x_2 <= 1); the dissertation's run
+  // modifies the first two inputs.
+  EXPECT_LE(filter.counts().interventions, 2);
+  EXPECT_LE(last_intervention, 1);
 }
 
 TEST(SafetyFilter, BadInputIsInvalidInput) {
