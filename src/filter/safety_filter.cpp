@@ -1,12 +1,13 @@
 #include "safeset/filter/safety_filter.hpp"
 
-#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
 #include "safeset/core/error.hpp"
 #include "safeset/core/linalg.hpp"
+#include "safeset/sets/containment.hpp"
 
 namespace safeset {
 
@@ -17,8 +18,6 @@ namespace {
 constexpr double kAuxiliaryWeight = 1e-6;
 // Membership in U of u(t_0): H_U u <= h_U + this (1 + |h_U|).
 constexpr double kInputTolerance = 1e-9;
-
-double maxAbs(const Matrix& m) { return m.size() == 0 ? 0.0 : m.cwiseAbs().maxCoeff(); }
 
 bool inPolytope(const HPolytope& p, const Vector& v, double tolerance) {
   const Vector lhs = p.H() * v;
@@ -37,7 +36,8 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
       design_(&design),
       options_(options),
       backup_(problem.model, design.safe_set) {
-  require(std::isfinite(options.tolerance) && options.tolerance > 0.0, "safety filter: tolerance must be > 0");
+  require(std::isfinite(options.backoff) && options.backoff >= 0.0 && options.backoff <= 1e-3,
+          "safety filter: backoff must be in [0, 1e-3]");
   require(std::isfinite(options.conformance_tolerance) && options.conformance_tolerance >= 0.0,
           "safety filter: conformance_tolerance must be >= 0");
   const SampledModel& m = problem.model;
@@ -97,14 +97,20 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
     const Index r = 2 * n_abs + i;
     for (Index j = 0; j < g; ++j) qp_.ineq_matrix(r, off_T + j * p + i) = 1.0;
     qp_.ineq_matrix(r, off_t + i) = 1.0;
-    qp_.ineq_upper[r] = 1.0;
+    qp_.ineq_upper[r] = 1.0 - options.backoff;
   }
   qp_.ineq_matrix.block(2 * n_abs + p, 0, nU, nu) = problem.input_constraints.H();  // (5.9b)
-  qp_.ineq_upper.tail(nU) = problem.input_constraints.h();
+  setInputRowsBackoff(true);
   qp_.lower = Vector::Constant(nv, -kInf);
   qp_.upper = Vector::Constant(nv, kInf);
   solver_.setup(qp_.hessian);
   qp_.hessian.resize(0, 0);  // solve() then uses the factor of setup(), without comparing H
+}
+
+void SafetyFilter::setInputRowsBackoff(bool on) {
+  const Vector& h = problem_->input_constraints.h();
+  const double b = on ? options_.backoff : 0.0;
+  qp_.ineq_upper.tail(h.size()) = h.array() - b * (1.0 + h.array().abs());
 }
 
 void SafetyFilter::reset(const Vector& u0) {
@@ -138,6 +144,27 @@ void SafetyFilter::checkConformance(const Vector& x, SafetyFilterStep& result) {
   }
 }
 
+void SafetyFilter::checkInitialState(const Vector& x) const {
+  // Thm. 5.6: x(t_0) ∈ Z_x*(t_0) and {Â x(t_0) + B̂ u(t_0)} ⊕ E Ŵ ⊆ Z_x*(t_0), by (2.15)
+  // (rigorous, sets/containment.hpp).
+  const SampledModel& m = problem_->model;
+  const Zonotope& z = design_->safe_set.safe_set;
+  // On the boundary within the controller runtime's tolerance counts as inside (as there).
+  const ParameterFit fit = ZonotopeParameterFitter(z).fit(x);
+  if (!fit.found || fit.scaling > 1.0 + backup_.tolerance) {
+    char excess[32];
+    std::snprintf(excess, sizeof excess, "%.3g", fit.scaling - 1.0);
+    throw Error(ErrorCode::InvalidInput, std::string("safety filter: x(t_0) is not in the safe set Z_x*(t_0) (Thm. 5.6): ") +
+                                             "its parameter vector (2.1) has ||lambda||_inf = 1 + " + excess);
+  }
+  const Zonotope next = m.system.E * m.disturbance + Vector(m.A_D * x + m.B_D * last_.input);
+  ContainmentOptions options;
+  options.minimize_scaling = false;
+  require(containedIn(next, z, options).contained,
+          "safety filter: u(t_0) does not keep x(t_1) in the safe set: {A x(t_0) + B u(t_0)} + W is not "
+          "contained in Z_x*(t_0) (Thm. 5.6)");
+}
+
 void SafetyFilter::startBackup(const Vector& x) {
   ++counts_.backup_starts;
   // (5.10) with the (5.9) solution made two steps earlier for t_k: x(t_k) ∈ P(t_k) ⊆ Z_x*(t_0).
@@ -153,7 +180,12 @@ void SafetyFilter::startBackup(const Vector& x) {
     }
   }
   ++counts_.backup_fits;
-  backup_.reset(x);
+  try {
+    backup_.reset(x);
+  } catch (const Error& e) {
+    // x(t_k) ∉ Z_x*(t_0): the guarantee is void (a non-conformant sample); no backup exists.
+    throw Error(ErrorCode::NotCertified, "safety filter: no backup at step " + std::to_string(k_) + ": " + e.what());
+  }
 }
 
 SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
@@ -166,7 +198,11 @@ SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next)
   requireFinite(desired_next, "safety filter: the desired input");
 
   SafetyFilterStep result;
-  if (k_ > 0) checkConformance(x, result);
+  if (k_ > 0) {
+    checkConformance(x, result);
+  } else {
+    checkInitialState(x);
+  }
 
   if (last_.feasible) {  // Alg. 5.1 lines 4-6
     result.input = last_.input;
@@ -209,10 +245,13 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
   qp_.gradient.head(nu) = -desired;
 
   // First ū = ũ: if (5.9) is feasible with it, the desired input passes unchanged.
+  // (5.9b) is then checked exactly, so ũ on the boundary of U passes too.
   if (inPolytope(problem_->input_constraints, desired, 0.0)) {
     qp_.lower.head(nu) = desired;
     qp_.upper.head(nu) = desired;
+    setInputRowsBackoff(false);
     solver_.solve(qp_, DenseQpOptions{}, qp_solution_);
+    setInputRowsBackoff(true);
     qp_.lower.head(nu).setConstant(-kInf);
     qp_.upper.head(nu).setConstant(kInf);
     if (qp_solution_.info.status == SolveStatus::Optimal) {
@@ -231,25 +270,18 @@ bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Soluti
   const Zonotope& z = design_->safe_set.safe_set;
   const Index p = z.numGenerators(), g = design_->G_P.cols();
   const Vector u_bar = v.head(nu);
+  if (!inPolytope(problem_->input_constraints, u_bar, 0.0)) return false;  // (5.9b), exact
+  // (5.9c-g): P(t_{k+2}) = <c_P, G_P> ⊆ Z_x*(t_0) with the QP's Γ, γ as the (2.15) witness,
+  // repaired and verified rigorously (docs/numerics.md §9.6).
+  const Vector c_P = c_fixed + m.B_D * u_bar;
   const Matrix Gamma = v.segment(nu, p * g).reshaped(p, g);
   const Vector gamma = v.segment(nu + p * g, p);
-  const Vector c_P = c_fixed + m.B_D * u_bar;
-  const double tol = options_.tolerance;
-  // (5.9b)
-  if (!inPolytope(problem_->input_constraints, u_bar, tol)) return false;
-  // (5.9g)
-  const Vector row_sums = Gamma.cwiseAbs().rowwise().sum() + gamma.cwiseAbs();
-  if (p > 0 && row_sums.maxCoeff() > 1.0 + tol) return false;
-  // (5.9e, f)
-  const double scale = 1.0 + std::max({maxAbs(z.generators()), z.center().cwiseAbs().maxCoeff(), maxAbs(design_->G_P),
-                                       c_P.cwiseAbs().maxCoeff()});
-  const Matrix e_residual = z.generators() * Gamma - design_->G_P;
-  const Vector f_residual = z.generators() * gamma - (z.center() - c_P);
-  if (maxAbs(e_residual) > tol * scale || f_residual.cwiseAbs().maxCoeff() > tol * scale) return false;
+  const ZonotopeContainment check = verifyContainmentWitness(Zonotope(c_P, design_->G_P), z, Gamma, gamma);
+  if (!check.contained) return false;
   out.feasible = true;
   out.input = u_bar;
-  out.gamma = gamma;
-  out.Gamma = Gamma;
+  out.gamma = check.gamma_vector;
+  out.Gamma = check.gamma_matrix;
   out.c_P = c_P;
   return true;
 }

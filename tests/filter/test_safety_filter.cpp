@@ -156,8 +156,36 @@ TEST(SafetyFilter, NonConformantSampleIsReported) {
   EXPECT_EQ(filter.counts().conformance_violations, 1);
 }
 
+// Outside the hypotheses of Thm. 5.6: u(t_0) = 2.5 drives x(t_1) out of X.
+TEST(SafetyFilter, InitialStateAndInputMustSatisfyTheorem56) {
+  const Example& e = example();
+  SafetyFilter filter(e.problem, e.design);
+  filter.reset(Vector::Constant(1, 2.5));
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector{{0.0, 0.99}}, Vector::Zero(1)); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)filter.step(Vector{{0.99, 0.99}}, Vector::Zero(1)); }), ErrorCode::InvalidInput);
+}
+
+// A disturbance far outside W_D puts x(t_1) where x_1 must leave X: (5.9) at k = 1 is
+// infeasible, (5.10) at k = 2 is rejected (x(t_2) is not in P(t_2)), and the (2.1) fit finds
+// x(t_2) outside Z_x*(t_0): NotCertified, never an input that pretends to be safe.
+TEST(SafetyFilter, BackupAfterANonConformantJumpIsNotCertified) {
+  const Example& e = example();
+  SafetyFilter filter(e.problem, e.design);
+  filter.reset(Vector::Zero(1));
+  const SafetyFilterStep s0 = filter.step(Vector::Zero(2), Vector::Zero(1));
+  EXPECT_TRUE(s0.solved);
+  const Vector x1{{0.95, 0.95}};  // jumped there from 0
+  const SafetyFilterStep s1 = filter.step(x1, Vector::Zero(1));
+  EXPECT_FALSE(s1.conformant);
+  EXPECT_FALSE(s1.backup);
+  EXPECT_FALSE(s1.solved);
+  const Vector x2 = plantA() * x1 + plantB() * s1.input;
+  EXPECT_EQ(codeOf([&] { (void)filter.step(x2, Vector::Zero(1)); }), ErrorCode::NotCertified);
+  EXPECT_EQ(filter.counts().backup_fits, 1);
+}
+
 // Sec. 5.5.1 as in the dissertation: W_D = {0}, the model identified by (5.6) from 600 uniform
-// samples, x(t_0) = [-0.7, 1], u(t_0) = -0.2, ũ(t_k) = 2 sin(0.01πk) + 0.5 sin(0.12πk), k <= 200.
+// samples, x(t_0) = [-0.7, 1 - 1e-5] (see below), u(t_0) = -0.2, ũ(t_k) = 2 sin(0.01πk) + 0.5 sin(0.12πk), k <= 200.
 // Fig. 5.3a: the filter modifies ũ at most in the first two steps. The k_{x,0} search runs to 50
 // as in the example (it stops at 29, 3 of the 20 directions kept).
 TEST(SafetyFilter, MassSpringDamperOfSection551) {
@@ -183,7 +211,11 @@ TEST(SafetyFilter, MassSpringDamperOfSection551) {
   const FilterDesign design = designSafetyFilter(problem, options);
   SafetyFilter filter(problem, design);
   filter.reset(Vector::Constant(1, -0.2));
-  Vector x{{-0.7, 1.0}};
+  // x(t_0) = [-0.7, 1] itself is 3e-6 outside this Z_x*(t_0) (the synthesis backoff at the
+  // bound x_2 = 1 of X), which step() refuses (Thm. 5.6); start just below it.
+  EXPECT_EQ(codeOf([&] { (void)SafetyFilter(filter).step(Vector{{-0.7, 1.0}}, Vector::Zero(1)); }),
+            ErrorCode::InvalidInput);
+  Vector x{{-0.7, 1.0 - 1e-5}};
   int last_intervention = -1;
   for (int k = 0; k <= 200; ++k) {
     const double t = k + 1;
@@ -216,7 +248,7 @@ TEST(SafetyFilter, BadInputIsInvalidInput) {
   EXPECT_EQ(codeOf([&] { (void)filter.step(Vector{{nan, 0.0}}, Vector::Zero(1)); }), ErrorCode::InvalidInput);
   EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(2), Vector::Constant(1, nan)); }), ErrorCode::InvalidInput);
   SafetyFilterOptions bad;
-  bad.tolerance = 0.0;
+  bad.backoff = -1.0;
   EXPECT_EQ(codeOf([&] { SafetyFilter f(e.problem, e.design, bad); }), ErrorCode::InvalidInput);
   FilterDesign wrong = e.design;
   wrong.G_P = Matrix::Identity(3, 3);

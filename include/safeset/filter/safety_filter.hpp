@@ -7,8 +7,8 @@
 ///     (3.21) started at t_k with λ_{x,0} by (5.10) from the (5.9) solution made for t_k
 ///     (two steps earlier); it keeps running until (5.9) is feasible again;
 ///   - (5.9) for x(t_k), u(t_k), ũ(t_{k+1}): the input ū(t_{k+1}) ∈ U closest to ũ(t_{k+1}) in
-///     the 2-norm with reduce(Z̄_x(t_{k+2}), 1) ⊆ Z_x*(t_0) by (5.9e)–(5.9g), a DenseQp
-///     (docs/numerics.md §11.5);
+///     the 2-norm with reduce(Z̄_x(t_{k+2}), 1) ⊆ Z_x*(t_0) by (5.9e)–(5.9g), a DenseQp whose
+///     answer is re-checked rigorously (sets/containment.hpp, docs/numerics.md §11.5);
 ///   - the conformance check (Def. 5.1) of the sample (x(t_{k−1}), u(t_{k−1}), x(t_k)):
 ///     ŵ = x(t_k) − Â x(t_{k−1}) − B̂ u(t_{k−1}) ∈ E Ŵ_D.
 /// A violation is reported (SafetyFilterStep::conformant, violations()); the update of the
@@ -17,9 +17,9 @@
 /// the filter keeps running, and a backup start whose state is outside Z_x*(t_0) throws
 /// NotCertified (from SafeSetControllerRuntime).
 ///
-/// Thm. 5.6 assumes x(t_0) ∈ Z_x*(t_0), {Â x(t_0) + B̂ u(t_0)} ⊕ Ŵ ⊆ Z_x*(t_0) and (5.9)
-/// feasible at k = 0; these are not checked (a backup at k = 1 fits λ_{x,0} by (2.1) instead
-/// of (5.10), and throws NotCertified if x(t_1) is outside Z_x*(t_0)).
+/// Thm. 5.6 assumes x(t_0) ∈ Z_x*(t_0) and {Â x(t_0) + B̂ u(t_0)} ⊕ Ŵ ⊆ Z_x*(t_0) (checked
+/// at k = 0) and (5.9) feasible at k = 0 (not required: a backup at k = 1 fits λ_{x,0} by
+/// (2.1), as there is no (5.10) for t_1).
 ///
 /// `problem` and `design` must outlive the filter. One filter per plant; not thread-safe.
 #include <memory>
@@ -33,11 +33,11 @@
 namespace safeset {
 
 struct SafetyFilterOptions {
-  /// Accepted violation of (5.9b, e, f, g) by the QP's answer, checked a posteriori:
-  /// |[Γ γ]| 1 <= 1 + tolerance, H_U ū <= h_U + tolerance (1 + |h_U|), and the equalities
-  /// (5.9e, f) to tolerance (1 + the largest entry of G_x*, c_x*, G_P, c_P). A larger violation
-  /// counts as infeasible (backup). > 0.
-  double tolerance = 1e-9;
+  /// Backoff of (5.9g) and (5.9b) in the QP: |[Γ γ]| 1 <= 1 − backoff and H_U ū <= h_U −
+  /// backoff (1 + |h_U|), so that the answer passes the exact a-posteriori checks (ū ∈ U
+  /// without tolerance; P(t_{k+2}) ⊆ Z_x*(t_0) by verifyContainmentWitness, rigorous). An
+  /// answer that fails them counts as infeasible (backup). In [0, 1e-3].
+  double backoff = 1e-9;
   /// Conformance: ŵ ∈ E Ŵ_D if its parameter vector (2.1) has ||λ||_∞ <= 1 + this. >= 0.
   double conformance_tolerance = 1e-9;
 };
@@ -85,7 +85,9 @@ class SafetyFilter {
 
   /// One step of Alg. 5.1 at k: x = x(t_k), desired_next = ũ(t_{k+1}) (outside U it is
   /// projected like any unsafe input). InvalidInput before reset(), on wrong sizes or
-  /// non-finite entries; NotCertified if a backup must start from a state outside Z_x*(t_0).
+  /// non-finite entries, and at k = 0 if x(t_0), u(t_0) violate the hypotheses of Thm. 5.6
+  /// above; NotCertified if a backup must start from a state outside Z_x*(t_0) (only after a
+  /// non-conformant sample).
   SafetyFilterStep step(const Vector& x, const Vector& desired_next);
   /// step(x, desired_next).input.
   [[nodiscard]] Vector filter(const Vector& x, const Vector& desired_next) { return step(x, desired_next).input; }
@@ -106,7 +108,9 @@ class SafetyFilter {
 
   void solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out);
   bool acceptSolution(const Vector& qp_x, const Vector& c_fixed, Solution& out) const;
+  void setInputRowsBackoff(bool on);
   void checkConformance(const Vector& x, SafetyFilterStep& result);
+  void checkInitialState(const Vector& x) const;
   void startBackup(const Vector& x);
 
   const SafeSetProblem* problem_;
