@@ -15,7 +15,7 @@
 /// model (Sec. 5.4.4) is not done here: an updater reads violations(), builds a new
 /// FilterDesign and a new SafetyFilter. Without conformance the guarantee (Thm. 5.6) is void:
 /// the filter keeps running, and a backup start whose state is outside Z_x*(t_0) throws
-/// NotCertified (from SafeSetControllerRuntime).
+/// NotCertified (no backup exists there).
 ///
 /// Thm. 5.6 assumes x(t_0) ∈ Z_x*(t_0) and {Â x(t_0) + B̂ u(t_0)} ⊕ Ŵ ⊆ Z_x*(t_0) (checked
 /// at k = 0) and (5.9) feasible at k = 0 (not required: a backup at k = 1 fits λ_{x,0} by
