@@ -15,6 +15,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
+# Optional: with ccache installed, other worktrees and presets reuse compiled objects (a fresh
+# build takes ~15 min on 2 cores). Paths are made relative by CCACHE_BASEDIR if the user sets it.
+find_program(SAFESET_CCACHE ccache)
+if(SAFESET_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${SAFESET_CCACHE}")
+endif()
 
 option(SAFESET_WERROR "Treat warnings as errors" OFF)
 option(SAFESET_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
