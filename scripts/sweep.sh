@@ -2,7 +2,8 @@
 # Acceptance sweep of issue 3: for every example spec given (default: all of examples/), run
 # `safeset synth` and then `safeset simulate --runs 1000 --steps 300` on its result, and print
 # one line per example: synth time, certificate min margin, simulate time and the violation
-# summary. Usage: scripts/sweep.sh [--runs R] [--steps T] [--timeout S] [SPEC.yaml ...]
+# summary. Specs with an `mpc:` section instead run `safeset mpc --runs R` (their own run length);
+# specs with neither section, or without a system (templates), are skipped. Usage: scripts/sweep.sh [--runs R] [--steps T] [--timeout S] [SPEC.yaml ...]
 # Expects a release build (cmake --preset release && cmake --build --preset release).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -24,6 +25,22 @@ for f in "${specs[@]}"; do
   name=$(basename "$(dirname "$f")")/$(basename "$f" .yaml)
   result=$out/$(echo "$name" | tr / _).json
   t0=$(date +%s.%N)
+  if ! grep -q '^system:' "$f"; then
+    echo "$name: skipped (no system: section, e.g. an identification template)"
+    continue
+  fi
+  if ! grep -q '^synthesis:' "$f"; then
+    if grep -q '^mpc:' "$f"; then
+      # An MPC spec (Chapter 4): design and closed-loop runs of its own length (20 s of the plant).
+      summary=$(timeout "$limit" "$cli" mpc "$f" --runs "$runs" 2>"$out/err")
+      rc=$?
+      [[ $rc -ne 0 ]] && summary="$summary (exit $rc: $(tail -1 "$out/err"))"
+      echo "$name: mpc $(echo "$(date +%s.%N) - $t0" | bc) s: $summary"
+    else
+      echo "$name: skipped (no synthesis: or mpc: section)"
+    fi
+    continue
+  fi
   if ! timeout "$limit" "$cli" synth "$f" --out "$result" -q 2>"$out/err"; then
     echo "$name: synth FAILED after $(echo "$(date +%s.%N) - $t0" | bc) s: $(tail -1 "$out/err")"
     continue
