@@ -15,26 +15,6 @@
 
 namespace safeset {
 
-namespace {
-
-/// min_i (h_i - H_i x) and whether some row is violated beyond the tolerance.
-struct RowTest {
-  double margin = kInf;
-  bool violated = false;
-};
-
-RowTest testRows(const HPolytope& p, const Vector& x) {
-  RowTest t;
-  const Vector slack = p.h() - p.H() * x;
-  for (Index i = 0; i < slack.size(); ++i) {
-    t.margin = std::min(t.margin, slack(i));
-    if (slack(i) < -kSimulationConstraintTolerance * (1.0 + std::abs(p.h()(i)))) t.violated = true;
-  }
-  return t;
-}
-
-}  // namespace
-
 SimulateJobReport runSimulateJob(const ProblemSpec& spec, const SynthResultFile& file,
                                  const SimulateJobOptions& options) {
   const Stopwatch start;

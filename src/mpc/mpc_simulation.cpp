@@ -21,10 +21,6 @@ Vector drawPoint(const Zonotope& z, std::mt19937_64& rng, bool extreme) {
   return z.center() + z.generators() * lambda;
 }
 
-/// h_i − H_i x >= −1e-9 (1 + |h_i|) for every row (the test of `safeset simulate`).
-bool withinRows(const HPolytope& P, const Vector& x) {
-  return ((P.H() * x - P.h()).array() <= 1e-9 * (1.0 + P.h().array().abs())).all();
-}
 
 }  // namespace
 
@@ -71,9 +67,9 @@ MpcRunResult simulateMpcRun(MpcController& controller, const Vector& x0, const M
   sim.seed = options.seed;
   Trajectory t = simulate(d.model.system, d.model.disturbance, x0, loop, sim);
   for (const Vector& x : t.substates)
-    if (!withinRows(X, x)) ++out.state_violations;
+    if (testRows(X, x).violated) ++out.state_violations;
   for (const Vector& u : t.inputs)
-    if (!withinRows(U, u)) ++out.input_violations;
+    if (testRows(U, u).violated) ++out.input_violations;
   out.switch_step = controller.switchStep();
   if (options.record) {
     out.trajectory = std::move(t);

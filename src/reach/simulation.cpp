@@ -1,5 +1,7 @@
 #include "safeset/reach/simulation.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -126,6 +128,16 @@ Trajectory simulateStateFeedback(const LinearSystem& system, const Zonotope& dis
   requireFinite(K, "simulateStateFeedback: K");
   return simulate(system, disturbance, x0, [&K](Index, const Vector& x) { return Vector(K * x); },
                   options);
+}
+
+RowTest testRows(const HPolytope& p, const Vector& x) {
+  RowTest t;
+  const Vector slack = p.h() - p.H() * x;
+  for (Index i = 0; i < slack.size(); ++i) {
+    t.margin = std::min(t.margin, slack(i));
+    if (slack(i) < -kSimulationConstraintTolerance * (1.0 + std::abs(p.h()(i)))) t.violated = true;
+  }
+  return t;
 }
 
 }  // namespace safeset

@@ -16,9 +16,6 @@ namespace safeset {
 /// Most sub-step states written per kept trajectory (longer runs are thinned evenly).
 inline constexpr std::size_t kMaxReportedSubstates = 20000;
 
-/// Relative tolerance of the X / U half-space tests (see above).
-inline constexpr double kSimulationConstraintTolerance = 1e-9;
-
 struct RunViolation {
   int run = 0;
   int step = 0;         ///< sampling step k

@@ -10,9 +10,11 @@
 /// given seed (std::mt19937_64), no shared state (thread-safe).
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <vector>
 
 #include "safeset/reach/linear_system.hpp"
+#include "safeset/sets/hpolytope.hpp"
 #include "safeset/sets/zonotope.hpp"
 
 namespace safeset {
@@ -59,5 +61,16 @@ Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, con
 /// Matrix::Zero(m, n) is itself callable and would make an overload of simulate ambiguous.)
 Trajectory simulateStateFeedback(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
                     const Matrix& K, const SimulationOptions& options);
+
+/// Relative tolerance of the constraint checks of simulated runs (`safeset simulate`,
+/// `safeset mpc`): row i of H x <= h counts as violated when h_i - H_i x < -1e-9 (1 + |h_i|).
+inline constexpr double kSimulationConstraintTolerance = 1e-9;
+
+/// min_i (h_i - H_i x) and whether some row is violated beyond kSimulationConstraintTolerance.
+struct RowTest {
+  double margin = std::numeric_limits<double>::infinity();
+  bool violated = false;
+};
+[[nodiscard]] RowTest testRows(const HPolytope& p, const Vector& x);
 
 }  // namespace safeset
