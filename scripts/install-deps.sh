@@ -11,6 +11,8 @@ PACKAGES=(
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   librsvg2-bin python3-pil              # rendering test of the SVG plots (rsvg-convert, pixel checks)
   python3   # CLI end-to-end tests check the JSON output with the standard library
+  python3-matplotlib                    # Python helpers that draw sets and time series on an Axes
+  python3-distributed                   # safeset.batch: many CLI jobs on a Dask cluster
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
