@@ -5,6 +5,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev coinor-libclp-dev coinor-libipopt-dev libsdp-dev
   libsuitesparse-dev                   # CHOLMOD: supernodal Cholesky of the interior point method
+  libopenblas0-serial                  # optimised serial BLAS/LAPACK for CHOLMOD, Clp, MUMPS (numerics §5.6)
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libpugixml-dev          # traffic: polygon clipping (Boost.Geometry), CommonRoad XML
