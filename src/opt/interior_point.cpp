@@ -405,13 +405,23 @@ void validate(const LinearProgram& lp, std::span<const Term> log_terms, const Lo
 
 // Automatic choice. The block analysis is always made (it gives the structure statistics and
 // costs O(nonzeros)); CHOLMOD's analysis only when the block method's estimate is large
-// enough to matter. Supernodal is taken when its flop count, weighted by kSupernodalWeight,
-// is below the block estimate.
+// enough to matter. Supernodal is taken when its predicted time is below the block method's:
+// seconds per estimated flop, measured (one run each, docs/numerics.md §5.6) with the serial
+// OpenBLAS of scripts/install-deps.sh: dense blocks (Eigen syrk + LLT) 1.3e-10 on the (3.20)
+// program of the MSD chain N = 4; sparse blocks (Eigen SimplicialLLT, whose estimate counts
+// 50 flops per nonzero and link) 4.8e-10 to 6.9e-10 on (3.15) with 100 generators, N = 3..5;
+// CHOLMOD 1.0e-9 to 1.3e-9 per flop of its count on the same programs (small supernodes).
+// Only the ratios matter.
 constexpr double kAnalyseSupernodalFlops = 1e8;
-// Measured on the (3.20) program of the MSD chain N = 4 (same run): the block method took
-// 1.3e-10 s per estimated flop (the estimate counts dense-equivalent work), CHOLMOD with the
-// reference BLAS 1.2e-9 s per flop (small supernodes).
-constexpr double kSupernodalWeight = 10.0;
+constexpr double kDenseBlockSecondsPerFlop = 1.3e-10;
+constexpr double kSparseBlockSecondsPerFlop = 5.5e-10;
+constexpr double kSupernodalSecondsPerFlop = 1.0e-9;
+
+bool supernodalPredictedFaster(const InteriorPointStructure& st) {
+  const double dense = st.block_flops - st.sparse_block_flops;
+  return kSupernodalSecondsPerFlop * st.supernodal_flops <
+         kDenseBlockSecondsPerFlop * dense + kSparseBlockSecondsPerFlop * st.sparse_block_flops;
+}
 
 std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, const std::vector<char>& linking,
                                                        const InteriorPointOptions& o) {
@@ -432,7 +442,7 @@ std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, co
   st.supernodal_flops = super->stats().supernodal_flops;
   st.factor_nonzeros = super->stats().factor_nonzeros;
   st.analysis_seconds += super->stats().analysis_seconds;
-  if (o.newton == InteriorPointNewton::Automatic && !(kSupernodalWeight * st.supernodal_flops < st.block_flops)) {
+  if (o.newton == InteriorPointNewton::Automatic && !supernodalPredictedFaster(st)) {
     blocks->stats() = st;
     return blocks;
   }

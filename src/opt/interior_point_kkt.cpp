@@ -169,6 +169,7 @@ StructuredNormalSolver::StructuredNormalSolver(const SparseMatrix& a, const std:
       blk.work = 50.0 * static_cast<double>(blk.nonzeros) * static_cast<double>(std::max<Index>(nl, 1)) +
                  drows * dnl * dnl;
       stats_.block_flops += blk.work;
+      stats_.sparse_block_flops += blk.work;
     }
     for (const Index p : blk.links) local_link[static_cast<std::size_t>(p)] = -1;
     stats_.largest_block_rows = std::max(stats_.largest_block_rows, rows);

@@ -110,6 +110,9 @@ struct InteriorPointStructure {
   /// The method used (Blocks or Supernodal, never Automatic).
   InteriorPointNewton newton = InteriorPointNewton::Blocks;
   double block_flops = 0.0;       ///< estimated flops of one Blocks factorisation
+  /// The part of block_flops in blocks factored by the sparse LLT (its estimate is coarser and
+  /// its kernels slower per flop than the dense blocks').
+  double sparse_block_flops = 0.0;
   /// CHOLMOD's flop count of one supernodal factorisation (0 if it was not analysed) and the
   /// nonzeros of its factor L.
   double supernodal_flops = 0.0;
