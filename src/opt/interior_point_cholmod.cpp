@@ -80,6 +80,17 @@ SupernodalNormalSolver::SupernodalNormalSolver(const SparseMatrix& a) : impl_(st
   // N = 4: AMD 1.25e8, METIS 6.1e7, NESDIS 5.3e7; N = 10: AMD 1.55e10, METIS 2.0e9, NESDIS
   // 1.9e9, for 0.1 s (N = 4) to 1 s (N = 10) of analysis.
   c.method[0].ordering = CHOLMOD_NESDIS;
+  // Relaxed supernodal amalgamation (CHOLMOD's defaults: nrelax 4/16/48, zrelax 0.8/0.1/0.05):
+  // larger supernodes with a few explicit zeros, so more of the work runs in BLAS-3. Measured
+  // back to back (one run each, loaded): (3.15) with 100 generators, MSD N = 5, factorisations
+  // 3.3 s -> 2.0 s; (3.20) N = 10 k_x0 = 10 (sum) 32.3 s -> 26.8 s (peak RSS 262 -> 303 MB);
+  // (3.20) N = 6 unchanged within the noise.
+  c.nrelax[0] = 32;
+  c.nrelax[1] = 128;
+  c.nrelax[2] = 256;
+  c.zrelax[0] = 0.9;
+  c.zrelax[1] = 0.4;
+  c.zrelax[2] = 0.2;
   const Index m = a.rows(), n = a.cols();
   const auto nnz = static_cast<std::size_t>(a.nonZeros());
   s.a_ptr.assign(a.outerIndexPtr(), a.outerIndexPtr() + n + 1);
