@@ -33,5 +33,7 @@ Command addPlotCommand(CLI::App& app);
 Command addTrafficCommand(CLI::App& app);
 Command addIdentifyCommand(CLI::App& app);
 Command addMpcCommand(CLI::App& app);
+/// `batch` hands its arguments to the Python package safeset.batch (apps/batch_command.cpp).
+Command addBatchCommand(CLI::App& app);
 
 }  // namespace safeset::cli

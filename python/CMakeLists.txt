@@ -25,15 +25,16 @@ set_target_properties(safeset_python PROPERTIES OUTPUT_NAME _safeset LIBRARY_OUT
 target_link_libraries(safeset_python PRIVATE safeset nlohmann_json::nlohmann_json)
 target_compile_options(safeset_python PRIVATE ${SAFESET_WARNINGS})
 
-# The pure-Python part, copied next to the extension (re-copied whenever a file changes).
-file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/safeset/*.py)
-foreach(f ${_py})
-  get_filename_component(_name ${f} NAME)
-  configure_file(${f} ${_package_dir}/${_name} COPYONLY)
-endforeach()
-
+# The pure-Python part (with subpackages such as safeset.batch), copied next to the extension
+# (re-copied whenever a file changes).
+file(GLOB_RECURSE _py RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/safeset CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/safeset/*.py)
 install(TARGETS safeset_python LIBRARY DESTINATION ${SAFESET_PYTHON_INSTALL_DIR}/safeset COMPONENT python)
-install(FILES ${_py} DESTINATION ${SAFESET_PYTHON_INSTALL_DIR}/safeset COMPONENT python)
+foreach(f ${_py})
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/safeset/${f} ${_package_dir}/${f} COPYONLY)
+  get_filename_component(_subdir ${f} DIRECTORY)
+  install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/safeset/${f} DESTINATION ${SAFESET_PYTHON_INSTALL_DIR}/safeset/${_subdir}
+          COMPONENT python)
+endforeach()
 
 if(IS_ABSOLUTE "${SAFESET_PYTHON_INSTALL_DIR}")
   set(_install_dir "${SAFESET_PYTHON_INSTALL_DIR}")
@@ -41,12 +42,26 @@ else()
   set(_install_dir "${CMAKE_INSTALL_PREFIX}/${SAFESET_PYTHON_INSTALL_DIR}")
 endif()
 
+# `safeset batch` runs `<python> -m safeset.batch` from the build tree's package or the installed
+# one, each found relative to the binary (apps/batch_command.cpp).
+file(RELATIVE_PATH _install_root_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR} ${_install_dir})
+file(RELATIVE_PATH _build_root_from_bin ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_compile_definitions(safeset_cli PRIVATE SAFESET_BATCH_PYTHON="${Python3_EXECUTABLE}"
+  SAFESET_BATCH_BUILD_ROOT="${_build_root_from_bin}" SAFESET_BATCH_INSTALL_ROOT="${_install_root_from_bin}")
+
 if(SAFESET_BUILD_TESTS)
+  set(_pytest_environment
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};OPENBLAS_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1;SAFESET_CLI=$<TARGET_FILE:safeset_cli>")
   add_test(NAME python.pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+      --ignore=${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};OPENBLAS_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1;SAFESET_CLI=$<TARGET_FILE:safeset_cli>")
+  set_tests_properties(python.pytest PROPERTIES LABELS python ENVIRONMENT "${_pytest_environment}")
+  # safeset.batch and `safeset batch` on LocalClusters of worker processes (about a minute).
+  add_test(NAME python.batch
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_batch.py
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.batch PROPERTIES LABELS python ENVIRONMENT "${_pytest_environment}" TIMEOUT 900)
   # `cmake --install --component python` into a temporary DESTDIR, then import from there.
   add_test(NAME python.install
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR} ${Python3_EXECUTABLE}

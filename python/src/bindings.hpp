@@ -23,6 +23,8 @@ void bindSets(py::module_& m);
 void bindJobs(py::module_& m);
 /// mpc (the `safeset mpc` job) and MpcController (the online controller of Alg. 4.1).
 void bindMpc(py::module_& m);
+/// traffic (the `safeset traffic` job, Chapter 6; the result as a dict).
+void bindTraffic(py::module_& m);
 /// plot (plot/plot.hpp): result dicts -> SVG.
 void bindPlot(py::module_& m);
 

@@ -244,7 +244,8 @@ json trafficResultToJson(const TrafficJobOptions& options, const TrafficJobResul
       {"ego",
        {{"length", options.ego.length}, {"width", options.ego.width}, {"tracking_margin", options.ego.tracking_margin}}}};
   if (result.trajectory) {
-    json t = {{"source", options.trajectory_path.empty() ? "planner" : options.trajectory_path},
+    const std::string source = options.trajectory ? "array" : (options.trajectory_path.empty() ? "planner" : options.trajectory_path);
+    json t = {{"source", source},
               {"samples", result.trajectory->samples().size()},
               {"start_t", result.trajectory->startTime()},
               {"end_t", result.trajectory->endTime()}};

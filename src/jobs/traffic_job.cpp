@@ -130,7 +130,9 @@ TrafficJobResult runTrafficJob(const TrafficJobOptions& options) {
   result.read_seconds = start.seconds();
 
   const Stopwatch plan_start;
-  if (options.trajectory_path.empty()) {
+  if (options.trajectory) {
+    result.trajectory = options.trajectory;
+  } else if (options.trajectory_path.empty()) {
     result.route = traffic::planLaneletRoute(result.scenario, *result.problem, options.planner);
     result.trajectory =
         traffic::planCenterLineTrajectory(result.scenario, *result.problem, options.steps, options.horizon, options.planner);

@@ -108,6 +108,8 @@ TEST(SynthesisMethods, EveryExampleSpecParses) {
     // Templates of `safeset identify` are specs only with the identified model
     // (IdentifyJob.ExampleTemplatesGiveSynthSpecs).
     if (entry.path().filename().string().ends_with("_template.yaml")) continue;
+    // examples/batch/ holds manifests of `safeset batch`, not specs.
+    if (entry.path().parent_path().filename() == "batch") continue;
     const ProblemSpec spec = loadSpec(entry.path().string());
     if (spec.sections.count("synthesis") == 0) continue;
     const SynthesisSpec section = parseSynthesisSection(spec);

@@ -11,7 +11,7 @@
 ///            unsafe_from_start (the bounds alone make k = 0 unsafe)},
 ///            figure_data ("all" | "none"), models {anytime, traditional},
 ///            ego {length, width, tracking_margin}},
-///   trajectory {source ("planner" | the CSV path), samples, start_t, end_t,
+///   trajectory {source ("planner" | the CSV path | "array"), samples, start_t, end_t,
 ///               route [lanelet ids] and lane_changes [bool] (planner only)},
 ///   participants [dynamic obstacle ids], static_obstacles [ids],
 ///   traditional / anytime (each if run) {
@@ -87,7 +87,10 @@ inline constexpr int kMaxTrafficHorizon = 1000;
 
 struct TrafficJobOptions {
   std::string scenario_path;
-  std::string trajectory_path;  ///< empty: the centre-line planner
+  std::string trajectory_path;  ///< empty (and no trajectory): the centre-line planner
+  /// Given samples (the Python binding's array), used instead of trajectory_path; recorded as
+  /// trajectory.source "array".
+  std::optional<traffic::EgoTrajectory> trajectory;
   int planning_problem_id = -1; ///< -1: the first planning problem
   int steps = 10;               ///< k = 0..steps-1
   int horizon = 17;             ///< N
