@@ -41,12 +41,15 @@ jobs:
   - command: synth
     spec: ../double_integrator_ct/alg3.3.yaml
   - command: synth
-    spec: ../double_integrator_dt/cop3.23_box.yaml
+    glob: ../double_integrator_dt/cop3.23_*.yaml
   - command: synth
     spec: ../msd_chain/msd_2_alg3.3.yaml
   - command: reach
     spec: ../msd_chain_2.yaml
     options: {steps: 20}
+  - command: reach
+    spec: ../double_integrator_ct.yaml
+    options: {steps: 10, max_generators: 4}
   - command: identify
     data: ../identification/msd_2d.csv
     options: {method: box, dt: 0.1, template: ../identification/msd_2d_template.yaml}

@@ -19,14 +19,15 @@ STDERR_TAIL_LINES = 20
 START_EVENT_TOPIC = "safeset-batch-start"
 
 _PR_SET_PDEATHSIG = 1
+try:
+    _prctl = ctypes.CDLL(None, use_errno=True).prctl  # resolved once: the child only calls it
+except (OSError, AttributeError):  # not Linux
+    _prctl = None
 
 
 def _die_with_worker():
     """In the child before exec: a SIGKILL when the worker dies, so no orphan job lives on."""
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
-    except (OSError, AttributeError):
-        pass
+    _prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
 
 
 def _log_start(job):
@@ -69,7 +70,8 @@ def run_job(job, cli):
         start = time.perf_counter()
         try:
             process = subprocess.run(argv, cwd=job["cwd"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.PIPE, preexec_fn=_die_with_worker, check=False)
+                                     stderr=subprocess.PIPE, check=False,
+                                     preexec_fn=_die_with_worker if _prctl is not None else None)
         except OSError as e:
             return {"id": job["id"], "exit_code": 6, "message": f"cannot run {binary}: {e.strerror}",
                     "seconds": time.perf_counter() - start, "result": None, "stderr_tail": "",

@@ -68,13 +68,14 @@ def traffic_report(records, results):
     records: the job records; results: job id -> parsed traffic result. Returns None without
     traffic jobs, else a dict: scenarios, per algorithm {safe_steps, unsafe_steps,
     unsafe_scenarios, verdict_us and total_us percentiles per step}, agreement {compared
-    scenarios, agreeing, disagreeing steps}, and unsafe: one row per scenario, algorithm and
-    deciding participant {job, scenario, algorithm, participant, steps [k], intervals [j]}.
+    scenarios, agreeing, disagreeing steps}, and unsafe: one row per scenario and deciding
+    participant {job, scenario, file, participant, steps [k], intervals [j], algorithms (those
+    with exactly these unsafe steps and intervals)}.
     """
     traffic = [r for r in records if r["command"] == "traffic" and r["id"] in results]
     if not traffic:
         return None
-    report = {"scenarios": len(traffic), "algorithms": {}, "agreement": None, "unsafe": []}
+    report = {"scenarios": len(traffic), "steps": 0, "algorithms": {}, "agreement": None, "unsafe": []}
     for name, label in ALGORITHMS:
         verdict_us, total_us, safe, unsafe, unsafe_scenarios = [], [], 0, 0, 0
         ran = False
@@ -96,10 +97,16 @@ def traffic_report(records, results):
                     entry["steps"].append(s["k"])
                     entry["intervals"].append(s["first_colliding_interval"])
             for participant, entry in sorted(deciding.items(), key=lambda item: (item[1]["steps"][0], str(item[0]))):
-                report["unsafe"].append({"job": record["id"], "scenario": result["scenario"]["benchmark_id"],
-                                         "path": record["input"], "algorithm": label, "participant": participant,
-                                         **entry})
+                row = {"job": record["id"], "scenario": result["scenario"]["benchmark_id"],
+                       "file": record["input_name"], "participant": participant, **entry}
+                same = next((u for u in report["unsafe"] if {**u, "algorithms": None} == {**row, "algorithms": None}),
+                            None)
+                if same is not None:
+                    same["algorithms"].append(label)
+                else:
+                    report["unsafe"].append({**row, "algorithms": [label]})
         if ran:
+            report["steps"] = max(report["steps"], safe + unsafe)
             report["algorithms"][label] = {
                 "safe_steps": safe, "unsafe_steps": unsafe, "unsafe_scenarios": unsafe_scenarios,
                 "verdict_us": {f"p{q}": percentile(verdict_us, q) for q in PERCENTILES},
@@ -163,7 +170,7 @@ def summary_markdown(summary):
     report = summary.get("traffic")
     if report:
         lines += ["", "## CommonRoad verification", "",
-                  f"{report['scenarios']} scenarios (time steps verified per scenario: the `steps` option).", "",
+                  f"{report['scenarios']} scenarios, {report['steps']} time steps verified per algorithm.", "",
                   "| algorithm | safe steps | unsafe steps | scenarios with an unsafe step | us per step to the verdict "
                   "p50 / p90 / p99 / max | us per step in all p50 / p90 / p99 / max |",
                   "|---|---|---|---|---|---|"]
@@ -179,10 +186,11 @@ def summary_markdown(summary):
                           f"{agreement['compared_steps']} compared steps disagree)."]
         if report["unsafe"]:
             lines += ["", "Unsafe verdicts and the participant that decided them (first colliding interval j):", "",
-                      "| scenario | file | algorithm | participant | steps k | intervals j |", "|---|---|---|---|---|---|"]
+                      "| scenario | file | algorithms | participant | steps k | intervals j |", "|---|---|---|---|---|---|"]
             for u in report["unsafe"]:
-                lines.append(f"| {u['scenario']} | {_cell(u['path'])} | {u['algorithm']} | {u['participant']} | "
-                             f"{', '.join(map(str, u['steps']))} | {', '.join(map(str, u['intervals']))} |")
+                lines.append(f"| {u['scenario']} | {_cell(u['file'])} | {', '.join(u['algorithms'])} | "
+                             f"{u['participant']} | {', '.join(map(str, u['steps']))} | "
+                             f"{', '.join(map(str, u['intervals']))} |")
         else:
             lines += ["", "No unsafe verdicts."]
     return "\n".join(lines) + "\n"
