@@ -153,6 +153,18 @@ def test_worker_killed_during_a_job_is_retried(tmp_path):
     assert len(list((out / "results").iterdir())) == len(list((out / "jobs").iterdir())) == summary["counts"]["jobs"]
 
 
+def test_existing_scheduler(tmp_path):
+    from distributed import LocalCluster
+
+    manifest = write_manifest(tmp_path, FAST_JOBS[-10:-1])
+    with LocalCluster(n_workers=2, threads_per_worker=1, host="127.0.0.1", dashboard_address=None) as cluster:
+        result = run_cli(manifest, "--out", tmp_path / "out", "--scheduler", cluster.scheduler_address)
+    assert result.returncode == 0, result.stderr
+    summary = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert summary["cluster"].startswith(f"the scheduler {cluster.scheduler_address} (2 workers")
+    assert summary["counts"]["ok"] == summary["counts"]["jobs"] == len(batch.load_manifest(manifest))
+
+
 def test_interrupted_batch_resumes_without_rerunning_finished_jobs(tmp_path):
     manifest = write_manifest(tmp_path, traffic_jobs({"steps": 2, "horizon": 5}))
     out = tmp_path / "out"

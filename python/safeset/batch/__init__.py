@@ -283,19 +283,19 @@ def _run_pending(client, pending, binary, run, out, base, records, results, bar)
         raise
 
 
-def _worker_deaths(keys, dask_scheduler=None):
-    """On the scheduler: how often a worker died while it ran each task (TaskState.suspicious)."""
-    return {key: dask_scheduler.tasks[key].suspicious for key in keys if key in dask_scheduler.tasks}
-
-
 def _attempts(client, run, by_key):
     """Runs per job id: the starts run_job logged as events in this batch run, or one more than the
     worker deaths the scheduler counted for the task (a start event may die with its worker)."""
+
+    # Nested, so that it is pickled by value: the scheduler need not have safeset installed.
+    def worker_deaths(keys, dask_scheduler=None):
+        return {key: dask_scheduler.tasks[key].suspicious for key in keys if key in dask_scheduler.tasks}
+
     counts = {}
     for _, event in client.get_events(START_EVENT_TOPIC):
         if event.get("run") == run:
             counts[event["id"]] = counts.get(event["id"], 0) + 1
-    for key, deaths in client.run_on_scheduler(_worker_deaths, list(by_key)).items():
+    for key, deaths in client.run_on_scheduler(worker_deaths, list(by_key)).items():
         job_id = by_key[key].id
         counts[job_id] = max(counts.get(job_id, 0), deaths + 1)
     return counts

@@ -5,8 +5,8 @@ returned as bytes, so workers need no shared output folder and only the client w
 batch's files (exactly once per job). The inputs must exist on the worker under the same
 paths (a shared file system, or the same checkout at the same place).
 """
-import ctypes
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -18,16 +18,11 @@ STDERR_TAIL_LINES = 20
 #: Dask event topic of job starts (one event per attempt; the client counts them).
 START_EVENT_TOPIC = "safeset-batch-start"
 
-_PR_SET_PDEATHSIG = 1
-try:
-    _prctl = ctypes.CDLL(None, use_errno=True).prctl  # resolved once: the child only calls it
-except (OSError, AttributeError):  # not Linux
-    _prctl = None
-
-
-def _die_with_worker():
-    """In the child before exec: a SIGKILL when the worker dies, so no orphan job lives on."""
-    _prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+#: util-linux's setpriv starts a job with the parent-death signal SIGKILL (PR_SET_PDEATHSIG), so the
+#: job dies with its worker and no orphan computes on; without it, jobs start directly. (A
+#: preexec_fn would do the same but makes every start a full fork of the worker, ~20 ms.)
+_SETPRIV = shutil.which("setpriv")
+_DIE_WITH_WORKER = [_SETPRIV, "--pdeathsig", "KILL", "--"] if _SETPRIV else []
 
 
 def _log_start(job):
@@ -64,18 +59,21 @@ def run_job(job, cli):
     """
     _log_start(job)
     binary = os.environ.get("SAFESET_CLI", cli)
+    worker = f"{socket.gethostname()}:{os.getpid()}"
+    if not os.access(binary, os.X_OK):
+        return {"id": job["id"], "exit_code": 6, "message": f"cannot run {binary} on {worker}: not an executable file",
+                "seconds": 0.0, "result": None, "stderr_tail": "", "worker": worker}
     with tempfile.TemporaryDirectory(prefix="safeset-batch-") as folder:
         out = os.path.join(folder, "result" + job["out_suffix"])
-        argv = [binary, *job["arguments"], "--out", out]
+        argv = [*_DIE_WITH_WORKER, binary, *job["arguments"], "--out", out]
         start = time.perf_counter()
         try:
             process = subprocess.run(argv, cwd=job["cwd"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                     stderr=subprocess.PIPE, check=False,
-                                     preexec_fn=_die_with_worker if _prctl is not None else None)
+                                     stderr=subprocess.PIPE, check=False)
         except OSError as e:
             return {"id": job["id"], "exit_code": 6, "message": f"cannot run {binary}: {e.strerror}",
                     "seconds": time.perf_counter() - start, "result": None, "stderr_tail": "",
-                    "worker": f"{socket.gethostname()}:{os.getpid()}"}
+                    "worker": worker}
         seconds = time.perf_counter() - start
         stderr_text = process.stderr.decode("utf-8", "replace")
         result, message = None, None
@@ -94,5 +92,5 @@ def run_job(job, cli):
         "seconds": seconds,
         "result": result,
         "stderr_tail": "" if process.returncode == 0 else "\n".join(stderr_text.splitlines()[-STDERR_TAIL_LINES:]),
-        "worker": f"{socket.gethostname()}:{os.getpid()}",
+        "worker": worker,
     }
