@@ -1,10 +1,10 @@
 """safeset: reachable sets and safe sets of linear sampled-data systems.
 
 Sets are classes with numpy arrays (``Zonotope(c, G)`` with one generator per column of ``G``);
-``reach``, ``synthesize``, ``simulate``, ``mpc``, ``identify`` and ``traffic`` run the jobs of the ``safeset`` CLI and return the
-dicts the CLI writes as JSON result files. Errors are raised as :class:`Error` subclasses
-(see :mod:`safeset.errors`) with the CLI's messages. :mod:`safeset.batch` runs many CLI jobs
-on a Dask cluster (``safeset batch``).
+``reach``, ``synthesize``, ``simulate``, ``mpc``, ``identify`` and ``traffic`` run the jobs of the
+``safeset`` CLI and return the dicts the CLI writes as JSON result files. Errors are raised as
+:class:`Error` subclasses (see :mod:`safeset.errors`) with the CLI's messages.
+:mod:`safeset.batch` runs many CLI jobs on a Dask cluster (``safeset batch``).
 """
 
 from .errors import (

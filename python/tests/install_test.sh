@@ -28,5 +28,9 @@ except safeset.InvalidInputError as e:
     assert e.code == 2
 else:
     raise AssertionError("no InvalidInputError")
+import safeset.batch
+
+assert safeset.batch.__file__.startswith(sys.argv[1]), safeset.batch.__file__
+assert callable(safeset.traffic)
 print("installed safeset", safeset.__version__, "imports from", safeset.__file__)
 PY
