@@ -28,10 +28,6 @@ namespace fs = std::filesystem;
 constexpr const char* kPython = SAFESET_BATCH_PYTHON;
 /// Folders that may hold the package `safeset`: relative ones are relative to the binary's folder.
 const std::vector<std::string> kPackageRoots = {SAFESET_BATCH_BUILD_ROOT, SAFESET_BATCH_INSTALL_ROOT};
-#else
-constexpr const char* kPython = nullptr;
-const std::vector<std::string> kPackageRoots;
-#endif
 
 fs::path thisBinary() {
   std::error_code error;
@@ -41,11 +37,6 @@ fs::path thisBinary() {
 }
 
 int runBatch(const std::vector<std::string>& arguments) {
-  if (kPython == nullptr) {
-    throw Error(ErrorCode::IoError,
-                "batch: this safeset was built without its Python package (SAFESET_BUILD_PYTHON=OFF or a sanitizer "
-                "build), which holds the batch layer safeset.batch");
-  }
   const fs::path binary = thisBinary();
   std::string looked;
   for (const std::string& root : kPackageRoots) {
@@ -71,6 +62,13 @@ int runBatch(const std::vector<std::string>& arguments) {
   }
   throw Error(ErrorCode::IoError, "batch: cannot find the Python package safeset.batch (looked for " + looked + ")");
 }
+#else
+int runBatch(const std::vector<std::string>&) {
+  throw Error(ErrorCode::IoError,
+              "batch: this safeset was built without its Python package (SAFESET_BUILD_PYTHON=OFF or a sanitizer "
+              "build), which holds the batch layer safeset.batch");
+}
+#endif
 
 }  // namespace
 

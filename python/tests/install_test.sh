@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
 # `cmake --install --component python` into a temporary DESTDIR, then imports the installed
-# package (not the build tree) and runs a small job from it.
+# package (not the build tree) and runs a small job from it; the installed `safeset batch` runs
+# the installed safeset.batch.
 # Usage: install_test.sh BUILD_DIR PYTHON INSTALL_DIR (INSTALL_DIR absolute, without DESTDIR)
 set -euo pipefail
 build=$1 python=$2 install_dir=$3
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 DESTDIR=$tmp cmake --install "$build" --component python >/dev/null
+# The CLI too (the default component), to check that `safeset batch` finds the installed package.
+DESTDIR=$tmp cmake --install "$build" --component Unspecified >/dev/null
+cli=$(find "$tmp" -path '*/bin/safeset' -type f)
+PYTHONDONTWRITEBYTECODE=1 "$cli" batch --help | grep -q -- '--scheduler'
 cd "$tmp"
 PYTHONPATH=$tmp$install_dir PYTHONDONTWRITEBYTECODE=1 "$python" - "$tmp$install_dir" <<'PY'
 import sys

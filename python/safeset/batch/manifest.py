@@ -85,19 +85,13 @@ class Job:
                 if v is True:
                     args.append(flag)
                 elif v is not False:
-                    args.extend([flag, _option_text(v)])
+                    args.extend([flag, str(v)])
         return args
 
     def to_dict(self):
         """What a worker needs to run the job (plain data, picklable and JSON-able)."""
         return {"id": self.id, "command": self.command, "arguments": self.arguments(), "cwd": self.cwd,
                 "out_suffix": self.out_suffix}
-
-
-def _option_text(value):
-    if isinstance(value, float) and value.is_integer():
-        return repr(value)
-    return str(value)
 
 
 def _slug(path):
