@@ -48,7 +48,10 @@ int runBatch(const std::vector<std::string>& arguments) {
     const char* old_path = std::getenv("PYTHONPATH");
     std::string python_path = folder.lexically_normal().string();
     if (old_path != nullptr && *old_path != '\0') python_path += ":" + std::string(old_path);
-    if (setenv("PYTHONPATH", python_path.c_str(), 1) != 0 || setenv("SAFESET_CLI", binary.c_str(), 1) != 0) {
+    // PYTHONSAFEPATH (Python >= 3.11): `-m` does not put the working directory first on sys.path,
+    // where a source checkout's python/safeset (without the extension) could shadow the package.
+    if (setenv("PYTHONPATH", python_path.c_str(), 1) != 0 || setenv("SAFESET_CLI", binary.c_str(), 1) != 0 ||
+        setenv("PYTHONSAFEPATH", "1", 1) != 0) {
       throw Error(ErrorCode::Internal, "batch: cannot set the environment of the Python entry");
     }
     std::vector<std::string> argv_text = {kPython, "-m", "safeset.batch"};

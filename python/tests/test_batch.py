@@ -166,7 +166,7 @@ def test_existing_scheduler(tmp_path):
 
 
 def test_interrupted_batch_resumes_without_rerunning_finished_jobs(tmp_path):
-    manifest = write_manifest(tmp_path, traffic_jobs({"steps": 2, "horizon": 5}))
+    manifest = write_manifest(tmp_path, traffic_jobs({"steps": 10, "horizon": 17}))  # 0.1-1 s each
     out = tmp_path / "out"
     process = subprocess.Popen([CLI, "batch", str(manifest), "--out", str(out), "--workers", "1"],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
