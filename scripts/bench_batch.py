@@ -6,7 +6,10 @@
    batch on a LocalCluster of 2 workers, alternating, REPEAT times; prints the medians and the
    ratio of the batch's job phase (first submit to last result) and of its whole run (with the
    start of the cluster) to the sequential time;
-2. per-job overhead of the batch layer: N short jobs (`safeset reach` of 1 step) run directly with
+2. what the machine gives two processes: the longest job of MANIFEST twice at once (two
+   subprocesses) against twice one after another, REPEAT times (no Dask involved; on an idle
+   2-core machine the ratio is about 0.5);
+3. per-job overhead of the batch layer: N short jobs (`safeset reach` of 1 step) run directly with
    subprocess one after another, and as a batch on 1 worker; (job phase - direct) / N.
 
 Usage: PYTHONPATH=build/release/python /usr/bin/python3 scripts/bench_batch.py [MANIFEST] [--repeat R] [--jobs N]
@@ -48,6 +51,22 @@ def main():
     s, p, w = (statistics.median(v) for v in (sequential, phase, whole))
     print(f"{args.manifest}: {len(rows)} jobs, medians of {args.repeat}: sequential {s:.2f} s; 2 workers: "
           f"job phase {p:.2f} s ({p / s:.2f}x), whole run with the cluster start {w:.2f} s ({w / s:.2f}x)")
+
+    longest, _, _ = max(rows, key=lambda row: row[1]["seconds"])
+    with tempfile.TemporaryDirectory() as folder:
+        argv = [[cli, *longest.arguments(), "--out", os.path.join(folder, f"{i}.json")] for i in range(2)]
+        one_after_another, at_once = [], []
+        for _ in range(args.repeat):
+            start = time.perf_counter()
+            for a in argv:
+                subprocess.run(a, cwd=longest.cwd, check=True, stderr=subprocess.DEVNULL)
+            one_after_another.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            for process in [subprocess.Popen(a, cwd=longest.cwd, stderr=subprocess.DEVNULL) for a in argv]:
+                process.wait()
+            at_once.append(time.perf_counter() - start)
+    a, b = statistics.median(one_after_another), statistics.median(at_once)
+    print(f"the longest job ({longest.id}) twice: one after another {a:.2f} s, at once {b:.2f} s ({b / a:.2f}x)")
 
     with tempfile.TemporaryDirectory() as folder:
         folder = pathlib.Path(folder)

@@ -23,7 +23,7 @@ import uuid
 
 from ..errors import InvalidInputError, IoError
 from . import summary as summaries
-from .execute import START_EVENT_TOPIC, run_job
+from .execute import START_EVENT_TOPIC, run_job, warm_up
 from .manifest import Job, ManifestError, MissingFileError, load_manifest
 
 __all__ = ["Job", "ManifestError", "MissingFileError", "SchedulerError", "check_commands", "find_cli",
@@ -200,6 +200,7 @@ def run_batch(manifest, out, scheduler=None, workers=2, resume=False, cli=None, 
         client, cluster = None, None
         try:
             client, cluster, cluster_label = _connect(scheduler, workers)
+            client.run(warm_up)
             cluster_start_s = time.perf_counter() - started
             jobs_started = time.perf_counter()
             attempts = _run_pending(client, pending, binary, uuid.uuid4().hex, out, base, records, results, bar)

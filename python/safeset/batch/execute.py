@@ -37,6 +37,12 @@ def _log_start(job):
     worker.log_event(START_EVENT_TOPIC, {"id": job["id"], "run": job.get("run"), "worker": worker.address})
 
 
+def warm_up():
+    """Run on every worker at the start (client.run): importing this module on the worker then
+    counts as the cluster's start, not as the first job's time."""
+    return None
+
+
 def error_message(stderr_text, exit_code):
     """The CLI's one-line error (the last "safeset: error:" line), or a description of the exit."""
     for line in reversed(stderr_text.splitlines()):
