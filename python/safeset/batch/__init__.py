@@ -200,7 +200,11 @@ def run_batch(manifest, out, scheduler=None, workers=2, resume=False, cli=None, 
         client, cluster = None, None
         try:
             client, cluster, cluster_label = _connect(scheduler, workers)
-            client.run(warm_up)
+            try:
+                client.run(warm_up)
+            except Exception as e:  # warm_up does nothing: only its import can fail (Dask re-raises it as Exception)
+                raise IoError(f"the workers cannot import safeset.batch (install the package there or put it on "
+                              f"their PYTHONPATH): {e}") from None
             cluster_start_s = time.perf_counter() - started
             jobs_started = time.perf_counter()
             attempts = _run_pending(client, pending, binary, uuid.uuid4().hex, out, base, records, results, bar)
