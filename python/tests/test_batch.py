@@ -231,6 +231,8 @@ def test_command_line_errors(tmp_path):
     both = run_cli(manifest, "--out", tmp_path / "out", "--scheduler", "tcp://127.0.0.1:9", "--workers", "2",
                    timeout=60)
     assert both.returncode == 2 and "--workers applies to the LocalCluster only" in both.stderr
+    unwritable = run_cli(manifest, "--out", "/proc/safeset-batch", timeout=60)
+    assert unwritable.returncode == 6 and "--out /proc/safeset-batch: cannot create the folder" in unwritable.stderr
     no_out = run_cli(manifest, timeout=60)
     assert no_out.returncode == 2 and "--out" in no_out.stderr
     with pytest.raises(batch.MissingFileError):

@@ -21,7 +21,7 @@ import tempfile
 import time
 import uuid
 
-from ..errors import InvalidInputError, IoError
+from ..errors import Error, InvalidInputError, IoError
 from . import summary as summaries
 from .execute import START_EVENT_TOPIC, run_job, warm_up
 from .manifest import Job, ManifestError, MissingFileError, load_manifest
@@ -57,11 +57,15 @@ def check_commands(jobs, cli, manifest="manifest"):
 
 
 def _write_atomically(path, data):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile(dir=path.parent, prefix="." + path.name + ".", delete=False) as f:
-        f.write(data if isinstance(data, bytes) else data.encode("utf-8"))
-        temporary = f.name
-    os.replace(temporary, path)
+    """Writes under a temporary name in the same folder, then renames: never a partial file."""
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path.parent, prefix="." + path.name + ".", delete=False) as f:
+            temporary = f.name
+            f.write(data if isinstance(data, bytes) else data.encode("utf-8"))
+        os.replace(temporary, path)
+    except OSError as e:
+        raise IoError(f"{path}: cannot write ({e.strerror})") from None
 
 
 def _valid_result(path, command):
@@ -207,7 +211,12 @@ def run_batch(manifest, out, scheduler=None, workers=2, resume=False, cli=None, 
                               f"their PYTHONPATH): {e}") from None
             cluster_start_s = time.perf_counter() - started
             jobs_started = time.perf_counter()
-            attempts = _run_pending(client, pending, binary, uuid.uuid4().hex, out, base, records, results, bar)
+            try:
+                attempts = _run_pending(client, pending, binary, uuid.uuid4().hex, out, base, records, results, bar)
+            except Error:
+                raise
+            except OSError as e:  # the connection to the scheduler (CommClosedError is an OSError)
+                raise SchedulerError(f"lost the connection to the scheduler ({e}); --resume continues") from None
             jobs_wall_s = time.perf_counter() - jobs_started
             for job in pending:
                 records[job.id]["attempts"] = attempts.get(job.id, records[job.id]["attempts"])

@@ -77,7 +77,7 @@ def run_job(job, cli):
             process = subprocess.run(argv, cwd=job["cwd"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.PIPE, check=False)
         except OSError as e:
-            return {"id": job["id"], "exit_code": 6, "message": f"cannot run {binary}: {e.strerror}",
+            return {"id": job["id"], "exit_code": 6, "message": f"cannot run {binary} in {job['cwd']}: {e.strerror}",
                     "seconds": time.perf_counter() - start, "result": None, "stderr_tail": "",
                     "worker": worker}
         seconds = time.perf_counter() - start
