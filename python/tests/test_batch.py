@@ -120,6 +120,23 @@ def test_traffic_report_covers_every_scenario(fast_batch):
         assert row["steps"] and len(row["steps"]) == len(row["intervals"])
 
 
+def test_the_commonroad_report_of_docs_batch_md(tmp_path):
+    """examples/batch/commonroad.yaml gives the verdicts docs/batch.md reports."""
+    summary = batch.run_batch(EXAMPLES / "batch" / "commonroad.yaml", tmp_path / "out", workers=2, cli=CLI,
+                              progress=False)
+    report = summary["traffic"]
+    assert summary["counts"]["ok"] == report["scenarios"] == len(COMMONROAD)
+    for stats in report["algorithms"].values():
+        assert (stats["safe_steps"], stats["unsafe_steps"], stats["unsafe_scenarios"]) == (49, 61, 8)
+    assert report["agreement"]["agreeing_scenarios"] == len(COMMONROAD)
+    assert report["agreement"]["disagreeing_steps"] == 0
+    assert {(u["scenario"], u["participant"]) for u in report["unsafe"]} == {
+        ("DEU_A9-2_1_T-1", 2), ("DEU_Muc-3_1_T-1", 2), ("USA_US101-1_1_T-1", 484), ("USA_US101-1_1_T-1", 489),
+        ("USA_US101-3_3_T-1", 399), ("DEU_Guetersloh-36_1_T-1", 38), ("DEU_Moelln-7_1_T-1", 316),
+        ("FRA_Anglet-1_1_T-1", 310)}
+    assert all(u["algorithms"] == ["Alg. 6.1", "Alg. 6.2"] for u in report["unsafe"])
+
+
 def test_worker_killed_during_a_job_is_retried(tmp_path):
     # Jobs of about two seconds, so that one is surely running when its worker is killed.
     jobs = [{"command": "synth", "spec": str(EXAMPLES / "msd_chain/msd_4_alg3.2.yaml"), "name": f"msd4-{i}"}
