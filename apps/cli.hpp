@@ -33,5 +33,6 @@ Command addPlotCommand(CLI::App& app);
 Command addTrafficCommand(CLI::App& app);
 Command addIdentifyCommand(CLI::App& app);
 Command addMpcCommand(CLI::App& app);
+Command addFilterCommand(CLI::App& app);
 
 }  // namespace safeset::cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
       safeset::cli::addTrafficCommand(app),
       safeset::cli::addIdentifyCommand(app),
       safeset::cli::addMpcCommand(app),
+      safeset::cli::addFilterCommand(app),
   };
 
   // CLI11 would report an unknown command as "A subcommand is required".

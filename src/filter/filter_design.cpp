@@ -31,30 +31,31 @@ Vector scalingsOf(const Zonotope& safe_set, const Matrix& fixed_generators) {
   return s;
 }
 
-}  // namespace
-
-FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesignOptions& options) {
+void requireDesignOptions(const SafeSetProblem& problem, const FilterDesignOptions& options) {
   require(!problem.model.continuous(), "filter design: the model must be discrete-time (an identified model)");
   requireProblemShape(problem, "filter design", true);
   require(options.max_steps >= 1, "filter design: max_steps must be >= 1");
   require(options.erase_below >= 0.0, "filter design: erase_below must be >= 0");
-
-  FilterDesign design;
-  SmallStateFeedbackOptions small = options.small;
-  small.progress = options.progress;
-  // Alg. 3.1 for Ŵ ⊕ [-δ, δ]^n_w (docs/numerics.md §11.4): an S_Kx that is recurrent for the
-  // larger disturbance is recurrent for Ŵ (monotonicity), and it absorbs the rounding of the
-  // zero terminal constraint (3.20c) that the hand-over check (3.21) sees when Ŵ is tiny.
   require(std::isfinite(options.recurrent_margin) && options.recurrent_margin >= 0.0,
           "filter design: recurrent_margin must be finite and >= 0");
+}
+
+// Alg. 3.1 for Ŵ ⊕ [-δ, δ]^n_w (docs/numerics.md §11.4): an S_Kx that is recurrent for the
+// larger disturbance is recurrent for Ŵ (monotonicity), and it absorbs the rounding of the
+// zero terminal constraint (3.20c) that the hand-over check (3.21) sees when Ŵ is tiny.
+SafeSetResult recurrentSet(const SafeSetProblem& problem, const FilterDesignOptions& options) {
+  SmallStateFeedbackOptions small = options.small;
+  small.progress = options.progress;
   SafeSetProblem recurrent_problem = problem;
   if (options.recurrent_margin > 0.0) {
     const Index nw = problem.model.system.nw();
     const Zonotope margin(Vector::Zero(nw), options.recurrent_margin * Matrix::Identity(nw, nw));
     recurrent_problem.model = discretize(problem.model.system, problem.model.disturbance + margin);
   }
-  design.recurrent = smallStateFeedback(recurrent_problem, small);  // Alg. 3.1
+  return smallStateFeedback(recurrent_problem, small);  // Alg. 3.1
+}
 
+LargeSafeSetOptions zeroTerminalOptions(const FilterDesignOptions& options) {
   LargeSafeSetOptions large;
   large.auto_steps = true;
   large.steps = 1;
@@ -63,6 +64,36 @@ FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesig
   large.cost = VolumeCost::Sum;
   large.fixed_generators = options.fixed_generators;
   large.progress = options.progress;
+  return large;
+}
+
+// (5.9d): Z̄_x(t_{k+2}) = {Â²x + ÂB̂u + B̂ū} ⊕ ÂŴ ⊕ Ŵ; its reduction keeps the centre, so
+// only the generators of ÂŴ ⊕ Ŵ decide G_P.
+void setTwoStepParallelotope(const SafeSetProblem& problem, FilterDesign& design) {
+  const Zonotope& w = problem.model.disturbance;
+  const Zonotope w_d = problem.model.system.E * w;
+  const Zonotope two_steps = problem.model.A_D * w_d + w_d;
+  const Zonotope p = reduce(two_steps, 1.0, ReductionMethod::Pca);
+  design.c_P_offset = p.center();
+  design.G_P = p.generators();
+  design.G_P_inverse.reset();
+  if (design.G_P.cols() == design.G_P.rows()) {
+    const Eigen::JacobiSVD<Matrix> svd(design.G_P);
+    const Vector& sv = svd.singularValues();
+    if (sv.size() > 0 && sv[sv.size() - 1] > 0.0 && sv[0] / sv[sv.size() - 1] < kMaxInvertibleCondition) {
+      design.G_P_inverse = design.G_P.inverse();
+    }
+  }
+}
+
+}  // namespace
+
+FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesignOptions& options) {
+  requireDesignOptions(problem, options);
+  FilterDesign design;
+  design.recurrent = recurrentSet(problem, options);
+
+  LargeSafeSetOptions large = zeroTerminalOptions(options);
   SafeSetResult first = largeZeroTerminal(problem, design.recurrent, large);  // (3.20)
   design.steps = first.return_step;
 
@@ -83,22 +114,27 @@ FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesig
     large.fixed_generators = design.fixed_generators;
     design.safe_set = largeZeroTerminal(problem, design.recurrent, large);
   }
+  setTwoStepParallelotope(problem, design);
+  return design;
+}
 
-  // (5.9d): Z̄_x(t_{k+2}) = {Â²x + ÂB̂u + B̂ū} ⊕ ÂŴ ⊕ Ŵ; its reduction keeps the centre, so
-  // only the generators of ÂŴ ⊕ Ŵ decide G_P.
-  const Zonotope& w = problem.model.disturbance;
-  const Zonotope w_d = problem.model.system.E * w;
-  const Zonotope two_steps = problem.model.A_D * w_d + w_d;
-  const Zonotope p = reduce(two_steps, 1.0, ReductionMethod::Pca);
-  design.c_P_offset = p.center();
-  design.G_P = p.generators();
-  if (design.G_P.cols() == design.G_P.rows()) {
-    const Eigen::JacobiSVD<Matrix> svd(design.G_P);
-    const Vector& sv = svd.singularValues();
-    if (sv.size() > 0 && sv[sv.size() - 1] > 0.0 && sv[0] / sv[sv.size() - 1] < kMaxInvertibleCondition) {
-      design.G_P_inverse = design.G_P.inverse();
-    }
-  }
+FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDesign& previous,
+                                  const FilterDesignOptions& options) {
+  requireDesignOptions(problem, options);
+  require(previous.steps >= 1, "filter redesign: the previous design has no k_x0");
+  require(previous.fixed_generators.rows() == problem.model.nx() && previous.fixed_generators.cols() >= 1,
+          "filter redesign: the previous design's G_fixed does not fit the model");
+  FilterDesign design;
+  design.recurrent = recurrentSet(problem, options);  // Sec. 5.4.4 (1): S_Kx still exists
+  LargeSafeSetOptions large = zeroTerminalOptions(options);
+  large.auto_steps = false;
+  large.steps = previous.steps;  // Sec. 5.5: the final k_x0 of the offline design
+  large.fixed_generators = previous.fixed_generators;
+  design.safe_set = largeZeroTerminal(problem, design.recurrent, large);  // (2) (3.20), (3) Z_u (3.21)
+  design.steps = previous.steps;
+  design.fixed_generators = previous.fixed_generators;
+  design.erased_generators = previous.erased_generators;
+  setTwoStepParallelotope(problem, design);
   return design;
 }
 

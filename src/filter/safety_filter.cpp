@@ -165,7 +165,7 @@ void SafetyFilter::checkInitialState(const Vector& x) const {
           "contained in Z_x*(t_0) (Thm. 5.6)");
 }
 
-void SafetyFilter::startBackup(const Vector& x) {
+bool SafetyFilter::startBackup(const Vector& x) {
   ++counts_.backup_starts;
   // (5.10) with the (5.9) solution made two steps earlier for t_k: x(t_k) ∈ P(t_k) ⊆ Z_x*(t_0).
   // At k = 1 there is none (ū*(t_0) = u(t_0) was not computed by (5.9)).
@@ -173,7 +173,7 @@ void SafetyFilter::startBackup(const Vector& x) {
     const Vector lambda = -before_.gamma + before_.Gamma * (*design_->G_P_inverse * (x - before_.c_P));
     try {
       backup_.reset(x, lambda);
-      return;
+      return false;
     } catch (const Error&) {
       // Not a parameter vector of x to the accuracy of (2.1) (e.g. a non-conformant sample
       // left P(t_k)): fit one instead, which throws if x is outside Z_x*(t_0).
@@ -186,17 +186,49 @@ void SafetyFilter::startBackup(const Vector& x) {
     // x(t_k) ∉ Z_x*(t_0): the guarantee is void (a non-conformant sample); no backup exists.
     throw Error(ErrorCode::NotCertified, "safety filter: no backup at step " + std::to_string(k_) + ": " + e.what());
   }
+  return true;
 }
 
-SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
+void SafetyFilter::requireState(const Vector& x) const {
   require(started_, "safety filter: step() called before reset()");
-  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  const Index nx = problem_->model.nx();
   require(x.size() == nx, "safety filter: x(t_k) has " + count(x.size()) + " entries, expected n_x = " + count(nx));
   requireFinite(x, "safety filter: x(t_k)");
+}
+
+void SafetyFilter::requireDesired(const Vector& desired_next) const {
+  const Index nu = problem_->model.nu();
   require(desired_next.size() == nu, "safety filter: the desired input has " + count(desired_next.size()) +
                                          " entries, expected n_u = " + count(nu));
   requireFinite(desired_next, "safety filter: the desired input");
+}
 
+void SafetyFilter::applyBackup(const Vector& x, SafetyFilterStep& result) {  // Alg. 5.1 lines 7-12
+  if (!in_backup_) {
+    result.backup_fitted = startBackup(x);
+    in_backup_ = true;
+    result.backup_start = true;
+  }
+  result.input = backup_.input(x);  // (3.4), (3.21)
+  result.backup = true;
+  ++counts_.backup_steps;
+}
+
+void SafetyFilter::finishStep(const Vector& x, const SafetyFilterStep& result, const Vector& desired_next,
+                              Solution next) {
+  before_ = std::move(last_);
+  last_ = std::move(next);
+  last_state_ = x;
+  last_input_ = result.input;
+  last_desired_ = desired_next;
+  ++k_;
+  ++counts_.steps;
+}
+
+SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
+  requireState(x);
+  requireDesired(desired_next);
+  const Index nu = problem_->model.nu();
   SafetyFilterStep result;
   if (k_ > 0) {
     checkConformance(x, result);
@@ -207,15 +239,8 @@ SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next)
   if (last_.feasible) {  // Alg. 5.1 lines 4-6
     result.input = last_.input;
     in_backup_ = false;
-  } else {  // lines 7-12
-    if (!in_backup_) {
-      startBackup(x);
-      in_backup_ = true;
-      result.backup_start = true;
-    }
-    result.input = backup_.input(x);  // (3.4), (3.21)
-    result.backup = true;
-    ++counts_.backup_steps;
+  } else {
+    applyBackup(x, result);
   }
   result.intervened = last_desired_.size() == nu && (result.input - last_desired_).cwiseAbs().maxCoeff() > 0.0;
   if (result.intervened) ++counts_.interventions;
@@ -224,15 +249,49 @@ SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next)
   solveFilterProgram(x, result.input, desired_next, next);  // line 15
   result.solved = next.feasible;
   if (!next.feasible) ++counts_.infeasible;
-  before_ = std::move(last_);
-  last_ = std::move(next);
-
-  last_state_ = x;
-  last_input_ = result.input;
-  last_desired_ = desired_next;
-  ++k_;
-  ++counts_.steps;
+  finishStep(x, result, desired_next, std::move(next));
   return result;
+}
+
+SafetyFilterStep SafetyFilter::stepBackup(const Vector& x) {
+  require(started_ && k_ > 0, "safety filter: stepBackup() needs a step() after reset() first (Thm. 5.6 at k = 0)");
+  requireState(x);
+  SafetyFilterStep result;
+  checkConformance(x, result);
+  applyBackup(x, result);  // ū*(t_k) = ∅ (Sec. 5.4.4)
+  result.intervened = last_desired_.size() == problem_->model.nu() &&
+                      (result.input - last_desired_).cwiseAbs().maxCoeff() > 0.0;
+  if (result.intervened) ++counts_.interventions;
+  const Vector no_desired;  // ũ(t_{k+1}) is not checked: ū*(t_{k+1}) = ∅ in any case
+  finishStep(x, result, no_desired, Solution{});
+  return result;
+}
+
+bool SafetyFilter::adopt(int k, const Vector& x, const Vector& u, const Vector& desired_next) {
+  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  require(k >= 1, "safety filter: adopt() needs k >= 1");
+  require(x.size() == nx, "safety filter: x(t_k) has " + count(x.size()) + " entries, expected n_x = " + count(nx));
+  require(u.size() == nu, "safety filter: u(t_k) has " + count(u.size()) + " entries, expected n_u = " + count(nu));
+  require(desired_next.size() == nu, "safety filter: the desired input has " + count(desired_next.size()) +
+                                         " entries, expected n_u = " + count(nu));
+  requireFinite(x, "safety filter: x(t_k)");
+  requireFinite(u, "safety filter: u(t_k)");
+  requireFinite(desired_next, "safety filter: the desired input");
+  require(inPolytope(problem_->input_constraints, u, kInputTolerance), "safety filter: u(t_k) is not in U");
+  Solution next;
+  solveFilterProgram(x, u, desired_next, next);  // Alg. 5.1 line 15 for the new model
+  if (!next.feasible) return false;
+  started_ = true;
+  in_backup_ = false;
+  before_ = Solution{};
+  last_ = std::move(next);
+  last_state_ = x;
+  last_input_ = u;
+  last_desired_ = desired_next;
+  k_ = k + 1;
+  counts_ = SafetyFilterCounts{};
+  violations_.clear();
+  return true;
 }
 
 void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out) {

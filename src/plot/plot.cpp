@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "safeset/core/error.hpp"
@@ -511,6 +512,90 @@ void requireTrafficAlone(const std::vector<nlohmann::json>& files, const std::ve
 }
 
 }  // namespace
+
+std::string plotFilterInputsSvg(const nlohmann::json& result, const ProblemSpec* spec, const PlotOptions& options,
+                                const std::string& source) {
+  require(result.is_object() && stringEntry(result, "command") == "filter",
+          source + ": command: expected a filter result");
+  const auto it = result.find("trajectory");
+  require(it != result.end() && it->is_object(), source + ": trajectory: missing (run filter with --plot)");
+  const auto read = [&](const char* key) {
+    require(it->contains(key) && (*it)[key].is_array() && !(*it)[key].empty(),
+            source + ": trajectory." + key + ": expected a nonempty list");
+    std::vector<Vector> out;
+    for (std::size_t i = 0; i < (*it)[key].size(); ++i)
+      out.push_back(vectorFromJson((*it)[key][i], source + ": trajectory." + key + "[" + std::to_string(i) + "]"));
+    return out;
+  };
+  const std::vector<Vector> desired = read("desired"), applied = read("applied");
+  require(desired.size() == applied.size(), source + ": trajectory: desired and applied differ in length");
+  require(result.contains("design") && result["design"].is_object(), source + ": design: missing");
+  const double dt = spec ? spec->system.dt : 1.0;
+  const Index nu = applied.front().size();
+  std::vector<int> installed;
+  if (result.contains("updates") && result["updates"].is_array())
+    for (const nlohmann::json& u : result["updates"])
+      if (u.contains("installed_step") && u["installed_step"].is_number_integer())
+        installed.push_back(u["installed_step"].get<int>());
+  const int panels = static_cast<int>(nu);
+  require(panels >= 1 && panels <= 100, "plot: 1 to 100 input panels");
+  const int cols = options.columns > 0 ? options.columns : std::min(panels, 3);
+  const int rows = (panels + cols - 1) / cols;
+  SvgFigure svg(rows, cols, options.panel_width, options.panel_height * 0.6);
+  svg.setTitle(options.title.empty() ? "safety filter: desired and applied input (Fig. 5.3)" : options.title);
+  Style applied_style = Style::outlined(kTrajectory, 1.0);
+  Style desired_style = Style::outlined(kTerminalStroke, 1.0);
+  desired_style.dash = "4 2";
+  Style intervention = Style::filledOutlined(kViolating, 1.0, kViolating, 0.5);
+  Style update = Style::outlined(kRecurrentStroke, 0.8);
+  Style bound = Style::outlined(kConstraintStroke, 1.2);
+  bound.dash = "6 3";
+  const double t_end = dt * static_cast<double>(applied.size() - 1);
+  for (int p = 0; p < panels; ++p) {
+    SvgPanel& panel = svg.panel(p / cols, p % cols);
+    panel.setAspect(Aspect::Free);
+    const std::string label = spec && spec->input_names && static_cast<std::size_t>(p) < spec->input_names->size()
+                                  ? (*spec->input_names)[static_cast<std::size_t>(p)]
+                                  : "u_" + std::to_string(p + 1);
+    panel.setAxisLabels("t [s]", label);
+    std::vector<Point2> want, got;
+    for (std::size_t k = 0; k < applied.size(); ++k) {
+      require(applied[k].size() == nu && desired[k].size() == nu, source + ": trajectory: vectors of different sizes");
+      want.push_back({dt * static_cast<double>(k), desired[k](p)});
+      got.push_back({dt * static_cast<double>(k), applied[k](p)});
+    }
+    if (want.size() >= 2) {
+      panel.polyline(want, desired_style);
+      panel.polyline(got, applied_style);
+    }
+    for (std::size_t k = 1; k < applied.size(); ++k)
+      if (applied[k] != desired[k]) panel.marker(got[k], 2.0, intervention);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const std::vector<Point2>* series : {&want, &got}) {
+      for (const Point2& q : *series) {
+        lo = std::min(lo, q.y);
+        hi = std::max(hi, q.y);
+      }
+    }
+    if (spec && spec->input_constraints && spec->input_constraints->dim() == nu) {
+      const Interval box = spec->input_constraints->boxEnclosure();
+      for (const double v : {box.lower()(p), box.upper()(p)})
+        if (std::isfinite(v)) {
+          panel.polyline({{0.0, v}, {t_end, v}}, bound);
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
+    }
+    for (const int k : installed)
+      if (k >= 0 && std::isfinite(lo)) panel.polyline({{dt * k, lo}, {dt * k, hi}}, update);
+  }
+  svg.addLegendEntry("desired input", desired_style);
+  svg.addLegendEntry("applied input", applied_style);
+  svg.addLegendEntry("intervention (applied differs from desired)", intervention);
+  if (!installed.empty()) svg.addLegendEntry("model update installed", update);
+  if (spec) svg.addLegendEntry("bounds of U", bound);
+  return svg.render();
+}
 
 std::string plotMpcTimeSeriesSvg(const nlohmann::json& result, const ProblemSpec* spec, const PlotOptions& options,
                                  const std::string& source) {

@@ -50,4 +50,15 @@ struct FilterDesign {
 /// or Infeasible), InvalidInput on bad options or a CT model.
 [[nodiscard]] FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesignOptions& options);
 
+/// The re-design of an online model update (Sec. 5.4.4) for `problem`, the model with the
+/// enlarged Ŵ_D (same Â_D, B̂_D, X, U, K): Alg. 3.1 again (S_Kx must still exist), (3.20) at the
+/// k_{x,0} of `previous` with its G_fixed (after erasing; no search, no further erasing, as
+/// Sec. 5.5 keeps the final k_{x,0} for all updates), its Z_u (3.21), G_P and G_P⁻¹ of the new
+/// ÂŴ ⊕ Ŵ. options.fixed_generators, max_steps and erase_below are not used. Not
+/// warm-started: (3.20) is one Clp LP built from scratch (synthesis/large_safe_set.hpp has no
+/// warm start). Throws what designSafetyFilter throws (NotCertified or Infeasible when no safe
+/// set exists for the enlarged Ŵ_D).
+[[nodiscard]] FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDesign& previous,
+                                                const FilterDesignOptions& options);
+
 }  // namespace safeset

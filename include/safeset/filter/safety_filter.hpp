@@ -12,8 +12,9 @@
 ///   - the conformance check (Def. 5.1) of the sample (x(t_{k−1}), u(t_{k−1}), x(t_k)):
 ///     ŵ = x(t_k) − Â x(t_{k−1}) − B̂ u(t_{k−1}) ∈ E Ŵ_D.
 /// A violation is reported (SafetyFilterStep::conformant, violations()); the update of the
-/// model (Sec. 5.4.4) is not done here: an updater reads violations(), builds a new
-/// FilterDesign and a new SafetyFilter. Without conformance the guarantee (Thm. 5.6) is void:
+/// model (Sec. 5.4.4) is not done here but by UpdatingSafetyFilter (updating_safety_filter.hpp),
+/// which uses stepBackup() while an update runs and adopt() to hand over to the filter of the
+/// updated model. Without conformance the guarantee (Thm. 5.6) is void:
 /// the filter keeps running, and a backup start whose state is outside Z_x*(t_0) throws
 /// NotCertified (no backup exists there).
 ///
@@ -49,6 +50,7 @@ struct SafetyFilterStep {
   bool backup_start = false;///< the backup started at this step
   /// u(t_k) differs from the desired ũ(t_k) given one step earlier (false at k = 0).
   bool intervened = false;
+  bool backup_fitted = false;  ///< the backup started with λ_{x,0} from (2.1), not (5.10)
   bool solved = false;      ///< (5.9) for ũ(t_{k+1}) was feasible: ū*(t_{k+1}) is set
   bool conformant = true;   ///< the sample ending at x(t_k) is in the model (true at k = 0)
   double conformance_scaling = 0.0;  ///< ||λ||_∞ of ŵ in E Ŵ_D (+inf off its hull; 0 at k = 0)
@@ -89,6 +91,21 @@ class SafetyFilter {
   /// above; NotCertified if a backup must start from a state outside Z_x*(t_0) (only after a
   /// non-conformant sample).
   SafetyFilterStep step(const Vector& x, const Vector& desired_next);
+  /// Alg. 5.1 with ū*(t_k) = ∅ and no (5.9) (Sec. 5.4.4: while a model update runs there is no
+  /// conformant model): the conformance check, then u(t_k) from the backup (3.4)/(3.21), started
+  /// here (by (5.10) if the (5.9) answer made for t_k exists, else by (2.1)) unless it is running;
+  /// ū*(t_{k+1}) = ∅. Preconditions and errors as step(), except that it must not be the first
+  /// step after reset() (InvalidInput: Thm. 5.6 needs (5.9) at k = 0).
+  SafetyFilterStep stepBackup(const Vector& x);
+
+  /// Takes over a plant at step k from another filter (the old model's, Sec. 5.4.4): x = x(t_k),
+  /// u = u(t_k) (applied by the other filter), desired_next = ũ(t_{k+1}). Solves (5.9) for them
+  /// and returns whether it was feasible. If it was, the next step() applies ū*(t_{k+1}) and a
+  /// backup from t_{k+2} on has its (5.10); if not, the filter is left as before the call (the
+  /// caller keeps the old filter and tries again at the next step, CH4_CH5.md §5 item 22). The
+  /// counters restart. InvalidInput on wrong sizes, non-finite entries, k < 1 or u ∉ U.
+  bool adopt(int k, const Vector& x, const Vector& u, const Vector& desired_next);
+
   /// step(x, desired_next).input.
   [[nodiscard]] Vector filter(const Vector& x, const Vector& desired_next) { return step(x, desired_next).input; }
 
@@ -111,7 +128,11 @@ class SafetyFilter {
   void setInputRowsBackoff(bool on);
   void checkConformance(const Vector& x, SafetyFilterStep& result);
   void checkInitialState(const Vector& x) const;
-  void startBackup(const Vector& x);
+  bool startBackup(const Vector& x);
+  void requireState(const Vector& x) const;
+  void requireDesired(const Vector& desired_next) const;
+  void applyBackup(const Vector& x, SafetyFilterStep& result);
+  void finishStep(const Vector& x, const SafetyFilterStep& result, const Vector& desired_next, Solution next);
 
   const SafeSetProblem* problem_;
   const FilterDesign* design_;

@@ -88,6 +88,14 @@ struct PlotOptions {
 [[nodiscard]] std::string plotMpcTimeSeriesSvg(const nlohmann::json& result, const ProblemSpec* spec,
                                                const PlotOptions& options, const std::string& source = "result");
 
+/// Desired vs applied input of a `safeset filter` result (Fig. 5.3): one panel per input over
+/// t = k dt (ũ(t_k) dashed, u(t_k) solid), steps where the filter intervened marked, update
+/// installations as vertical lines, and U's box bounds (spec may be null). Uses title, columns,
+/// panel_width and panel_height (× 0.6). InvalidInput "<source>: ..." for a file that is not a
+/// filter result or has no trajectory.
+[[nodiscard]] std::string plotFilterInputsSvg(const nlohmann::json& result, const ProblemSpec* spec,
+                                              const PlotOptions& options, const std::string& source = "result");
+
 /// Parses "i,j" (state numbers counted from 1, as in x_1) into a 0-based pair. InvalidInput
 /// naming `what` (e.g. "--dims") if malformed or i == j; the upper bound is checked when plotting.
 [[nodiscard]] std::pair<Index, Index> parseDimsPair(const std::string& text, const std::string& what = "--dims");
