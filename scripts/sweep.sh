@@ -2,8 +2,9 @@
 # Acceptance sweep of issue 3: for every example spec given (default: all of examples/), run
 # `safeset synth` and then `safeset simulate --runs 1000 --steps 300` on its result, and print
 # one line per example: synth time, certificate min margin, simulate time and the violation
-# summary. Specs with an `mpc:` section instead run `safeset mpc --runs R` (their own run length);
-# specs with neither section, or without a system (templates), are skipped. Usage: scripts/sweep.sh [--runs R] [--steps T] [--timeout S] [SPEC.yaml ...]
+# summary. Specs with an `mpc:` section instead run `safeset mpc --runs R` (their own run length),
+# specs with a `filter:` section `safeset filter --seed 1` (the spec's filter.steps);
+# specs with none of these sections, or without a system (templates), are skipped. Usage: scripts/sweep.sh [--runs R] [--steps T] [--timeout S] [SPEC.yaml ...]
 # Expects a release build (cmake --preset release && cmake --build --preset release).
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -36,8 +37,14 @@ for f in "${specs[@]}"; do
       rc=$?
       [[ $rc -ne 0 ]] && summary="$summary (exit $rc: $(tail -1 "$out/err"))"
       echo "$name: mpc $(echo "$(date +%s.%N) - $t0" | bc) s: $summary"
+    elif grep -q '^filter:' "$f"; then
+      # A safety-filter spec (Chapter 5): identification, design, one closed loop with updates.
+      summary=$(timeout "$limit" "$cli" filter "$f" --seed 1 2>"$out/err")
+      rc=$?
+      [[ $rc -ne 0 ]] && summary="$summary (exit $rc: $(tail -1 "$out/err"))"
+      echo "$name: filter $(echo "$(date +%s.%N) - $t0" | bc) s: $summary"
     else
-      echo "$name: skipped (no synthesis: or mpc: section)"
+      echo "$name: skipped (no synthesis:, mpc: or filter: section)"
     fi
     continue
   fi

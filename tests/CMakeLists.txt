@@ -38,6 +38,8 @@ foreach(t ${_cli_tests})
   add_test(NAME cli.${_name} COMMAND bash ${t} $<TARGET_FILE:safeset_cli> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${_name} PROPERTIES LABELS cli ENVIRONMENT "OPENBLAS_NUM_THREADS=1")
 endforeach()
+# The 3-D example of Sec. 5.5.2 designs for about 20 s on a loaded machine.
+set_tests_properties(cli.filter_unstable_3d PROPERTIES LABELS "cli;slow")
 
 # The installed package works for a consumer project (find_package + safeset::safeset).
 # Not under the sanitizers: the consumer would need the same instrumentation flags.

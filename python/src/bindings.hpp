@@ -23,6 +23,8 @@ void bindSets(py::module_& m);
 void bindJobs(py::module_& m);
 /// mpc (the `safeset mpc` job) and MpcController (the online controller of Alg. 4.1).
 void bindMpc(py::module_& m);
+/// filter_run (the `safeset filter` job) and SafetyFilter (Alg. 5.1 with online updates).
+void bindFilter(py::module_& m);
 /// plot (plot/plot.hpp): result dicts -> SVG.
 void bindPlot(py::module_& m);
 

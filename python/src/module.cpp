@@ -10,5 +10,6 @@ PYBIND11_MODULE(_safeset, m) {
   safeset::python::bindSets(m);
   safeset::python::bindJobs(m);
   safeset::python::bindMpc(m);
+  safeset::python::bindFilter(m);
   safeset::python::bindPlot(m);
 }

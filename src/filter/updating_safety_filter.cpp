@@ -167,8 +167,10 @@ UpdatingFilterStep UpdatingSafetyFilter::step(const Vector& x, const Vector& des
   // The simulated clock: wait for the worker when the update is due (never earlier).
   if ((worker_.valid() || ready_) && k_ >= dueStep()) {
     if (worker_.valid()) {
+      const Stopwatch wait;
       ready_ = worker_.get();
       worker_ = std::future<Outcome>();
+      result.waited_seconds = wait.seconds();
     }
     if (k_ >= dueStep()) installUpdate(result);
   }

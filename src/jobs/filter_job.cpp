@@ -53,18 +53,15 @@ std::string number(double v) {
   return text;
 }
 
-}  // namespace
-
-FilterJobResult runFilterJob(const ProblemSpec& spec, const FilterJobOptions& options) {
+// Training data, identification and design, drawing from `rng` (the run goes on with it).
+FilterJobResult designWithStream(const ProblemSpec& spec, const FilterJobOptions& options, std::mt19937_64& rng) {
   require(options.steps >= 0, "filter: --steps must be >= 1");
-  const Stopwatch total;
   const FilterSpec f = parseFilterSpec(spec);
   const Index nx = f.plant.nx(), nu = f.plant.nu();
   FilterJobResult r;
   r.steps = options.steps > 0 ? options.steps : f.steps;
   r.seed = options.seed;
   r.update = f.update;
-  std::mt19937_64 rng(options.seed);
 
   TransitionData data;
   if (options.data) {
@@ -111,14 +108,32 @@ FilterJobResult runFilterJob(const ProblemSpec& spec, const FilterJobOptions& op
                      std::to_string(r.initial.design.fixed_generators.cols()) + " of " +
                      std::to_string(design.fixed_generators.cols()) + " directions kept (" +
                      number(r.design_seconds) + " s)");
+  r.update.design = design;
+  r.update.design.progress = nullptr;
+  return r;
+}
 
-  UpdateOptions update = f.update;
-  update.design = design;
-  update.design.progress = nullptr;
-  UpdatingSafetyFilter filter(r.initial, update);
+}  // namespace
+
+FilterJobResult designFilterJob(const ProblemSpec& spec, const FilterJobOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  return designWithStream(spec, options, rng);
+}
+
+FilterJobResult runFilterJob(const ProblemSpec& spec, const FilterJobOptions& options) {
+  const Stopwatch total;
+  std::mt19937_64 rng(options.seed);
+  FilterJobResult r = designWithStream(spec, options, rng);
+  const FilterSpec f = parseFilterSpec(spec);
+  if (!f.uniform_desired) {  // the spec checked k <= filter.steps; --steps may go further
+    for (int k = 0; k <= r.steps; ++k)
+      require(f.input_box.toPolytope().contains(f.desiredAt(k)),
+              sourcePrefixed(spec, "filter.desired: the desired input leaves U at k = " + std::to_string(k)));
+  }
+  UpdatingSafetyFilter filter(r.initial, r.update);
   filter.reset(f.initial_input);
-  const HPolytope& X = problem.state_constraints;
-  const HPolytope& U = problem.input_constraints;
+  const HPolytope& X = r.initial.problem.state_constraints;
+  const HPolytope& U = r.initial.problem.input_constraints;
   auto desiredAt = [&](int k) { return f.uniform_desired ? uniformIn(f.input_box, rng) : f.desiredAt(k); };
   Vector x = f.initial_state;
   Vector desired_now = desiredAt(0);
@@ -128,7 +143,7 @@ FilterJobResult runFilterJob(const ProblemSpec& spec, const FilterJobOptions& op
     const Vector desired_next = desiredAt(k + 1);
     const Stopwatch step_clock;
     const UpdatingFilterStep s = filter.step(x, desired_next);
-    step_seconds.push_back(step_clock.seconds());
+    step_seconds.push_back(step_clock.seconds() - s.waited_seconds);  // the simulated clock's wait is not filter time
     if (s.backup) {
       if (r.backup_periods.empty() || r.backup_periods.back().last != k - 1 ||
           r.backup_periods.back().updating != s.updating)

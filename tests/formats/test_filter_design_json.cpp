@@ -13,15 +13,32 @@ namespace safeset {
 namespace {
 
 // x+ = 0.5 x + u + w, |w| <= 0.1, X = [-1, 1], U = [-0.5, 0.5], K = -0.25.
-FilterDesign scalarDesign() {
+SafeSetProblem scalarProblem() {
   const LinearSystem system{TimeDomain::Discrete, Matrix{{0.5}}, Matrix{{1.0}}, Matrix{{1.0}}, 1.0};
   const Interval X = Interval::symmetric(Vector::Ones(1));
   const Interval U = Interval::symmetric(Vector::Constant(1, 0.5));
-  const SafeSetProblem problem{discretize(system, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope()),
-                               X.toPolytope(), U.toPolytope(), Matrix{{-0.25}}, Zonotope()};
+  return SafeSetProblem{discretize(system, Interval::symmetric(Vector::Constant(1, 0.1)).toZonotope()),
+                        X.toPolytope(), U.toPolytope(), Matrix{{-0.25}}, Zonotope()};
+}
+
+FilterDesign scalarDesign() {
   FilterDesignOptions options;
   options.fixed_generators = Matrix{{1.0, -0.5}};
-  return designSafetyFilter(problem, options);
+  return designSafetyFilter(scalarProblem(), options);
+}
+
+TEST(FilterDesignJson, FilterFileRoundTrip) {
+  const FilterModel model{scalarProblem(), scalarDesign()};
+  const FilterModel back = filterModelFromJson(nlohmann::json::parse(filterModelToJson(model).dump()), "f.json");
+  EXPECT_EQ(back.problem.model.A_D, model.problem.model.A_D);
+  EXPECT_EQ(back.problem.model.B_D, model.problem.model.B_D);
+  EXPECT_EQ(back.problem.model.disturbance.generators(), model.problem.model.disturbance.generators());
+  EXPECT_EQ(back.problem.K, model.problem.K);
+  EXPECT_EQ(back.problem.state_constraints.h(), model.problem.state_constraints.h());
+  EXPECT_EQ(back.design.safe_set.safe_set.generators(), model.design.safe_set.safe_set.generators());
+  nlohmann::json bad = filterModelToJson(model);
+  bad["model"].erase("B_D");
+  EXPECT_THROW((void)filterModelFromJson(bad, "f.json"), Error);
 }
 
 TEST(FilterDesignJson, RoundTrip) {

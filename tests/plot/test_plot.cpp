@@ -279,5 +279,25 @@ TEST(Plot, MpcResultAndItsTimeSeries) {
             ErrorCode::InvalidInput);
 }
 
+TEST(Plot, FilterResultDesiredAndAppliedInput) {
+  const nlohmann::json j = nlohmann::json::parse(R"({
+    "command": "filter", "design": {"k_x0": 3},
+    "updates": [{"installed_step": 2}],
+    "trajectory": {"states": [[0, 0], [1, 0], [1, 1]], "desired": [[0.5], [2.0], [1.0]],
+                   "applied": [[0.1], [1.5], [1.0]]}})");
+  const std::string svg = plotFilterInputsSvg(j, nullptr, PlotOptions{}, "filter.json");
+  EXPECT_NE(svg.find("desired input"), std::string::npos);
+  EXPECT_NE(svg.find("intervention"), std::string::npos);
+  EXPECT_NE(svg.find("model update installed"), std::string::npos);
+  EXPECT_NE(svg.find("u_1"), std::string::npos);
+  nlohmann::json bare = j;
+  bare.erase("trajectory");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotFilterInputsSvg(bare, nullptr, PlotOptions{}, "filter.json"); })
+                .find("filter.json: trajectory: missing"),
+            std::string::npos);
+  EXPECT_EQ(test::codeOf([&] { (void)plotFilterInputsSvg(nlohmann::json::object(), nullptr, PlotOptions{}); }),
+            ErrorCode::InvalidInput);
+}
+
 }  // namespace
 }  // namespace safeset

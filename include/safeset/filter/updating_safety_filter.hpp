@@ -91,6 +91,9 @@ struct UpdatingFilterStep {
   bool update_started = false;
   bool update_installed = false;
   bool adopted = false;      ///< a new model's filter took over at this step
+  /// Wall clock spent waiting for the worker at the due step (simulated clock only; a
+  /// real-time filter would not wait but install later): not part of the filter's step time.
+  double waited_seconds = 0.0;
 };
 
 class UpdatingSafetyFilter {

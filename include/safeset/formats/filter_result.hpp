@@ -37,7 +37,7 @@ struct FilterJobResult {
   std::vector<BackupPeriod> backup_periods;
   int state_violations = 0, input_violations = 0;
   std::vector<int> violation_steps;  ///< k with x(t_{k+1}) ∉ X or u(t_k) ∉ U (first 100)
-  TimeStats filter_step;         ///< wall clock of UpdatingSafetyFilter::step
+  TimeStats filter_step;         ///< wall clock of UpdatingSafetyFilter::step, without the simulated clock's wait
   TimeStats update_seconds;      ///< measured durations of the updates
   std::vector<Vector> states, desired, applied;  ///< x(t_k), ũ(t_k), u(t_k)
   double total_seconds = 0.0;

@@ -26,6 +26,10 @@ struct FilterJobOptions {
   ProgressSink progress;
 };
 
+/// The first part of runFilterJob: training data (from std::mt19937_64(seed)), identification
+/// and design; the result has no closed loop (steps, update options set). Throws as runFilterJob.
+[[nodiscard]] FilterJobResult designFilterJob(const ProblemSpec& spec, const FilterJobOptions& options);
+
 /// Throws InvalidInput (the spec's filter section, data that do not fit the plant, a K that
 /// does not stabilise the identified (Â_D, B̂_D)), what identifyModel throws (InvalidInput on
 /// bad data), what designSafetyFilter throws (NotCertified / Infeasible: no safe set for the

@@ -1,0 +1,90 @@
+// The `filter:` section of a spec (formats/filter_spec.hpp): the bundled examples, and one
+// error per kind of bad input, each naming the field.
+#include "safeset/formats/filter_spec.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "safeset/formats/spec_node.hpp"
+#include "source_dir.hpp"
+#include "test_support.hpp"
+
+namespace safeset {
+namespace {
+
+using test::invalidInputMessage;
+
+std::string exampleText() { return readTextFile(test::sourceDir() + "/examples/filter/msd_2d.yaml"); }
+
+/// The example with `from` replaced by `to` (must occur).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = exampleText();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string errorOf(const std::string& text) {
+  return invalidInputMessage([&] { (void)parseFilterSpec(parseSpec(text, "msd.yaml")); });
+}
+
+TEST(FilterSpec, ParsesTheExamples) {
+  const FilterSpec s = parseFilterSpec(parseSpec(exampleText(), "msd.yaml"));
+  EXPECT_EQ(s.training_samples, 600);
+  EXPECT_EQ(s.generators, "half_circle:20");
+  EXPECT_EQ(s.design.max_steps, 50);
+  EXPECT_EQ(s.steps, 201);
+  EXPECT_FALSE(s.uniform_desired);
+  ASSERT_EQ(s.sines.size(), 2U);
+  EXPECT_DOUBLE_EQ(s.desiredAt(50)(0), 2.0 * std::sin(M_PI * 0.5) + 0.5 * std::sin(M_PI * 6.0));
+  EXPECT_EQ(s.update.clock, UpdateClock::Fixed);
+  EXPECT_EQ(s.update.periods, 1);
+  EXPECT_EQ(s.state_box.lower(), (Vector{{-1.0, -0.4}}));
+  const FilterSpec u = parseFilterSpec(loadSpec(test::sourceDir() + "/examples/filter/unstable_3d.yaml"));
+  EXPECT_TRUE(u.uniform_desired);
+  EXPECT_EQ(u.training_samples, 100);
+  EXPECT_EQ(u.disturbance.numGenerators(), 3);
+}
+
+TEST(FilterSpec, MeasuredClock) {
+  const FilterSpec s = parseFilterSpec(parseSpec(edited("  steps: 201", "  steps: 201\n  update: {clock: measured}"),
+                                                 "msd.yaml"));
+  EXPECT_EQ(s.update.clock, UpdateClock::Measured);
+}
+
+TEST(FilterSpec, BadInputNamesTheField) {
+  EXPECT_NE(errorOf(edited("amplitude: [2.0]", "amplitude: [3.0]")).find("leaves U"), std::string::npos);
+  EXPECT_NE(errorOf(edited("initial_state: [-0.7, 0.99999]", "initial_state: [-0.7, 1.5]")).find("x(t_0) must lie in X"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("initial_input: [-0.2]", "initial_input: [2.6]")).find("u(t_0) must lie in U"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("  max_steps: 50", "  max_steps: 50\n  colour: red")).find("colour"), std::string::npos);
+  EXPECT_NE(errorOf(edited("time: discrete", "time: continuous")).find("discrete-time"), std::string::npos);
+  EXPECT_NE(errorOf(edited("feedback: {K: [[-4.12, -5.32]]}\n", "")).find("feedback"), std::string::npos);
+  EXPECT_NE(errorOf(edited("  steps: 201", "  steps: 201\n  update: {clock: measured, periods: 2}")).find("periods"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("training: {samples: 600}", "training: {samples: 3}")).find("training.samples"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("state: {lower: [-1, -0.4], upper: [1, 1]}", "state: {H: [[1, 1]], h: [1]}")).find("box"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("sines: [{amplitude: [2.0], frequency: 0.01}, {amplitude: [0.5], frequency: 0.12}]",
+                           "sines: []")).find("desired.sines"), std::string::npos);
+  EXPECT_NE(errorOf(edited("    sines: [{amplitude: [2.0], frequency: 0.01}, {amplitude: [0.5], frequency: 0.12}]\n", "")
+                        .replace(exampleText().find("desired:"), 8, "desired: sawtooth")).find("desired"),
+            std::string::npos);
+}
+
+TEST(FilterSpec, BoxOfPolytope) {
+  const Interval box(Vector{{-1.0, 0.0}}, Vector{{2.0, 3.0}});
+  const std::optional<Interval> back = boxOfPolytope(box.toPolytope());
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->lower(), box.lower());
+  EXPECT_EQ(back->upper(), box.upper());
+  EXPECT_FALSE(boxOfPolytope(HPolytope(Matrix{{1.0, 1.0}}, Vector{{1.0}})).has_value());
+}
+
+}  // namespace
+}  // namespace safeset
