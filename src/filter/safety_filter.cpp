@@ -130,6 +130,8 @@ void SafetyFilter::reset(const Vector& u0) {
   last_desired_.resize(0);
   counts_ = SafetyFilterCounts{};
   violations_.clear();
+  fixed_options_.warm_start.clear();  // a reset run repeats a fresh filter's run
+  projection_options_.warm_start.clear();
 }
 
 void SafetyFilter::checkConformance(const Vector& x, SafetyFilterStep& result) {
@@ -309,17 +311,19 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
     qp_.lower.head(nu) = desired;
     qp_.upper.head(nu) = desired;
     setInputRowsBackoff(false);
-    solver_.solve(qp_, DenseQpOptions{}, qp_solution_);
+    solver_.solve(qp_, fixed_options_, qp_solution_);
     setInputRowsBackoff(true);
     qp_.lower.head(nu).setConstant(-kInf);
     qp_.upper.head(nu).setConstant(kInf);
     if (qp_solution_.info.status == SolveStatus::Optimal) {
+      fixed_options_.warm_start = qp_solution_.active_set;  // the next step's start (Goldfarb-Idnani)
       Vector v = qp_solution_.x;
       v.head(nu) = desired;
       if (acceptSolution(v, c_fixed, out)) return;
     }
   }
-  solver_.solve(qp_, DenseQpOptions{}, qp_solution_);  // (5.9a): the projection
+  solver_.solve(qp_, projection_options_, qp_solution_);  // (5.9a): the projection
+  if (qp_solution_.info.status == SolveStatus::Optimal) projection_options_.warm_start = qp_solution_.active_set;
   out.feasible = qp_solution_.info.status == SolveStatus::Optimal && acceptSolution(qp_solution_.x, c_fixed, out);
 }
 

@@ -142,6 +142,10 @@ class SafetyFilter {
   DenseQpSolver solver_;
   DenseQp qp_;
   DenseQpSolution qp_solution_;
+  /// The two QPs of (5.9) (ū fixed to ũ, the projection), each warm-started with the active set
+  /// of its last optimal solve (the structure of the rows never changes; answers are checked
+  /// a posteriori either way).
+  DenseQpOptions fixed_options_, projection_options_;
   Matrix A2_, AB_;  ///< Â², Â B̂ of (5.9c)
 
   bool started_ = false;
