@@ -5,10 +5,14 @@
 // OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
 #include <benchmark/benchmark.h>
 
+#include <memory>
+#include <random>
 #include <string>
 
 #include "safeset/filter/filter_design.hpp"
 #include "safeset/filter/identification.hpp"
+#include "safeset/filter/model_update.hpp"
+#include "safeset/filter/safety_filter.hpp"
 #include "safeset/formats/transition_csv.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
@@ -122,6 +126,41 @@ void BM_FilterDesignUnstable3d(benchmark::State& state) {
   state.counters["cost"] = design.safe_set.cost;
 }
 BENCHMARK(BM_FilterDesignUnstable3d)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+// One step of the online filter (Alg. 5.1: conformance check, u(t_k), (5.9) with its a-posteriori
+// check, bookkeeping) on the 3-D design of Sec. 5.5.2, in closed loop with the identified model
+// and w uniform in Ŵ_D (conformant: no updates), ũ uniform in U. The target of issue 14:
+// median <= 20 us, max <= 200 us.
+void BM_FilterStepUnstable3d(benchmark::State& state) {
+  static const std::unique_ptr<FilterModel> model = [] {
+    const IdentifiedModel m = identifyModel(exampleData(3), IdentificationOptions{});
+    const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(3, 3), 0.1};
+    auto out = std::make_unique<FilterModel>();
+    out->problem = SafeSetProblem{discretize(system, m.W), Interval::symmetric(Vector::Ones(3)).toPolytope(),
+                                  Interval::symmetric(Vector::Ones(2)).toPolytope(),
+                                  Matrix{{-2.45, -1.29, -2.40}, {-0.61, -0.03, -2.18}}, Zonotope()};
+    FilterDesignOptions options;
+    options.fixed_generators = halfSphereGenerators(3, 70, 1);
+    out->design = designSafetyFilter(out->problem, options);
+    return out;
+  }();
+  const SampledModel& sm = model->problem.model;
+  SafetyFilter filter(model->problem, model->design);
+  filter.reset(Vector::Zero(2));
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Vector x = Vector::Zero(3);
+  for (auto _ : state) {
+    const Vector desired{{unit(rng), unit(rng)}};
+    const Vector u = filter.filter(x, desired);
+    Vector lambda(sm.disturbance.numGenerators());
+    for (Index i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
+    x = sm.A_D * x + sm.B_D * u + sm.disturbance.center() + sm.disturbance.generators() * lambda;
+  }
+  state.counters["interventions"] = filter.counts().interventions;
+  state.counters["backup_steps"] = filter.counts().backup_steps;
+}
+BENCHMARK(BM_FilterStepUnstable3d)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
