@@ -81,7 +81,8 @@ TEST(FilterJob, DisturbanceLargerThanTheTrainingDataFiresUpdatesWithoutViolation
     const nlohmann::json j = filterResultToJson(spec, r);
     EXPECT_EQ(j["updates"].size(), r.updates.size());
     EXPECT_TRUE(j["updates"][0]["succeeded"].get<bool>());
-    EXPECT_LE(j["updates"].back()["W_D"]["upper"][0].get<double>(), 0.01);
+    // Near the true bound 0.01 (residuals also carry the model error (A - Â) x + (B - B̂) u).
+    EXPECT_LE(j["updates"].back()["W_D"]["upper"][0].get<double>(), 0.0125);
   }
 }
 
