@@ -2,7 +2,7 @@
 # `safeset filter` on the unstable 3-D system of Sec. 5.5.2 (design ~20 s: labelled slow): the
 # (5.6) box from 100 samples lies strictly inside W_D, so updates fire; the true plant never
 # leaves X, every update finds a safe set, and the bounds stay near the true W_D = [-0.04, 0.04]^3
-# (residuals also carry the model error (A - Â) x + (B - B̂) u: measured up to 0.047).
+# (residuals also carry the model error (A - Â) x + (B - B̂) u: measured up to 0.051 in 10^5 steps).
 # Usage (CTest): bash filter_unstable_3d.sh <path-to-safeset-binary> <source-dir>
 set -uo pipefail
 safeset="$1"
