@@ -168,6 +168,39 @@ TEST(UpdatingSafetyFilter, FailedUpdateKeepsTheOldBackup) {
   EXPECT_EQ(&filter.activeModel(), &filter.latestModel());
 }
 
+// A violation during a running update is merged into the requested box; the running update is
+// installed but superseded (never adopted), and the update restarts at once from its model
+// with the merged box (CH4_CH5.md §5 item 17).
+TEST(UpdatingSafetyFilter, ViolationDuringAnUpdateRestartsItWithMergedBounds) {
+  UpdatingSafetyFilter filter(initialModel(), updateOptions(UpdateClock::Fixed, 3));
+  filter.reset(Vector::Zero(1));
+  Vector x = Vector::Zero(2);
+  const Vector jumps[] = {Vector{{0.0, 0.0}}, Vector{{0.012, 0.0}}, Vector{{0.0, -0.012}}};
+  std::vector<UpdatingFilterStep> steps;
+  for (int k = 0; k < 12; ++k) {
+    steps.push_back(filter.step(x, Vector::Zero(1)));
+    const Vector w = k < 2 ? jumps[k + 1] : Vector::Zero(2);
+    x = plantA() * x + plantB() * steps.back().input + w;
+  }
+  EXPECT_TRUE(steps[1].update_started);
+  EXPECT_FALSE(steps[2].conformant);
+  EXPECT_FALSE(steps[2].update_started);  // merged into the running update's successor
+  EXPECT_TRUE(steps[4].update_installed);
+  EXPECT_TRUE(steps[4].update_started);   // the restart
+  ASSERT_EQ(filter.updates().size(), 2U);
+  EXPECT_EQ(filter.updates()[0].start_step, 1);
+  EXPECT_EQ(filter.updates()[0].adopted_step, -1);
+  EXPECT_EQ(filter.updates()[1].start_step, 4);
+  EXPECT_EQ(filter.updates()[1].installed_step, 7);
+  EXPECT_EQ(filter.updates()[1].violations, 1);
+  EXPECT_DOUBLE_EQ(filter.updates()[1].box.upper[0], filter.updates()[0].box.upper[0]);
+  EXPECT_LT(filter.updates()[1].box.lower[1], -kModelW);
+  EXPECT_GE(filter.updates()[1].adopted_step, 7);
+  for (int k = 1; k < 7; ++k) EXPECT_TRUE(steps[static_cast<size_t>(k)].updating) << "step " << k;
+  EXPECT_EQ(&filter.activeModel(), &filter.latestModel());
+  EXPECT_FALSE(filter.updating());
+}
+
 TEST(UpdatingSafetyFilter, BadInputIsInvalidInput) {
   UpdateOptions bad = updateOptions();
   bad.periods = 0;
