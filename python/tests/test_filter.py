@@ -93,3 +93,24 @@ def test_draw_filter_inputs_on_an_axes():
     plt.close(fig)
     with pytest.raises(ValueError):
         draw_filter_inputs(ax, {"command": "filter"})
+
+
+def test_draw_filter_updates_on_an_axes():
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from safeset.plotting import draw_filter_updates
+
+    result = {"steps": 100, "identification": {"W_D": {"lower": [-0.1], "upper": [0.1]}},
+              "updates": [{"start_step": 5, "succeeded": True, "W_D": {"lower": [-0.12], "upper": [0.1]}},
+                          {"start_step": 40, "succeeded": False, "W_D": {"lower": [-0.5], "upper": [0.5]}}]}
+    fig, ax = plt.subplots()
+    draw_filter_updates(ax, result)
+    lines = ax.get_lines()
+    lower = [line for line in lines if line.get_label() == "W_D lower bound, x_1"][0]
+    assert list(lower.get_ydata()) == [-0.1, -0.12, -0.12]  # the failed update is not drawn
+    assert ax.get_xscale() == "log"
+    plt.close(fig)
+    with pytest.raises(ValueError):
+        draw_filter_updates(ax, {"command": "mpc"})
