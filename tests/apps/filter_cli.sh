@@ -49,11 +49,7 @@ for key in ("median", "p99", "max"):
 PY
 grep -q '<svg' "$tmp/msd.svg" || fail "no svg written"
 
-# --data: the identification CSV of examples/identification gives the same kind of run.
-"$safeset" filter "$ex/msd_2d.yaml" --data "$src/examples/identification/msd_2d.csv" --steps 20 \
-  --out "$tmp/data.json" -q || fail "filter --data"
-python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['training']['samples'] == 600, r['training']" \
-  "$tmp/data.json" || fail "--data result"
+# --data is tested by tests/jobs/test_filter_job.cpp (a second design here would double the time).
 
 # Bad input: exit 2 (invalid input), one line, no file.
 printf 'system: {time: discrete, A: [[1]], B: [[1]]}\nfilter: [1\n' > "$tmp/malformed.yaml"
