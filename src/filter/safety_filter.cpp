@@ -132,6 +132,7 @@ void SafetyFilter::reset(const Vector& u0) {
   violations_.clear();
   fixed_options_.warm_start.clear();  // a reset run repeats a fresh filter's run
   projection_options_.warm_start.clear();
+  projection_first_ = false;
 }
 
 void SafetyFilter::checkConformance(const Vector& x, SafetyFilterStep& result) {
@@ -296,6 +297,23 @@ bool SafetyFilter::adopt(int k, const Vector& x, const Vector& u, const Vector& 
   return true;
 }
 
+bool SafetyFilter::solveWithDesired(const Vector& desired, const Vector& c_fixed, Solution& out) {
+  // ū = ũ fixed; (5.9b) is then checked exactly, so ũ on the boundary of U passes too.
+  const Index nu = problem_->model.nu();
+  qp_.lower.head(nu) = desired;
+  qp_.upper.head(nu) = desired;
+  setInputRowsBackoff(false);
+  solver_.solve(qp_, fixed_options_, qp_solution_);
+  setInputRowsBackoff(true);
+  qp_.lower.head(nu).setConstant(-kInf);
+  qp_.upper.head(nu).setConstant(kInf);
+  if (qp_solution_.info.status != SolveStatus::Optimal) return false;
+  fixed_options_.warm_start = qp_solution_.active_set;  // the next step's start (Goldfarb-Idnani)
+  Vector v = qp_solution_.x;
+  v.head(nu) = desired;
+  return acceptSolution(v, c_fixed, out);
+}
+
 void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out) {
   const Index nx = problem_->model.nx(), nu = problem_->model.nu();
   const Index g = design_->G_P.cols();
@@ -304,27 +322,44 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
   const Vector c_fixed = A2_ * x + AB_ * u + design_->c_P_offset;
   qp_.eq_rhs.segment(nx * g, nx) = z.center() - c_fixed;
   qp_.gradient.head(nu) = -desired;
+  const bool desired_in_U = inPolytope(problem_->input_constraints, desired, 0.0);
 
-  // First ū = ũ: if (5.9) is feasible with it, the desired input passes unchanged.
-  // (5.9b) is then checked exactly, so ũ on the boundary of U passes too.
-  if (inPolytope(problem_->input_constraints, desired, 0.0)) {
-    qp_.lower.head(nu) = desired;
-    qp_.upper.head(nu) = desired;
-    setInputRowsBackoff(false);
-    solver_.solve(qp_, fixed_options_, qp_solution_);
-    setInputRowsBackoff(true);
-    qp_.lower.head(nu).setConstant(-kInf);
-    qp_.upper.head(nu).setConstant(kInf);
-    if (qp_solution_.info.status == SolveStatus::Optimal) {
-      fixed_options_.warm_start = qp_solution_.active_set;  // the next step's start (Goldfarb-Idnani)
-      Vector v = qp_solution_.x;
-      v.head(nu) = desired;
-      if (acceptSolution(v, c_fixed, out)) return;
-    }
+  // Unchanged when safe: with ū = ũ first, unless the last step intervened (then ũ is likely
+  // unsafe again and the projection goes first; ũ is still tried unless it is proven unsafe).
+  if (desired_in_U && !projection_first_) {
+    if (solveWithDesired(desired, c_fixed, out)) return;
   }
   solver_.solve(qp_, projection_options_, qp_solution_);  // (5.9a): the projection
-  if (qp_solution_.info.status == SolveStatus::Optimal) projection_options_.warm_start = qp_solution_.active_set;
-  out.feasible = qp_solution_.info.status == SolveStatus::Optimal && acceptSolution(qp_solution_.x, c_fixed, out);
+  bool projected = false;
+  if (qp_solution_.info.status == SolveStatus::Optimal) {
+    projection_options_.warm_start = qp_solution_.active_set;
+    projected = acceptSolution(qp_solution_.x, c_fixed, out);
+  }
+  if (desired_in_U && projection_first_) {
+    // If ũ were feasible with ū fixed, then (ũ, Γ, γ, |Γ|, |γ|) would be feasible for the
+    // projection whenever ũ meets the backed-off U rows, at cost <= ρ p (||(Γ, γ, T, t)||² <= 2p by
+    // (5.9g)), so the projection's ||ū* − ũ||₂ <= sqrt(2 p ρ). Farther away: ũ is unsafe.
+    const double radius = std::sqrt(2.0 * static_cast<double>(z.numGenerators()) * kAuxiliaryWeight);
+    const bool proven_unsafe = projected && insideBackedOff(desired) &&
+                               (out.input - desired).norm() > 1.001 * radius + 1e-8;
+    Solution unchanged;
+    if (!proven_unsafe && solveWithDesired(desired, c_fixed, unchanged)) {
+      out = std::move(unchanged);
+      projection_first_ = false;
+      return;
+    }
+  }
+  projection_first_ = true;
+  out.feasible = projected;
+}
+
+bool SafetyFilter::insideBackedOff(const Vector& v) const {
+  const HPolytope& U = problem_->input_constraints;
+  const Vector lhs = U.H() * v;
+  for (Index i = 0; i < lhs.size(); ++i) {
+    if (lhs[i] > U.h()[i] - options_.backoff * (1.0 + std::abs(U.h()[i]))) return false;
+  }
+  return true;
 }
 
 bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Solution& out) const {

@@ -124,6 +124,10 @@ class SafetyFilter {
   };
 
   void solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out);
+  /// (5.9) with ū = ũ fixed (the U rows without backoff), checked by acceptSolution.
+  bool solveWithDesired(const Vector& desired, const Vector& c_fixed, Solution& out);
+  /// H_U v <= h_U − backoff (1 + |h_U|), the U rows of the projection QP.
+  [[nodiscard]] bool insideBackedOff(const Vector& v) const;
   bool acceptSolution(const Vector& qp_x, const Vector& c_fixed, Solution& out) const;
   void setInputRowsBackoff(bool on);
   void checkConformance(const Vector& x, SafetyFilterStep& result);
@@ -146,6 +150,8 @@ class SafetyFilter {
   /// of its last optimal solve (the structure of the rows never changes; answers are checked
   /// a posteriori either way).
   DenseQpOptions fixed_options_, projection_options_;
+  /// The last step intervened: solve the projection first (solveFilterProgram).
+  bool projection_first_ = false;
   Matrix A2_, AB_;  ///< Â², Â B̂ of (5.9c)
 
   bool started_ = false;
