@@ -35,5 +35,6 @@ Command addIdentifyCommand(CLI::App& app);
 Command addMpcCommand(CLI::App& app);
 /// `batch` hands its arguments to the Python package safeset.batch (apps/batch_command.cpp).
 Command addBatchCommand(CLI::App& app);
+Command addFilterCommand(CLI::App& app);
 
 }  // namespace safeset::cli

@@ -25,6 +25,8 @@ void bindJobs(py::module_& m);
 void bindMpc(py::module_& m);
 /// traffic (the `safeset traffic` job, Chapter 6; the result as a dict).
 void bindTraffic(py::module_& m);
+/// filter_run (the `safeset filter` job) and SafetyFilter (Alg. 5.1 with online updates).
+void bindFilter(py::module_& m);
 /// plot (plot/plot.hpp): result dicts -> SVG.
 void bindPlot(py::module_& m);
 

@@ -11,5 +11,6 @@ PYBIND11_MODULE(_safeset, m) {
   safeset::python::bindJobs(m);
   safeset::python::bindMpc(m);
   safeset::python::bindTraffic(m);
+  safeset::python::bindFilter(m);
   safeset::python::bindPlot(m);
 }

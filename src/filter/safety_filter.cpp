@@ -130,6 +130,9 @@ void SafetyFilter::reset(const Vector& u0) {
   last_desired_.resize(0);
   counts_ = SafetyFilterCounts{};
   violations_.clear();
+  fixed_options_.warm_start.clear();  // a reset run repeats a fresh filter's run
+  projection_options_.warm_start.clear();
+  projection_first_ = false;
 }
 
 void SafetyFilter::checkConformance(const Vector& x, SafetyFilterStep& result) {
@@ -165,7 +168,7 @@ void SafetyFilter::checkInitialState(const Vector& x) const {
           "contained in Z_x*(t_0) (Thm. 5.6)");
 }
 
-void SafetyFilter::startBackup(const Vector& x) {
+bool SafetyFilter::startBackup(const Vector& x) {
   ++counts_.backup_starts;
   // (5.10) with the (5.9) solution made two steps earlier for t_k: x(t_k) ∈ P(t_k) ⊆ Z_x*(t_0).
   // At k = 1 there is none (ū*(t_0) = u(t_0) was not computed by (5.9)).
@@ -173,7 +176,7 @@ void SafetyFilter::startBackup(const Vector& x) {
     const Vector lambda = -before_.gamma + before_.Gamma * (*design_->G_P_inverse * (x - before_.c_P));
     try {
       backup_.reset(x, lambda);
-      return;
+      return false;
     } catch (const Error&) {
       // Not a parameter vector of x to the accuracy of (2.1) (e.g. a non-conformant sample
       // left P(t_k)): fit one instead, which throws if x is outside Z_x*(t_0).
@@ -186,17 +189,49 @@ void SafetyFilter::startBackup(const Vector& x) {
     // x(t_k) ∉ Z_x*(t_0): the guarantee is void (a non-conformant sample); no backup exists.
     throw Error(ErrorCode::NotCertified, "safety filter: no backup at step " + std::to_string(k_) + ": " + e.what());
   }
+  return true;
 }
 
-SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
+void SafetyFilter::requireState(const Vector& x) const {
   require(started_, "safety filter: step() called before reset()");
-  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  const Index nx = problem_->model.nx();
   require(x.size() == nx, "safety filter: x(t_k) has " + count(x.size()) + " entries, expected n_x = " + count(nx));
   requireFinite(x, "safety filter: x(t_k)");
+}
+
+void SafetyFilter::requireDesired(const Vector& desired_next) const {
+  const Index nu = problem_->model.nu();
   require(desired_next.size() == nu, "safety filter: the desired input has " + count(desired_next.size()) +
                                          " entries, expected n_u = " + count(nu));
   requireFinite(desired_next, "safety filter: the desired input");
+}
 
+void SafetyFilter::applyBackup(const Vector& x, SafetyFilterStep& result) {  // Alg. 5.1 lines 7-12
+  if (!in_backup_) {
+    result.backup_fitted = startBackup(x);
+    in_backup_ = true;
+    result.backup_start = true;
+  }
+  result.input = backup_.input(x);  // (3.4), (3.21)
+  result.backup = true;
+  ++counts_.backup_steps;
+}
+
+void SafetyFilter::finishStep(const Vector& x, const SafetyFilterStep& result, const Vector& desired_next,
+                              Solution next) {
+  before_ = std::move(last_);
+  last_ = std::move(next);
+  last_state_ = x;
+  last_input_ = result.input;
+  last_desired_ = desired_next;
+  ++k_;
+  ++counts_.steps;
+}
+
+SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next) {
+  requireState(x);
+  requireDesired(desired_next);
+  const Index nu = problem_->model.nu();
   SafetyFilterStep result;
   if (k_ > 0) {
     checkConformance(x, result);
@@ -207,15 +242,8 @@ SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next)
   if (last_.feasible) {  // Alg. 5.1 lines 4-6
     result.input = last_.input;
     in_backup_ = false;
-  } else {  // lines 7-12
-    if (!in_backup_) {
-      startBackup(x);
-      in_backup_ = true;
-      result.backup_start = true;
-    }
-    result.input = backup_.input(x);  // (3.4), (3.21)
-    result.backup = true;
-    ++counts_.backup_steps;
+  } else {
+    applyBackup(x, result);
   }
   result.intervened = last_desired_.size() == nu && (result.input - last_desired_).cwiseAbs().maxCoeff() > 0.0;
   if (result.intervened) ++counts_.interventions;
@@ -224,15 +252,66 @@ SafetyFilterStep SafetyFilter::step(const Vector& x, const Vector& desired_next)
   solveFilterProgram(x, result.input, desired_next, next);  // line 15
   result.solved = next.feasible;
   if (!next.feasible) ++counts_.infeasible;
-  before_ = std::move(last_);
-  last_ = std::move(next);
-
-  last_state_ = x;
-  last_input_ = result.input;
-  last_desired_ = desired_next;
-  ++k_;
-  ++counts_.steps;
+  finishStep(x, result, desired_next, std::move(next));
   return result;
+}
+
+SafetyFilterStep SafetyFilter::stepBackup(const Vector& x) {
+  require(started_ && k_ > 0, "safety filter: stepBackup() needs a step() after reset() first (Thm. 5.6 at k = 0)");
+  requireState(x);
+  SafetyFilterStep result;
+  checkConformance(x, result);
+  applyBackup(x, result);  // ū*(t_k) = ∅ (Sec. 5.4.4)
+  result.intervened = last_desired_.size() == problem_->model.nu() &&
+                      (result.input - last_desired_).cwiseAbs().maxCoeff() > 0.0;
+  if (result.intervened) ++counts_.interventions;
+  const Vector no_desired;  // ũ(t_{k+1}) is not checked: ū*(t_{k+1}) = ∅ in any case
+  finishStep(x, result, no_desired, Solution{});
+  return result;
+}
+
+bool SafetyFilter::adopt(int k, const Vector& x, const Vector& u, const Vector& desired_next) {
+  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
+  require(k >= 1, "safety filter: adopt() needs k >= 1");
+  require(x.size() == nx, "safety filter: x(t_k) has " + count(x.size()) + " entries, expected n_x = " + count(nx));
+  require(u.size() == nu, "safety filter: u(t_k) has " + count(u.size()) + " entries, expected n_u = " + count(nu));
+  require(desired_next.size() == nu, "safety filter: the desired input has " + count(desired_next.size()) +
+                                         " entries, expected n_u = " + count(nu));
+  requireFinite(x, "safety filter: x(t_k)");
+  requireFinite(u, "safety filter: u(t_k)");
+  requireFinite(desired_next, "safety filter: the desired input");
+  require(inPolytope(problem_->input_constraints, u, kInputTolerance), "safety filter: u(t_k) is not in U");
+  Solution next;
+  solveFilterProgram(x, u, desired_next, next);  // Alg. 5.1 line 15 for the new model
+  if (!next.feasible) return false;
+  started_ = true;
+  in_backup_ = false;
+  before_ = Solution{};
+  last_ = std::move(next);
+  last_state_ = x;
+  last_input_ = u;
+  last_desired_ = desired_next;
+  k_ = k + 1;
+  counts_ = SafetyFilterCounts{};
+  violations_.clear();
+  return true;
+}
+
+bool SafetyFilter::solveWithDesired(const Vector& desired, const Vector& c_fixed, Solution& out) {
+  // ū = ũ fixed; (5.9b) is then checked exactly, so ũ on the boundary of U passes too.
+  const Index nu = problem_->model.nu();
+  qp_.lower.head(nu) = desired;
+  qp_.upper.head(nu) = desired;
+  setInputRowsBackoff(false);
+  solver_.solve(qp_, fixed_options_, qp_solution_);
+  setInputRowsBackoff(true);
+  qp_.lower.head(nu).setConstant(-kInf);
+  qp_.upper.head(nu).setConstant(kInf);
+  if (qp_solution_.info.status != SolveStatus::Optimal) return false;
+  fixed_options_.warm_start = qp_solution_.active_set;  // the next step's start (Goldfarb-Idnani)
+  Vector v = qp_solution_.x;
+  v.head(nu) = desired;
+  return acceptSolution(v, c_fixed, out);
 }
 
 void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out) {
@@ -243,25 +322,44 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
   const Vector c_fixed = A2_ * x + AB_ * u + design_->c_P_offset;
   qp_.eq_rhs.segment(nx * g, nx) = z.center() - c_fixed;
   qp_.gradient.head(nu) = -desired;
+  const bool desired_in_U = inPolytope(problem_->input_constraints, desired, 0.0);
 
-  // First ū = ũ: if (5.9) is feasible with it, the desired input passes unchanged.
-  // (5.9b) is then checked exactly, so ũ on the boundary of U passes too.
-  if (inPolytope(problem_->input_constraints, desired, 0.0)) {
-    qp_.lower.head(nu) = desired;
-    qp_.upper.head(nu) = desired;
-    setInputRowsBackoff(false);
-    solver_.solve(qp_, DenseQpOptions{}, qp_solution_);
-    setInputRowsBackoff(true);
-    qp_.lower.head(nu).setConstant(-kInf);
-    qp_.upper.head(nu).setConstant(kInf);
-    if (qp_solution_.info.status == SolveStatus::Optimal) {
-      Vector v = qp_solution_.x;
-      v.head(nu) = desired;
-      if (acceptSolution(v, c_fixed, out)) return;
+  // Unchanged when safe: with ū = ũ first, unless the last step intervened (then ũ is likely
+  // unsafe again and the projection goes first; ũ is still tried unless it is proven unsafe).
+  if (desired_in_U && !projection_first_) {
+    if (solveWithDesired(desired, c_fixed, out)) return;
+  }
+  solver_.solve(qp_, projection_options_, qp_solution_);  // (5.9a): the projection
+  bool projected = false;
+  if (qp_solution_.info.status == SolveStatus::Optimal) {
+    projection_options_.warm_start = qp_solution_.active_set;
+    projected = acceptSolution(qp_solution_.x, c_fixed, out);
+  }
+  if (desired_in_U && projection_first_) {
+    // If ũ were feasible with ū fixed, then (ũ, Γ, γ, |Γ|, |γ|) would be feasible for the
+    // projection whenever ũ meets the backed-off U rows, at cost <= ρ p (||(Γ, γ, T, t)||² <= 2p by
+    // (5.9g)), so the projection's ||ū* − ũ||₂ <= sqrt(2 p ρ). Farther away: ũ is unsafe.
+    const double radius = std::sqrt(2.0 * static_cast<double>(z.numGenerators()) * kAuxiliaryWeight);
+    const bool proven_unsafe = projected && insideBackedOff(desired) &&
+                               (out.input - desired).norm() > 1.001 * radius + 1e-8;
+    Solution unchanged;
+    if (!proven_unsafe && solveWithDesired(desired, c_fixed, unchanged)) {
+      out = std::move(unchanged);
+      projection_first_ = false;
+      return;
     }
   }
-  solver_.solve(qp_, DenseQpOptions{}, qp_solution_);  // (5.9a): the projection
-  out.feasible = qp_solution_.info.status == SolveStatus::Optimal && acceptSolution(qp_solution_.x, c_fixed, out);
+  projection_first_ = true;
+  out.feasible = projected;
+}
+
+bool SafetyFilter::insideBackedOff(const Vector& v) const {
+  const HPolytope& U = problem_->input_constraints;
+  const Vector lhs = U.H() * v;
+  for (Index i = 0; i < lhs.size(); ++i) {
+    if (lhs[i] > U.h()[i] - options_.backoff * (1.0 + std::abs(U.h()[i]))) return false;
+  }
+  return true;
 }
 
 bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Solution& out) const {
