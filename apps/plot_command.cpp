@@ -1,6 +1,7 @@
 // `safeset plot FILE.. --out fig.svg [--dims i,j]..`: 2-D projections of reach / synth results
 // and simulate reports as SVG (plot/plot.hpp); `safeset plot TRAFFIC.json --step K`: one step of
-// a traffic result in the road plane (plot/traffic_figure.hpp).
+// a traffic result in the road plane (plot/traffic_figure.hpp); `safeset plot MPC.json --series`:
+// the time series of an mpc result's kept runs (Fig. 4.5, plotMpcTimeSeriesSvg).
 #include <nlohmann/json.hpp>
 
 #include <iostream>
@@ -11,6 +12,7 @@
 
 #include "cli.hpp"
 #include "plot_args.hpp"
+#include "safeset/core/error.hpp"
 #include "safeset/plot/plot.hpp"
 #include "safeset/plot/svg_canvas.hpp"
 
@@ -21,6 +23,7 @@ struct PlotCommandArgs {
   std::vector<std::string> files;
   std::string spec_path;
   PlotArgs plot;
+  bool series = false;  ///< --series: time series of one mpc result
   Verbosity verbosity = Verbosity::Normal;
 };
 
@@ -34,8 +37,12 @@ int runPlot(const PlotCommandArgs& args) {
   if (args.verbosity == Verbosity::Verbose) {
     for (const std::string& source : in.sources) std::cerr << "safeset: plot: read " << source << "\n";
   }
-  const std::string svg = plotResultsSvg(in.files, options, in.spec ? &*in.spec : nullptr, in.sources,
-                                         in.scenario ? &*in.scenario : nullptr);
+  if (args.series)
+    require(in.files.size() == 1, "plot: --series draws one mpc result, got " + std::to_string(in.files.size()) + " files");
+  const std::string svg =
+      args.series ? plotMpcTimeSeriesSvg(in.files.front(), in.spec ? &*in.spec : nullptr, options, in.sources.front())
+                  : plotResultsSvg(in.files, options, in.spec ? &*in.spec : nullptr, in.sources,
+                                   in.scenario ? &*in.scenario : nullptr);
   writeSvgFile(svg, args.plot.out_path);
   if (args.verbosity != Verbosity::Quiet) {
     std::cerr << "safeset: plot: " << in.files.size() << " file(s)" << (in.spec ? ", spec " + in.spec->source : "")
@@ -59,6 +66,8 @@ Command addPlotCommand(CLI::App& app) {
   plot->add_option("--spec", args->spec_path,
                    "problem spec (X, state names, the controller's reachable sets); default: the file's \"spec\"");
   addDimsOption(*plot, args->plot);
+  plot->add_flag("--series", args->series,
+                 "time series of one mpc result's kept runs instead: a panel per state (x, x^) and per input (Fig. 4.5)");
   addFigureOptions(*plot, args->plot);
   addVerbosityFlags(*plot, args->verbosity, "also list the files read");
   return {plot, [args] { return runPlot(*args); }};

@@ -2,9 +2,10 @@
 // quadrotor of Sec. 4.5.2 (examples/mpc/quadrotor.yaml; the design is built once, its time is
 // reported by BM_MpcDesignQuadrotor). Each iteration is one step(y(t_k)) of a closed loop of the
 // sampled plant x+ = A_D x + B_D u + w_D with random w_D ∈ W_D and noise; a run restarts every
-// 134 steps (20 s). Counters: the QP sizes, the share of steps that ran the QP, and the
-// median / p99 / max step time in microseconds (the targets: max <= 1 ms, median
-// <= 0.2 ms).
+// 134 steps (20 s). Counters: the QP sizes, the share of steps that ran the QP, the median /
+// p99 / max step time in microseconds (the targets: max <= 1 ms, median <= 0.2 ms),
+// the max step time and dual iterations of the steps whose QP was accepted (optimized_*) and of
+// those that fell back to the shifted plan (fallback_*: infeasible QPs, the (4.11) shortcut).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -54,6 +55,8 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
   controller.reset(x0 - randomPoint(d.errors.at(0), rng));
   std::vector<double> times;
   long qp_steps = 0;
+  double optimized_max = 0.0, fallback_max = 0.0;
+  int optimized_iterations = 0, fallback_iterations = 0;
   for (auto _ : state) {
     if (controller.time() == 134) {
       x = x0;
@@ -63,8 +66,15 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
     const Stopwatch clock;
     const Vector u = controller.step(y);
     times.push_back(clock.seconds());
-    if (controller.lastStep().source != MpcPlanSource::Terminal && controller.lastStep().source != MpcPlanSource::Initial)
+    const MpcStepInfo& info = controller.lastStep();
+    if (info.source != MpcPlanSource::Terminal && info.source != MpcPlanSource::Initial) {
       ++qp_steps;
+      const bool accepted = info.source == MpcPlanSource::Optimized;
+      double& max_time = accepted ? optimized_max : fallback_max;
+      int& max_iterations = accepted ? optimized_iterations : fallback_iterations;
+      max_time = std::max(max_time, times.back());
+      max_iterations = std::max(max_iterations, info.qp_iterations);
+    }
     x = d.model.A_D * x + d.model.B_D * u + randomPoint(W, rng);
   }
   const TimeStats s = timeStats(times);
@@ -76,6 +86,10 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
   state.counters["median_us"] = s.median * 1e6;
   state.counters["p99_us"] = s.p99 * 1e6;
   state.counters["max_us"] = s.max * 1e6;
+  state.counters["optimized_max_us"] = optimized_max * 1e6;
+  state.counters["optimized_max_iterations"] = optimized_iterations;
+  state.counters["fallback_max_us"] = fallback_max * 1e6;
+  state.counters["fallback_max_iterations"] = fallback_iterations;
 }
 BENCHMARK(BM_MpcStepQuadrotor)->Unit(benchmark::kMicrosecond)->Iterations(134 * 20);
 

@@ -18,7 +18,7 @@ function(safeset_layer_tests layer)
 endfunction()
 
 safeset_layer_tests(core)
-safeset_layer_tests(opt sdp PkgConfig::CLP)  # Clp: the QP oracle of test_dense_qp
+safeset_layer_tests(opt sdp PkgConfig::CLP PkgConfig::IPOPT)  # Clp, Ipopt: the QP oracles of test_dense_qp
 safeset_layer_tests(sets)
 safeset_layer_tests(reach)
 safeset_layer_tests(synthesis)

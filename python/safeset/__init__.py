@@ -3,7 +3,8 @@
 Sets are classes with numpy arrays (``Zonotope(c, G)`` with one generator per column of ``G``);
 ``reach``, ``synthesize`` and ``simulate`` run the jobs of the ``safeset`` CLI and return the
 dicts the CLI writes as JSON result files. Errors are raised as :class:`Error` subclasses
-(see :mod:`safeset.errors`) with the CLI's messages.
+(see :mod:`safeset.errors`) with the CLI's messages. :mod:`safeset.draw` draws sets, reachable
+sets, trajectories and the MPC figures on a matplotlib Axes (``plot`` writes SVG files).
 """
 
 from .errors import (
@@ -39,6 +40,7 @@ from ._safeset import (
     simulate,
     synthesize,
 )
+from . import draw
 
 __all__ = [
     "Ellipsoid",
@@ -56,6 +58,7 @@ __all__ = [
     "Zonotope",
     "__version__",
     "contained_in",
+    "draw",
     "containment_margin",
     "containment_slack",
     "convex_hull_over",

@@ -325,10 +325,14 @@ nlohmann::json mpcResultToJson(const ProblemSpec& spec, const MpcJobResult& r) {
     const MpcRunResult& run = r.recorded[i];
     nlohmann::json inputs = nlohmann::json::array();
     for (const MpcStepInfo& s : run.steps) inputs.push_back(vectorToJson(s.input));
+    nlohmann::json sets = nlohmann::json::array();
+    for (const Interval& box : run.initial_plan.sets) sets.push_back(intervalToJson(box));
     recorded.push_back({{"run", i},
                         {"states", vectorList(run.trajectory.states)},
                         {"estimates", vectorList(run.estimates)},
-                        {"inputs", std::move(inputs)}});
+                        {"inputs", std::move(inputs)},
+                        {"initial_plan",
+                         {{"nominal_states", vectorList(run.initial_plan.nominal)}, {"reachable_sets", std::move(sets)}}}});
   }
   if (!recorded.empty()) j["trajectories"] = std::move(recorded);
   j["total_s"] = r.total_seconds;

@@ -101,10 +101,15 @@ struct MpcController::State {
   Index n_fixed = 0;   ///< nx + nu: [x̂; c_u(t_0)]
   Index n_free = 0;    ///< (N − 1) nu
   Index n_var = 0;     ///< n_free + ng + (N − 1)
-  Index gamma_offset = 0, tau_offset = 0;
+  /// Variable layout z = [τ_{N−1} .. τ_1; c_u(t_1..t_{N−1}); γ]: the rows of step i then touch
+  /// only the columns from τ_i to c_u(t_i), a band DenseQp's fixed matrices exploit (the rows
+  /// of the late steps are dense, those of the early ones short).
+  Index cu_offset = 0, gamma_offset = 0;
+  [[nodiscard]] Index tauColumn(int i) const { return static_cast<Index>(N - 1 - i); }
 
   // Tightened rows, split per step i into the fixed part A_i^f and the free part A_i^z.
   std::vector<Matrix> fixed_part;
+  std::vector<Index> check_width;  ///< per step: columns of p up to the last nonzero of A_i
   std::vector<TightenedRow> tightened;
   std::vector<std::vector<Index>> qp_row_of;        ///< [i][original row] -> QP row or -1
   std::vector<std::vector<Index>> fixed_rows;       ///< [i]: original rows without a free variable
@@ -119,10 +124,14 @@ struct MpcController::State {
   Matrix terminal_abs;  ///< |T| (x̄(t_N) = T p)
   Matrix generators_abs;  ///< |G_Z*|
 
-  Matrix hessian;
-  DenseQp qp;  ///< without its Hessian (the solver holds its factor)
+  DenseQp matrices;  ///< H, A_eq, A_in of the QP, fixed in the solver (its vectors unused)
+  DenseQp qp;        ///< the vectors of the current QP (no matrices: the solver's fixed ones)
   DenseQpSolver solver;
   DenseQpSolution solution;
+
+  // Per-step workspace (sized by build(), so that a step allocates little).
+  Vector fixed_parameters, parameters, row_values;  ///< f = [x̂; c_u(t_0)], p = [f; c_u(t_1..)], A_i p
+  std::vector<Vector> fixed_value;
 
   // Running state.
   bool started = false;
@@ -173,9 +182,9 @@ void MpcController::State::build() {
   ng = tc.terminal_set.numGenerators();
   n_fixed = nx + nu;
   n_free = static_cast<Index>(N - 1) * nu;
-  gamma_offset = n_free;
-  tau_offset = n_free + ng;
-  n_var = tau_offset + (N - 1);
+  cu_offset = N - 1;
+  gamma_offset = cu_offset + n_free;
+  n_var = gamma_offset + ng;
 
   // Tightened rows (4.13d, e) for i = 1..N−1; rows without a free variable are checks.
   const TightenedConstraints& tcons = design.constraints;
@@ -183,8 +192,14 @@ void MpcController::State::build() {
   qp_row_of.assign(static_cast<size_t>(N), {});
   fixed_rows.assign(static_cast<size_t>(N), {});
   std::vector<Matrix> free_part(static_cast<size_t>(N));
+  check_width.assign(static_cast<size_t>(N), 0);
   for (int i = 0; i < N; ++i) {
     const Matrix& A = tcons.coefficients[static_cast<size_t>(i)];
+    for (Index c = A.cols(); c > 0; --c)
+      if (A.col(c - 1).cwiseAbs().maxCoeff() > 0.0) {
+        check_width[static_cast<size_t>(i)] = c;
+        break;
+      }
     fixed_part[static_cast<size_t>(i)] = A.leftCols(n_fixed);
     free_part[static_cast<size_t>(i)] = A.rightCols(n_free);
     const Matrix& Az = free_part[static_cast<size_t>(i)];
@@ -231,37 +246,40 @@ void MpcController::State::build() {
     gradient_map += 2.0 * w * Xz.transpose() * state_fixed[static_cast<size_t>(i - 1)];
   }
   const double auxiliary = o.auxiliary_weight * Hc.diagonal().maxCoeff();
+  Matrix& hessian = matrices.hessian;
   hessian = Matrix::Zero(n_var, n_var);
-  hessian.topLeftCorner(n_free, n_free) = 0.5 * (Hc + Hc.transpose());
-  hessian.bottomRightCorner(n_var - n_free, n_var - n_free).diagonal().setConstant(auxiliary);
+  hessian.diagonal().setConstant(auxiliary);
+  hessian.block(cu_offset, cu_offset, n_free, n_free) = 0.5 * (Hc + Hc.transpose());
   qp.gradient = Vector::Zero(n_var);
 
   // Constant coefficients: tightened rows, epigraph rows, the contraction row, (4.19a).
-  qp.ineq_matrix = Matrix::Zero(n_rows, n_var);
+  Matrix& ineq = matrices.ineq_matrix;
+  ineq = Matrix::Zero(n_rows, n_var);
   qp.ineq_lower = Vector::Constant(n_rows, -kInf);
   qp.ineq_upper = Vector::Constant(n_rows, kInf);
   tightened_norm.resize(static_cast<size_t>(n_tight));
   for (Index q = 0; q < n_tight; ++q) {
     const TightenedRow& row = tightened[static_cast<size_t>(q)];
-    qp.ineq_matrix.row(q).head(n_free) = free_part[static_cast<size_t>(row.step)].row(row.upper);
-    tightened_norm[static_cast<size_t>(q)] = qp.ineq_matrix.row(q).norm();
+    ineq.row(q).segment(cu_offset, n_free) = free_part[static_cast<size_t>(row.step)].row(row.upper);
+    tightened_norm[static_cast<size_t>(q)] = ineq.row(q).norm();
   }
   for (int i = 1; i < N; ++i)
     for (Index j = 0; j < nx; ++j)
       for (int s = 0; s < 2; ++s) {
         const Index q = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2 + s;
         const double sign = s == 0 ? 1.0 : -1.0;
-        qp.ineq_matrix.row(q).head(n_free) = sign * state_free[static_cast<size_t>(i - 1)].row(j);
-        qp.ineq_matrix(q, tau_offset + i - 1) = -1.0;
+        ineq.row(q).segment(cu_offset, n_free) = sign * state_free[static_cast<size_t>(i - 1)].row(j);
+        ineq(q, tauColumn(i)) = -1.0;
       }
-  qp.ineq_matrix.row(contraction_row).tail(N - 1).setOnes();
-  qp.eq_matrix = Matrix::Zero(nx, n_var);
-  qp.eq_matrix.leftCols(n_free) = state_free.back();
-  qp.eq_matrix.middleCols(gamma_offset, ng) = tc.terminal_set.generators();
+  ineq.row(contraction_row).head(N - 1).setOnes();
+  Matrix& eq = matrices.eq_matrix;
+  eq = Matrix::Zero(nx, n_var);
+  eq.middleCols(cu_offset, n_free) = state_free.back();
+  eq.middleCols(gamma_offset, ng) = tc.terminal_set.generators();
   qp.eq_rhs = Vector::Zero(nx);
   qp.lower = Vector::Constant(n_var, -kInf);
   qp.upper = Vector::Constant(n_var, kInf);
-  solver.setup(hessian);
+  solver.setup(matrices);
 
   for (const Vector& box : tc.gamma_bound) gamma_correction.push_back(gammaCorrection(tc.terminal_set.generators(), box));
   for (const UncontrollableRadii& r : design.radii) {
@@ -271,6 +289,13 @@ void MpcController::State::build() {
   }
   terminal_abs = design.maps.terminal_state.cwiseAbs();
   generators_abs = tc.terminal_set.generators().cwiseAbs();
+
+  fixed_parameters.resize(n_fixed);
+  parameters.resize(n_fixed + n_free);
+  fixed_value.assign(static_cast<size_t>(N), Vector());
+  Index max_rows = 0;
+  for (const Matrix& A : tcons.coefficients) max_rows = std::max(max_rows, A.rows());
+  row_values.resize(max_rows);
 }
 
 std::vector<QpActiveConstraint> MpcController::State::shiftedWarmStart(int steps) const {
@@ -314,12 +339,10 @@ bool MpcController::State::gammaCheck(int start, const Vector& p, const Vector& 
   const double residual_norm = (residual.cwiseAbs() + rounding).maxCoeff();
   const GammaCorrection& corr = gamma_correction[static_cast<size_t>(start)];
   const double correction = corr.norm * residual_norm / (1.0 - corr.alpha) * (1.0 + 1e-12);
-  std::vector<bool> is_free(static_cast<size_t>(ng), false);
-  for (const Index j : corr.free) is_free[static_cast<size_t>(j)] = true;
-  for (Index j = 0; j < ng; ++j) {
-    const double used = std::abs(clamped(j)) + (is_free[static_cast<size_t>(j)] ? correction : 0.0);
-    if (!(used <= box(j))) return false;
-  }
+  for (const Index j : corr.free)
+    if (!(std::abs(clamped(j)) + correction <= box(j))) return false;
+  for (Index j = 0; j < ng; ++j)
+    if (!(std::abs(clamped(j)) <= box(j))) return false;
   return true;
 }
 
@@ -330,7 +353,8 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   const size_t ks = static_cast<size_t>(start);
   const double alpha = options.alpha;
   const double margin = options.row_margin;
-  Vector f(n_fixed);
+  Vector& f = fixed_parameters;
+  Vector& p = parameters;
   f << xhat_k, c0;
   iterations = 0;
   // A deadline that has passed (before or during the solve) makes the answer unusable: it would
@@ -341,9 +365,8 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   if (std::isfinite(previous_sum) && !(contraction_floor[ks] < previous_sum - alpha)) return MpcPlanSource::Infeasible;
 
   // Right-hand sides; fixed rows are checked (no tolerance).
-  std::vector<Vector> fixed_value(static_cast<size_t>(N));
   for (int i = 0; i < N; ++i) {
-    fixed_value[static_cast<size_t>(i)] = fixed_part[static_cast<size_t>(i)] * f;
+    fixed_value[static_cast<size_t>(i)].noalias() = fixed_part[static_cast<size_t>(i)] * f;
     const Vector& b = design.constraints.upper[ks][static_cast<size_t>(i)];
     for (const Index r : fixed_rows[static_cast<size_t>(i)])
       if (!(fixed_value[static_cast<size_t>(i)](r) <= b(r))) return MpcPlanSource::Infeasible;
@@ -386,14 +409,14 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
     qp.lower(gamma_offset + j) = -b;
     qp.upper(gamma_offset + j) = b;
   }
-  qp.gradient.head(n_free) = gradient_map * f;
+  qp.gradient.segment(cu_offset, n_free).noalias() = gradient_map * f;
 
   DenseQpOptions qp_options = options.qp;
   qp_options.time_limit_seconds = kInf;
   qp_options.deadline = deadline;
   qp_options.warm_start = shiftedWarmStart(step_index - warm_step);
   if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
-  solver.solve(qp, qp_options, solution);  // qp.hessian is empty: the factorised one of build()
+  solver.solve(qp, qp_options, solution);  // qp has no matrices: the fixed ones of build()
   iterations = solution.info.iterations;
   switch (solution.info.status) {
     case SolveStatus::Optimal: break;
@@ -404,15 +427,22 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   }
 
   // A-posteriori checks on p = [x̂; c_u(t_0..t_{N−1})] with the design's numbers.
-  Vector p(n_fixed + n_free);
-  p << f, solution.x.head(n_free);
-  for (int i = 1; i < N; ++i)
-    if (!(design.constraints.violation(start, i, p) <= 0.0)) return MpcPlanSource::CheckFailed;
+  // Each row A_i p <= b_{k,i} (TightenedConstraints::violation), over the columns up to the
+  // last nonzero of A_i: the later ones are zero (causality), so the value is the same.
+  p << f, solution.x.segment(cu_offset, n_free);
+  for (int i = 1; i < N; ++i) {
+    const Matrix& A = design.constraints.coefficients[static_cast<size_t>(i)];
+    const Index w = check_width[static_cast<size_t>(i)];
+    auto values = row_values.head(A.rows());
+    values.noalias() = A.leftCols(w) * p.head(w);
+    if (!((values - design.constraints.upper[ks][static_cast<size_t>(i)]).maxCoeff() <= 0.0))
+      return MpcPlanSource::CheckFailed;
+  }
   std::vector<double> plan_costs(static_cast<size_t>(N - 1));
   double sum = 0.0;
   for (int i = 1; i < N; ++i) {
     const Vector xbar = state_fixed[static_cast<size_t>(i - 1)] * f +
-                        state_free[static_cast<size_t>(i - 1)] * p.tail(n_free);
+                        state_free[static_cast<size_t>(i - 1)] * p.tail(n_free);  // x̄(t_i)
     const Vector d = (xbar + radii.center[static_cast<size_t>(i)]).cwiseAbs() + radii.radius[static_cast<size_t>(i)];
     const double dx = alpha + d.maxCoeff();  // (4.10) with (2.8g)
     if (!(dx > alpha)) return MpcPlanSource::CheckFailed;
@@ -554,8 +584,8 @@ MpcQpSize MpcController::qpSize() const {
   const State& s = *state_;
   MpcQpSize size;
   size.variables = s.n_var;
-  size.equalities = s.qp.eq_matrix.rows();
-  size.inequalities = s.qp.ineq_matrix.rows();
+  size.equalities = s.matrices.eq_matrix.rows();
+  size.inequalities = s.matrices.ineq_matrix.rows();
   for (const auto& rows : s.fixed_rows) size.fixed_rows += static_cast<Index>(rows.size());
   return size;
 }
@@ -568,7 +598,9 @@ const std::vector<double>& MpcController::costs() const { return state_->costs; 
 const MpcStepInfo& MpcController::lastStep() const { return state_->last; }
 DenseQp MpcController::lastQp() const {
   DenseQp qp = state_->qp;
-  qp.hessian = state_->hessian;
+  qp.hessian = state_->matrices.hessian;
+  qp.eq_matrix = state_->matrices.eq_matrix;
+  qp.ineq_matrix = state_->matrices.ineq_matrix;
   return qp;
 }
 const DenseQpSolution& MpcController::lastQpSolution() const { return state_->solution; }

@@ -24,6 +24,29 @@ Vector drawPoint(const Zonotope& z, std::mt19937_64& rng, bool extreme) {
 
 }  // namespace
 
+InitialPlanReach initialPlanReach(const MpcController& controller) {
+  const MpcDesign& d = controller.design();
+  const std::vector<Vector>& plan = controller.plan();
+  const int N = d.horizon;
+  require(controller.time() == 0 && !controller.terminalMode() && static_cast<int>(plan.size()) == N,
+          "mpc: the reachable sets of the initial plan need the controller right after reset()");
+  const Index nx = d.model.nx();
+  Vector p(d.maps.numParameters());
+  p.head(nx) = controller.estimate();
+  for (int i = 0; i < N; ++i) p.segment(nx + i * d.model.nu(), d.model.nu()) = plan[static_cast<size_t>(i)];
+  const UncontrollableRadii& unc = d.radii.front();  // start index 0
+  InitialPlanReach out;
+  for (int i = 0; i <= N; ++i) {
+    const Vector xbar = i < N ? Vector(d.maps.time_point[static_cast<size_t>(i)].topRows(nx) * p)
+                              : Vector(d.maps.terminal_state * p);
+    const Vector center = xbar + unc.center[static_cast<size_t>(i)];
+    const Vector& radius = unc.radius[static_cast<size_t>(i)];
+    out.nominal.push_back(xbar);
+    out.sets.emplace_back(center - radius, center + radius);
+  }
+  return out;
+}
+
 MpcRunResult simulateMpcRun(MpcController& controller, const Vector& x0, const MpcRunOptions& options) {
   const MpcDesign& d = controller.design();
   require(options.steps >= 1, "mpc run: steps must be >= 1");
@@ -36,10 +59,11 @@ MpcRunResult simulateMpcRun(MpcController& controller, const Vector& x0, const M
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
   const Vector xhat0 = x0 - drawPoint(d.errors.at(0), rng, extreme);
   controller.reset(xhat0);
+  MpcRunResult out;
+  if (options.record) out.initial_plan = initialPlanReach(controller);
 
   const HPolytope& X = d.terminal.problem.state_constraints;
   const HPolytope& U = d.terminal.problem.input_constraints;
-  MpcRunResult out;
   out.steps.reserve(static_cast<size_t>(options.steps));
   std::vector<Vector> estimates;
   const Controller loop = [&](Index k, const Vector& x) {

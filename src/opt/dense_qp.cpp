@@ -11,8 +11,9 @@
 // which gives the two operators of the paper without forming either:
 //   H^-1 (I - N N*) = J2 J2^T   (the primal step direction for a new constraint),
 //   N* = (N^T H^-1 N)^-1 N^T H^-1 = R^-1 J1^T   (the change of the active multipliers).
-// Adding a constraint with d = Jhat^T n_p rotates d(q:) onto d(q) by Givens rotations (applied
-// to the columns of Jhat) and appends d(0:q+1) to R as its new column; dropping one deletes its
+// Adding a constraint with d = Jhat^T n_p maps d(q:) onto d(q) by an orthogonal transformation
+// of Jhat's columns q.. (Givens rotations for sparse d, else one Householder reflection; the
+// sign of R's new diagonal entry is immaterial) and appends d(0:q+1) to R as its new column; dropping one deletes its
 // column of R and restores the triangle by rotations of R's rows (and Jhat's columns).
 //
 // An iteration for the chosen violated constraint p (s_p = n_p^T x - b_p < 0), d = Jhat^T n_p:
@@ -49,6 +50,10 @@ constexpr double kDefinitenessTolerance = 1e-14;
 /// of exactly dependent normals stays near n · 1e-16; between that and 1e-10 the new diagonal
 /// entry of R would make the multipliers of the next steps unreliable.
 constexpr double kDependenceTolerance = 1e-10;
+/// add(): Givens rotations (one pass over two columns of Ĵ per nonzero) when at most one in
+/// this many trailing entries of Ĵ^T n is nonzero, else a Householder reflection (two passes
+/// over all trailing columns).
+constexpr Index kGivensShare = 3;
 
 /// Applies the rotation [c s; -s c] to columns i and j of m:
 ///   col_i <- c col_i + s col_j,   col_j <- c col_j - s col_i.
@@ -82,6 +87,20 @@ bool isFinite(const Eigen::DenseBase<Derived>& m) {
   return (m.derived().array() * 0.0).sum() == 0.0;
 }
 
+/// Euclidean row norms, column by column (contiguous in the column-major matrices).
+void rowNorms(const Matrix& m, Vector& norms) {
+  norms.setZero(m.rows());
+  for (Index j = 0; j < m.cols(); ++j) norms += m.col(j).cwiseAbs2();
+  norms = norms.cwiseSqrt();
+}
+
+/// Rows of ineq_matrix are grouped into blocks over the union of their nonzero columns while
+/// the block's area stays within this factor of the rows' own nonzero ranges (plus
+/// kBlockSlack entries): a block costs one matrix-vector product, a zero entry in it one
+/// wasted multiplication.
+constexpr double kBlockWaste = 1.25;
+constexpr double kBlockSlack = 64.0;
+
 std::string sizeText(Index rows, Index cols) {
   return std::to_string(rows) + " × " + std::to_string(cols);
 }
@@ -101,14 +120,40 @@ struct DenseQpSolver::Workspace {
   static constexpr signed char kInactive = 0;
   static constexpr signed char kExcluded = 2;
 
+  /// Consecutive rows of ineq_matrix whose nonzeros lie in the columns [col, col + cols): their
+  /// activity is that block times x.segment(col, cols) (rows outside every block are zero).
+  struct RowBlock {
+    Index row = 0;
+    Index rows = 0;
+    Index col = 0;
+    Index cols = 0;
+  };
+
   // Set by setup().
   Index n = 0;
   Matrix hessian;   // as the caller gave it, to recognise it in solve()
   Matrix j_factor;  // J = L^-T (upper triangular)
 
+  // Set by setupMatrices(): the fixed constraint matrices and everything that depends on them
+  // alone (norms, column ranges, the factorisation after the rows of eq_matrix, which always
+  // enter first and in order, so a solve starts from a copy of it).
+  bool fixed = false;
+  Matrix fixed_eq, fixed_ineq;
+  Vector fixed_eq_norm, fixed_ineq_norm, fixed_ineq_inverse_norm;
+  std::vector<Index> fixed_row_first, fixed_row_end;  // nonzero columns [first, end) per row
+  std::vector<RowBlock> fixed_blocks;
+  Matrix eq_j_hat, eq_r;
+  std::vector<Entry> eq_active;
+  std::vector<Index> eq_dependent;
+
   // The problem being solved (valid during run()). Constraint ids: [0, me) rows of eq_matrix,
   // [me, me + mi) rows of ineq_matrix, [me + mi, me + mi + n) variable bounds.
   const DenseQp* qp = nullptr;
+  const Matrix* eq_m = nullptr;    // qp->eq_matrix or fixed_eq
+  const Matrix* ineq_m = nullptr;  // qp->ineq_matrix or fixed_ineq
+  const std::vector<RowBlock>* blocks = nullptr;  // fixed_blocks or all_rows
+  std::vector<RowBlock> all_rows;                 // one block: every row, every column
+  bool ranged = false;                            // fixed_row_first / fixed_row_end apply
   Index me = 0;
   Index mi = 0;
   bool has_lower = false;
@@ -123,12 +168,14 @@ struct DenseQpSolver::Workspace {
   Index q = 0;
   Vector u;  // multipliers of the active constraints (leading q), for the unit normals
   Vector x, x0, d, z, step, work;
+  Vector reflector, reflected;  // add(): v of the Householder reflection and Ĵ v
   Vector activity;  // ineq_matrix * x, valid while activity_current
   bool activity_current = false;
   std::vector<signed char> side;  // per constraint id: kInactive, +1 / -1 (active), kExcluded
   std::vector<Index> dependent_equalities;
 
   void setup(const Eigen::Ref<const Matrix>& h);
+  void setupMatrices(const Matrix& eq, const Matrix& ineq);
   void run(const DenseQp& problem, const DenseQpOptions& options, Clock::time_point deadline,
            DenseQpSolution& solution);
 
@@ -138,9 +185,25 @@ struct DenseQpSolver::Workspace {
 
   /// n^T v for the unit normal of constraint id at side sign.
   [[nodiscard]] double normalDot(Index id, double sign, const Vector& v) const {
-    if (isEqRow(id)) return sign * qp->eq_matrix.row(id).dot(v) / eq_norm[id];
-    if (isIneqRow(id)) return sign * qp->ineq_matrix.row(id - me).dot(v) / ineq_norm[id - me];
+    if (isEqRow(id)) return sign * eq_m->row(id).dot(v) / eq_norm[id];
+    if (isIneqRow(id)) {
+      const Index j = id - me;
+      const Index first = rowFirst(j);
+      const Index width = rowEnd(j) - first;
+      return sign * ineq_m->row(j).segment(first, width).dot(v.segment(first, width)) / ineq_norm[j];
+    }
     return sign * v[id - me - mi];
+  }
+  /// The nonzero columns [rowFirst(j), rowEnd(j)) of inequality row j (all without fixed matrices).
+  [[nodiscard]] Index rowFirst(Index j) const { return ranged ? fixed_row_first[static_cast<std::size_t>(j)] : 0; }
+  [[nodiscard]] Index rowEnd(Index j) const { return ranged ? fixed_row_end[static_cast<std::size_t>(j)] : n; }
+  /// activity = ineq_matrix * x, by blocks of rows and their nonzero columns.
+  void computeActivity() {
+    for (const RowBlock& b : *blocks) {
+      activity.segment(b.row, b.rows).noalias() =
+          ineq_m->block(b.row, b.col, b.rows, b.cols) * x.segment(b.col, b.cols);
+    }
+    activity_current = true;
   }
   /// b of constraint id at side sign (the equalities, fixed rows and variables take sign +1).
   [[nodiscard]] double rhs(Index id, double sign) const {
@@ -166,11 +229,14 @@ struct DenseQpSolver::Workspace {
   /// d = Jhat^T n for constraint id at side sign.
   void computeD(Index id, double sign) {
     if (isEqRow(id)) {
-      work = qp->eq_matrix.row(id).transpose() * (sign / eq_norm[id]);
+      work = eq_m->row(id).transpose() * (sign / eq_norm[id]);
       d.noalias() = j_hat.transpose() * work;
     } else if (isIneqRow(id)) {
-      work = qp->ineq_matrix.row(id - me).transpose() * (sign / ineq_norm[id - me]);
-      d.noalias() = j_hat.transpose() * work;
+      const Index j = id - me;
+      const Index first = rowFirst(j);
+      const Index width = rowEnd(j) - first;
+      work.head(width) = ineq_m->row(j).segment(first, width).transpose() * (sign / ineq_norm[j]);
+      d.noalias() = j_hat.middleRows(first, width).transpose() * work.head(width);
     } else {
       d = sign * j_hat.row(id - me - mi).transpose();
     }
@@ -184,13 +250,38 @@ struct DenseQpSolver::Workspace {
   /// Appends constraint `entry` (its d from computeD) to the factorisation with multiplier
   /// `multiplier`.
   void add(const Entry& entry, double multiplier) {
-    double c = 0.0;
-    double s = 0.0;
-    for (Index i = n - 1; i > q; --i) {
-      if (d[i] == 0.0) continue;  // sparse normals (bounds) need few rotations
-      d[i - 1] = givens(d[i - 1], d[i], c, s);
-      d[i] = 0.0;
-      rotateColumns(j_hat, i - 1, i, c, s);
+    // d(q:) is rotated onto d(q): by Givens rotations where few of its trailing entries are
+    // nonzero (sparse normals such as bounds), else by one Householder reflection, which
+    // touches each of Ĵ's columns q.. twice in vectorised products instead of once per rotation.
+    const Index m = n - q;
+    Index nonzeros = 0;
+    for (Index i = q + 1; i < n; ++i) nonzeros += d[i] != 0.0 ? 1 : 0;
+    if (nonzeros > 0 && nonzeros * kGivensShare <= m) {
+      double c = 0.0;
+      double s = 0.0;
+      for (Index i = n - 1; i > q; --i) {
+        if (d[i] == 0.0) continue;
+        d[i - 1] = givens(d[i - 1], d[i], c, s);
+        d[i] = 0.0;
+        rotateColumns(j_hat, i - 1, i, c, s);
+      }
+    } else if (nonzeros > 0) {
+      // P = I - tau v v^T with v(0) = 1 maps t = d(q:) to beta e_0, beta = -sign(t_0) |t| (no
+      // cancellation in t_0 - beta); Ĵ(:, q:) <- Ĵ(:, q:) P.
+      auto trailing = d.segment(q, m);
+      const double lead = trailing[0];
+      const double norm = std::sqrt(lead * lead + trailing.tail(m - 1).squaredNorm());
+      const double beta = lead >= 0.0 ? -norm : norm;
+      auto v = reflector.head(m);
+      v[0] = 1.0;
+      v.tail(m - 1) = trailing.tail(m - 1) * (1.0 / (lead - beta));
+      const double tau = (beta - lead) / beta;
+      auto columns = j_hat.rightCols(m);
+      reflected.noalias() = columns * v;
+      reflected *= tau;
+      columns.noalias() -= reflected * v.transpose();
+      trailing[0] = beta;
+      trailing.tail(m - 1).setZero();
     }
     r.col(q).head(q + 1) = d.head(q + 1);
     active[static_cast<std::size_t>(q)] = entry;
@@ -259,8 +350,7 @@ struct DenseQpSolver::Workspace {
         found = true;
       }
     };
-    if (mi > 0) activity.noalias() = qp->ineq_matrix * x;
-    activity_current = true;
+    computeActivity();
     for (Index j = 0; j < mi; ++j) {
       const Index id = me + j;
       if (side[static_cast<std::size_t>(id)] != kInactive) continue;
@@ -286,6 +376,40 @@ struct DenseQpSolver::Workspace {
     const std::string which = e.sign > 0 ? "lower" : "upper";
     if (isIneqRow(e.id)) return "row " + std::to_string(e.id - me) + " (" + which + " side)";
     return "variable " + std::to_string(e.id - me - mi) + " (" + which + " bound)";
+  }
+
+  /// Adds equality `id` unless it is excluded or already active; one whose normal depends on
+  /// the active ones is excluded and listed in dependent_equalities (checked after the start).
+  void addEquality(Index id) {
+    if (side[static_cast<std::size_t>(id)] != kInactive) return;
+    computeD(id, 1.0);
+    if (dependsOnActive()) {
+      side[static_cast<std::size_t>(id)] = kExcluded;
+      dependent_equalities.push_back(id);
+    } else {
+      add({id, 1.0, true}, 0.0);
+    }
+  }
+
+  /// The state after addEquality of every row of the fixed eq_matrix (setupMatrices).
+  void restoreEqualities() {
+    j_hat = eq_j_hat;
+    q = static_cast<Index>(eq_active.size());
+    if (q > 0) r.topLeftCorner(q, q) = eq_r;
+    for (Index i = 0; i < q; ++i) {
+      const Entry& e = eq_active[static_cast<std::size_t>(i)];
+      active[static_cast<std::size_t>(i)] = e;
+      side[static_cast<std::size_t>(e.id)] = static_cast<signed char>(e.sign);
+    }
+    u.head(q).setZero();
+    dependent_equalities = eq_dependent;
+    for (const Index id : eq_dependent) side[static_cast<std::size_t>(id)] = kExcluded;
+  }
+
+  /// Whether a solve of `problem` uses the fixed matrices of setupMatrices: it brings none.
+  [[nodiscard]] bool usesFixedMatrices(const DenseQp& problem) const {
+    return fixed && problem.hessian.size() == 0 && problem.eq_matrix.size() == 0 &&
+           problem.ineq_matrix.size() == 0;
   }
 
   void writeSolution(SolveStatus status, const Entry* pending, double pending_multiplier,
@@ -324,6 +448,84 @@ void DenseQpSolver::Workspace::setup(const Eigen::Ref<const Matrix>& h) {
   z.setZero(n);
   step.setZero(n);
   work.setZero(n);
+  reflector.setZero(n);
+  reflected.setZero(n);
+}
+
+void DenseQpSolver::Workspace::setupMatrices(const Matrix& eq, const Matrix& ineq) {
+  fixed_eq = eq;
+  fixed_ineq = ineq;
+  rowNorms(fixed_eq, fixed_eq_norm);
+  rowNorms(fixed_ineq, fixed_ineq_norm);
+  fixed_ineq_inverse_norm = fixed_ineq_norm.cwiseInverse();
+
+  // Nonzero column range of every row, and the blocks of the activity products.
+  const Index rows = fixed_ineq.rows();
+  fixed_row_first.assign(static_cast<std::size_t>(rows), n);
+  fixed_row_end.assign(static_cast<std::size_t>(rows), 0);
+  for (Index c = 0; c < n; ++c) {
+    for (Index j = 0; j < rows; ++j) {
+      if (fixed_ineq(j, c) == 0.0) continue;
+      const auto row = static_cast<std::size_t>(j);
+      fixed_row_first[row] = std::min(fixed_row_first[row], c);
+      fixed_row_end[row] = c + 1;
+    }
+  }
+  fixed_blocks.clear();
+  RowBlock block;
+  double covered = 0.0;  // sum of the block's rows' own widths
+  for (Index j = 0; j < rows; ++j) {
+    const auto row = static_cast<std::size_t>(j);
+    if (fixed_row_end[row] == 0) {  // a zero row: in no block (its activity stays 0)
+      fixed_row_first[row] = 0;
+      if (block.rows > 0) fixed_blocks.push_back(block);
+      block = RowBlock{};
+      continue;
+    }
+    const Index first = fixed_row_first[row];
+    const Index end = fixed_row_end[row];
+    if (block.rows > 0) {
+      const Index union_first = std::min(block.col, first);
+      const Index union_end = std::max(block.col + block.cols, end);
+      const double area = static_cast<double>((union_end - union_first) * (block.rows + 1));
+      if (area <= kBlockWaste * (covered + static_cast<double>(end - first)) + kBlockSlack) {
+        block.col = union_first;
+        block.cols = union_end - union_first;
+        ++block.rows;
+        covered += static_cast<double>(end - first);
+        continue;
+      }
+      fixed_blocks.push_back(block);
+    }
+    block = RowBlock{j, 1, first, end - first};
+    covered = static_cast<double>(end - first);
+  }
+  if (block.rows > 0) fixed_blocks.push_back(block);
+
+  // The rows of eq_matrix as every solve adds them first (zero rows excluded, dependent rows
+  // listed), from J.
+  eq_m = &fixed_eq;
+  ineq_m = &fixed_ineq;
+  ranged = true;
+  me = fixed_eq.rows();
+  mi = rows;
+  eq_norm = fixed_eq_norm;
+  side.assign(static_cast<std::size_t>(numConstraints()), kInactive);
+  dependent_equalities.clear();
+  for (Index i = 0; i < me; ++i) {
+    if (!(eq_norm[i] > 0.0)) side[static_cast<std::size_t>(i)] = kExcluded;
+  }
+  j_hat = j_factor;
+  q = 0;
+  for (Index i = 0; i < me; ++i) addEquality(i);
+  eq_j_hat = j_hat;
+  eq_r = r.topLeftCorner(q, q);
+  eq_active.assign(active.begin(), active.begin() + static_cast<std::ptrdiff_t>(q));
+  eq_dependent = dependent_equalities;
+  q = 0;
+  eq_m = nullptr;
+  ineq_m = nullptr;
+  fixed = true;
 }
 
 namespace {
@@ -363,21 +565,26 @@ void requireSides(double lo, double hi, const char* what, Index i) {
   }
 }
 
-void validate(const DenseQp& qp, Index n, const DenseQpOptions& options) {
+void validateMatrices(const Matrix& eq, const Matrix& ineq, Index n) {
+  requireColumns(eq, n, "eq_matrix");
+  if (!isFinite(eq)) invalid("DenseQp: eq_matrix has NaN or infinite entries");
+  requireColumns(ineq, n, "ineq_matrix");
+  if (!isFinite(ineq)) invalid("DenseQp: ineq_matrix has NaN or infinite entries");
+}
+
+/// The program's vectors and options for the matrices eq and ineq (checked already when
+/// `matrices_checked`, i.e. the fixed ones of setup(const DenseQp&)).
+void validate(const DenseQp& qp, const Matrix& eq, const Matrix& ineq, bool matrices_checked, Index n,
+              const DenseQpOptions& options) {
   requireSize(qp.gradient.size(), n, "gradient");
   if (!isFinite(qp.gradient)) invalid("DenseQp: the gradient has NaN or infinite entries");
+  if (!matrices_checked) validateMatrices(eq, ineq, n);
+  requireSize(qp.eq_rhs.size(), eq.rows(), "eq_rhs");
+  if (!isFinite(qp.eq_rhs)) invalid("DenseQp: eq_rhs has NaN or infinite entries");
 
-  requireColumns(qp.eq_matrix, n, "eq_matrix");
-  requireSize(qp.eq_rhs.size(), qp.eq_matrix.rows(), "eq_rhs");
-  if (!isFinite(qp.eq_matrix) || !isFinite(qp.eq_rhs)) {
-    invalid("DenseQp: eq_matrix or eq_rhs has NaN or infinite entries");
-  }
-
-  const Index mi = qp.ineq_matrix.rows();
-  requireColumns(qp.ineq_matrix, n, "ineq_matrix");
+  const Index mi = ineq.rows();
   requireSize(qp.ineq_lower.size(), mi, "ineq_lower");
   requireSize(qp.ineq_upper.size(), mi, "ineq_upper");
-  if (!isFinite(qp.ineq_matrix)) invalid("DenseQp: ineq_matrix has NaN or infinite entries");
   for (Index j = 0; j < mi; ++j) {
     requireSides(qp.ineq_lower[j], qp.ineq_upper[j], "inequality row", j);
   }
@@ -425,8 +632,18 @@ Clock::time_point effectiveDeadline(const DenseQpOptions& options, Clock::time_p
 void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions& options,
                                    Clock::time_point deadline, DenseQpSolution& solution) {
   qp = &problem;
-  me = problem.eq_matrix.rows();
-  mi = problem.ineq_matrix.rows();
+  const bool use_fixed = usesFixedMatrices(problem);
+  eq_m = use_fixed ? &fixed_eq : &problem.eq_matrix;
+  ineq_m = use_fixed ? &fixed_ineq : &problem.ineq_matrix;
+  ranged = use_fixed;
+  me = eq_m->rows();
+  mi = ineq_m->rows();
+  if (use_fixed) {
+    blocks = &fixed_blocks;
+  } else {
+    all_rows.assign(mi > 0 ? 1 : 0, RowBlock{0, mi, 0, n});
+    blocks = &all_rows;
+  }
   has_lower = problem.lower.size() > 0;
   has_upper = problem.upper.size() > 0;
   const double tolerance = options.tolerance;
@@ -440,15 +657,14 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
     solution.info.message = message;
   };
 
-  // Row norms column by column (contiguous in the column-major matrices). Zero rows are no
-  // constraints at all, or unsatisfiable.
-  auto rowNorms = [](const Matrix& m, Vector& norms) {
-    norms.setZero(m.rows());
-    for (Index j = 0; j < m.cols(); ++j) norms += m.col(j).cwiseAbs2();
-    norms = norms.cwiseSqrt();
-  };
-  rowNorms(problem.eq_matrix, eq_norm);
-  rowNorms(problem.ineq_matrix, ineq_norm);
+  // Zero rows are no constraints at all, or unsatisfiable.
+  if (use_fixed) {
+    eq_norm = fixed_eq_norm;
+    ineq_norm = fixed_ineq_norm;
+  } else {
+    rowNorms(problem.eq_matrix, eq_norm);
+    rowNorms(problem.ineq_matrix, ineq_norm);
+  }
   for (Index i = 0; i < me; ++i) {
     if (eq_norm[i] > 0.0) continue;
     side[static_cast<std::size_t>(i)] = kExcluded;
@@ -456,7 +672,11 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
       return infeasible("equality row " + std::to_string(i) + " is 0 = b with b != 0");
     }
   }
-  ineq_inverse_norm = ineq_norm.cwiseInverse();
+  if (use_fixed) {
+    ineq_inverse_norm = fixed_ineq_inverse_norm;
+  } else {
+    ineq_inverse_norm = ineq_norm.cwiseInverse();
+  }
   for (Index j = 0; j < mi; ++j) {
     if (ineq_norm[j] > 0.0) continue;
     side[static_cast<std::size_t>(me + j)] = kExcluded;
@@ -464,7 +684,7 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
       return infeasible("row " + std::to_string(j) + " is zero and excludes 0");
     }
   }
-  activity.resize(mi);
+  activity.setZero(mi);  // rows outside every block (zero rows) keep activity 0
   activity_current = false;
 
   // Unconstrained minimum x0 = -H^-1 g = -J J^T g (negated in place: a negated product would
@@ -472,20 +692,16 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
   work.noalias() = j_factor.triangularView<Eigen::Upper>().transpose() * problem.gradient;
   x0.noalias() = j_factor.triangularView<Eigen::Upper>() * work;
   x0 = -x0;
-  j_hat = j_factor;
 
   // Equalities first; they stay active. One that depends on earlier ones is checked below.
-  auto addEquality = [&](Index id) {
-    if (side[static_cast<std::size_t>(id)] != kInactive) return;
-    computeD(id, 1.0);
-    if (dependsOnActive()) {
-      side[static_cast<std::size_t>(id)] = kExcluded;
-      dependent_equalities.push_back(id);
-    } else {
-      add({id, 1.0, true}, 0.0);
-    }
-  };
-  for (Index i = 0; i < me; ++i) addEquality(i);
+  // With fixed matrices the rows of eq_matrix were added once by setupMatrices (the same
+  // operations on the same data): their factorisation is copied.
+  if (use_fixed) {
+    restoreEqualities();
+  } else {
+    j_hat = j_factor;
+    for (Index i = 0; i < me; ++i) addEquality(i);
+  }
   for (Index j = 0; j < mi; ++j) {
     if (problem.ineq_lower[j] == problem.ineq_upper[j]) addEquality(me + j);
   }
@@ -666,9 +882,9 @@ void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pe
   double wrong_sign = 0.0;
   double complementarity = 0.0;
   for (Index i = 0; i < me; ++i) {
-    primal = std::max(primal, std::abs(p.eq_matrix.row(i).dot(x) - p.eq_rhs[i]));
+    primal = std::max(primal, std::abs(eq_m->row(i).dot(x) - p.eq_rhs[i]));
   }
-  if (mi > 0 && !activity_current) activity.noalias() = p.ineq_matrix * x;
+  if (mi > 0 && !activity_current) computeActivity();
   auto twoSided = [&](double value, double lo, double hi, double multiplier) {
     primal = std::max({primal, lo - value, value - hi});
     if (multiplier > 0.0) {
@@ -697,9 +913,9 @@ void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pe
   work += p.gradient;
   auto subtract = [&](Index id) {
     if (isEqRow(id)) {
-      work -= solution.eq_multipliers[id] * p.eq_matrix.row(id).transpose();
+      work -= solution.eq_multipliers[id] * eq_m->row(id).transpose();
     } else if (isIneqRow(id)) {
-      work -= solution.ineq_multipliers[id - me] * p.ineq_matrix.row(id - me).transpose();
+      work -= solution.ineq_multipliers[id - me] * ineq_m->row(id - me).transpose();
     } else {
       work[id - me - mi] -= solution.bound_multipliers[id - me - mi];
     }
@@ -735,6 +951,16 @@ void DenseQpSolver::setup(const Eigen::Ref<const Matrix>& hessian) {
   workspace_ = std::move(fresh);
 }
 
+void DenseQpSolver::setup(const DenseQp& matrices) {
+  auto fresh = std::make_unique<Workspace>();
+  fresh->setup(matrices.hessian);
+  validateMatrices(matrices.eq_matrix, matrices.ineq_matrix, fresh->n);
+  fresh->setupMatrices(matrices.eq_matrix, matrices.ineq_matrix);
+  workspace_ = std::move(fresh);
+}
+
+bool DenseQpSolver::hasFixedMatrices() const { return workspace_ && workspace_->fixed; }
+
 Index DenseQpSolver::numVariables() const { return workspace_ ? workspace_->n : 0; }
 
 DenseQpSolution DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options) {
@@ -758,7 +984,9 @@ void DenseQpSolver::solve(const DenseQp& qp, const DenseQpOptions& options,
   } else if (numVariables() == 0) {
     invalid("DenseQpSolver::solve: no Hessian (DenseQp::hessian is empty, no setup())");
   }
-  validate(qp, numVariables(), options);
+  const bool use_fixed = workspace_->usesFixedMatrices(qp);
+  validate(qp, use_fixed ? workspace_->fixed_eq : qp.eq_matrix,
+           use_fixed ? workspace_->fixed_ineq : qp.ineq_matrix, use_fixed, numVariables(), options);
   workspace_->run(qp, options, effectiveDeadline(options, start), solution);
   workspace_->qp = nullptr;
   solution.info.build_seconds = setup_seconds;

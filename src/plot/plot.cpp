@@ -273,9 +273,10 @@ void addSimulateReport(Figure& fig, const nlohmann::json& j, const PlotOptions& 
   if (any_violating) fig.legendEntry("trajectory with a violation", bad);
 }
 
-/// `safeset mpc` result (Fig. 4.4): the terminal set Z* and the recorded runs, x solid and the
-/// estimate x̂ dashed, both at the sampling times.
-void addMpcResult(Figure& fig, const nlohmann::json& j, const std::string& source) {
+/// `safeset mpc` result (Fig. 4.4): the terminal set Z*, the reachable sets of the first
+/// recorded run's initial plan (interval hulls of Π_x R~(t_i|t_0), i = 0..N) and the recorded
+/// runs, x solid and the estimate x̂ dashed, both at the sampling times.
+void addMpcResult(Figure& fig, const nlohmann::json& j, const PlotOptions& options, const std::string& source) {
   if (fig.title.empty()) fig.title = "output-feedback MPC: terminal set, x and x^ of the runs";
   require(j.contains("design") && j["design"].is_object() && j["design"].contains("terminal_set"),
           source + ": design.terminal_set: missing");
@@ -286,6 +287,18 @@ void addMpcResult(Figure& fig, const nlohmann::json& j, const std::string& sourc
   fig.legendEntry("terminal set Z*(t_N)", Style::outlined(kSafeStroke, 1.6));
   const auto it = j.find("trajectories");
   if (it == j.end() || !it->is_array() || it->empty()) return;
+  const nlohmann::json& first = it->front();
+  if (first.is_object() && first.contains("initial_plan")) {
+    const std::string path = source + ": trajectories[0].initial_plan.reachable_sets";
+    const nlohmann::json& plan = first["initial_plan"];
+    require(plan.is_object() && plan.contains("reachable_sets") && plan["reachable_sets"].is_array(),
+            path + ": expected a list");
+    std::vector<Zonotope> sets;
+    for (std::size_t i = 0; i < plan["reachable_sets"].size(); ++i)
+      sets.push_back(intervalFromJson(plan["reachable_sets"][i], path + "[" + std::to_string(i) + "]").toZonotope());
+    for (const Zonotope& z : sets) fig.noteDimension(z.dim(), path);
+    addReachSets(fig, sets, false, options, "reachable sets of the initial plan (run 0)");
+  }
   Style line = Style::outlined(kTrajectory, 0.8);
   line.stroke_opacity = 0.75;
   Style estimate = Style::outlined(kTerminalStroke, 0.8);
@@ -409,7 +422,7 @@ void addFile(Figure& fig, const nlohmann::json& j, const PlotOptions& options, c
   } else if (command == "simulate") {
     addSimulateReport(fig, j, options, source);
   } else if (command == "mpc") {
-    addMpcResult(fig, j, source);
+    addMpcResult(fig, j, options, source);
   } else {
     throw Error(ErrorCode::InvalidInput,
                 source + ": command: '" + command + "' cannot be plotted (expected reach, synth, simulate, mpc or traffic)");

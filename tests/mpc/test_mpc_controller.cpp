@@ -9,7 +9,7 @@
 #include <random>
 
 #include "designs.hpp"
-#include "ipopt_qp_oracle.hpp"
+#include "opt/ipopt_qp_oracle.hpp"
 #include "opt/qp_oracles.hpp"
 #include "plants.hpp"
 #include "safeset/core/error.hpp"

@@ -1,19 +1,22 @@
 // Dense QP (Goldfarb–Idnani) tests. Every answer is checked by its KKT conditions, recomputed
 // here on the caller's data (stationarity, feasibility, multiplier signs, complementarity: for a
 // strictly convex QP they prove optimality); the objectives of random instances are compared
-// with Clp's QP solver, used only as an oracle (opt/qp_oracles.hpp; it takes one triangle of H: given the full
-// matrix it would double the off-diagonal entries, measured on a 2 × 2 example).
+// with Clp's QP solver and with Ipopt, used only as oracles (opt/qp_oracles.hpp, opt/ipopt_qp_oracle.hpp;
+// Clp takes one triangle of H: given the full matrix it would double the off-diagonal entries,
+// measured on a 2 × 2 example).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/opt/dense_qp.hpp"
+#include "opt/ipopt_qp_oracle.hpp"
 #include "opt/qp_oracles.hpp"
 #include "test_support.hpp"
 
@@ -21,6 +24,7 @@ namespace safeset {
 namespace {
 
 using test::clpObjective;
+using test::ipoptObjective;
 using test::expectKkt;
 using test::codeOf;
 using test::invalidInputMessage;
@@ -395,6 +399,27 @@ TEST(DenseQp, RandomInstancesSatisfyKktAndMatchClp) {
   EXPECT_EQ(compared, 16);
 }
 
+TEST(DenseQp, RandomInstancesMatchIpopt) {
+  // An independent interior point method (Ipopt, exact Hessian, tol 1e-10) on random programs
+  // with equalities, two-sided rows and bounds: the same optimal objective to 1e-6 relative
+  // (Ipopt's answers were up to 2e-7 relative off: its barrier and scaling tolerances; the dense
+  // QP's answers pass the KKT check, a proof of optimality).
+  const std::vector<Shape> shapes = {{3, 0, 6, true, 3}, {8, 1, 20, false, 3}, {15, 2, 45, true, 3}, {30, 3, 100, true, 3}};
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    const Shape& shape = shapes[s];
+    for (unsigned seed = 0; seed < static_cast<unsigned>(shape.seeds); ++seed) {
+      const DenseQp qp = randomQp(shape.n, shape.me, shape.mi, shape.bounds, 700 + 10 * static_cast<unsigned>(s) + seed);
+      const DenseQpSolution answer = solveDenseQp(qp);
+      ASSERT_EQ(answer.info.status, SolveStatus::Optimal) << answer.info.message;
+      expectKkt(qp, answer);
+      const std::optional<double> reference = ipoptObjective(qp);
+      ASSERT_TRUE(reference.has_value()) << "Ipopt failed on shape " << s << ", seed " << seed;
+      EXPECT_NEAR(answer.info.objective, *reference, 1e-6 * (1.0 + std::abs(*reference)))
+          << "shape " << s << ", seed " << seed;
+    }
+  }
+}
+
 TEST(DenseQp, BadlyScaledRowsAndHessian) {
   // Rows scaled by 1e-4 .. 1e4 and a Hessian with eigenvalues from 1e-3 to 1e3: the unit
   // normals make the answer independent of the row scaling.
@@ -451,6 +476,76 @@ TEST(DenseQp, SolverReusesItsFactorisation) {
   const DenseQp smaller = randomQp(5, 0, 8, true, 14);
   expectKkt(smaller, solver.solve(smaller));
   EXPECT_EQ(solver.numVariables(), 5);
+}
+
+TEST(DenseQp, FixedMatricesGiveTheSameAnswers) {
+  // setup(const DenseQp&) fixes H and the matrices; the programs then bring only vectors. Rows
+  // with a band of nonzeros (blocks of the activity products), a zero row, a zero and a
+  // dependent equality row: the answers equal those of the full programs.
+  DenseQp base = randomQp(24, 3, 80, true, 20);
+  const Vector feasible = solveDenseQp(base).x;  // satisfies the equalities and bounds
+  for (Index j = 0; j < 80; ++j) {
+    const Index first = (j * 7) % 20;
+    const Index end = std::min<Index>(24, first + 3 + j % 9);
+    for (Index c = 0; c < 24; ++c)
+      if (c < first || c >= end) base.ineq_matrix(j, c) = 0.0;
+    const double activity = base.ineq_matrix.row(j).dot(feasible);
+    base.ineq_lower[j] = j % 5 == 0 ? -kInf : activity - 0.05 - 0.01 * static_cast<double>(j % 7);
+    base.ineq_upper[j] = j % 4 == 0 ? kInf : activity + 0.05 + 0.01 * static_cast<double>(j % 3);
+  }
+  base.ineq_matrix.row(41).setZero();
+  base.ineq_lower[41] = -1.0;
+  base.ineq_upper[41] = 1.0;
+  base.eq_matrix.conservativeResize(5, Eigen::NoChange);
+  base.eq_matrix.row(3).setZero();
+  base.eq_matrix.row(4) = base.eq_matrix.row(0) + 2.0 * base.eq_matrix.row(1);
+  base.eq_rhs.conservativeResize(5);
+  base.eq_rhs[3] = 0.0;
+  base.eq_rhs[4] = base.eq_rhs[0] + 2.0 * base.eq_rhs[1];
+  DenseQpSolver fixed;
+  fixed.setup(base);
+  EXPECT_TRUE(fixed.hasFixedMatrices());
+  EXPECT_EQ(fixed.numVariables(), 24);
+  DenseQp vectors = base;
+  vectors.hessian.resize(0, 0);
+  vectors.eq_matrix.resize(0, 0);
+  vectors.ineq_matrix.resize(0, 0);
+  DenseQpSolver generic(base.hessian);
+  DenseQpOptions options;
+  DenseQpSolution answer;
+  std::mt19937 rng(21);
+  std::normal_distribution<double> normal;
+  for (int k = 0; k < 8; ++k) {
+    for (Index i = 0; i < vectors.gradient.size(); ++i) vectors.gradient[i] = 3.0 * normal(rng);
+    base.gradient = vectors.gradient;
+    fixed.solve(vectors, options, answer);
+    ASSERT_EQ(answer.info.status, SolveStatus::Optimal) << answer.info.message;
+    expectKkt(base, answer);
+    const DenseQpSolution reference = generic.solve(base, options);
+    EXPECT_LE((answer.x - reference.x).lpNorm<Eigen::Infinity>(), 1e-10);
+    EXPECT_EQ(answer.info.iterations, reference.info.iterations);
+    options.warm_start = answer.active_set;  // both solvers warm-started alike
+  }
+  // Infeasible and invalid vectors are still detected.
+  DenseQp contradiction = vectors;
+  contradiction.eq_rhs[4] += 1.0;
+  EXPECT_EQ(fixed.solve(contradiction).info.status, SolveStatus::Infeasible);
+  DenseQp wrong = vectors;
+  wrong.ineq_lower.resize(79);
+  EXPECT_EQ(codeOf([&] { (void)fixed.solve(wrong); }), ErrorCode::InvalidInput);
+  DenseQp bad = base;
+  bad.ineq_matrix(0, 0) = std::nan("");
+  EXPECT_EQ(codeOf([&] { fixed.setup(bad); }), ErrorCode::InvalidInput);
+  DenseQpSolver copy = fixed;
+  EXPECT_TRUE(copy.hasFixedMatrices());
+  expectKkt(base, copy.solve(vectors));
+  // A program with its own matrices is solved with those; a different Hessian replaces the
+  // factorisation and drops the fixed matrices.
+  expectKkt(base, fixed.solve(base));
+  EXPECT_TRUE(fixed.hasFixedMatrices());
+  const DenseQp other = randomQp(24, 2, 60, true, 22);
+  expectKkt(other, fixed.solve(other));
+  EXPECT_FALSE(fixed.hasFixedMatrices());
 }
 
 TEST(DenseQp, WarmStartFromTheOptimalActiveSetTakesNoIterations) {

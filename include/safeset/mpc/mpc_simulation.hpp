@@ -9,6 +9,7 @@
 
 #include "safeset/mpc/mpc_controller.hpp"
 #include "safeset/reach/simulation.hpp"
+#include "safeset/sets/interval.hpp"
 
 namespace safeset {
 
@@ -27,6 +28,18 @@ struct MpcRunOptions {
   bool record = false;
 };
 
+/// The initial plan's prediction (Fig. 4.4): for i = 0..N the undisturbed x̄(t_i) of the plan of
+/// reset() and the box [x̄ + c − r, x̄ + c + r] with c, r the centre and radius of the uncontrollable
+/// part Π_x R~_unc(t_i) of start index 0 (MpcDesign::radii), i.e. the interval hull of the
+/// reachable set Π_x R~(t_i|t_0) of the true state (rounded to nearest: for drawing).
+struct InitialPlanReach {
+  std::vector<Vector> nominal;
+  std::vector<Interval> sets;
+};
+
+/// The initial plan's prediction of `controller` right after reset() (InvalidInput otherwise).
+[[nodiscard]] InitialPlanReach initialPlanReach(const MpcController& controller);
+
 struct MpcRunResult {
   int switch_step = -1;  ///< first step of mode 2, -1 if never
   int state_violations = 0;   ///< sub-states outside X
@@ -37,6 +50,7 @@ struct MpcRunResult {
   std::vector<MpcStepInfo> steps;  ///< every step's record (without input/estimate unless record)
   Trajectory trajectory;           ///< if record
   std::vector<Vector> estimates;   ///< x̂(t_k), if record
+  InitialPlanReach initial_plan;   ///< if record
 
   [[nodiscard]] int violations() const { return state_violations + input_violations + error_violations; }
 };

@@ -117,11 +117,25 @@ class DenseQpSolver {
   /// finite, not symmetric (|H_ij - H_ji| > 1e-10 max |H|) or not numerically positive definite
   /// (the Cholesky factorisation fails or a pivot L_ii^2 <= 1e-14 max H_ii).
   void setup(const Eigen::Ref<const Matrix>& hessian);
+  /// Fixes the matrices of the programs to be solved (MPC: the same H and rows every step, only
+  /// the vectors change): setup(matrices.hessian), and eq_matrix and ineq_matrix are kept (the
+  /// vectors of `matrices` are ignored). What depends on them alone is computed once: the row
+  /// norms, each inequality row's range of nonzero columns (the activity products and J^T n
+  /// skip the zeros outside it: banded or block-triangular rows cost their band), and the
+  /// factorisation after the rows of eq_matrix, which every solve adds first (a solve copies
+  /// it; the answers are those of the full program up to rounding). InvalidInput as setup()
+  /// and for matrices with a wrong number of columns or NaN / infinite entries.
+  void setup(const DenseQp& matrices);
+  /// Whether setup(const DenseQp&) fixed the matrices (setup(hessian) drops them).
+  [[nodiscard]] bool hasFixedMatrices() const;
   /// Number of variables of the Hessian set up; 0 before setup().
   [[nodiscard]] Index numVariables() const;
 
-  /// Solves `qp`. If qp.hessian is empty, the Hessian of setup() is used (InvalidInput if there
-  /// is none); if it differs from that one, setup(qp.hessian) runs first. InvalidInput for
+  /// Solves `qp`. With fixed matrices (setup(const DenseQp&)), a program whose hessian,
+  /// eq_matrix and ineq_matrix are all empty takes the fixed ones (its vectors must match
+  /// them). Otherwise the program's matrices are used: if qp.hessian is empty, the Hessian of
+  /// setup() (InvalidInput if there is none); if it differs from that one, setup(qp.hessian)
+  /// runs first (dropping fixed matrices). InvalidInput for
   /// dimension mismatches (see DenseQp), NaN or infinite matrix entries, gradient entries or
   /// right-hand sides, a lower side of +inf or an upper side of -inf, lower > upper, invalid
   /// options or warm-start indices; every other outcome is a status in the solution.

@@ -1,6 +1,6 @@
 #pragma once
-/// Ipopt as an oracle for the online QP (4.13) of the mpc tests: the DenseQp data as a dense
-/// TNLP (exact Hessian, tolerance 1e-10). An independent interior point method, so it shares
+/// Ipopt as an oracle for the dense QP tests (tests/opt random programs, tests/mpc the online
+/// QP (4.13)): the DenseQp data as a dense TNLP (exact Hessian, tolerance 1e-10). An independent interior point method, so it shares
 /// no code or failure mode with the Goldfarb–Idnani solver. Test use only (Debian's Ipopt is
 /// not thread-safe; the tests call it from one thread).
 #include <IpIpoptApplication.hpp>
