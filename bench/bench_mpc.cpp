@@ -5,8 +5,12 @@
 // 134 steps (20 s). Counters: the QP sizes, the share of steps that ran the QP, the median /
 // p99 / max step time in microseconds (the targets: max <= 1 ms, median <= 0.2 ms),
 // the max step time and dual iterations of the steps whose QP was accepted (optimized_*) and of
-// those that fell back to the shifted plan (fallback_*: infeasible QPs, the (4.11) shortcut).
+// those that fell back to the shifted plan (fallback_*: infeasible QPs, the (4.11) shortcut),
+// and the same statistics of the thread's CPU time per step (cpu_*_us: without the time the
+// thread was preempted, which dominates wall-clock maxima on a loaded machine).
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <algorithm>
 #include <random>
@@ -31,6 +35,13 @@ const MpcDesign& quadrotorDesign() {
   return design;
 }
 
+/// CPU time of the calling thread, seconds.
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 Vector randomPoint(const Zonotope& z, std::mt19937& rng) {
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
   Vector lambda(z.numGenerators());
@@ -53,7 +64,7 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
   const Vector x0 = quadrotorSpec().initial_state;
   Vector x = x0;
   controller.reset(x0 - randomPoint(d.errors.at(0), rng));
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   long qp_steps = 0;
   double optimized_max = 0.0, fallback_max = 0.0;
   int optimized_iterations = 0, fallback_iterations = 0;
@@ -63,9 +74,11 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
       controller.reset(x0 - randomPoint(d.errors.at(0), rng));
     }
     const Vector y = d.output.C_D * x + randomPoint(d.output.V_D, rng);
+    const double cpu_start = threadSeconds();
     const Stopwatch clock;
     const Vector u = controller.step(y);
     times.push_back(clock.seconds());
+    cpu_times.push_back(threadSeconds() - cpu_start);
     const MpcStepInfo& info = controller.lastStep();
     if (info.source != MpcPlanSource::Terminal && info.source != MpcPlanSource::Initial) {
       ++qp_steps;
@@ -86,6 +99,10 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
   state.counters["median_us"] = s.median * 1e6;
   state.counters["p99_us"] = s.p99 * 1e6;
   state.counters["max_us"] = s.max * 1e6;
+  const TimeStats cpu = timeStats(cpu_times);
+  state.counters["cpu_median_us"] = cpu.median * 1e6;
+  state.counters["cpu_p99_us"] = cpu.p99 * 1e6;
+  state.counters["cpu_max_us"] = cpu.max * 1e6;
   state.counters["optimized_max_us"] = optimized_max * 1e6;
   state.counters["optimized_max_iterations"] = optimized_iterations;
   state.counters["fallback_max_us"] = fallback_max * 1e6;

@@ -2,7 +2,8 @@
 # Acceptance sweep of issue 3: for every example spec given (default: all of examples/), run
 # `safeset synth` and then `safeset simulate --runs 1000 --steps 300` on its result, and print
 # one line per example: synth time, certificate min margin, simulate time and the violation
-# summary. Specs with an `mpc:` section instead run `safeset mpc --runs R` (their own run length);
+# summary. Specs with an `mpc:` section instead run `safeset mpc --runs R` (their own run length),
+# twice: as is, and with forced QP overruns on steps 1,2,3,5,8,13,21,34 (the fallback paths);
 # specs with neither section, or without a system (templates), are skipped. Usage: scripts/sweep.sh [--runs R] [--steps T] [--timeout S] [SPEC.yaml ...]
 # Expects a release build (cmake --preset release && cmake --build --preset release).
 set -uo pipefail
@@ -31,11 +32,21 @@ for f in "${specs[@]}"; do
   fi
   if ! grep -q '^synthesis:' "$f"; then
     if grep -q '^mpc:' "$f"; then
-      # An MPC spec (Chapter 4): design and closed-loop runs of its own length (20 s of the plant).
-      summary=$(timeout "$limit" "$cli" mpc "$f" --runs "$runs" 2>"$out/err")
+      # An MPC spec (Chapter 4): design and closed-loop runs of its own length (20 s of the plant),
+      # then the same runs with the QP forced to overrun (an expired deadline) on chosen steps,
+      # so that the fallback (4.9)/(4.12) runs also where the QP would have been accepted.
+      summary=$(timeout "$limit" "$cli" mpc "$f" --runs "$runs" --controller-out "$out/ctrl.json" 2>"$out/err")
       rc=$?
       [[ $rc -ne 0 ]] && summary="$summary (exit $rc: $(tail -1 "$out/err"))"
       echo "$name: mpc $(echo "$(date +%s.%N) - $t0" | bc) s: $summary"
+      if [[ $rc -eq 0 || $rc -eq 5 ]]; then
+        t0=$(date +%s.%N)
+        summary=$(timeout "$limit" "$cli" mpc "$f" --runs "$runs" --controller "$out/ctrl.json" \
+          --overrun-steps 1,2,3,5,8,13,21,34 2>"$out/err")
+        rc=$?
+        [[ $rc -ne 0 ]] && summary="$summary (exit $rc: $(tail -1 "$out/err"))"
+        echo "$name: mpc --overrun-steps 1,2,3,5,8,13,21,34 $(echo "$(date +%s.%N) - $t0" | bc) s: $summary"
+      fi
     else
       echo "$name: skipped (no synthesis: or mpc: section)"
     fi

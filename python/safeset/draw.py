@@ -180,7 +180,8 @@ def draw_mpc_result(ax, result, dims=(0, 1), max_runs=None, names=None):
 def draw_mpc_time_series(axes, result, run=0, states=None, names=None, input_names=None):
     """Fig. 4.5 for kept run ``run`` of a ``safeset.mpc`` result: one Axes per state of
     ``states`` (default all) with x(t_k) solid and x̂(t_k) dashed, then one Axes with every input
-    u(t_k) as steps. ``axes``: a sequence of at least len(states) + 1 Axes (e.g.
+    u(t_k) as steps; a dotted vertical line where mode 2 began (``runs[run]["switch_step"]``).
+    ``axes``: a sequence of at least len(states) + 1 Axes (e.g.
     ``plt.subplots(len(states) + 1, 1, sharex=True)[1]``). The time axis is t_k = k dt."""
     runs = result.get("trajectories", [])
     if not 0 <= run < len(runs):
@@ -205,5 +206,11 @@ def draw_mpc_time_series(axes, result, run=0, states=None, names=None, input_nam
         ax.step(dt * np.arange(len(u)), u[:, m], where="post", label=label)
     ax.set_ylabel("u")
     ax.set_xlabel("t [s]")
+    summaries = result.get("runs", [])
+    switch = summaries[run].get("switch_step") if run < len(summaries) else None
+    if switch is not None:
+        for n, a in enumerate(axes[: len(states) + 1]):
+            a.axvline(dt * switch, color="#756bb1", linestyle=":", linewidth=1.0,
+                      label=f"mode 2 (k = {switch})" if n == len(states) else None)
     ax.legend(loc="best", fontsize="small")
     return axes

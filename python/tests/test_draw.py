@@ -70,7 +70,8 @@ def test_mpc_figures(examples, tmp_path):
     plt.close(fig)
     fig, axes = plt.subplots(3, 1, sharex=True)
     draw.draw_mpc_time_series(axes, report, run=1)
-    assert len(axes[0].get_lines()) == 2 and len(axes[2].get_lines()) == 1  # x, x̂; one input
+    mode2 = report["runs"][1]["switch_step"] is not None  # a dotted line at the switch
+    assert len(axes[0].get_lines()) == 2 + mode2 and len(axes[2].get_lines()) == 1 + mode2  # x, x̂; one input
     fig.savefig(tmp_path / "fig45.png")
     plt.close(fig)
     with pytest.raises(ValueError, match="keeps 2 runs"):

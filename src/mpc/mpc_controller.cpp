@@ -128,6 +128,14 @@ struct MpcController::State {
   DenseQp qp;        ///< the vectors of the current QP (no matrices: the solver's fixed ones)
   DenseQpSolver solver;
   DenseQpSolution solution;
+  /// The relaxation solved first: variables [c_u; γ] (the trailing n_reduced columns), the
+  /// tightened rows and (4.19) only.
+  Index n_reduced = 0;
+  DenseQp reduced_matrices, reduced_qp;
+  DenseQpSolver reduced_solver;
+  DenseQpSolution reduced_solution;
+  bool last_reduced = true;                        ///< the last solve was the relaxation
+  std::vector<QpActiveConstraint> accepted_active;  ///< the accepted answer's active set (full indices)
 
   // Per-step workspace (sized by build(), so that a step allocates little).
   Vector fixed_parameters, parameters, row_values;  ///< f = [x̂; c_u(t_0)], p = [f; c_u(t_1..)], A_i p
@@ -154,7 +162,13 @@ struct MpcController::State {
   /// on success writes the plan and its d_x.
   MpcPlanSource optimize(int step_index, const Vector& xhat_k, const Vector& c0, double previous_sum, Clock::time_point deadline,
                          std::vector<Vector>& new_plan, std::vector<double>& new_costs, int& iterations);
-  [[nodiscard]] bool gammaCheck(int start, const Vector& p, const Vector& gamma) const;
+  /// The a-posteriori checks of c_u(t_1..t_{N−1}) and γ (with f = fixed_parameters): Optimized
+  /// if they pass (writes p = parameters and the plan's d_x), else CheckFailed (contraction_failed
+  /// if only (4.11) failed) or DeadlineMissed.
+  MpcPlanSource checkPlan(int start, const Eigen::Ref<const Vector>& corrections, const Eigen::Ref<const Vector>& gamma,
+                          double previous_sum, Clock::time_point deadline, std::vector<double>& plan_costs,
+                          bool& contraction_failed);
+  [[nodiscard]] bool gammaCheck(int start, const Vector& p, const Eigen::Ref<const Vector>& gamma) const;
 };
 
 void MpcController::State::build() {
@@ -280,6 +294,11 @@ void MpcController::State::build() {
   qp.lower = Vector::Constant(n_var, -kInf);
   qp.upper = Vector::Constant(n_var, kInf);
   solver.setup(matrices);
+  n_reduced = n_free + ng;
+  reduced_matrices.hessian = hessian.bottomRightCorner(n_reduced, n_reduced);
+  reduced_matrices.eq_matrix = eq.rightCols(n_reduced);
+  reduced_matrices.ineq_matrix = ineq.topLeftCorner(n_tight, n_var).rightCols(n_reduced);
+  reduced_solver.setup(reduced_matrices);
 
   for (const Vector& box : tc.gamma_bound) gamma_correction.push_back(gammaCorrection(tc.terminal_set.generators(), box));
   for (const UncontrollableRadii& r : design.radii) {
@@ -324,7 +343,7 @@ std::vector<QpActiveConstraint> MpcController::State::shiftedWarmStart(int steps
   return out;
 }
 
-bool MpcController::State::gammaCheck(int start, const Vector& p, const Vector& gamma) const {
+bool MpcController::State::gammaCheck(int start, const Vector& p, const Eigen::Ref<const Vector>& gamma) const {
   const TerminalConstraint& tc = design.terminal_constraint;
   const Vector& box = tc.gamma_bound[static_cast<size_t>(start)];
   const Vector clamped = gamma.cwiseMax(-box).cwiseMin(box);
@@ -354,7 +373,6 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   const double alpha = options.alpha;
   const double margin = options.row_margin;
   Vector& f = fixed_parameters;
-  Vector& p = parameters;
   f << xhat_k, c0;
   iterations = 0;
   // A deadline that has passed (before or during the solve) makes the answer unusable: it would
@@ -414,22 +432,96 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   DenseQpOptions qp_options = options.qp;
   qp_options.time_limit_seconds = kInf;
   qp_options.deadline = deadline;
-  qp_options.warm_start = shiftedWarmStart(step_index - warm_step);
+  const std::vector<QpActiveConstraint> shifted = shiftedWarmStart(step_index - warm_step);
+
+  // 1. The relaxation without τ, the epigraph rows and (4.11) (see the top of the header).
+  const Index n_tight = epigraph_offset;
+  reduced_qp.gradient = qp.gradient.tail(n_reduced);
+  reduced_qp.ineq_lower = qp.ineq_lower.head(n_tight);
+  reduced_qp.ineq_upper = qp.ineq_upper.head(n_tight);
+  reduced_qp.eq_rhs = qp.eq_rhs;
+  reduced_qp.lower = qp.lower.tail(n_reduced);
+  reduced_qp.upper = qp.upper.tail(n_reduced);
+  qp_options.warm_start.clear();
+  for (const QpActiveConstraint& c : shifted) {
+    if (c.kind == QpConstraintKind::Row && c.index < n_tight) qp_options.warm_start.push_back(c);
+    if (c.kind == QpConstraintKind::Bound && c.index >= cu_offset)
+      qp_options.warm_start.push_back({QpConstraintKind::Bound, c.index - cu_offset, c.upper});
+  }
   if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
-  solver.solve(qp, qp_options, solution);  // qp has no matrices: the fixed ones of build()
-  iterations = solution.info.iterations;
-  switch (solution.info.status) {
+  reduced_solver.solve(reduced_qp, qp_options, reduced_solution);  // the fixed matrices of build()
+  last_reduced = true;
+  iterations = reduced_solution.info.iterations;
+  switch (reduced_solution.info.status) {
     case SolveStatus::Optimal: break;
-    case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;
+    case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;  // so is (4.13): it has these rows too
     case SolveStatus::TimeLimit:
     case SolveStatus::IterationLimit: return MpcPlanSource::DeadlineMissed;
     default: return MpcPlanSource::CheckFailed;
   }
+  bool contraction_failed = false;
+  MpcPlanSource source = checkPlan(start, reduced_solution.x.head(n_free), reduced_solution.x.tail(ng), previous_sum,
+                                   deadline, new_costs, contraction_failed);
+  if (source == MpcPlanSource::Optimized) {
+    accepted_active.clear();
+    for (const QpActiveConstraint& c : reduced_solution.active_set)
+      accepted_active.push_back(c.kind == QpConstraintKind::Bound
+                                    ? QpActiveConstraint{QpConstraintKind::Bound, c.index + cu_offset, c.upper}
+                                    : c);
+  } else if (contraction_failed) {
+    // 2. (4.11) binds: the QP (4.13) with τ, the epigraph rows and (4.11), warm-started from the
+    // relaxation's answer: its active set and, per step i, the epigraph row of the j that
+    // attains d_x(t_i) (τ_i at its minimum), so that the start is the minimum without (4.11).
+    qp_options.warm_start.clear();
+    for (const QpActiveConstraint& c : reduced_solution.active_set)
+      qp_options.warm_start.push_back(c.kind == QpConstraintKind::Bound
+                                          ? QpActiveConstraint{QpConstraintKind::Bound, c.index + cu_offset, c.upper}
+                                          : c);
+    const UncontrollableRadii& unc = design.radii[ks];
+    for (int i = 1; i < N; ++i) {
+      const Vector shifted_state = state_fixed[static_cast<size_t>(i - 1)] * f +
+                                   state_free[static_cast<size_t>(i - 1)] * parameters.tail(n_free) +
+                                   unc.center[static_cast<size_t>(i)];  // x̄(t_i) + c(t_i)
+      Index j = 0;
+      (shifted_state.cwiseAbs() + unc.radius[static_cast<size_t>(i)]).maxCoeff(&j);
+      const Index row = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2 + (shifted_state(j) >= 0.0 ? 0 : 1);
+      qp_options.warm_start.push_back({QpConstraintKind::Row, row, true});
+    }
+    if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
+    solver.solve(qp, qp_options, solution);  // qp has no matrices: the fixed ones of build()
+    last_reduced = false;
+    iterations += solution.info.iterations;
+    switch (solution.info.status) {
+      case SolveStatus::Optimal: break;
+      case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;
+      case SolveStatus::TimeLimit:
+      case SolveStatus::IterationLimit: return MpcPlanSource::DeadlineMissed;
+      default: return MpcPlanSource::CheckFailed;
+    }
+    source = checkPlan(start, solution.x.segment(cu_offset, n_free), solution.x.segment(gamma_offset, ng), previous_sum,
+                       deadline, new_costs, contraction_failed);
+    if (source == MpcPlanSource::Optimized) accepted_active = solution.active_set;
+  }
+  if (source != MpcPlanSource::Optimized) return source;
+  new_plan.assign(static_cast<size_t>(N), Vector());
+  new_plan[0] = c0;
+  for (int i = 1; i < N; ++i) new_plan[static_cast<size_t>(i)] = parameters.segment(n_fixed + (i - 1) * nu, nu);
+  return MpcPlanSource::Optimized;
+}
 
+MpcPlanSource MpcController::State::checkPlan(int start, const Eigen::Ref<const Vector>& corrections,
+                                              const Eigen::Ref<const Vector>& gamma, double previous_sum,
+                                              Clock::time_point deadline, std::vector<double>& plan_costs,
+                                              bool& contraction_failed) {
   // A-posteriori checks on p = [x̂; c_u(t_0..t_{N−1})] with the design's numbers.
+  const size_t ks = static_cast<size_t>(start);
+  const double alpha = options.alpha;
+  const Vector& f = fixed_parameters;
+  Vector& p = parameters;
+  contraction_failed = false;
+  p << f, corrections;
   // Each row A_i p <= b_{k,i} (TightenedConstraints::violation), over the columns up to the
   // last nonzero of A_i: the later ones are zero (causality), so the value is the same.
-  p << f, solution.x.segment(cu_offset, n_free);
   for (int i = 1; i < N; ++i) {
     const Matrix& A = design.constraints.coefficients[static_cast<size_t>(i)];
     const Index w = check_width[static_cast<size_t>(i)];
@@ -438,7 +530,8 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
     if (!((values - design.constraints.upper[ks][static_cast<size_t>(i)]).maxCoeff() <= 0.0))
       return MpcPlanSource::CheckFailed;
   }
-  std::vector<double> plan_costs(static_cast<size_t>(N - 1));
+  const UncontrollableRadii& radii = design.radii[ks];
+  plan_costs.resize(static_cast<size_t>(N - 1));
   double sum = 0.0;
   for (int i = 1; i < N; ++i) {
     const Vector xbar = state_fixed[static_cast<size_t>(i - 1)] * f +
@@ -449,14 +542,12 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
     plan_costs[static_cast<size_t>(i - 1)] = dx;
     sum += dx;
   }
-  if (std::isfinite(previous_sum) && !(sum - previous_sum < -alpha)) return MpcPlanSource::CheckFailed;  // (4.11)
-  if (!gammaCheck(start, p, solution.x.segment(gamma_offset, ng))) return MpcPlanSource::CheckFailed;
+  if (!gammaCheck(start, p, gamma)) return MpcPlanSource::CheckFailed;
+  if (std::isfinite(previous_sum) && !(sum - previous_sum < -alpha)) {  // (4.11)
+    contraction_failed = true;
+    return MpcPlanSource::CheckFailed;
+  }
   if (Clock::now() > deadline) return MpcPlanSource::DeadlineMissed;
-
-  new_plan.assign(static_cast<size_t>(N), Vector());
-  new_plan[0] = c0;
-  for (int i = 1; i < N; ++i) new_plan[static_cast<size_t>(i)] = p.segment(n_fixed + (i - 1) * nu, nu);
-  new_costs = std::move(plan_costs);
   return MpcPlanSource::Optimized;
 }
 
@@ -487,9 +578,10 @@ void MpcController::reset(const Vector& initial_estimate) {
   const MpcPlanSource source =
       s.optimize(0, initial_estimate, Vector::Zero(s.nu), kInf, Clock::time_point::max(), plan, costs, iterations);
   if (source != MpcPlanSource::Optimized) {
-    if (source == MpcPlanSource::CheckFailed && s.solution.info.status == SolveStatus::NumericalFailure)
+    const DenseQpSolution& last = s.last_reduced ? s.reduced_solution : s.solution;
+    if (source == MpcPlanSource::CheckFailed && last.info.status == SolveStatus::NumericalFailure)
       throw Error(ErrorCode::SolverFailure, "mpc controller: the QP of the initial plan failed (" +
-                                                s.solution.info.message + ")");
+                                                last.info.message + ")");
     throw Error(ErrorCode::Infeasible, std::string("mpc controller: no feasible initial plan c_u(.|t_0) for x^(t_0) (") +
                                            (source == MpcPlanSource::Infeasible ? "QP (4.13) infeasible"
                                                                                 : "its answer failed the checks") +
@@ -497,7 +589,7 @@ void MpcController::reset(const Vector& initial_estimate) {
   }
   s.plan = std::move(plan);
   s.costs = std::move(costs);
-  s.warm = s.solution.active_set;
+  s.warm = s.accepted_active;
   s.xhat = initial_estimate;
   s.k = 0;
   s.terminal = false;
@@ -555,7 +647,7 @@ Vector MpcController::step(const Vector& measurement, Clock::time_point deadline
       if (info.source == MpcPlanSource::Optimized) {  // lines 5–6
         s.plan = std::move(plan);
         s.costs = std::move(costs);
-        s.warm = s.solution.active_set;
+        s.warm = s.accepted_active;
         s.warm_step = s.k;
       } else {  // lines 8–9: (4.9) and (4.12)
         s.plan.erase(s.plan.begin());
@@ -597,12 +689,16 @@ const std::vector<Vector>& MpcController::plan() const { return state_->plan; }
 const std::vector<double>& MpcController::costs() const { return state_->costs; }
 const MpcStepInfo& MpcController::lastStep() const { return state_->last; }
 DenseQp MpcController::lastQp() const {
-  DenseQp qp = state_->qp;
-  qp.hessian = state_->matrices.hessian;
-  qp.eq_matrix = state_->matrices.eq_matrix;
-  qp.ineq_matrix = state_->matrices.ineq_matrix;
+  const State& s = *state_;
+  const DenseQp& m = s.last_reduced ? s.reduced_matrices : s.matrices;
+  DenseQp qp = s.last_reduced ? s.reduced_qp : s.qp;
+  qp.hessian = m.hessian;
+  qp.eq_matrix = m.eq_matrix;
+  qp.ineq_matrix = m.ineq_matrix;
   return qp;
 }
-const DenseQpSolution& MpcController::lastQpSolution() const { return state_->solution; }
+const DenseQpSolution& MpcController::lastQpSolution() const {
+  return state_->last_reduced ? state_->reduced_solution : state_->solution;
+}
 
 }  // namespace safeset

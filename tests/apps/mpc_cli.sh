@@ -43,11 +43,19 @@ if ! "$safeset" mpc "$example" --runs 6 --steps 30 --out "$tmp/r2.json" --contro
   echo "FAIL: mpc with --controller"; failures=$((failures + 1))
 fi
 if ! "$safeset" mpc "$example" --runs 3 --steps 20 --controller "$tmp/ctrl.json" --plot "$tmp/fig.svg" \
-     --plot-series "$tmp/series.svg" -q \
+     --plot-series "$tmp/series.svg" --out "$tmp/r3.json" -q \
      || ! grep -q "terminal set Z" "$tmp/fig.svg" || ! grep -q "3 runs: x(t_k)" "$tmp/fig.svg" \
+     || ! grep -q "reachable sets of the initial plan" "$tmp/fig.svg" \
      || ! grep -q "3 runs: x(t_k), u(t_k)" "$tmp/series.svg" || ! grep -q "t \[s\]" "$tmp/series.svg"; then
   echo "FAIL: mpc --plot"; failures=$((failures + 1))
 fi
+# The same figures from the result file: safeset plot (Fig. 4.4) and safeset plot --series (Fig. 4.5).
+if ! "$safeset" plot "$tmp/r3.json" --out "$tmp/fig2.svg" -q || ! grep -q "reachable sets of the initial plan" "$tmp/fig2.svg" \
+   || ! "$safeset" plot "$tmp/r3.json" --series --out "$tmp/series2.svg" -q \
+   || ! grep -q "3 runs: x(t_k), u(t_k)" "$tmp/series2.svg"; then
+  echo "FAIL: safeset plot of an mpc result"; failures=$((failures + 1))
+fi
+expect 2 "--series draws one mpc result" plot "$tmp/r3.json" "$tmp/r3.json" --series --out "$tmp/o.json"
 /usr/bin/python3 - "$tmp/r1.json" "$tmp/r2.json" <<'PY' || failures=$((failures + 1))
 import json, sys
 r1, r2 = (json.load(open(p)) for p in sys.argv[1:3])

@@ -36,6 +36,16 @@ TEST(MpcSimulation, RecordsAndIsDeterministic) {
   int total = 0;
   for (const int n : a.sources) total += n;
   EXPECT_EQ(total, 12);
+  // The initial plan's reachable sets (Fig. 4.4): N + 1 boxes; x(t_0) and x(t_1) (the input of
+  // t_0 is the initial plan's) lie in the first two.
+  ASSERT_EQ(a.initial_plan.sets.size(), static_cast<size_t>(d.horizon + 1));
+  ASSERT_EQ(a.initial_plan.nominal.size(), static_cast<size_t>(d.horizon + 1));
+  EXPECT_TRUE(a.initial_plan.sets[0].contains(a.trajectory.states[0], 1e-9));
+  EXPECT_TRUE(a.initial_plan.sets[1].contains(a.trajectory.states[1], 1e-9));
+  EXPECT_TRUE(a.initial_plan.sets[1].contains(a.initial_plan.nominal[1] + d.radii.front().center[1], 1e-12));
+  controller.reset(a.estimates[0]);
+  (void)controller.step(d.output.C_D * a.estimates[0]);
+  EXPECT_EQ(codeOf([&] { (void)initialPlanReach(controller); }), ErrorCode::InvalidInput);  // not at t_0
 }
 
 TEST(MpcSimulation, BadOptions) {

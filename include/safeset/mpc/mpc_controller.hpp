@@ -11,7 +11,7 @@
 /// feasible plan, computed by reset() with c_u(t_0|t_0) = 0 (Sec. 4.5) and no deadline.
 ///
 /// Mode 1 (Alg. 4.1 lines 2–12), per step k >= 1: the QP (4.13) over
-///   z = [c_u(t_1..t_{N−1}|t_k); γ; τ_1..τ_{N−1}]
+///   z = [τ_{N−1}..τ_1; c_u(t_1..t_{N−1}|t_k); γ]   (this order: the rows of step i are a band)
 /// with the cost J_MPC of Sec. 4.5 (Σ_{i=1}^{N−1} q |x̄(t_i)|² + r |c_u(t_i)|² + q_N |x̄(t_N)|²,
 /// x̄ the undisturbed prediction) plus ε (|γ|² + |τ|²) (the auxiliary variables need a positive
 /// definite Hessian; ε changes which feasible plan is chosen, never feasibility), and the rows
@@ -20,6 +20,14 @@
 ///   (4.19)      G_Z* γ + x̄(t_N) = c_Z* − c_{R,k},  |γ_j| <= gamma_bound_j;
 ///   (4.10)      τ_i >= α + |x̄_j(t_i) + c_j(t_i)| + r_j(t_i) for every j (epigraph of d_x);
 ///   (4.11)      Σ τ_i < Σ_i d_x(t_i | t_{k−1}) − α (absent after reset, where that sum is ∞).
+/// It is solved in two stages. First its relaxation without τ, the epigraph rows and (4.11)
+/// (variables [c_u; γ], the rows (4.13d, e) and (4.19)): if that is infeasible, so is (4.13);
+/// if its answer passes every check below, (4.11) included, it is optimal for (4.13) itself
+/// (the thesis' problem, where d_x enters (4.11) directly and τ is our epigraph form: adding a
+/// constraint the optimum satisfies keeps it optimal). Only if (4.11) fails is the full QP
+/// solved, warm-started from the relaxation's answer (its active set and per step the epigraph
+/// row attaining d_x). Along the quadrotor's runs (4.11) binds in a few steps at the end of the
+/// optimized phase, which then end infeasible (docs/numerics.md §10.6).
 /// The QP rows are tightened by MpcControllerOptions::row_margin, and the answer is accepted
 /// only if, evaluated on p = [x̂; c_u(·)] with the design's own numbers, every tightened row
 /// holds with no tolerance, Σ d_x satisfies (4.11), and the γ equality (4.19a) has an exact
@@ -91,9 +99,9 @@ struct MpcStepInfo {
 
 /// Sizes of the online QP (constant over the steps).
 struct MpcQpSize {
-  Index variables = 0;     ///< (N−1) n_u + gen(Z*) + (N−1)
+  Index variables = 0;     ///< (N−1) n_u + gen(Z*) + (N−1) (the relaxation has (N−1) n_u + gen(Z*))
   Index equalities = 0;    ///< n_x of (4.19a)
-  Index inequalities = 0;  ///< two-sided rows (4.13d, e), the epigraph rows of (4.10), (4.11)
+  Index inequalities = 0;  ///< two-sided rows (4.13d, e), the epigraph rows of (4.10), (4.11) (relaxation: (4.13d, e))
   Index fixed_rows = 0;    ///< tightened rows without a free variable, checked per step
 };
 
@@ -135,7 +143,8 @@ class MpcController {
   [[nodiscard]] const std::vector<Vector>& plan() const;
   [[nodiscard]] const std::vector<double>& costs() const;
   [[nodiscard]] const MpcStepInfo& lastStep() const;
-  /// The QP of the last optimization (reset() or step()), as solved: for tests and oracles.
+  /// The QP of the last optimization (reset() or step()), as solved (the relaxation or the full
+  /// QP, see the top of this file): for tests and oracles.
   [[nodiscard]] DenseQp lastQp() const;
   [[nodiscard]] const DenseQpSolution& lastQpSolution() const;
 
