@@ -25,7 +25,7 @@ Aspect parseAspect(const std::string& name) {
 py::object plot(const py::object& results, const std::vector<std::pair<Index, Index>>& dims, const py::object& spec,
                 const py::object& out, const std::string& title, int columns, int max_sets, int max_steps,
                 int max_trajectories, const std::string& aspect, std::pair<double, double> panel_size,
-                int taylor_order, int step) {
+                int taylor_order, int step, bool series) {
   // One result or a list of them; each a dict or the path of a result file.
   std::vector<py::object> items;
   if (py::isinstance<py::list>(results) || py::isinstance<py::tuple>(results)) {
@@ -65,10 +65,13 @@ py::object plot(const py::object& results, const std::vector<std::pair<Index, In
   options.panel_height = panel_size.second;
   options.discretization = discretization(taylor_order);
   options.step = step;
+  if (series && files.size() != 1)
+    throw Error(ErrorCode::InvalidInput, "series: draws one mpc result, got " + std::to_string(files.size()));
   std::string svg;
   {
     const py::gil_scoped_release release;
-    svg = plotResultsSvg(files, options, problem.get(), sources, scenario ? &*scenario : nullptr);
+    svg = series ? plotMpcTimeSeriesSvg(files.front(), problem.get(), options, sources.front())
+                 : plotResultsSvg(files, options, problem.get(), sources, scenario ? &*scenario : nullptr);
   }
   if (!out.is_none()) writeSvgFile(svg, fsPath(out));
   return py::str(svg);
@@ -81,13 +84,14 @@ void bindPlot(py::module_& m) {
         py::arg("spec") = py::none(), py::arg("out") = py::none(), py::arg("title") = "", py::arg("columns") = 0,
         py::arg("max_sets") = 30, py::arg("max_steps") = 200, py::arg("max_trajectories") = 1000,
         py::arg("aspect") = "free", py::arg("panel_size") = std::make_pair(480.0, 420.0), py::arg("taylor_order") = 0,
-        py::arg("step") = 0,
+        py::arg("step") = 0, py::arg("series") = false,
         "SVG figure (`safeset plot`) of one result or a list of them, overlaid: dicts returned by reach(), "
         "synthesize() or simulate(..., trajectories=k), or paths of result files. One panel per state pair in "
         "dims (0-based, default [(0, 1)]). With spec: X, the state names and the reachable sets of a "
         "synthesize() result's controller (up to max_steps). aspect 'free' or 'equal'; panel_size in pixels. "
         "A traffic result (`safeset traffic --figure-data all`, alone): step k = step in the road plane, the "
-        "lanelets from the scenario file it names. Returns the SVG text; out: also write it to this file.");
+        "lanelets from the scenario file it names. series=True: the time series of one mpc() result's kept runs "
+        "(`safeset plot --series`, Fig. 4.5). Returns the SVG text; out: also write it to this file.");
 }
 
 }  // namespace safeset::python

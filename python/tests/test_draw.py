@@ -74,6 +74,10 @@ def test_mpc_figures(examples, tmp_path):
     assert len(axes[0].get_lines()) == 2 + mode2 and len(axes[2].get_lines()) == 1 + mode2  # x, x̂; one input
     fig.savefig(tmp_path / "fig45.png")
     plt.close(fig)
+    svg = safeset.plot(report, series=True)  # the SVG of `safeset plot --series`
+    assert "2 runs: x(t_k), u(t_k)" in svg
+    with pytest.raises(safeset.InvalidInputError, match="series"):
+        safeset.plot([report, report], series=True)
     with pytest.raises(ValueError, match="keeps 2 runs"):
         draw.draw_mpc_time_series(axes, report, run=2)
     with pytest.raises(ValueError, match="need 3 Axes"):

@@ -150,6 +150,36 @@ TEST(MpcController, QpIsOptimalAndWarmStartAgrees) {
   EXPECT_LE(warm_iterations, cold_iterations);
 }
 
+TEST(MpcController, RelaxationFirstThenTheFullQpWhereTheContractionBinds) {
+  // Along closed loops of the sampled quadrotor: steps whose relaxation (no τ, epigraph rows,
+  // (4.11)) was accepted, and steps where (4.11) bound and the full QP was solved and accepted;
+  // both answers optimal for the QP solved (KKT), the full one with (4.11) active or not.
+  const MpcDesign& d = test::quadrotorDesign();
+  MpcController controller(d);
+  const Index full_size = controller.qpSize().variables;
+  const Index relaxed_size = full_size - (d.horizon - 1);
+  const Zonotope W = d.model.W_aug.project(0, d.model.nx());
+  std::mt19937 rng(1);
+  int relaxed = 0, full = 0;
+  for (int run = 0; run < 2; ++run) {
+    Vector x = randomStart(d, rng, 0.9);
+    controller.reset(x - test::randomPoint(d.errors.at(0), rng, false));
+    for (int k = 0; k < 80 && !controller.terminalMode(); ++k) {
+      const Vector u = controller.step(d.output.C_D * x + test::randomPoint(d.output.V_D, rng, false));
+      if (controller.lastStep().source == MpcPlanSource::Optimized) {
+        const DenseQp qp = controller.lastQp();
+        test::expectKkt(qp, controller.lastQpSolution(), 1e-9);
+        if (qp.gradient.size() == relaxed_size) ++relaxed;
+        if (qp.gradient.size() == full_size) ++full;
+      }
+      x = d.model.A_D * x + d.model.B_D * u + test::randomPoint(W, rng, false);
+    }
+  }
+  std::cout << "accepted: " << relaxed << " relaxations, " << full << " full QPs\n";
+  EXPECT_GT(relaxed, 0);
+  EXPECT_GT(full, 0);
+}
+
 TEST(MpcController, QpMatchesIpoptOracle) {
   const MpcDesign& d = randomDesign();
   MpcController controller(d);
