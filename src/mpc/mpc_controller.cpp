@@ -471,9 +471,7 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   } else if (contraction_failed) {
     // 2. (4.11) binds: the QP (4.13) with τ, the epigraph rows and (4.11), warm-started from the
     // relaxation's answer: its active set and, per step i, the epigraph row of the j that
-    // attains d_x(t_i) (τ_i at its minimum), so that the start is the minimum without (4.11);
-    // then the shifted epigraph rows and (4.11) of the last accepted full QP, if it was one
-    // (on 5 quadrotor runs 7 % fewer iterations; entries that conflict are dropped by DenseQp).
+    // attains d_x(t_i) (τ_i at its minimum), so that the start is the minimum without (4.11).
     qp_options.warm_start.clear();
     for (const QpActiveConstraint& c : reduced_solution.active_set)
       qp_options.warm_start.push_back(c.kind == QpConstraintKind::Bound
@@ -489,8 +487,6 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
       const Index row = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2 + (shifted_state(j) >= 0.0 ? 0 : 1);
       qp_options.warm_start.push_back({QpConstraintKind::Row, row, true});
     }
-    for (const QpActiveConstraint& c : shifted)
-      if (c.kind == QpConstraintKind::Row && c.index >= epigraph_offset) qp_options.warm_start.push_back(c);
     if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
     solver.solve(qp, qp_options, solution);  // qp has no matrices: the fixed ones of build()
     last_reduced = false;
