@@ -126,7 +126,8 @@ Command addMpcCommand(CLI::App& app) {
   mpc->add_option("--trajectories", args->trajectories, "keep states, estimates and inputs of the first K runs")
       ->check(CLI::Range(0, 10000000));
   mpc->add_option("--plot", args->plot.out_path,
-                  "also draw the terminal set and x, x^ of the kept runs (default 50 with a plot) into this SVG file (Fig. 4.4)");
+                  "also draw the terminal set, the reachable sets of run 0's initial plan and x, x^ of the kept runs (default 50 "
+                  "with a plot) into this SVG file (Fig. 4.4)");
   addDimsOption(*mpc, args->plot);
   mpc->add_option("--plot-series", args->series_path,
                   "also draw the time series of x, x^ and u of the kept runs into this SVG file (Fig. 4.5)");
