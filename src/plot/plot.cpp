@@ -277,7 +277,8 @@ void addSimulateReport(Figure& fig, const nlohmann::json& j, const PlotOptions& 
 /// recorded run's initial plan (interval hulls of Π_x R~(t_i|t_0), i = 0..N) and the recorded
 /// runs, x solid and the estimate x̂ dashed, both at the sampling times.
 void addMpcResult(Figure& fig, const nlohmann::json& j, const PlotOptions& options, const std::string& source) {
-  if (fig.title.empty()) fig.title = "output-feedback MPC: terminal set, x and x^ of the runs";
+  if (fig.title.empty())
+    fig.title = "output-feedback MPC: terminal set, reachable sets of the initial plan, x and x^ of the runs";
   require(j.contains("design") && j["design"].is_object() && j["design"].contains("terminal_set"),
           source + ": design.terminal_set: missing");
   const Zonotope terminal = zonotopeFromJson(j["design"]["terminal_set"], source + ": design.terminal_set");
