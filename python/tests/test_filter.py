@@ -82,7 +82,7 @@ def test_draw_filter_inputs_on_an_axes():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from safeset.plotting import draw_filter_inputs
+    from safeset.draw import draw_filter_inputs
 
     result = {"trajectory": {"desired": [[0.5], [2.0], [1.0]], "applied": [[0.1], [1.5], [1.0]]},
               "updates": [{"installed_step": 2}]}
@@ -100,7 +100,7 @@ def test_draw_filter_updates_on_an_axes():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from safeset.plotting import draw_filter_updates
+    from safeset.draw import draw_filter_updates
 
     result = {"steps": 100, "identification": {"W_D": {"lower": [-0.1], "upper": [0.1]}},
               "updates": [{"start_step": 5, "succeeded": True, "W_D": {"lower": [-0.12], "upper": [0.1]}},
