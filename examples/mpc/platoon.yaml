@@ -2,10 +2,9 @@
 # output-feedback dual-mode MPC of Chapter 4 with dt = 0.15 s, N = 20 and Table 4.1's bounds;
 # K of (3.26) (u = K x^), only the distances and relative velocities measured.
 #   ./build/release/safeset mpc examples/mpc/platoon.yaml --runs 10 --out out/mpc_platoon.json
-# KNOWN PROBLEM: the design stops with exit 3 (the uncontrollable part of start index 0 does not
-# fit into the terminal set). The terminal set here is the simplified one of Sec. 4.5.2 (Alg. 3.1
-# + 3.3); the platoon needs the dissertation's (3.22) set with k_x0 = 35, which is not implemented
-# for output feedback yet. Measurements: docs/numerics.md §10.7.
+# Terminal set (Sec. 4.3.3, 4.5.1): output-feedback Alg. 3.1 + 3.3, then (3.22) into that set
+# (k_x0 = 35, geometric mean, G_fixed = reduce(S*, 2)), a set of estimates with a correction
+# sequence in mode 2. Measurements: docs/numerics.md §10.7.
 name: vehicle platoon (3 followers)
 system:
   time: continuous
@@ -61,8 +60,9 @@ mpc:
   horizon: 20
   alpha: 0.001
   cost: {state: 1, input: 10, terminal: 1}
-  # Sec. 4.5.1's ε; E = (1 + beta*) E_inf (494 generators) reduced to order 5 for Alg. 3.1/3.3
-  terminal: {small_epsilon: 0.01, scaled_epsilon: 0.01, error_order: 5}
+  # Sec. 4.5.1's ε; E = (1 + beta*) E_inf (494 generators) reduced to order 5 for Alg. 3.1/3.3/(3.22)
+  terminal: {method: large, steps: 35, cost: geomean, generator_order: 2,
+             small_epsilon: 0.01, scaled_epsilon: 0.01, error_order: 5}
   error_sets: {epsilon: 0.01, box_enlargement: 0.1}
   max_generators: 200      # 45 leaves the Prop. 4.5 tightening of start index 0 empty
   deadline_ms: 150

@@ -101,6 +101,7 @@ nlohmann::json mpcControllerToJson(const MpcDesign& d, const MpcControllerOption
                  {"reduced", d.errors.reduced}};
   j["terminal"] = {{"estimation_error", zonotopeToJson(d.terminal.problem.estimation_error)},
                    {"safe_set", safeSetResultToJson(d.terminal.scaled)}};
+  if (d.terminal.large) j["terminal"]["large"] = safeSetResultToJson(*d.terminal.large);  // (3.22)
   nlohmann::json upper = nlohmann::json::array();
   for (const std::vector<Vector>& per_k : d.constraints.upper) upper.push_back(vectorList(per_k));
   j["tightened_upper"] = std::move(upper);
@@ -191,6 +192,13 @@ MpcDesign mpcControllerFromJson(const nlohmann::json& j, const std::string& sour
                                             nx, nu);
   if (!d.terminal.scaled.certificate.holds)
     fail(sub(terminal_path, "safe_set"), "the terminal set's certificate does not hold");
+  if (const nlohmann::json* large = optionalMember(terminal, "large")) {
+    d.terminal.large = safeSetResultFromJson(*large, sub(terminal_path, "large"), nx, nu);
+    if (!d.terminal.large->certificate.holds)
+      fail(sub(terminal_path, "large"), "the (3.22) terminal set's certificate does not hold");
+    if (d.terminal.large->safe_set_of != InitialSetOf::Estimates)
+      fail(sub(terminal_path, "large"), "expected an output-feedback (3.22) set (safe_set_of: estimates)");
+  }
 
   d.maps = controllableMaps(d.model, d.K, N);
   d.constraints = tightenedRows(d.maps, p.state_constraints, p.input_constraints);
@@ -203,8 +211,8 @@ MpcDesign mpcControllerFromJson(const nlohmann::json& j, const std::string& sour
 
   const std::string tc_path = sub(root, "terminal_constraint");
   const nlohmann::json& tc = member(j, root, "terminal_constraint");
-  d.terminal_constraint.terminal_set = d.terminal.scaled.safe_set;
-  const Index ng = d.terminal.scaled.safe_set.numGenerators();
+  d.terminal_constraint.terminal_set = d.terminal.set().safe_set;
+  const Index ng = d.terminal.set().safe_set.numGenerators();
   d.terminal_constraint.uncontrollable_center =
       vectorsFromJson(member(tc, tc_path, "uncontrollable_center"), sub(tc_path, "uncontrollable_center"),
                       static_cast<size_t>(N) + 1, nx);
@@ -280,8 +288,12 @@ nlohmann::json mpcResultToJson(const ProblemSpec& spec, const MpcJobResult& r) {
                  {"observer_spectral_radius", d.observer().spectralRadius()},
                  {"beta", d.errors.beta},
                  {"invariant_error_generators", d.errors.invariant.numGenerators()},
-                 {"terminal_set", zonotopeToJson(d.terminal.scaled.safe_set)},
-                 {"terminal_certificate", d.terminal.scaled.certificate.summary},
+                 {"terminal_method", d.terminal.large ? "cop3.22" : "alg3.3"},
+                 {"terminal_set", zonotopeToJson(d.terminal.set().safe_set)},
+                 {"terminal_set_of", d.terminal.set().safe_set_of == InitialSetOf::Estimates ? "estimates" : "states"},
+                 {"terminal_certificate", d.terminal.set().certificate.summary},
+                 {"terminal_seconds", d.terminal.small.timing.total_seconds + d.terminal.scaled.timing.total_seconds +
+                                          (d.terminal.large ? d.terminal.large->timing.total_seconds : 0.0)},
                  {"gamma_norm_max", *std::max_element(d.terminal_constraint.gamma_norm.begin(),
                                                       d.terminal_constraint.gamma_norm.end())}};
   j["qp"] = {{"variables", r.qp_size.variables},

@@ -79,10 +79,27 @@ MpcSpec parseMpcSpec(const ProblemSpec& spec) {
     if (auto v = cost->find("terminal")) out.controller.terminal_weight = nonNegative(*v);
   }
   if (auto terminal = node.find("terminal")) {
-    terminal->requireMapWithKeys({"small_epsilon", "scaled_epsilon", "error_order"});
-    if (auto v = terminal->find("small_epsilon")) out.design.terminal.small.epsilon = positive(*v);
-    if (auto v = terminal->find("scaled_epsilon")) out.design.terminal.scaled.epsilon = positive(*v);
-    if (auto v = terminal->find("error_order")) out.design.terminal.error_order = nonNegative(*v);
+    terminal->requireMapWithKeys(
+        {"method", "small_epsilon", "scaled_epsilon", "error_order", "steps", "cost", "generator_order"});
+    OutputFeedbackTerminalOptions& t = out.design.terminal;
+    if (auto v = terminal->find("small_epsilon")) t.small.epsilon = positive(*v);
+    if (auto v = terminal->find("scaled_epsilon")) t.scaled.epsilon = positive(*v);
+    if (auto v = terminal->find("error_order")) t.error_order = nonNegative(*v);
+    // Sec. 4.5.1: (3.22) into the Alg. 3.3 set, k_x0 = 35, geometric mean, reduce(S*, 2).
+    const bool large = terminal->has("method") && terminal->at("method").choice({"scaled", "large"}) == "large";
+    if (large) {
+      t.method = TerminalSetMethod::Large;
+      t.large.steps = 35;
+      t.large.cost = VolumeCost::GeometricMean;
+    }
+    for (const char* key : {"steps", "cost", "generator_order"})
+      if (!large && terminal->has(key)) terminal->at(key).fail(std::string("'") + key + "' needs method: large");
+    if (auto v = terminal->find("steps")) t.large.steps = static_cast<int>(v->integer(1, 100000));
+    if (auto v = terminal->find("cost")) t.large.cost = parseVolumeCost(v->choice({"sum", "geomean", "logdet", "box"}));
+    if (auto v = terminal->find("generator_order")) {
+      t.generator_order = v->number();
+      if (!(t.generator_order >= 1.0)) v->fail("must be >= 1, got " + v->yaml().Scalar());
+    }
   }
   if (auto errors = node.find("error_sets")) {
     errors->requireMapWithKeys({"epsilon", "box_enlargement"});

@@ -127,6 +127,8 @@ nlohmann::json safeSetResultToJson(const SafeSetResult& r) {
   j["method"] = r.method;
   if (!r.method_name.empty()) j["method_name"] = r.method_name;
   j["safe_set"] = zonotopeToJson(r.safe_set);
+  // Output-feedback (3.20)/(3.22): the set bounds the estimate x̂(t_0) (SafeSetResult::safe_set_of).
+  if (r.safe_set_of == InitialSetOf::Estimates) j["safe_set_of"] = "estimates";
   j["controller"] = controllerToJson(r.controller);
   if (r.disturbance_set.dim() > 0) j["disturbance_set_dt"] = zonotopeToJson(r.disturbance_set);
   j["return_step"] = r.return_step;
@@ -213,6 +215,14 @@ SafeSetResult safeSetResultFromJson(const nlohmann::json& j, const std::string& 
   }
   r.safe_set = zonotopeFromJson(member(j, path, "safe_set"), sub(path, "safe_set"), nx);
   nx = r.safe_set.dim();
+  if (const nlohmann::json* of = optionalMember(j, "safe_set_of")) {
+    const std::string value = stringAt(*of, sub(path, "safe_set_of"));
+    if (value == "estimates") {
+      r.safe_set_of = InitialSetOf::Estimates;
+    } else if (value != "states") {
+      fail(sub(path, "safe_set_of"), "expected \"states\" or \"estimates\", got \"" + value + "\"");
+    }
+  }
   if (const nlohmann::json* w = optionalMember(j, "disturbance_set_dt")) {
     r.disturbance_set = zonotopeFromJson(*w, sub(path, "disturbance_set_dt"));
     if (r.disturbance_set.dim() <= nx) {

@@ -39,7 +39,7 @@ MpcJobResult runMpcJob(const ProblemSpec& spec, const MpcJobOptions& options) {
   if (options.progress)
     options.progress("design: N = " + std::to_string(result.design.horizon) + ", beta* = " +
                      std::to_string(result.design.errors.beta) + ", terminal set with " +
-                     std::to_string(result.design.terminal.scaled.safe_set.numGenerators()) + " generators (" +
+                     std::to_string(result.design.terminal.set().safe_set.numGenerators()) + " generators (" +
                      std::to_string(result.design_seconds) + " s)");
 
   MpcController controller(result.design, result.controller);

@@ -8,6 +8,7 @@
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/mpc/terminal_controller.hpp"
 
 namespace safeset {
 namespace {
@@ -94,7 +95,7 @@ struct MpcController::State {
   MpcDesign design;
   MpcControllerOptions options;
   LuenbergerObserver observer;
-  Matrix terminal_feedback;  ///< K of mode 2
+  TerminalModeController mode2;  ///< lines 14–16 with the terminal set's controller
 
   int N = 0;
   Index nx = 0, nu = 0, ng = 0;
@@ -137,7 +138,7 @@ struct MpcController::State {
   MpcStepInfo last;
 
   State(MpcDesign d, const MpcControllerOptions& o)
-      : design(std::move(d)), options(o), observer(design.observer()) {}
+      : design(std::move(d)), options(o), observer(design.observer()), mode2(design.model, design.terminal.set()) {}
 
   void build();
   [[nodiscard]] std::vector<QpActiveConstraint> shiftedWarmStart(int steps) const;
@@ -160,10 +161,6 @@ void MpcController::State::build() {
           "mpc controller: row_margin must be in (0, 1e-3]");
   require(!std::isnan(o.deadline_seconds) && o.deadline_seconds > 0.0,
           "mpc controller: the deadline must be > 0 seconds");
-  const SafeSetController& terminal_controller = design.terminal.scaled.controller;
-  require(terminal_controller.kind == ControllerKind::StateFeedback && terminal_controller.correction.empty(),
-          "mpc controller: mode 2 needs the terminal set's plain state feedback u = K x^ (Alg. 3.3)");
-  terminal_feedback = terminal_controller.K.size() > 0 ? terminal_controller.K : design.K;
 
   N = design.horizon;
   require(N >= 2, "mpc controller: the horizon N must be >= 2 (the QP optimizes c_u(t_1..t_{N-1}))");
@@ -500,13 +497,14 @@ Vector MpcController::step(const Vector& measurement, Clock::time_point deadline
   if (!s.terminal && s.k > 0 && !(s.costs.front() > s.options.alpha)) {
     s.terminal = true;
     s.switch_step = s.k;
+    s.mode2.start(s.xhat);  // line 14
     s.plan.clear();
     s.warm.clear();
   }
   info.terminal_mode = s.terminal;
   Vector u;
   if (s.terminal) {
-    u = s.terminal_feedback * s.xhat;  // line 16 with Alg. 3.3's controller
+    u = s.mode2.input(s.xhat);  // line 16
     info.source = MpcPlanSource::Terminal;
   } else {
     const Vector c0 = s.k == 0 ? s.plan.front() : s.plan[1];  // (4.8)

@@ -71,7 +71,20 @@ MpcDesign designMpc(const MpcProblem& problem, const MpcDesignOptions& options) 
   for (int k = 0; k <= N; ++k)
     for (int i = 0; i < N; ++i) requireNonEmpty(a_rows, design.constraints, k, i);
 
-  design.terminal_constraint = terminalConstraint(tubes, design.terminal.scaled.safe_set, options.lp);
+  const SafeSetResult& terminal = design.terminal.set();
+  if (terminal.safe_set_of == InitialSetOf::Estimates) {
+    // A (3.22) set of estimates (Sec. 4.3.3): mode 2 needs x̂(t_{k+N}) = x(t_{k+N}) − e ∈ Z*_x̂, so
+    // (4.13c) becomes Π_x R~(t_N) ⊕ (−E) ⊆ Z*_x̂ with E = the terminal problem's bound of
+    // x − x̂ for every t >= t_N (an enclosure of E(t_{k+N}), k >= 0; independent of the
+    // −K E(t_{k+N}) of the input rows, which (4.16) does not use).
+    std::vector<UncontrollableTube> estimate_tubes = tubes;
+    const Zonotope minus_error = Matrix(-Matrix::Identity(model.nx(), model.nx())) * design.terminal.problem.estimation_error;
+    for (UncontrollableTube& tube : estimate_tubes)
+      tube.time_point.back() = tube.time_point.back() + minus_error.cartesianProduct(Zonotope::origin(model.nu()));
+    design.terminal_constraint = terminalConstraint(estimate_tubes, terminal.safe_set, options.lp);
+  } else {
+    design.terminal_constraint = terminalConstraint(tubes, terminal.safe_set, options.lp);
+  }
 
   design.radii.resize(tubes.size());
   for (size_t k = 0; k < tubes.size(); ++k)

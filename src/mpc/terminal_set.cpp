@@ -17,6 +17,8 @@ OutputFeedbackTerminal outputFeedbackTerminalSet(const SampledModel& model, cons
   out.problem.K = K;
   require(std::isfinite(options.error_order) && options.error_order >= 0.0,
           "output-feedback terminal set: error_order must be finite and >= 0");
+  require(std::isfinite(options.generator_order) && options.generator_order >= 1.0,
+          "output-feedback terminal set: generator_order must be finite and >= 1");
   out.problem.estimation_error = errors.bound;  // E(t_k) ⊆ (1 + β*) E_∞ for every k >= N
   const Zonotope& E = errors.bound;
   if (options.error_order > 0.0 &&
@@ -24,6 +26,15 @@ OutputFeedbackTerminal outputFeedbackTerminalSet(const SampledModel& model, cons
     out.problem.estimation_error = reduce(E, options.error_order, options.error_reduction);
   out.small = smallStateFeedback(out.problem, options.small);
   out.scaled = scaledStateFeedback(out.problem, out.small, options.scaled);
+  if (options.method == TerminalSetMethod::Large) {
+    // (3.22) with S_safe = S*_Kx̂(t_N) (Sec. 4.5.1), output feedback (Sec. 4.3.3).
+    LargeSafeSetOptions large = options.large;
+    large.controller = ControllerKind::StateFeedback;
+    if (large.fixed_generators.size() == 0)
+      large.fixed_generators =
+          reduce(out.scaled.safe_set, options.generator_order, ReductionMethod::Pca).withoutZeroGenerators().generators();
+    out.large = largeTerminal(out.problem, out.scaled, large);
+  }
   return out;
 }
 

@@ -56,7 +56,10 @@ Zonotope disturbanceStart(const SampledModel& model, const Matrix& K, const Dist
   requireGain(model, K, "disturbanceStart");
   requireEstimationError(model, options, "disturbanceStart");
   const Zonotope origin = Zonotope::origin(model.naug());
-  return options.estimation_error.dim() == 0 ? origin : origin + inputError(model, K, options);
+  if (options.estimation_error.dim() == 0) return origin;
+  if (options.initial_set_of == InitialSetOf::Estimates)
+    return options.estimation_error.cartesianProduct(Zonotope::origin(model.nu()));  // (4.6a)
+  return origin + inputError(model, K, options);
 }
 
 Zonotope reachTimePoint(const SampledModel& model, const Zonotope& augmented_initial) {

@@ -254,6 +254,7 @@ ReachSequence controllerReach(const SafeSetProblem& problem, const SafeSetResult
     DisturbanceReachOptions options;
     options.max_generators = max_disturbance_generators;
     options.estimation_error = problem.estimation_error;
+    options.initial_set_of = result.safe_set_of;
     return stateFeedbackReach(model, result, steps, options);
   }
   require(problem.estimation_error.dim() == 0,
@@ -303,6 +304,19 @@ Certificate certifySafeSet(const SafeSetProblem& problem, const SafeSetResult& r
   DisturbanceReachOptions dist;
   dist.max_generators = options.max_disturbance_generators;
   dist.estimation_error = problem.estimation_error;
+  // A set of estimates x̂(t_0) (output-feedback (3.20)/(3.22)): x(t_0) = x̂(t_0) + e, the error in
+  // the state rows at t_0 ((4.6a)); the homogeneous part starts from the set itself.
+  dist.initial_set_of = result.safe_set_of;
+  if (result.safe_set_of == InitialSetOf::Estimates) {
+    require(problem.estimation_error.dim() == model.nx(),
+            "certifySafeSet: a safe set of estimates needs problem.estimation_error (output feedback)");
+    require(ctl.kind == ControllerKind::StateFeedback && !recurrent_set,
+            "certifySafeSet: a safe set of estimates needs a state feedback controller with corrections");
+  } else if (problem.estimation_error.dim() > 0) {
+    // λ of a set of states would need the unmeasured x(t_0): only u = K x̂ is executable.
+    require(L == 0, "certifySafeSet: with output feedback a safe set of states has no corrections (u = K x^); "
+                    "correction sequences need a set of estimates (safe_set_of)");
+  }
   Zonotope final_state;
   Zonotope final_disturbance;  // state feedback: the disturbance part at t_steps (Prop. 3.9 chain)
   if (ctl.kind == ControllerKind::StateFeedback || L == 0) {

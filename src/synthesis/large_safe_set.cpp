@@ -44,7 +44,11 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
   const std::string id = method.id;
   const Index nx = problem.model.nx();
   require(nx >= 1 && problem.model.exp_A_aug.rows() == problem.model.naug(), id + ": the model is not discretized");
-  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback);
+  // Output feedback (Sec. 4.3.3): (3.20) and (3.22) with the state feedback controller (4.5);
+  // (3.23) would need the return of the estimate, Π_x R~(t_N) ⊕ (−E) ⊆ Z_x(t_0) (not implemented).
+  const bool output_feedback = options.controller == ControllerKind::StateFeedback &&
+                               method.terminal != Terminal::SelfReturn;
+  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback, output_feedback);
   const Matrix& g = options.fixed_generators;
   require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
   requireFinite(g, id + ": fixed_generators");
@@ -107,6 +111,7 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   reach.max_disturbance_generators = options.max_disturbance_generators;
   reach.disturbance_order = options.disturbance_order;
   reach.sampling_times_only = options.sampling_times_only;
+  reach.estimation_error = problem.estimation_error;  // output feedback: Z_x(t_0) of x̂, (4.6a)
   s.program.emplace(*s.lp, problem.model, init, reach);
   ReachProgram& program = *s.program;
   // (3.20d,e), (3.22d,e), (3.23d,e)
@@ -202,6 +207,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     const ReachProgram& program = *solved.program;
     const Vector& x = solved.solution.x;
     result.safe_set = program.initialSetAt(x);
+    result.safe_set_of = problem.estimation_error.dim() > 0 ? InitialSetOf::Estimates : InitialSetOf::States;
     result.controller = program.controllerAt(x);
     result.disturbance_set = program.disturbanceSet();
     result.cost = solved.solution.cost;

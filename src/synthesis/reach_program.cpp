@@ -94,6 +94,8 @@ ReachProgram::ReachProgram(LinearProgram& lp, const SampledModel& model, const I
             "ReachProgram: max_disturbance_generators must be 0 or >= n_x");
   }
   require(options.disturbance_order >= 0, "ReachProgram: disturbance_order must be >= 0");
+  require(options.estimation_error.dim() == 0 || state_feedback,
+          "ReachProgram: an estimation error (output feedback) needs the state feedback controller");
 
   // ---- Z_x(t_0) parameterization.
   if (initial.fixed_center) {
@@ -128,6 +130,23 @@ ReachProgram::ReachProgram(LinearProgram& lp, const SampledModel& model, const I
   if (state_feedback) {
     DisturbanceReachOptions reach_options;
     reach_options.max_generators = options.max_disturbance_generators;
+    // Output feedback (Sec. 4.3.3): the controller (4.5) u(t_k) = K x̂(t_k) + c_u(t_k) + G_u(t_k) λ
+    // acts on the estimate x̂ = x − e, e(t_k) ∈ E, and λ is the parameter of x̂(t_0) in the program's
+    // Z_x(t_0) (a set of estimates). The homogeneous part is (3.5) of Z_x(t_0) unchanged — its
+    // state rows are the estimate at t_0, its input rows K x̂ + Z_u exactly. By Prop. 4.2 the
+    // rest is the constant part R~(t_k, {0}, {0}, E):
+    //   t_0:  [E; {0}]                        x(t_0) = x̂(t_0) + e(t_0)              (4.6a)
+    //   t_k:  [X_k; K X_k] ⊕ [{0}; −K E],  X_k = Π_x R(dt, R~(t_{k−1})) ⊕ W_D        (4.6b, c)
+    // (e(t_k), k >= 1, an independent term in the input rows: u = K x − K e). So the state rows
+    // of every set are those of state feedback plus the propagated e(t_0), the input rows add
+    // −K E; the time intervals follow by (4.7) = (2.22b). Containment in X × U and in the
+    // terminal set (3.22c) then bound the true state x, and the safe set is Z_x(t_0) of x̂:
+    // x̂(t_0) ∈ Z_x(t_0) guarantees the constraints (for x(t_0) ∈ Z, x̂ ∈ Z ⊕ (−E), (4.4b)).
+    if (options.estimation_error.dim() > 0) {
+      require(options.estimation_error.dim() == nx, "ReachProgram: estimation_error must have dimension n_x");
+      reach_options.estimation_error = options.estimation_error.withoutZeroGenerators();
+      reach_options.initial_set_of = InitialSetOf::Estimates;
+    }
     ReachSequence seq = disturbanceReach(model, options.K, N, reach_options);
     p.const_points = std::move(seq.time_point);
     p.const_intervals = std::move(seq.time_interval);

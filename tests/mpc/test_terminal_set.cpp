@@ -9,7 +9,9 @@
 #include "safeset/core/stopwatch.hpp"
 #include "safeset/sets/containment.hpp"
 #include "safeset/mpc/terminal_set.hpp"
+#include "safeset/sets/reduce.hpp"
 #include "safeset/synthesis/certificate.hpp"
+#include "test_support.hpp"
 
 namespace safeset {
 namespace {
@@ -59,6 +61,33 @@ TEST(OutputFeedbackTerminalSet, ReducedErrorEnclosesTheBound) {
   options.error_order = -1.0;
   EXPECT_THROW((void)outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options),
                Error);
+}
+
+// Large: (3.22) into the Alg. 3.3 set (Sec. 4.5.1's method on a small plant): a certified set of
+// estimates with a correction sequence, handing over to the Alg. 3.3 set.
+TEST(OutputFeedbackTerminalSet, LargeSetOfEstimatesIsCertified) {
+  const test::OutputFeedbackPlant p = test::randomDetectablePlant(3);
+  const ErrorSets errors = computeErrorSets(LuenbergerObserver(p.model, p.output), p.initial_error, 5);
+  OutputFeedbackTerminalOptions options;
+  options.method = TerminalSetMethod::Large;
+  options.large.steps = 4;
+  options.large.cost = VolumeCost::GeometricMean;
+  const OutputFeedbackTerminal terminal =
+      outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options);
+  ASSERT_TRUE(terminal.large.has_value());
+  const SafeSetResult& large = *terminal.large;
+  EXPECT_EQ(&terminal.set(), &*terminal.large);
+  EXPECT_EQ(large.method, "cop3.22");
+  EXPECT_EQ(large.safe_set_of, InitialSetOf::Estimates);
+  EXPECT_TRUE(large.certificate.holds) << large.certificate.summary;
+  EXPECT_EQ(large.controller.correction.size(), 4U);
+  EXPECT_EQ(large.safe_set.numGenerators(), reduce(terminal.scaled.safe_set, 2.0, ReductionMethod::Pca).numGenerators());
+  EXPECT_TRUE(certifySafeSet(terminal.problem, large).holds);
+  options.generator_order = 0.5;
+  EXPECT_EQ(test::codeOf([&] {
+              (void)outputFeedbackTerminalSet(p.model, p.state_constraints, p.input_constraints, p.K, errors, options);
+            }),
+            ErrorCode::InvalidInput);
 }
 
 TEST(OutputFeedbackTerminalSet, QuadrotorIsCertified) {

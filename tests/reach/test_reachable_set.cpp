@@ -164,6 +164,30 @@ TEST(ReachableSet, EstimationErrorEntersTheInputRows) {
   EXPECT_THROW((void)disturbanceReach(m, K, 3, options), Error);
 }
 
+// A set of estimates (InitialSetOf::Estimates, (4.6a)): x(t_0) = x̂(t_0) + e, so E enters the
+// state rows at t_0 only; from t_1 on the recursion is the one of a set of states.
+TEST(ReachableSet, EstimationErrorOfASetOfEstimatesEntersTheStateRowsAtTheStart) {
+  const SampledModel m = discretize(continuousDoubleIntegrator(), box(Vector::Constant(2, 0.1)));
+  const Matrix K{{-2.0, -2.5}};
+  DisturbanceReachOptions options;
+  options.estimation_error = box(Vector::Constant(2, 0.05));
+  options.initial_set_of = InitialSetOf::Estimates;
+  const Zonotope start = disturbanceStart(m, K, options);
+  EXPECT_TRUE(start.generators().topRows(2) == options.estimation_error.generators());
+  EXPECT_TRUE(start.generators().bottomRows(1).isZero(0.0));
+  const ReachSequence seq = disturbanceReach(m, K, 3, options);
+  EXPECT_EQ(seq.time_point[0].generators(), start.generators());
+  Zonotope expected = start;
+  for (size_t k = 1; k < seq.time_point.size(); ++k) {
+    expected = nextClosedLoopTimePoint(m, K, expected, true, options);
+    EXPECT_TRUE(seq.time_point[k].generators().isApprox(expected.generators(), 1e-14)) << k;
+  }
+  // t_1: [A_D B_D] [E; 0] ⊕ W_D, re-augmented with K x, plus the new [{0}; −K E].
+  DisturbanceReachOptions states = options;
+  states.initial_set_of = InitialSetOf::States;
+  EXPECT_EQ(seq.time_point[1].numGenerators(), disturbanceReach(m, K, 1, states).time_point[1].numGenerators());
+}
+
 TEST(ReachableSet, DiscreteTimeModelIgnoresIntervals) {
   const LinearSystem s = test::doubleIntegratorDT();
   const SampledModel m = discretize(s, box(Vector::Constant(1, 0.1)));

@@ -9,6 +9,7 @@
 
 #include "safeset/reach/simulation.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/synthesis/certificate.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
 #include "safeset/synthesis/small_state_feedback.hpp"
 #include "synthesis/msd_chain.hpp"
@@ -246,6 +247,92 @@ TEST(LargeSafeSet, ScaleInvariantCostsIgnoreColumnLengths) {
     }
     EXPECT_TRUE(scaled.certificate.holds) << scaled.certificate.summary;
   }
+}
+
+// Output feedback (Sec. 4.3.3): u = K x̂ + c_k + G_k λ with λ of x̂(t_0) and x − x̂ ∈ E at every
+// sample. The (3.22) set is a set of estimates ((4.6a)), certified with E; the true plant from
+// x(t_0) = x̂(t_0) + e(t_0) with x̂(t_0) anywhere in it and e(t_k) anywhere in E (extreme or uniform)
+// stays in X × U between samples.
+struct OutputFeedbackCase {
+  SafeSetProblem problem;
+  SafeSetResult terminal;  // output-feedback Alg. 3.1 (a set of states)
+};
+
+const OutputFeedbackCase& outputFeedbackCase() {
+  static const OutputFeedbackCase c = [] {
+    OutputFeedbackCase out;
+    out.problem = doubleIntegrator().problem;
+    out.problem.estimation_error = Zonotope(Vector::Zero(2), Matrix{{0.02, 0.01}, {0.0, 0.02}});
+    out.terminal = smallStateFeedback(out.problem);
+    return out;
+  }();
+  return c;
+}
+
+void monteCarloOutputFeedback(const test::PlantWithSets& plant, const SafeSetProblem& problem,
+                              const SafeSetResult& result, int runs, int steps) {
+  const Zonotope& E = problem.estimation_error;
+  const SafeSetController& c = result.controller;
+  const int L = static_cast<int>(c.correction.size());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::bernoulli_distribution coin(0.5);
+  for (int run = 0; run < runs; ++run) {
+    const bool extreme = run % 2 == 0;
+    const auto draw = [&](Index n) {
+      Vector v(n);
+      for (Index i = 0; i < n; ++i) v(i) = extreme ? (coin(rng) ? 1.0 : -1.0) : unit(rng);
+      return v;
+    };
+    const Vector xhat0 = result.safe_set.pointAt(draw(result.safe_set.numGenerators()));
+    const Vector e0 = E.pointAt(draw(E.numGenerators()));
+    Vector lambda;
+    const Controller controller = [&](Index k_index, const Vector& x) -> Vector {
+      const int k = static_cast<int>(k_index);
+      const Vector xhat = k == 0 ? xhat0 : Vector(x - E.pointAt(draw(E.numGenerators())));
+      if (k == 0) lambda = parameterVector(result.safe_set, xhat);  // λ of x̂(t_0)
+      if (k < L) {
+        const Zonotope& z = c.correction[static_cast<size_t>(k)];
+        return Vector(c.K * xhat + z.center() + z.generators() * lambda);
+      }
+      return Vector(c.terminal->controller.K * xhat);  // the terminal set's u = K x̂
+    };
+    SimulationOptions sim;
+    sim.steps = steps;
+    sim.substeps = 5;
+    sim.seed = static_cast<std::uint64_t>(run + 11);
+    sim.disturbance = extreme ? DisturbanceProfile::BangBang : DisturbanceProfile::RandomUniform;
+    const Trajectory t = simulate(plant.system, plant.disturbance, Vector(xhat0 + e0), controller, sim);
+    for (const Vector& x : t.substates) ASSERT_TRUE(problem.state_constraints.contains(x, 1e-9)) << run;
+    for (const Vector& u : t.inputs) ASSERT_TRUE(problem.input_constraints.contains(u, 1e-9)) << run;
+    ASSERT_TRUE(containsPoint(c.terminal->safe_set, t.states[static_cast<size_t>(L)])) << run;
+  }
+}
+
+TEST(LargeSafeSet, IntoTerminalOutputFeedback) {
+  const OutputFeedbackCase& of = outputFeedbackCase();
+  ASSERT_TRUE(of.terminal.certificate.holds);
+  const SafeSetResult r = largeTerminal(of.problem, of.terminal, baseOptions(5));
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  EXPECT_EQ(r.safe_set_of, InitialSetOf::Estimates);
+  EXPECT_EQ(r.controller.after, AfterSequence::Terminal);
+  EXPECT_GT(r.cost, 0.0);
+  // The certificate needs E for a set of estimates, and with it re-checks the (4.6a) sets.
+  EXPECT_EQ(test::codeOf([&] { (void)certifySafeSet(doubleIntegrator().problem, r); }), ErrorCode::InvalidInput);
+  EXPECT_TRUE(certifySafeSet(of.problem, r).holds);
+  // The state-feedback set of the same program is larger: E costs room.
+  const SafeSetResult sf = largeTerminal(doubleIntegrator().problem, doubleIntegrator().recurrent, baseOptions(5));
+  EXPECT_LT(r.cost, sf.cost);
+  monteCarloOutputFeedback(doubleIntegrator().plant, of.problem, r, 40, 25);
+}
+
+TEST(LargeSafeSet, ZeroTerminalOutputFeedback) {
+  const OutputFeedbackCase& of = outputFeedbackCase();
+  const SafeSetResult r = largeZeroTerminal(of.problem, of.terminal, baseOptions(5));
+  EXPECT_TRUE(r.certificate.holds) << r.certificate.summary;
+  EXPECT_EQ(r.safe_set_of, InitialSetOf::Estimates);
+  // (3.23) with output feedback would need the return of the estimate: rejected.
+  EXPECT_EQ(test::codeOf([&] { (void)largeSelfReturning(of.problem, baseOptions(5)); }), ErrorCode::InvalidInput);
 }
 
 TEST(LargeSafeSet, InvalidInputAndInfeasible) {

@@ -2,8 +2,8 @@
 /// The offline design of the robust output-feedback dual-mode MPC of Chapter 4 (Sec. 4.4.4,
 /// "Offline (once)" of CH4_CH5.md §1.9) as one value: everything the online controller of
 /// Alg. 4.1 needs, computed by designMpc. The terminal set is the simplified one of Sec. 4.5.2
-/// (output-feedback Alg. 3.1 + 3.3, mode 2 is u = K x̂); the (3.22) terminal set of the platoon
-/// is not part of this design yet.
+/// (output-feedback Alg. 3.1 + 3.3, mode 2 is u = K x̂) or the (3.22) set of the platoon
+/// (Sec. 4.5.1; a set of estimates with a correction sequence in mode 2, mpc/terminal_set.hpp).
 #include <vector>
 
 #include "safeset/mpc/error_sets.hpp"
@@ -50,7 +50,7 @@ struct MpcDesign {
   Matrix L;                               ///< the observer gain (designed or the user's, checked)
   int horizon = 0;                        ///< N
   ErrorSets errors;                       ///< E(t_0..t_N), E_∞, β*, (1 + β*) E_∞
-  OutputFeedbackTerminal terminal;        ///< Z*(t_N) = terminal.scaled.safe_set with u = K x̂
+  OutputFeedbackTerminal terminal;        ///< Z*(t_N) = terminal.set() (Alg. 3.3 or (3.22))
   ControllableMaps maps;                  ///< a_i, x̄(t_N) as maps of p = [x̂; c_u(·)]
   /// Prop. 4.5 rows, k = 0..N; k = N is valid for every k >= N (its tube uses (1 + β*) E_∞
   /// from t_0 on, docs/numerics.md §10.5); the same for the next two members.

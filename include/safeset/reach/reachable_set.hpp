@@ -36,6 +36,13 @@ struct ReachSequence {
   std::vector<Zonotope> time_interval;
 };
 
+/// Output feedback (Sec. 4.3.3): what an initial (safe) set bounds at t_0, and so where the
+/// estimation error E enters at t_0 (at t_1, t_2, ... it is [{0}; −K E] either way, (4.6c)):
+///   States     x(t_0) is in the set and u = K x̂ = K x − K e: [{0}; −K E] (Alg. 3.1/3.3);
+///   Estimates  x̂(t_0) is in the set (the controller's parameters λ are those of x̂) and
+///              x = x̂ + e: [E; {0}], the error in the state rows only, (4.6a) ((3.20)/(3.22)).
+enum class InitialSetOf { States, Estimates };
+
 /// Options for the disturbance-driven part of a closed-loop sequence.
 struct DisturbanceReachOptions {
   /// 0: exact recursion (gen grows by gen(W~) per step). Otherwise, whenever a time-point set
@@ -50,9 +57,12 @@ struct DisturbanceReachOptions {
   /// ⊕ (−K E) — an independent term, as in (4.6c). Dimension 0 (the default): state feedback,
   /// nothing is added. Otherwise it must have dimension n_x.
   Zonotope estimation_error;
+  /// What the initial set bounds, and so where E enters at t_0 (InitialSetOf).
+  InitialSetOf initial_set_of = InitialSetOf::States;
 };
 
-/// The disturbance part at t_0: {0} (state feedback) or [{0}; −K E] (options.estimation_error).
+/// The disturbance part at t_0: {0} (state feedback), [{0}; −K E] (options.estimation_error with
+/// InitialSetOf::States) or [E; {0}] (InitialSetOf::Estimates, (4.6a)).
 /// Preconditions as nextClosedLoopTimePoint.
 Zonotope disturbanceStart(const SampledModel& model, const Matrix& K, const DisturbanceReachOptions& options = {});
 

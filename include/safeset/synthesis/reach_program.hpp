@@ -54,6 +54,10 @@ struct ReachProgramOptions {
   Index disturbance_order = 1;
   /// Constrain time points instead of time intervals (a DT version of a CT model, Fig. 3.8).
   bool sampling_times_only = false;
+  /// StateFeedback only: output feedback (Sec. 4.3.3) with x(t_k) − x̂(t_k) ∈ E at every sampling
+  /// time; Z_x(t_0) is then the set of estimates x̂(t_0) (InitialSetOf::Estimates) and the
+  /// constant parts carry E (see the constructor). Dimension 0: state feedback.
+  Zonotope estimation_error;
 };
 
 class ReachProgram {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "safeset/opt/solution.hpp"
+#include "safeset/reach/reachable_set.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/hpolytope.hpp"
 #include "safeset/sets/zonotope.hpp"
@@ -95,6 +96,11 @@ struct SafeSetResult {
   /// (jobs/synthesis_methods.hpp); empty when a synthesis function is called directly.
   std::string method_name;
   Zonotope safe_set;            ///< S ⊂ R^{n_x}
+  /// Output feedback (SafeSetProblem::estimation_error = E): States — S bounds x(t_k)
+  /// (Alg. 3.1/3.3, u = K x̂); Estimates — S bounds the estimate x̂(t_0) and λ_{x,0} is fitted to
+  /// x̂(t_0) ((3.20)/(3.22) with (4.6a), Sec. 4.3.3: x(t_0) ∈ S ⊕ E, and a state x(t_0) ∈ Z_x is
+  /// covered when Z_x ⊕ (−E) ⊆ S). Without an estimation error always States.
+  InitialSetOf safe_set_of = InitialSetOf::States;
   SafeSetController controller;
   /// W~ as used by the method (augmented, n~ = n_x + n_u; possibly reduced, which is sound),
   /// the set whose generators λ_{w,k} refer to for DisturbanceFeedback.
@@ -124,9 +130,10 @@ struct SafeSetProblem {
   Matrix K;                     ///< may be empty (0 × 0) for methods that do not use it
   /// Output feedback (Sec. 4.3.3): the controller sees x̂ with x(t_k) − x̂(t_k) ∈ E at every
   /// sampling time and applies u = K x̂ (E = (1 + β*) E_∞, mpc/error_sets.hpp). Dimension 0 (the
-  /// default): state feedback. Supported by alg3.1, alg3.3 and the certificate (the estimation
-  /// error joins the disturbance part, DisturbanceReachOptions::estimation_error); the other
-  /// methods reject it.
+  /// default): state feedback. Supported by alg3.1, alg3.3 (sets of states), cop3.20 and cop3.22
+  /// with the state feedback controller (sets of estimates, SafeSetResult::safe_set_of) and the
+  /// certificate (the estimation error joins the disturbance part,
+  /// DisturbanceReachOptions::estimation_error); the other methods reject it.
   Zonotope estimation_error;
 };
 
