@@ -153,6 +153,39 @@ TEST(ReachProgram, StateFeedbackSetsMatchTheHomogeneousPropagation) {
   }
 }
 
+// Output feedback: Z_x(t_0) is the set of estimates, the constant parts are those of
+// disturbanceReach with InitialSetOf::Estimates ([E; {0}] at t_0, (4.6a)); the variables are the
+// state-feedback ones (the same number of columns).
+TEST(ReachProgram, OutputFeedbackConstantPartsStartWithTheErrorInTheStateRows) {
+  const Case c = doubleIntegratorCase();
+  const SampledModel& model = c.problem.model;
+  const Zonotope E(Vector::Zero(2), Matrix{{0.02, 0.01}, {0.0, 0.03}});
+  LinearProgram lp, lp_state_feedback;
+  InitialSetParameterization init;
+  init.fixed_generators = c.g_fixed;
+  ReachProgramOptions opt;
+  opt.steps = 3;
+  opt.K = c.problem.K;
+  const ReachProgram state_feedback(lp_state_feedback, model, init, opt);
+  opt.estimation_error = E;
+  const ReachProgram program(lp, model, init, opt);
+  EXPECT_EQ(lp.numVariables(), lp_state_feedback.numVariables());
+  DisturbanceReachOptions reach;
+  reach.estimation_error = E;
+  reach.initial_set_of = InitialSetOf::Estimates;
+  const ReachSequence dist = disturbanceReach(model, c.problem.K, opt.steps, reach);
+  std::mt19937 rng(3);
+  EXPECT_TRUE(program.constantPoint(0).generators().topRows(2) == E.generators());
+  for (int k = 0; k < opt.steps; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    expectSameSet(program.constantPoint(k), dist.time_point[kk], rng, 1e-14);
+    expectSameSet(program.constantInterval(k), dist.time_interval[kk], rng, 1e-14);
+  }
+  opt.controller = ControllerKind::DisturbanceFeedback;
+  LinearProgram other;
+  EXPECT_THROW((void)ReachProgram(other, model, init, opt), Error);
+}
+
 /// The full disturbance-feedback sequence (3.11) computed with set operations.
 std::vector<Zonotope> disturbanceFeedbackReference(const SampledModel& model, const Zonotope& z0,
                                                    const Zonotope& w_x, const std::vector<Zonotope>& inputs) {
