@@ -87,11 +87,7 @@ MpcSpec parseMpcSpec(const ProblemSpec& spec) {
     if (auto v = terminal->find("error_order")) t.error_order = nonNegative(*v);
     // Sec. 4.5.1: (3.22) into the Alg. 3.3 set, k_x0 = 35, geometric mean, reduce(S*, 2).
     const bool large = terminal->has("method") && terminal->at("method").choice({"scaled", "large"}) == "large";
-    if (large) {
-      t.method = TerminalSetMethod::Large;
-      t.large.steps = 35;
-      t.large.cost = VolumeCost::GeometricMean;
-    }
+    if (large) t.method = TerminalSetMethod::Large;  // defaults: largeTerminalDefaults()
     for (const char* key : {"steps", "cost", "generator_order"})
       if (!large && terminal->has(key)) terminal->at(key).fail(std::string("'") + key + "' needs method: large");
     if (auto v = terminal->find("steps")) t.large.steps = static_cast<int>(v->integer(1, 100000));

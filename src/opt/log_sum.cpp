@@ -3,6 +3,7 @@
 #include "safeset/opt/log_sum.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -40,6 +41,18 @@ LogSumSolution structuredWithFallback(InteriorPointSolution ipm, const Stopwatch
   LogSumOptions fallback = options;
   if (options.time_limit_seconds < kInf) fallback.time_limit_seconds = std::max(1e-3, options.time_limit_seconds - start.seconds());
   LogSumSolution sol = ipopt(fallback);
+  // Both failed: keep the better of the two last points (the structured method's stalls at a
+  // rounding floor of the dual residual with a feasible primal point, docs/numerics.md §10.7).
+  const bool keep_structured = !sol.info.optimal() && sol.info.status != SolveStatus::Infeasible &&
+                               sol.info.status != SolveStatus::Unbounded && ipm.x.size() > 0 &&
+                               std::isfinite(ipm.info.max_primal_residual) &&
+                               (sol.x.size() == 0 || !(sol.info.max_primal_residual <= ipm.info.max_primal_residual));
+  if (keep_structured) {
+    sol.x = std::move(ipm.x);
+    sol.row_activity = std::move(ipm.row_activity);
+    sol.info.max_primal_residual = ipm.info.max_primal_residual;
+    sol.info.objective = ipm.info.objective;
+  }
   std::string message = "structured-ipm ended ";
   message += toString(status);
   message += " after ";
@@ -48,6 +61,7 @@ LogSumSolution structuredWithFallback(InteriorPointSolution ipm, const Stopwatch
   message += ipm.info.message;
   message += "), then ipopt: ";
   message += sol.info.message;
+  if (keep_structured) message += "; the point is the structured method's last one";
   sol.info.message = std::move(message);
   sol.info.solver = "structured-ipm>" + sol.info.solver;
   sol.info.build_seconds += ipm.info.build_seconds;

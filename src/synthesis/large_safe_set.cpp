@@ -76,7 +76,33 @@ struct Solved {
   std::optional<ReachProgram> program;
   VolumeCostSolution solution;
   double model_seconds = 0.0;
+  bool feasible_only = false;  // accept_feasible: a checked feasible point, optimality not proven
+
+  [[nodiscard]] bool usable() const { return solution.info.optimal() || feasible_only; }
 };
+
+/// accept_feasible: a non-optimal answer whose point satisfies every row and bound of the
+/// program to the LP residual tolerance (recomputed on the unscaled data) is kept, with the cost
+/// of that point (sum and geometric mean only; the others need their own solver variables).
+void acceptFeasiblePoint(Solved& s, const LargeSafeSetOptions& options, double log_geomean_factor) {
+  const SolveInfo& info = s.solution.info;
+  if (!options.accept_feasible || options.auto_steps || info.optimal() || info.status == SolveStatus::Infeasible ||
+      info.status == SolveStatus::Unbounded)
+    return;
+  if (options.cost != VolumeCost::Sum && options.cost != VolumeCost::GeometricMean) return;
+  const Index n = s.lp->numVariables();
+  if (s.solution.x.size() < n || !s.solution.x.allFinite()) return;
+  const Vector x = s.solution.x.head(n);
+  if (!(maxPrimalResidual(*s.lp, x) <= options.solver.lp.residual_tolerance)) return;
+  const Vector scaling = s.program->initialScaling().valueIn(x).col(0);
+  if (options.cost == VolumeCost::Sum) {
+    s.solution.cost = scaling.sum();
+  } else {
+    if (!(scaling.minCoeff() > 0.0)) return;
+    s.solution.cost = std::exp(scaling.array().log().mean() - log_geomean_factor);
+  }
+  s.feasible_only = true;
+}
 
 Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                     int steps, double backoff) {
@@ -127,6 +153,7 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   // The geometric mean of the caller's s: the column g_j 2^-e_j carries s'_j = 2^e_j s_j.
   if (options.cost == VolumeCost::GeometricMean && s.solution.info.optimal())
     s.solution.cost *= std::exp(-log_geomean_factor);
+  acceptFeasiblePoint(s, options, log_geomean_factor);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
   s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;
@@ -178,7 +205,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     result.solver.programs += 1;
     result.solver.iterations += info.iterations;
     const double ms = 1e3 * step_start.seconds();
-    if (!info.optimal()) {
+    if (!solved.usable()) {
       // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
       if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
       reportProgress(options.progress, "k_x0=" + std::to_string(k) + " infeasible (" + formatMilliseconds(ms) + " ms)");
@@ -186,6 +213,11 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     }
     const double cost = solved.solution.cost;
     result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, info.max_primal_residual);
+    if (solved.feasible_only) {
+      result.notes["optimality"] = "not proven (" + std::string(toString(info.status)) + ": " + info.message +
+                                   "); a feasible point, certified below";
+      reportProgress(options.progress, "k_x0=" + std::to_string(k) + ": optimality not proven, the feasible point is kept");
+    }
     reportProgress(options.progress,
                    "k_x0=" + std::to_string(k) + " cost=" + formatCost(cost) + " (" + formatMilliseconds(ms) + " ms)");
     series_steps.push_back(k);
@@ -259,7 +291,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
         result.timing.solve_seconds += again.solution.info.solve_seconds;
         result.solver.programs += 1;
         result.solver.iterations += again.solution.info.iterations;
-        if (!again.solution.info.optimal()) return false;
+        if (!again.usable()) return false;
         result.solver.max_primal_residual =
             std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
         adopt(again);

@@ -24,6 +24,18 @@ namespace safeset {
 
 enum class TerminalSetMethod { Scaled, Large };
 
+/// Sec. 4.5.1's (3.22): k_x0 = 35, the geometric mean, and a primal-feasible answer accepted
+/// without proven optimality (LargeSafeSetOptions::accept_feasible): on the platoon program the
+/// structured interior point method stalls at a dual residual of 3e-7 (scaled) with a feasible
+/// point and Ipopt's restoration fails (docs/numerics.md §10.7). The set is certified either way.
+inline LargeSafeSetOptions largeTerminalDefaults() {
+  LargeSafeSetOptions o;
+  o.steps = 35;
+  o.cost = VolumeCost::GeometricMean;
+  o.accept_feasible = true;
+  return o;
+}
+
 struct OutputFeedbackTerminalOptions {
   TerminalSetMethod method = TerminalSetMethod::Scaled;
   SmallStateFeedbackOptions small;    ///< Alg. 3.1 (ε = 0.01 default; the quadrotor uses 0.1)
@@ -31,7 +43,7 @@ struct OutputFeedbackTerminalOptions {
   /// Large: (3.22) into the Alg. 3.3 set. steps = k_x0, cost and the solver as given;
   /// fixed_generators (if empty) = the generators of reduce(S*, generator_order, PCA); the
   /// controller is always state feedback (4.5).
-  LargeSafeSetOptions large;
+  LargeSafeSetOptions large = largeTerminalDefaults();
   double generator_order = 2.0;
   /// If > 0 and E has more generators, E is replaced by reduce(E, error_order, error_reduction)
   /// (an enclosure, so still a bound of x − x̂): every step of Alg. 3.1 adds gen(E) generators

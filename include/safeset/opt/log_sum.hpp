@@ -55,7 +55,10 @@ struct LogSumOptions {
 struct LogSumSolution {
   SolveInfo info;       ///< objective in the maximisation sense; max_dual_residual = Ipopt's
                         ///< unscaled dual infeasibility; relative_gap is not computed (0)
-  Vector x;             ///< empty for Infeasible/Unbounded, else Ipopt's final point
+  /// Empty for Infeasible/Unbounded, else the final point; when the structured method and then
+  /// Ipopt both fail, the one of the two last points with the smaller primal residual (not
+  /// optimal; a caller may use it as a feasible point only after checking it).
+  Vector x;
   Vector row_activity;  ///< A x, recomputed
 };
 

@@ -32,6 +32,12 @@ struct LargeSafeSetOptions {
   Index disturbance_order = 1;            ///< DisturbanceFeedback (ReachProgramOptions)
   Index max_disturbance_generators = 0;   ///< StateFeedback disturbance part cap
   bool sampling_times_only = false;       ///< constraints at t_k only (Fig. 3.8)
+  /// Fixed steps only: if the solver ends without proving optimality (numerical failure,
+  /// iteration or time limit) but returns a point that satisfies every row and bound to
+  /// solver.lp.residual_tolerance (re-checked here), use it: the set is feasible for the
+  /// program, certified like any other, and notes["optimality"] says "not proven" (the cost is
+  /// that of the point). Off: such programs throw SolverFailure.
+  bool accept_feasible = false;
   VolumeCostOptions solver;
   SynthesisTolerances tolerances;
   CertifyOptions certify;
