@@ -27,12 +27,16 @@ enum class TerminalSetMethod { Scaled, Large };
 /// Sec. 4.5.1's (3.22): k_x0 = 35, the geometric mean, and a primal-feasible answer accepted
 /// without proven optimality (LargeSafeSetOptions::accept_feasible): on the platoon program the
 /// structured interior point method stalls at a dual residual of 3e-7 (scaled) with a feasible
-/// point and Ipopt's restoration fails (docs/numerics.md §10.7). The set is certified either way.
+/// point and Ipopt's restoration fails or runs for > 20 min (docs/numerics.md §10.7). The set is
+/// certified either way.
 inline LargeSafeSetOptions largeTerminalDefaults() {
   LargeSafeSetOptions o;
   o.steps = 35;
   o.cost = VolumeCost::GeometricMean;
   o.accept_feasible = true;
+  // The structured method ends within ~1 min on the platoon; its Ipopt fallback (MUMPS on the
+  // KKT system) ran > 20 min under load: a budget for both, after which the checked point is kept.
+  o.solver.log_sum.time_limit_seconds = 150.0;
   return o;
 }
 
