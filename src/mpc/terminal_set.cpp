@@ -33,6 +33,12 @@ OutputFeedbackTerminal outputFeedbackTerminalSet(const SampledModel& model, cons
     if (large.fixed_generators.size() == 0)
       large.fixed_generators =
           reduce(out.scaled.safe_set, options.generator_order, ReductionMethod::Pca).withoutZeroGenerators().generators();
+    // Sec. 4.3.3 point 2: Z*_x̂ = Z_x ⊕ (−box(E)) with the box's columns at scale 1, so that the
+    // terminal constraint (4.16) covers the −E of the estimate by matched columns (box(E) ⊇ E by
+    // (2.15) with row sums 1) and the scaled columns G_fixed diag(s) hold the state's tube.
+    if (large.unit_generators.size() == 0)
+      large.unit_generators =
+          -reduce(out.problem.estimation_error, 1.0, ReductionMethod::Box).withoutZeroGenerators().generators();
     out.large = largeTerminal(out.problem, out.scaled, large);
   }
   return out;

@@ -51,6 +51,9 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
   requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback, output_feedback);
   const Matrix& g = options.fixed_generators;
   require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
+  require(options.unit_generators.cols() == 0 || options.unit_generators.rows() == nx,
+          id + ": unit_generators must have n_x rows");
+  requireFinite(options.unit_generators, id + ": unit_generators");
   requireFinite(g, id + ": fixed_generators");
   for (Index j = 0; j < g.cols(); ++j)
     require(g.col(j).cwiseAbs().maxCoeff() > 0.0, id + ": fixed_generators column " + std::to_string(j) + " is zero");
@@ -94,7 +97,7 @@ void acceptFeasiblePoint(Solved& s, const LargeSafeSetOptions& options, double l
   if (s.solution.x.size() < n || !s.solution.x.allFinite()) return;
   const Vector x = s.solution.x.head(n);
   if (!(maxPrimalResidual(*s.lp, x) <= options.solver.lp.residual_tolerance)) return;
-  const Vector scaling = s.program->initialScaling().valueIn(x).col(0);
+  const Vector scaling = s.program->initialScaling().valueIn(x).col(0).head(options.fixed_generators.cols());
   if (options.cost == VolumeCost::Sum) {
     s.solution.cost = scaling.sum();
   } else {
@@ -128,6 +131,14 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
     }
     log_geomean_factor /= static_cast<double>(init.fixed_generators.cols());
   }
+  // Sec. 4.3.3 point 2: the columns of −E at scale 1, appended after G_fixed (not normalised).
+  const Index m_cost = init.fixed_generators.cols();
+  const Index q = options.unit_generators.cols();
+  if (q > 0) {
+    Matrix all(init.fixed_generators.rows(), m_cost + q);
+    all << init.fixed_generators, options.unit_generators;
+    init.fixed_generators = std::move(all);
+  }
   // s >= 0 for (3.20b)/(3.22b); s >= min_scaling > 0 for (3.23), where (2.15) needs s > 0.
   init.min_scaling = method.terminal == Terminal::SelfReturn ? options.min_scaling : 0.0;
   ReachProgramOptions reach;
@@ -140,6 +151,8 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   reach.estimation_error = problem.estimation_error;  // output feedback: Z_x(t_0) of x̂, (4.6a)
   s.program.emplace(*s.lp, problem.model, init, reach);
   ReachProgram& program = *s.program;
+  for (Index j = m_cost; j < m_cost + q; ++j)
+    s.lp->setBounds(program.initialScaling()(j, 0), 1.0, 1.0);
   // (3.20d,e), (3.22d,e), (3.23d,e)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);
   switch (method.terminal) {
@@ -149,7 +162,13 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   }
   const double build_seconds = start.seconds();
   const Stopwatch solve_start;
-  s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
+  // The cost sees the scaled columns only (for log det / box: the smaller set <c, G diag(s)>).
+  ScaledZonotopeVariables cost_set = program.initialSetAsOuter();
+  if (q > 0) {
+    cost_set.generators = Matrix(cost_set.generators.leftCols(m_cost));
+    cost_set.scaling = cost_set.scaling.middleRows(0, m_cost);
+  }
+  s.solution = solveWithVolumeCost(*s.lp, options.cost, cost_set, options.solver);
   // The geometric mean of the caller's s: the column g_j 2^-e_j carries s'_j = 2^e_j s_j.
   if (options.cost == VolumeCost::GeometricMean && s.solution.info.optimal())
     s.solution.cost *= std::exp(-log_geomean_factor);

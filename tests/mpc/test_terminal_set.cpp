@@ -81,7 +81,11 @@ TEST(OutputFeedbackTerminalSet, LargeSetOfEstimatesIsCertified) {
   EXPECT_EQ(large.safe_set_of, InitialSetOf::Estimates);
   EXPECT_TRUE(large.certificate.holds) << large.certificate.summary;
   EXPECT_EQ(large.controller.correction.size(), 4U);
-  EXPECT_EQ(large.safe_set.numGenerators(), reduce(terminal.scaled.safe_set, 2.0, ReductionMethod::Pca).numGenerators());
+  // G_fixed = reduce(S*, 2) (scaled) and the columns of −box(E) at scale 1 (Sec. 4.3.3 point 2).
+  const Zonotope box = reduce(terminal.problem.estimation_error, 1.0, ReductionMethod::Box).withoutZeroGenerators();
+  EXPECT_EQ(large.safe_set.numGenerators(),
+            reduce(terminal.scaled.safe_set, 2.0, ReductionMethod::Pca).numGenerators() + box.numGenerators());
+  EXPECT_TRUE(large.safe_set.generators().rightCols(box.numGenerators()).isApprox(-box.generators(), 1e-12));
   EXPECT_TRUE(certifySafeSet(terminal.problem, large).holds);
   options.generator_order = 0.5;
   EXPECT_EQ(test::codeOf([&] {

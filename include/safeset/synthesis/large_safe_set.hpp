@@ -23,6 +23,10 @@ struct LargeSafeSetOptions {
   int max_steps = 200;         ///< auto_steps gives up (returns the last set) beyond this
   VolumeCost cost = VolumeCost::Sum;
   Matrix fixed_generators;     ///< G_fixed, n_x × m, required, nonzero columns
+  /// Optional n_x × q generators appended to G_fixed with their scalings fixed to 1 (not in
+  /// the cost): output feedback's Z_x̂ = Z_x ⊕ (−E) of Sec. 4.3.3 point 2 with the columns of −E
+  /// (or of an enclosure), so that x ∈ Z_x gives x̂ ∈ Z_x̂ by (2.15) with matched columns.
+  Matrix unit_generators;
   /// Lower bound of s in (3.23), must be positive (s > 0, needed by (2.15)); (3.20)/(3.22)
   /// always use s >= 0 (Theorem 3.13's feasible point s = 0 needs it). With a cost other than
   /// sum the program scales each column of G_fixed by a power of 2 to |g|_inf in [0.5, 1)
