@@ -41,6 +41,27 @@ TEST(MpcSpec, ParsesTheExample) {
   EXPECT_TRUE(s.problem.L.size() == 0);
 }
 
+// terminal.method: scaled (default) or large ((3.22), Sec. 4.5.1 defaults k_x0 = 35, geomean).
+TEST(MpcSpec, TerminalMethod) {
+  const MpcSpec plain = parseMpcSpec(parseSpec(exampleText(), "di.yaml"));
+  EXPECT_EQ(plain.design.terminal.method, TerminalSetMethod::Scaled);
+  const MpcSpec large = parseMpcSpec(
+      parseSpec(edited("  horizon: 6", "  horizon: 6\n  terminal: {method: large}"), "di.yaml"));
+  EXPECT_EQ(large.design.terminal.method, TerminalSetMethod::Large);
+  EXPECT_EQ(large.design.terminal.large.steps, 35);
+  EXPECT_EQ(large.design.terminal.large.cost, VolumeCost::GeometricMean);
+  const MpcSpec set = parseMpcSpec(parseSpec(
+      edited("  horizon: 6", "  horizon: 6\n  terminal: {method: large, steps: 7, cost: sum, generator_order: 3}"),
+      "di.yaml"));
+  EXPECT_EQ(set.design.terminal.large.steps, 7);
+  EXPECT_EQ(set.design.terminal.large.cost, VolumeCost::Sum);
+  EXPECT_DOUBLE_EQ(set.design.terminal.generator_order, 3.0);
+  EXPECT_NE(errorOf(edited("  horizon: 6", "  horizon: 6\n  terminal: {steps: 7}")).find("needs method: large"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("  horizon: 6", "  horizon: 6\n  terminal: {method: big}")).find("terminal.method"),
+            std::string::npos);
+}
+
 TEST(MpcSpec, BadInputNamesTheField) {
   EXPECT_NE(errorOf(edited("  horizon: 6", "  horizon: 1")).find("mpc.horizon"), std::string::npos);
   EXPECT_NE(errorOf(edited("    noise: {lower: [-0.01], upper: [0.01]}", "    noise: {lower: [0.01], upper: [0.02]}"))
