@@ -5,9 +5,9 @@
 # Terminal set (Sec. 4.3.3, 4.5.1): output-feedback Alg. 3.1 + 3.3, then (3.22) into that set
 # (k_x0 = 35, geometric mean, G_fixed = reduce(S*, 2)), a set of estimates with a correction
 # sequence in mode 2. Measurements: docs/numerics.md §10.7.
-# KNOWN PROBLEM: the (3.22) set is computed and certified (~1 min), but the design still stops
-# with exit 3: the uncontrollable part of start index 0 (from E(t_0) = [-0.5, 0.5]^9) at t_N,
-# plus -E for the estimate, does not fit into Z* ((4.16)); docs/numerics.md §10.7.
+# KNOWN PROBLEM: the design now passes ((3.22) set certified, (4.16) for every start index;
+# ~3 min under load incl. E_inf), but `safeset mpc` stops with exit 3: the QP (4.13) has no
+# feasible initial plan c_u(.|t_0) for this x^(t_0) (near the boundary of X); docs/numerics.md §10.7.
 name: vehicle platoon (3 followers)
 system:
   time: continuous
