@@ -44,9 +44,16 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
   const std::string id = method.id;
   const Index nx = problem.model.nx();
   require(nx >= 1 && problem.model.exp_A_aug.rows() == problem.model.naug(), id + ": the model is not discretized");
-  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback);
+  // Output feedback (Sec. 4.3.3): (3.20) and (3.22) with the state feedback controller (4.5);
+  // (3.23) would need the return of the estimate, Π_x R~(t_N) ⊕ (−E) ⊆ Z_x(t_0) (not implemented).
+  const bool output_feedback = options.controller == ControllerKind::StateFeedback &&
+                               method.terminal != Terminal::SelfReturn;
+  requireProblemShape(problem, id, options.controller == ControllerKind::StateFeedback, output_feedback);
   const Matrix& g = options.fixed_generators;
   require(g.rows() == nx && g.cols() >= 1, id + ": fixed_generators must be n_x x m with m >= 1");
+  require(options.unit_generators.cols() == 0 || options.unit_generators.rows() == nx,
+          id + ": unit_generators must have n_x rows");
+  requireFinite(options.unit_generators, id + ": unit_generators");
   requireFinite(g, id + ": fixed_generators");
   for (Index j = 0; j < g.cols(); ++j)
     require(g.col(j).cwiseAbs().maxCoeff() > 0.0, id + ": fixed_generators column " + std::to_string(j) + " is zero");
@@ -72,7 +79,33 @@ struct Solved {
   std::optional<ReachProgram> program;
   VolumeCostSolution solution;
   double model_seconds = 0.0;
+  bool feasible_only = false;  // accept_feasible: a checked feasible point, optimality not proven
+
+  [[nodiscard]] bool usable() const { return solution.info.optimal() || feasible_only; }
 };
+
+/// accept_feasible: a non-optimal answer whose point satisfies every row and bound of the
+/// program to the LP residual tolerance (recomputed on the unscaled data) is kept, with the cost
+/// of that point (sum and geometric mean only; the others need their own solver variables).
+void acceptFeasiblePoint(Solved& s, const LargeSafeSetOptions& options, double log_geomean_factor) {
+  const SolveInfo& info = s.solution.info;
+  if (!options.accept_feasible || options.auto_steps || info.optimal() || info.status == SolveStatus::Infeasible ||
+      info.status == SolveStatus::Unbounded)
+    return;
+  if (options.cost != VolumeCost::Sum && options.cost != VolumeCost::GeometricMean) return;
+  const Index n = s.lp->numVariables();
+  if (s.solution.x.size() < n || !s.solution.x.allFinite()) return;
+  const Vector x = s.solution.x.head(n);
+  if (!(maxPrimalResidual(*s.lp, x) <= options.solver.lp.residual_tolerance)) return;
+  const Vector scaling = s.program->initialScaling().valueIn(x).col(0).head(options.fixed_generators.cols());
+  if (options.cost == VolumeCost::Sum) {
+    s.solution.cost = scaling.sum();
+  } else {
+    if (!(scaling.minCoeff() > 0.0)) return;
+    s.solution.cost = std::exp(scaling.array().log().mean() - log_geomean_factor);
+  }
+  s.feasible_only = true;
+}
 
 Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
                     int steps, double backoff) {
@@ -98,6 +131,14 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
     }
     log_geomean_factor /= static_cast<double>(init.fixed_generators.cols());
   }
+  // Sec. 4.3.3 point 2: the columns of −E at scale 1, appended after G_fixed (not normalised).
+  const Index m_cost = init.fixed_generators.cols();
+  const Index q = options.unit_generators.cols();
+  if (q > 0) {
+    Matrix all(init.fixed_generators.rows(), m_cost + q);
+    all << init.fixed_generators, options.unit_generators;
+    init.fixed_generators = std::move(all);
+  }
   // s >= 0 for (3.20b)/(3.22b); s >= min_scaling > 0 for (3.23), where (2.15) needs s > 0.
   init.min_scaling = method.terminal == Terminal::SelfReturn ? options.min_scaling : 0.0;
   ReachProgramOptions reach;
@@ -107,8 +148,11 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   reach.max_disturbance_generators = options.max_disturbance_generators;
   reach.disturbance_order = options.disturbance_order;
   reach.sampling_times_only = options.sampling_times_only;
+  reach.estimation_error = problem.estimation_error;  // output feedback: Z_x(t_0) of x̂, (4.6a)
   s.program.emplace(*s.lp, problem.model, init, reach);
   ReachProgram& program = *s.program;
+  for (Index j = m_cost; j < m_cost + q; ++j)
+    s.lp->setBounds(program.initialScaling()(j, 0), 1.0, 1.0);
   // (3.20d,e), (3.22d,e), (3.23d,e)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);
   switch (method.terminal) {
@@ -118,10 +162,17 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   }
   const double build_seconds = start.seconds();
   const Stopwatch solve_start;
-  s.solution = solveWithVolumeCost(*s.lp, options.cost, program.initialSetAsOuter(), options.solver);
+  // The cost sees the scaled columns only (for log det / box: the smaller set <c, G diag(s)>).
+  ScaledZonotopeVariables cost_set = program.initialSetAsOuter();
+  if (q > 0) {
+    cost_set.generators = Matrix(cost_set.generators.leftCols(m_cost));
+    cost_set.scaling = cost_set.scaling.middleRows(0, m_cost);
+  }
+  s.solution = solveWithVolumeCost(*s.lp, options.cost, cost_set, options.solver);
   // The geometric mean of the caller's s: the column g_j 2^-e_j carries s'_j = 2^e_j s_j.
   if (options.cost == VolumeCost::GeometricMean && s.solution.info.optimal())
     s.solution.cost *= std::exp(-log_geomean_factor);
+  acceptFeasiblePoint(s, options, log_geomean_factor);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
   s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;
@@ -173,7 +224,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     result.solver.programs += 1;
     result.solver.iterations += info.iterations;
     const double ms = 1e3 * step_start.seconds();
-    if (!info.optimal()) {
+    if (!solved.usable()) {
       // auto_steps: (3.22)/(3.23) may be infeasible for small k_x0; keep incrementing.
       if (!options.auto_steps || info.status != SolveStatus::Infeasible) throwUnsolved(method, k, info);
       reportProgress(options.progress, "k_x0=" + std::to_string(k) + " infeasible (" + formatMilliseconds(ms) + " ms)");
@@ -181,6 +232,11 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     }
     const double cost = solved.solution.cost;
     result.solver.max_primal_residual = std::max(result.solver.max_primal_residual, info.max_primal_residual);
+    if (solved.feasible_only) {
+      result.notes["optimality"] = "not proven (" + std::string(toString(info.status)) + ": " + info.message +
+                                   "); a feasible point, certified below";
+      reportProgress(options.progress, "k_x0=" + std::to_string(k) + ": optimality not proven, the feasible point is kept");
+    }
     reportProgress(options.progress,
                    "k_x0=" + std::to_string(k) + " cost=" + formatCost(cost) + " (" + formatMilliseconds(ms) + " ms)");
     series_steps.push_back(k);
@@ -202,6 +258,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     const ReachProgram& program = *solved.program;
     const Vector& x = solved.solution.x;
     result.safe_set = program.initialSetAt(x);
+    result.safe_set_of = problem.estimation_error.dim() > 0 ? InitialSetOf::Estimates : InitialSetOf::States;
     result.controller = program.controllerAt(x);
     result.disturbance_set = program.disturbanceSet();
     result.cost = solved.solution.cost;
@@ -253,7 +310,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
         result.timing.solve_seconds += again.solution.info.solve_seconds;
         result.solver.programs += 1;
         result.solver.iterations += again.solution.info.iterations;
-        if (!again.solution.info.optimal()) return false;
+        if (!again.usable()) return false;
         result.solver.max_primal_residual =
             std::max(result.solver.max_primal_residual, again.solution.info.max_primal_residual);
         adopt(again);
