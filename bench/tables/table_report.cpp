@@ -30,6 +30,7 @@
 #include "safeset/formats/spec.hpp"
 #include "safeset/formats/spec_problem.hpp"
 #include "safeset/jobs/synth_job.hpp"
+#include "safeset/reach/reachable_set.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/sets/vertices.hpp"
 #include "safeset/synthesis/small_disturbance_feedback.hpp"
@@ -454,6 +455,25 @@ Table scaling(Context& c) {
                       scaled.ok ? timeCell(scaled) : "error: " + scaled.error, "no program", num(scaled.peak_mib, 0),
                       scaled.ok && scaled.result.scaling ? "min(I) " + num(*scaled.result.scaling) : ""});
     logRow(t.rows.back());  // the log keeps the row if a later run is killed
+    if (scaled.ok) {
+      // What Alg. 3.1/3.3 are measured against: the closed-loop reachable sets of the final set
+      // themselves (reachClosedLoop over k_Kx steps, time points and intervals, no containment
+      // test, no reduction), the fastest median of three.
+      std::vector<double> seconds;
+      for (int r = 0; r < 3; ++r) {
+        const Stopwatch watch;
+        const ReachSequence seq =
+            reachClosedLoop(p.model, small.result.controller.K, scaled.result.safe_set, small.result.return_step);
+        seconds.push_back(watch.seconds());
+        if (seq.time_point.empty()) seconds.back() = NAN;
+      }
+      std::sort(seconds.begin(), seconds.end());
+      const double products = seconds[1];
+      t.rows.push_back({std::to_string(N), std::to_string(2 * N), "reach products (k_Kx steps)", num(products), "no program",
+                        "", "alg3.1 / products " + num(small.result.timing.total_seconds / products) +
+                                ", alg3.3 / products " + num(scaled.result.timing.total_seconds / products)});
+      logRow(t.rows.back());
+    }
     for (const VolumeCost cost : {VolumeCost::Sum, VolumeCost::LogDet}) {
       Run r;
       if (scaled.ok && small.ok) {

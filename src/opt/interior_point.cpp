@@ -63,6 +63,16 @@ bool checkRay(const LinearProgram& lp, const SparseMatrix& a, const Eigen::Ref<c
 // chain N = 10 still had a primal residual of 2e-9 after 43 iterations (theta = 1e8 on the
 // free variables makes the normal matrix lose ~8 digits), 1e-6 converged in 27; so 1e-6.
 constexpr double kPrimalReg = 1e-6;
+// The proximal floor. For a variable without an active bound the dual residual after a step is
+// rho dx: on a flat direction of the optimal face (an improvement of 1e-7 per unit that only a
+// bound 90 units away stops) the iterate then drifts by |r_d| / rho per iteration and the dual
+// residual stays at rho |dx| (the platoon (3.22) geometric-mean programs: 1.35e-7 relative at
+// dx = 0.135 for 30 iterations, then Ipopt). Once the rows hold and the largest dual residual
+// equals rho |dx| (within 2x) for kFloorIterations iterations, rho is cut by kPrimalRegCut,
+// down to kMinPrimalReg; measured in docs/numerics.md §5.6.
+constexpr double kPrimalRegCut = 100.0;
+constexpr double kMinPrimalReg = 1e-10;
+constexpr int kFloorIterations = 3;
 // Dual regularisation delta; raised by kDualGrowth (up to kMaxDualReg) if a pivot fails.
 constexpr double kDualReg = 1e-10;
 constexpr double kMaxDualReg = 1e-2;
@@ -95,6 +105,10 @@ constexpr double kStallMerit = 1e-6;
 // platoon (3.22) geometric-mean program (k_x0 = 10) sat at a dual residual of 9e-7 for 200
 // iterations (~270 s) before Ipopt solved it.
 constexpr int kGiveUpStallIterations = 30;
+// After a cut of rho the iterates move along the directions the proximal term had held back
+// (bounds become active, the gap rises for a while): the platoon (3.22) geometric mean, k_x0 = 6,
+// took 73 iterations from the cut to acceptance (instead of a stall and 80 s of Ipopt).
+constexpr int kGiveUpAfterCutIterations = 90;
 
 // ---- Presolve and scaling --------------------------------------------------------------
 
@@ -529,6 +543,7 @@ class Ipm {
   std::vector<char> kkt_linking_;
   Vector tmp2_n_;
   double mu_ = 0.0;
+  double rho_ = kPrimalReg;  // primal regularisation, cut at a dual-residual stall (kPrimalRegCut)
   double b_norm_ = 0.0, c_norm_ = 0.0, x_start_norm_ = 0.0;
   InteriorPointSolution sol_;
 };
@@ -570,7 +585,7 @@ void Ipm::residuals() {
 
 void Ipm::computeTheta() {
   for (Index k = 0; k < md_.num_vars; ++k) {
-    double dk = kPrimalReg;
+    double dk = rho_;
     if (hl_[k] != 0.0) dk += zl_[k] / tl_[k];
     if (hu_[k] != 0.0) dk += zu_[k] / tu_[k];
     if (has_logs_ && md_.logw[k] > 0.0) dk += md_.logw[k] / (x_[k] * x_[k]);
@@ -1053,6 +1068,7 @@ InteriorPointSolution Ipm::run() {
   double best_merit = kInf;
   int best_iter = 0;
   int improved_iter = 0;  // the last iteration that halved the merit
+  int floor_iterations = 0;  // consecutive iterations at the proximal floor (kPrimalRegCut)
   std::string last;
   for (int iter = 0;; ++iter) {
     info.iterations = iter;
@@ -1124,7 +1140,9 @@ InteriorPointSolution Ipm::run() {
                                                 " (residuals stalled at " + formatNumber(pres) + " / " +
                                                 formatNumber(dres) + ", gap " + formatNumber(gap) + ")");
       }
-      if (merit <= kStallMerit && iter - improved_iter >= kGiveUpStallIterations && iter < o_.max_iterations) {
+      if (merit <= kStallMerit &&
+                 iter - improved_iter >= (rho_ < kPrimalReg ? kGiveUpAfterCutIterations : kGiveUpStallIterations) &&
+                 iter < o_.max_iterations) {
         sol_.x = originalX(x_);
         info.max_primal_residual = maxPrimalResidual(lp_, sol_.x, &sol_.row_activity);
         info.objective = objectiveAt(sol_.x, nullptr);
@@ -1245,6 +1263,21 @@ InteriorPointSolution Ipm::run() {
     }
     ap = std::min(1.0, kStepFraction * ap);
     ad = std::min(1.0, kStepFraction * ad);
+    // The proximal floor (kPrimalRegCut): with the rows satisfied, the largest dual residual
+    // sits on a variable whose residual is rho dx, i.e. the step is limited by rho alone.
+    if (pres <= tol && dres > tol && rho_ > kMinPrimalReg && rd_.size() > 0) {
+      Index k = 0;
+      const double r = rd_.cwiseAbs().maxCoeff(&k);
+      const double floor = rho_ * std::abs(dx_[k]);
+      floor_iterations = r <= 2.0 * floor && r >= 0.5 * floor ? floor_iterations + 1 : 0;
+      if (floor_iterations >= kFloorIterations) {
+        rho_ = std::max(kMinPrimalReg, rho_ / kPrimalRegCut);
+        floor_iterations = 0;
+        improved_iter = iter;  // the give-up count starts again at the cut
+      }
+    } else {
+      floor_iterations = 0;
+    }
     x_.noalias() += ap * dx_;
     y_.noalias() += ad * dy_;
     zl_.noalias() += ad * dzl_;
