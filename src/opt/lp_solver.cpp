@@ -44,6 +44,7 @@ LpSolution fromInteriorPoint(InteriorPointSolution ipm) {
     sol.row_duals = std::move(ipm.row_duals);
     sol.reduced_costs = std::move(ipm.reduced_costs);
   }
+  if (sol.info.status == SolveStatus::Infeasible) sol.farkas = std::move(ipm.farkas);
   return sol;
 }
 

@@ -5,6 +5,7 @@
 #include <CoinFinite.hpp>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "residual.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/opt/interior_point.hpp"
 #include "safeset/opt/lp_solver.hpp"
 
 namespace safeset {
@@ -322,6 +324,47 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
                  detail::formatNumber(dual.relative_gap) + ")";
     } else {
       message += " -> clp status " + std::to_string(model.status());
+    }
+  }
+  if (status == SolveStatus::Infeasible) {
+    // A verdict only with a checked certificate: Clp's Farkas ray (dual simplex; its sign
+    // convention is not documented, so both signs are tried) must pass isFarkasCertificate on
+    // the unscaled program. Without one the answer is a numerical failure, and the caller's
+    // fallback (the structured method, which reports Infeasible only with a checked
+    // certificate, or the other simplex method) decides.
+    auto checkedRay = [&]() -> bool {
+      const std::unique_ptr<double[]> ray(model.infeasibilityRay());
+      if (ray == nullptr) return false;
+      Vector r = Eigen::Map<const Vector>(ray.get(), m);
+      const double s = r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+      if (!(s > 0.0) || !std::isfinite(s)) return false;
+      r /= s;
+      for (const double sign : {1.0, -1.0}) {
+        if (isFarkasCertificate(lp, sign * r, options.residual_tolerance)) {
+          sol.farkas = sign * r;
+          return true;
+        }
+      }
+      return false;
+    };
+    bool checked = checkedRay();
+    if (!checked && algorithm != LpAlgorithm::PrimalSimplex) {
+      // The confirmation above ran the primal simplex (after the dual simplex or the barrier),
+      // which leaves no ray: the dual simplex from where it stopped.
+      try {
+        model.scaling(0);
+        model.dual();
+        iterations += model.numberIterations();
+        checked = model.status() == 1 && checkedRay();
+      } catch (const CoinError&) {
+        checked = false;
+      }
+    }
+    if (checked) {
+      message += "; Farkas certificate checked";
+    } else {
+      status = SolveStatus::NumericalFailure;
+      message += "; infeasible per clp, but no Farkas certificate passed the check";
     }
   }
   info.solve_seconds = solve_start.seconds();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "safeset/core/error.hpp"
+#include "safeset/opt/interior_point.hpp"
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "test_support.hpp"
@@ -170,6 +171,35 @@ TEST(LpSolver, InfeasibleEveryAlgorithm) {
       SCOPED_TRACE(sol.info.solver + (presolve ? " presolve" : " no presolve"));
       EXPECT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
       EXPECT_EQ(sol.x.size(), 0);
+      EXPECT_TRUE(isFarkasCertificate(lp, sol.farkas, 1e-9)) << "every Infeasible carries a checked certificate";
+    }
+  }
+}
+
+TEST(LpSolver, InfeasibleRandomProgramsCarryCheckedCertificates) {
+  // Random rows with a box, plus one row that the box excludes (a sum above its maximum):
+  // infeasibility that needs many multipliers. Every algorithm must answer Infeasible with a
+  // certificate that passes the independent check.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coef(-1.0, 1.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    LinearProgram lp;
+    const int n = 12;
+    std::vector<Index> v;
+    for (int j = 0; j < n; ++j) v.push_back(lp.addVariable(-1.0, 1.0, coef(rng)));
+    for (int i = 0; i < 8; ++i) {
+      std::vector<Term> row;
+      for (int j = 0; j < n; ++j) row.push_back({v[static_cast<std::size_t>(j)], coef(rng)});
+      lp.addRow(row, -2.0, 2.0);
+    }
+    std::vector<Term> sum;
+    for (int j = 0; j < n; ++j) sum.push_back({v[static_cast<std::size_t>(j)], 1.0 + 0.1 * j});
+    lp.addRow(sum, 30.0, kInf);  // max of the sum over the box is 18.6
+    for (const AlgorithmCase& c : kAllAlgorithms) {
+      const LpSolution sol = solveLp(lp, optionsFor(c));
+      SCOPED_TRACE(sol.info.solver);
+      ASSERT_EQ(sol.info.status, SolveStatus::Infeasible) << sol.info.message;
+      EXPECT_TRUE(isFarkasCertificate(lp, sol.farkas, 1e-9));
     }
   }
 }

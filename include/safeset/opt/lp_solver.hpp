@@ -92,6 +92,9 @@ struct LpSolution {
   /// (or, with maximize, the maximisation) as posed. Empty if Clp provided none.
   Vector row_duals;
   Vector reduced_costs;
+  /// Infeasible: row multipliers y that passed isFarkasCertificate (opt/interior_point.hpp) on
+  /// `lp` itself, scaled to max |y_i| = 1. Every Infeasible answer carries one.
+  Vector farkas;
 };
 
 /// Solves `lp`. Returns a solution whose info.status says what was found; throws only on
