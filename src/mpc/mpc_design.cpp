@@ -47,12 +47,13 @@ MpcDesign designMpc(const MpcProblem& problem, const MpcDesignOptions& options) 
 
   std::vector<UncontrollableTube> tubes;
   tubes.reserve(static_cast<size_t>(N) + 1);
-  for (int k = 0; k < N; ++k) tubes.push_back(uncontrollableReach(model, problem.K, design.errors, k, N, options.reach));
+  for (int k = 0; k < N; ++k)
+    tubes.push_back(uncontrollableReach(model, problem.K, observer, design.errors, k, N, options.reach));
   // Start index N stands for every k >= N: with E(t_N) replaced by its bound (1 + β*) E_∞ ⊇ E(t_N)
   // every error set of the tube is (1 + β*) E_∞, the one of every later start index.
   ErrorSets late = design.errors;
   late.transient.back() = late.bound;
-  tubes.push_back(uncontrollableReach(model, problem.K, late, N, N, options.reach));
+  tubes.push_back(uncontrollableReach(model, problem.K, observer, late, N, N, options.reach));
   design.constraints = tightenConstraints(design.maps, tubes, problem.state_constraints, problem.input_constraints);
 
   // The rows in a-space, [H (P_c + S); H (P_c − S); I; −I], for the emptiness test.
@@ -73,14 +74,12 @@ MpcDesign designMpc(const MpcProblem& problem, const MpcDesignOptions& options) 
 
   const SafeSetResult& terminal = design.terminal.set();
   if (terminal.safe_set_of == InitialSetOf::Estimates) {
-    // A (3.22) set of estimates (Sec. 4.3.3): mode 2 needs x̂(t_{k+N}) = x(t_{k+N}) − e ∈ Z*_x̂, so
-    // (4.13c) becomes Π_x R~(t_N) ⊕ (−E) ⊆ Z*_x̂ with E = the terminal problem's bound of
-    // x − x̂ for every t >= t_N (an enclosure of E(t_{k+N}), k >= 0; independent of the
-    // −K E(t_{k+N}) of the input rows, which (4.16) does not use).
+    // A (3.22) set of estimates (Sec. 4.3.3): mode 2 needs x̂(t_{k+N}) ∈ Z*_x̂, so (4.13c) is
+    // x̄(t_N) ⊕ x̂_unc(t_N) ⊆ Z*_x̂ with the estimate rows of the joint tube (x − x̂ at t_{k+N} lies
+    // in the terminal problem's E = (1 + β*) E_∞ ⊇ E(t_{k+N}) by (4.20), as mode 2 assumes).
     std::vector<UncontrollableTube> estimate_tubes = tubes;
-    const Zonotope minus_error = Matrix(-Matrix::Identity(model.nx(), model.nx())) * design.terminal.problem.estimation_error;
     for (UncontrollableTube& tube : estimate_tubes)
-      tube.time_point.back() = tube.time_point.back() + minus_error.cartesianProduct(Zonotope::origin(model.nu()));
+      tube.time_point.back() = tube.estimate.back().cartesianProduct(Zonotope::origin(model.nu()));
     design.terminal_constraint = terminalConstraint(estimate_tubes, terminal.safe_set, options.lp);
   } else {
     design.terminal_constraint = terminalConstraint(tubes, terminal.safe_set, options.lp);

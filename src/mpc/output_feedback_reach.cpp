@@ -1,9 +1,11 @@
 #include "safeset/mpc/output_feedback_reach.hpp"
 
+#include <algorithm>
 #include <string>
 
 #include "safeset/core/error.hpp"
 #include "safeset/reach/affine_reach.hpp"
+#include "safeset/sets/reduce.hpp"
 
 namespace safeset {
 namespace {
@@ -15,36 +17,58 @@ void requireGain(const SampledModel& model, const Matrix& K, const char* what) {
   requireFinite(K, std::string(what) + ": K");
 }
 
-/// [{0}; −K E]: the estimation error in the input rows of (4.6c).
-Zonotope inputError(const Matrix& K, const Zonotope& error) {
-  return Zonotope::origin(K.cols()).cartesianProduct(Matrix(-K) * error);
-}
-
 }  // namespace
 
-UncontrollableTube uncontrollableReach(const SampledModel& model, const Matrix& K, const ErrorSets& errors,
-                                       int start, int steps, const DisturbanceReachOptions& options) {
+UncontrollableTube uncontrollableReach(const SampledModel& model, const Matrix& K, const LuenbergerObserver& observer,
+                                       const ErrorSets& errors, int start, int steps,
+                                       const DisturbanceReachOptions& options) {
   requireGain(model, K, "uncontrollable reach");
   require(start >= 0, "uncontrollable reach: the start index k must be >= 0");
   require(steps >= 0, "uncontrollable reach: steps must be >= 0");
   require(options.estimation_error.dim() == 0,
-          "uncontrollable reach: options.estimation_error must be empty (the tube adds E(t_{k+i}) itself)");
+          "uncontrollable reach: options.estimation_error must be empty (the tube tracks x - x^ itself)");
+  require(options.max_generators == 0 || options.max_generators >= model.nx(),
+          "uncontrollable reach: options.max_generators must be 0 or >= n_x");
   require(errors.bound.dim() == model.nx() && errors.horizon() >= 0 &&
               errors.transient.front().dim() == model.nx(),
           "uncontrollable reach: the error sets must have dimension n_x = " + std::to_string(model.nx()));
+  require(observer.nx() == model.nx() && observer.nu() == model.nu() &&
+              observer.A_D().isApprox(model.A_D, 1e-12) && observer.B_D().isApprox(model.B_D, 1e-12),
+          "uncontrollable reach: the observer must belong to the sampled model (same A_D, B_D)");
+  const Index nx = model.nx();
+  const Index nu = model.nu();
+  // The joint zonotope of q = [x; ξ] (ξ = x − x̂) of the uncontrollable part, in which x̂ = x − ξ
+  // and u = K x̂ share the generators of x and ξ: one step of the plant (2.23a) under u = K x̂
+  // and of the error (4.3a) driven by the same w_D:
+  //   x' = [A_D B_D] [x; K (x − ξ)] + w_D,   ξ' = (A_D − L C_D) ξ + w_D − L v_D.
+  const Matrix to_augmented = (Matrix(nx + nu, 2 * nx) << Matrix::Identity(nx, nx), Matrix::Zero(nx, nx), K, -K)
+                                  .finished();  // [x; u] = [x; K x̂]
+  const Matrix to_estimate = (Matrix(nx, 2 * nx) << Matrix::Identity(nx, nx), -Matrix::Identity(nx, nx)).finished();
+  Matrix transition = Matrix::Zero(2 * nx, 2 * nx);
+  transition.topRows(nx) = model.exp_A_aug.topRows(nx) * to_augmented;
+  transition.bottomRightCorner(nx, nx) = observer.errorDynamics();
+  const Zonotope W = model.W_D();
+  const Zonotope joint_disturbance =
+      W.stack(W) + Matrix((Matrix(2 * nx, observer.ny()) << Matrix::Zero(nx, observer.ny()), -observer.L()).finished()) *
+                       observer.output().V_D;
+  const double order = std::max(1.0, static_cast<double>(options.max_generators) / static_cast<double>(2 * nx));
+
   UncontrollableTube tube;
   tube.start = start;
   tube.time_point.reserve(static_cast<size_t>(steps) + 1);
   tube.time_interval.reserve(static_cast<size_t>(steps));
-  // (4.6a) with Z_x̂ = {0}, c_u = 0: the input at t_k is K x̂(t_k) + c_u, free of the error.
-  tube.time_point.push_back(errors.at(start).cartesianProduct(Zonotope::origin(model.nu())));
-  for (int i = 0; i < steps; ++i) {
-    const Zonotope& current = tube.time_point.back();
-    tube.time_interval.push_back(reachTimeInterval(model, current));  // (4.7)
-    // (4.6b) then (4.6c): [X; K X] from the reach operator, the error of time k + i + 1 added
-    // to the input rows only.
-    const Zonotope next = nextClosedLoopTimePoint(model, K, current, true, options);
-    tube.time_point.push_back(next + inputError(K, errors.at(start + i + 1)));
+  tube.estimate.reserve(static_cast<size_t>(steps) + 1);
+  // (4.6a) with Z_x̂ = {0}, c_u = 0: x = ξ ∈ E(t_k), x̂ = 0, so the input K x̂ carries no error.
+  const Zonotope& initial = errors.at(start);
+  Zonotope joint = initial.stack(initial);
+  for (int i = 0;; ++i) {
+    tube.time_point.push_back(to_augmented * joint);
+    tube.estimate.push_back(to_estimate * joint);
+    if (i == steps) break;
+    tube.time_interval.push_back(reachTimeInterval(model, tube.time_point.back()));  // (4.7)
+    joint = transition * joint + joint_disturbance;
+    if (options.max_generators > 0 && joint.numGenerators() > options.max_generators)
+      joint = reduce(joint, order, options.reduction);
   }
   return tube;
 }

@@ -82,28 +82,62 @@ TEST(UncontrollableReach, StructureOfTheTube) {
   const test::OutputFeedbackPlant p = test::randomDetectablePlant(4);
   const LuenbergerObserver observer(p.model, p.output);
   const ErrorSets errors = transientErrorSets(observer, p.initial_error, 6);
-  const UncontrollableTube tube = uncontrollableReach(p.model, p.K, errors, 2, 3);
+  const UncontrollableTube tube = uncontrollableReach(p.model, p.K, observer, errors, 2, 3);
   ASSERT_EQ(tube.time_point.size(), 4u);
   ASSERT_EQ(tube.time_interval.size(), 3u);
+  ASSERT_EQ(tube.estimate.size(), 4u);
   EXPECT_EQ(tube.start, 2);
-  // (4.6a): [E(t_2); {0}].
+  // (4.6a): [E(t_2); {0}], x̂ = 0.
   const Zonotope& first = tube.time_point.front();
   EXPECT_TRUE(first.project(0, 3).generators() == errors.at(2).generators());
-  EXPECT_TRUE(first.project(3, 1).generators().isZero(0.0));
-  // (4.6c): the input rows are K x ⊕ (−K E(t_{k+i})) — gen count adds gen(E(t_{k+i})).
-  for (size_t i = 1; i < tube.time_point.size(); ++i) {
+  EXPECT_TRUE(first.project(3, 1).generators().isZero(1e-14));
+  EXPECT_TRUE(tube.estimate.front().generators().isZero(1e-14));
+  for (size_t i = 0; i < tube.time_point.size(); ++i) {
     const Zonotope& z = tube.time_point[i];
-    const Index from_error = errors.at(2 + static_cast<int>(i)).numGenerators();
-    const Index carried = z.numGenerators() - from_error;
-    EXPECT_TRUE(z.generators().topRightCorner(3, from_error).isZero(0.0)) << i;
-    EXPECT_TRUE((z.generators().bottomLeftCorner(1, carried) - p.K * z.generators().topLeftCorner(3, carried))
-                    .isZero(1e-14))
-        << i;
+    const Zonotope& xhat = tube.estimate[i];
+    ASSERT_EQ(xhat.numGenerators(), z.numGenerators()) << i;
+    // u = K x̂ on the shared generators, and x − x̂ is E(t_{k+i}) of (4.3b) (no reduction).
+    EXPECT_TRUE((z.generators().bottomRows(1) - p.K * xhat.generators()).isZero(1e-13)) << i;
+    const Matrix error = z.generators().topRows(3) - xhat.generators();
+    const Vector radius = error.cwiseAbs().rowwise().sum();
+    const Vector expected = errors.at(2 + static_cast<int>(i)).generators().cwiseAbs().rowwise().sum();
+    EXPECT_LE((radius - expected).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + expected.maxCoeff())) << i;
   }
-  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, p.K, errors, -1, 3); }), ErrorCode::InvalidInput);
-  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, p.K, errors, 0, -1); }), ErrorCode::InvalidInput);
-  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, Matrix::Zero(1, 2), errors, 0, 2); }),
+  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, p.K, observer, errors, -1, 3); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, p.K, observer, errors, 0, -1); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, Matrix::Zero(1, 2), observer, errors, 0, 2); }),
             ErrorCode::InvalidInput);
+  const test::OutputFeedbackPlant other = test::randomDetectablePlant(5);
+  const LuenbergerObserver foreign(other.model, other.output);
+  EXPECT_EQ(codeOf([&] { (void)uncontrollableReach(p.model, p.K, foreign, errors, 0, 2); }), ErrorCode::InvalidInput);
+}
+
+TEST(UncontrollableReach, InsideTheSetsOfTheThesis) {
+  // Each time-point set lies in the one of (4.6c), which adds −K E(t_{k+i}) to the input rows
+  // as an independent term: [X_i; K X_i] ⊕ [{0}; −K E(t_{k+i})], X_i = [A_D B_D] R~(t_{i−1}) ⊕ W_D.
+  // (2.15) cannot show it (a generator of ours is the sum of two of (4.6c)), so points of ours
+  // (random and extreme generator weights) are tested for membership.
+  const test::OutputFeedbackPlant p = test::randomDetectablePlant(6);
+  const LuenbergerObserver observer(p.model, p.output);
+  const ErrorSets errors = transientErrorSets(observer, p.initial_error, 5);
+  const int start = 1;
+  const UncontrollableTube tube = uncontrollableReach(p.model, p.K, observer, errors, start, 4);
+  const Index nx = p.model.nx();
+  Zonotope thesis = errors.at(start).cartesianProduct(Zonotope::origin(p.model.nu()));
+  std::mt19937 rng(3);
+  for (size_t i = 1; i < tube.time_point.size(); ++i) {
+    const Zonotope state = p.model.exp_A_aug.topRows(nx) * thesis + p.model.W_D();
+    thesis = state.stack(p.K * state) +
+             Zonotope::origin(nx).cartesianProduct(Matrix(-p.K) * errors.at(start + static_cast<int>(i)));
+    for (int sample = 0; sample < 40; ++sample)
+      EXPECT_TRUE(containsPoint(thesis, test::randomPoint(tube.time_point[i], rng, sample % 2 == 1))) << i;
+  }
+  // And strictly smaller in the input rows of t_1 (the error of x̂ is only L C_D ξ + L v there).
+  const Vector ours = tube.time_point[1].generators().bottomRows(1).cwiseAbs().rowwise().sum();
+  const Zonotope state = p.model.exp_A_aug.topRows(nx) * tube.time_point[0] + p.model.W_D();
+  const Zonotope first = state.stack(p.K * state) +
+                         Zonotope::origin(nx).cartesianProduct(Matrix(-p.K) * errors.at(start + 1));
+  EXPECT_LT(ours(0), first.generators().bottomRows(1).cwiseAbs().sum());
 }
 
 /// Closed loop of the true plant with the observer and u = K x̂(t_i) + c_u(t_i) from start
@@ -114,7 +148,7 @@ void expectTrajectoriesInside(const test::OutputFeedbackPlant& p, const LinearSy
                               const Zonotope& disturbance, int start, int steps, int runs) {
   const LuenbergerObserver observer(p.model, p.output);
   const ErrorSets errors = transientErrorSets(observer, p.initial_error, start + steps);
-  const UncontrollableTube tube = uncontrollableReach(p.model, p.K, errors, start, steps);
+  const UncontrollableTube tube = uncontrollableReach(p.model, p.K, observer, errors, start, steps);
   const ControllableMaps maps = controllableMaps(p.model, p.K, steps);
   const Index nx = p.model.nx();
   const Index nu = p.model.nu();

@@ -37,7 +37,7 @@ Design design(const test::OutputFeedbackPlant& plant, int N) {
   Design d{plant, controllableMaps(plant.model, plant.K, N), {}, {}};
   const LuenbergerObserver observer(plant.model, plant.output);
   const ErrorSets errors = transientErrorSets(observer, plant.initial_error, N);
-  for (int k = 0; k <= N; ++k) d.tubes.push_back(uncontrollableReach(plant.model, plant.K, errors, k, N));
+  for (int k = 0; k <= N; ++k) d.tubes.push_back(uncontrollableReach(plant.model, plant.K, observer, errors, k, N));
   d.rows = tightenConstraints(d.maps, d.tubes, plant.state_constraints, plant.input_constraints);
   return d;
 }

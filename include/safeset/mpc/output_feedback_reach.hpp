@@ -30,24 +30,34 @@ namespace safeset {
 
 /// R~^M(t_i, {0}, {0}, E(·)) for one start index k (augmented, n~ rows):
 ///   time_point[0] = [E(t_k); {0}]                                                     (4.6a)
-///   time_point[i] = [X_i; K X_i] ⊕ [{0}; −K E(t_{k+i})],  X_i = Π_x R_over(dt, time_point[i−1])
-///                                                                                 (4.6b, c)
+///   time_point[i] ⊇ {[x(t_i); K x̂(t_i)]} of the uncontrollable part               (4.6b, c)
 ///   time_interval[i] = R_over([0, dt), time_point[i])                                  (4.7)
-/// The error set is indexed by the absolute time k + i (E(t_j) = (1 + β*) E_∞ for j > N), and
-/// enters the input rows as an independent term (u = K x̂ = K x − K ξ), as in (4.6c).
+/// The thesis' (4.6c) adds −K E(t_{k+i}) to the input rows as an independent term (u = K x̂ =
+/// K x − K ξ), which forgets that ξ = x − x̂ is part of x. We propagate the joint zonotope of
+/// q = [x; ξ] instead: x' = [A_D B_D] [x; K (x − ξ)] + w_D, ξ' = (A_D − L C_D) ξ + w_D − L v_D
+/// (2.23a and (4.3a) with the same w_D ∈ W_D, a new v_D ∈ V_D per step), q(t_0) = [ξ; ξ],
+/// ξ ∈ E(t_k) (x̂ = 0 in this part). Without reduction its projections are subsets of the sets
+/// of (4.6) (the error rows are E(t_{k+i}) of (4.3b) exactly), so every guarantee of the thesis holds with
+/// them, and they are much smaller where x − x̂ is large but mostly unmeasured (the platoon's
+/// accelerations, docs/numerics.md §10.2, §10.7). `estimate[i]` is x̂(t_i) = x − ξ of the same
+/// part; column j of estimate[i] and of time_point[i] belong to the same generator of q (so
+/// x̂ and [x; u] are jointly enclosed; the terminal constraint of a set of estimates uses it).
 struct UncontrollableTube {
   int start = 0;                         ///< k
   std::vector<Zonotope> time_point;      ///< i = 0..steps
   std::vector<Zonotope> time_interval;   ///< i = 0..steps−1
+  std::vector<Zonotope> estimate;        ///< i = 0..steps: x̂(t_i) of the uncontrollable part (n_x rows)
 };
 
-/// The tube of (4.6)/(4.7) for start index k and `steps` steps. The state part is reduced as
-/// `options` says (sound: encloses; reach/reachable_set.hpp), before the next step's input is
-/// formed. Throws InvalidInput if K is not n_u × n_x or non-finite, the error sets do not have
-/// dimension n_x, start < 0, steps < 0, or options.estimation_error is given (the tube adds the
-/// time-varying E(t_{k+i}) itself).
+/// The tube of (4.6)/(4.7) for start index k and `steps` steps, with the observer (L, C_D,
+/// V_D) of the design and E(t_k) = errors.at(k). The joint zonotope q is reduced to
+/// max(options.max_generators, 2 n_x) generators as `options` says (sound: encloses). Throws
+/// InvalidInput if K is not n_u × n_x or non-finite, the observer is not one of `model`, the
+/// error sets do not have dimension n_x, start < 0, steps < 0, or options.estimation_error is
+/// given (the tube tracks x − x̂ itself).
 [[nodiscard]] UncontrollableTube uncontrollableReach(const SampledModel& model, const Matrix& K,
-                                                     const ErrorSets& errors, int start, int steps,
+                                                     const LuenbergerObserver& observer, const ErrorSets& errors,
+                                                     int start, int steps,
                                                      const DisturbanceReachOptions& options = {});
 
 /// The controllable points a_i = [x̄(t_i); ū(t_i)] as linear maps of
