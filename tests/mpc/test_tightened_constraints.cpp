@@ -94,6 +94,35 @@ TEST(TightenedConstraints, PlatoonRowsImplyContainment) {
   for (int k : {0, 2, 4}) expectRowsImplyContainment(d, k, 30);
 }
 
+TEST(TightenedConstraints, PlatoonInitialStateHasAPlanWithinTheRows) {
+  // Table 4.1's x(t_0) = x̂(t_0), c_u(t_0) = 0, N = 20: some c_u(t_1..t_19) satisfies the rows of
+  // start index 0. With (4.6c)'s independent −K E(t_i) in the input rows (tightened by 4.7–5.9
+  // of 8 at t_1) none did (docs/numerics.md §10.2, §10.7).
+  const int N = 20;
+  const Design d = design(test::platoon(), N);
+  Vector x0(9);
+  x0 << -9, 4, 7, 9, -4, 7, 3, 3, 0;
+  const Index fixed = 9 + 3;
+  const Index free = d.maps.numParameters() - fixed;
+  Vector f = Vector::Zero(fixed);
+  f.head(9) = x0;
+  const Index per_step = d.rows.coefficients[0].rows();
+  Matrix A(N * per_step, free);
+  Vector b(N * per_step);
+  for (int i = 0; i < N; ++i) {
+    const Matrix& rows = d.rows.coefficients[static_cast<size_t>(i)];
+    A.middleRows(i * per_step, per_step) = rows.rightCols(free);
+    b.segment(i * per_step, per_step) = d.rows.upper[0][static_cast<size_t>(i)] - rows.leftCols(fixed) * f;
+  }
+  // Rows without a free variable (all of i = 0) are checks on the fixed data.
+  for (Index r = 0; r < A.rows(); ++r) {
+    if (A.row(r).isZero(0.0)) {
+      EXPECT_GE(b(r), 0.0) << "fixed row " << r;
+    }
+  }
+  EXPECT_FALSE(HPolytope(A, b).isEmpty());
+}
+
 TEST(TightenedConstraints, RandomPlantRowsImplyContainment) {
   const Design d = design(test::randomDetectablePlant(8), 3);
   for (int k = 0; k <= 3; ++k) expectRowsImplyContainment(d, k, 30);
