@@ -183,9 +183,11 @@ TEST(MpcController, RelaxationFirstThenTheFullQpWhereTheContractionBinds) {
 TEST(MpcController, QpMatchesIpoptOracle) {
   const MpcDesign& d = randomDesign();
   MpcController controller(d);
-  controller.reset(0.5 * d.terminal.scaled.safe_set.center());
+  // Away from the origin, so that the contraction (4.11) leaves the first steps feasible.
+  std::mt19937 rng(2);
+  controller.reset(randomStart(d, rng, 0.8));
   int compared = 0;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < 6; ++k) {
     (void)controller.step(d.output.C_D * controller.estimate());
     if (controller.lastStep().source != MpcPlanSource::Optimized) continue;
     const DenseQp qp = controller.lastQp();
