@@ -60,6 +60,10 @@ mpc:
   initial_error: {lower: [-0.5, -0.5, -0.5, -0.5, -0.5, -0.5, -0.5, -0.5, -0.5],
                   upper: [0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5, 0.5]}
   initial_state: [-9, 4, 7, 9, -4, 7, 3, 3, 0]
+  # x^(t_0) is not given in Sec. 4.5.1 (one initial plan for all runs of Fig. 4.4); drawn in
+  # x(t_0) + (-E(t_0)) the set x^ + E(t_0) reaches the faces of X (x(t_0) is exactly 2 * 0.5 from
+  # six of them) and the first interval cannot be certified (docs/numerics.md §10.7).
+  initial_estimate: [-9, 4, 7, 9, -4, 7, 3, 3, 0]
   horizon: 20
   alpha: 0.001
   cost: {state: 1, input: 10, terminal: 1}

@@ -32,8 +32,8 @@ MpcSpec parseMpcSpec(const ProblemSpec& spec) {
   if (section == spec.sections.end())
     throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "missing section 'mpc' (docs/spec.md#mpc)"));
   const SpecNode& node = section->second;
-  node.requireMapWithKeys({"output", "initial_error", "initial_state", "horizon", "observer", "alpha", "cost",
-                           "terminal", "error_sets", "max_generators", "deadline_ms"});
+  node.requireMapWithKeys({"output", "initial_error", "initial_state", "initial_estimate", "horizon", "observer",
+                           "alpha", "cost", "terminal", "error_sets", "max_generators", "deadline_ms"});
   if (!spec.feedback.K && !spec.feedback.lqr)
     throw Error(ErrorCode::InvalidInput,
                 sourcePrefixed(spec, "mpc: the spec needs a 'feedback' section (K of u = K x^ + c_u, (4.5))"));
@@ -59,6 +59,11 @@ MpcSpec parseMpcSpec(const ProblemSpec& spec) {
   const SpecNode x0 = node.at("initial_state");
   out.initial_state = x0.vector(nx);
   if (!p.state_constraints.contains(out.initial_state)) x0.fail("x(t_0) must lie in X");
+  if (auto xhat0 = node.find("initial_estimate")) {
+    out.initial_estimate = xhat0->vector(nx);
+    if (!containsPoint(p.initial_error, out.initial_state - out.initial_estimate))
+      xhat0->fail("x(t_0) - x^(t_0) must lie in E(t_0) (initial_error)");
+  }
   if (auto h = node.find("horizon")) p.horizon = static_cast<int>(h->integer(2, 10000));
 
   if (auto observer = node.find("observer")) {

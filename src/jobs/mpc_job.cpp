@@ -57,6 +57,7 @@ MpcJobResult runMpcJob(const ProblemSpec& spec, const MpcJobOptions& options) {
     run.seed = options.seed + static_cast<std::uint64_t>(r);
     run.profile = r % 2 == 0 ? DisturbanceProfile::RandomUniform : DisturbanceProfile::BangBang;
     run.overrun_steps = options.overrun_steps;
+    run.initial_estimate = mpc.initial_estimate;
     run.record = r < options.keep_runs;
     MpcRunResult out = simulateMpcRun(controller, mpc.initial_state, run);
     MpcRunSummary s;

@@ -57,7 +57,10 @@ MpcRunResult simulateMpcRun(MpcController& controller, const Vector& x0, const M
           "mpc run: x(t_0) must have n_x = " + std::to_string(d.model.nx()) + " finite entries");
   const bool extreme = options.profile == DisturbanceProfile::BangBang;
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
-  const Vector xhat0 = x0 - drawPoint(d.errors.at(0), rng, extreme);
+  require(options.initial_estimate.size() == 0 || options.initial_estimate.size() == x0.size(),
+          "mpc run: x^(t_0) must have n_x = " + std::to_string(x0.size()) + " entries");
+  const Vector xhat0 =
+      options.initial_estimate.size() > 0 ? options.initial_estimate : Vector(x0 - drawPoint(d.errors.at(0), rng, extreme));
   controller.reset(xhat0);
   MpcRunResult out;
   if (options.record) out.initial_plan = initialPlanReach(controller);

@@ -30,12 +30,15 @@ struct MpcSpec {
   MpcDesignOptions design;
   MpcControllerOptions controller;
   Vector initial_state;  ///< x(t_0)
+  /// x̂(t_0) of every run (`initial_estimate`, x(t_0) − x̂(t_0) ∈ E(t_0)); empty: each run draws
+  /// x̂(t_0) in x(t_0) ⊕ (−E(t_0)).
+  Vector initial_estimate;
 };
 
 /// Parses spec.sections["mpc"] with the plant of `spec` (discretised, X, U and K by
 /// makeSafeSetProblem). Throws InvalidInput naming the field: a missing section, X, U or
 /// feedback, unknown keys, wrong shapes, a horizon < 2, alpha or the deadline <= 0, ε <= 0, a
-/// V_D or E(t_0) without the origin, an x(t_0) outside X. (Detectability and the user L are
+/// V_D or E(t_0) without the origin, an x(t_0) outside X, an x̂(t_0) with x(t_0) − x̂(t_0) ∉ E(t_0). (Detectability and the user L are
 /// checked by designMpc.)
 [[nodiscard]] MpcSpec parseMpcSpec(const ProblemSpec& spec);
 

@@ -22,6 +22,9 @@ struct MpcRunOptions {
   std::uint64_t seed = 1;
   /// Steps whose QP gets an expired deadline (a forced overrun: the fallback (4.9)).
   std::vector<int> overrun_steps;
+  /// x̂(t_0) (n_x entries, x(t_0) − x̂(t_0) ∈ E(t_0) is the caller's promise, checked at t_0 like
+  /// every step); empty: drawn in x(t_0) ⊕ (−E(t_0)) with the run's profile.
+  Vector initial_estimate;
   /// Check x(t_k) − x̂(t_k) ∈ E(t_k) at every step (one LP per step).
   bool check_estimation_error = true;
   /// Keep the states, sub-states, estimates and inputs (for plots).
