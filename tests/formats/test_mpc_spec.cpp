@@ -39,6 +39,21 @@ TEST(MpcSpec, ParsesTheExample) {
   EXPECT_DOUBLE_EQ(s.controller.input_weight, 10.0);
   EXPECT_DOUBLE_EQ(s.controller.deadline_seconds, 1.0);  // dt of a DT spec
   EXPECT_TRUE(s.problem.L.size() == 0);
+  EXPECT_EQ(s.initial_estimate.size(), 0);  // drawn per run
+}
+
+TEST(MpcSpec, InitialEstimate) {
+  const MpcSpec s = parseMpcSpec(
+      parseSpec(edited("initial_state: [-3, 1]", "initial_state: [-3, 1]\n  initial_estimate: [-3.01, 1.02]"), "di.yaml"));
+  ASSERT_EQ(s.initial_estimate.size(), 2);
+  EXPECT_DOUBLE_EQ(s.initial_estimate(1), 1.02);
+  // x(t_0) − x̂(t_0) outside E(t_0).
+  EXPECT_NE(errorOf(edited("initial_state: [-3, 1]", "initial_state: [-3, 1]\n  initial_estimate: [-2, 1]"))
+                .find("must lie in E(t_0)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(edited("initial_state: [-3, 1]", "initial_state: [-3, 1]\n  initial_estimate: [-3]"))
+                .find("initial_estimate"),
+            std::string::npos);
 }
 
 // terminal.method: scaled (default) or large ((3.22), Sec. 4.5.1 defaults k_x0 = 35, geomean).

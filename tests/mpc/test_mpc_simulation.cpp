@@ -48,6 +48,22 @@ TEST(MpcSimulation, RecordsAndIsDeterministic) {
   EXPECT_EQ(codeOf([&] { (void)initialPlanReach(controller); }), ErrorCode::InvalidInput);  // not at t_0
 }
 
+TEST(MpcSimulation, GivenInitialEstimate) {
+  const MpcDesign d = designMpc(test::problemOf(test::randomDetectablePlant(3), 6));
+  MpcController controller(d);
+  MpcRunOptions o;
+  o.steps = 4;
+  o.record = true;
+  const Vector x0 = 0.5 * d.terminal.scaled.safe_set.center();
+  o.initial_estimate = x0 + 0.5 * d.errors.at(0).generators().col(0);
+  const MpcRunResult r = simulateMpcRun(controller, x0, o);
+  ASSERT_EQ(r.estimates.size(), 4u);
+  EXPECT_TRUE(r.estimates[0] == o.initial_estimate);
+  EXPECT_EQ(r.violations(), 0);
+  o.initial_estimate = Vector::Zero(2);
+  EXPECT_EQ(codeOf([&] { (void)simulateMpcRun(controller, x0, o); }), ErrorCode::InvalidInput);
+}
+
 TEST(MpcSimulation, BadOptions) {
   const MpcDesign d = designMpc(test::problemOf(test::randomDetectablePlant(3), 4));
   MpcController controller(d);
