@@ -5,9 +5,10 @@
 # Terminal set (Sec. 4.3.3, 4.5.1): output-feedback Alg. 3.1 + 3.3, then (3.22) into that set
 # (k_x0 = 35, geometric mean, G_fixed = reduce(S*, 2)), a set of estimates with a correction
 # sequence in mode 2. Measurements: docs/numerics.md §10.7.
-# KNOWN PROBLEM: the design now passes ((3.22) set certified, (4.16) for every start index;
-# ~3 min under load incl. E_inf), but `safeset mpc` stops with exit 3: the QP (4.13) has no
-# feasible initial plan c_u(.|t_0) for this x^(t_0) (near the boundary of X); docs/numerics.md §10.7.
+# The uncontrollable tubes are the joint zonotopes of x and x - x^ (docs/numerics.md §10.2): with
+# (4.6c)'s independent -K E(t_i) the input rows were tightened by up to 5.9 of 8 and no initial
+# plan existed. Design ~3-8 min under load incl. E_inf; save it with --controller-out and reuse
+# it with --controller.
 name: vehicle platoon (3 followers)
 system:
   time: continuous
@@ -71,5 +72,5 @@ mpc:
   terminal: {method: large, steps: 35, cost: geomean, generator_order: 2,
              small_epsilon: 0.01, scaled_epsilon: 0.01, error_order: 5}
   error_sets: {epsilon: 0.01, box_enlargement: 0.1}
-  max_generators: 200      # 45 leaves the Prop. 4.5 tightening of start index 0 empty
+  max_generators: 200      # of the joint tubes; 45 left the (4.6c) tightening of start index 0 empty
   deadline_ms: 150
