@@ -5,14 +5,18 @@
 // OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <memory>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "safeset/filter/filter_design.hpp"
 #include "safeset/filter/identification.hpp"
 #include "safeset/filter/model_update.hpp"
+#include "safeset/core/stopwatch.hpp"
 #include "safeset/filter/safety_filter.hpp"
+#include "safeset/formats/mpc_result.hpp"
 #include "safeset/formats/transition_csv.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
@@ -21,6 +25,13 @@
 namespace {
 
 using namespace safeset;
+
+/// CPU time of the calling thread, seconds.
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 const TransitionData& exampleData(int which) {
   static const TransitionData msd = loadTransitionCsv(SAFESET_SOURCE_DIR "/examples/identification/msd_2d_noisy.csv");
@@ -130,7 +141,8 @@ BENCHMARK(BM_FilterDesignUnstable3d)->Iterations(1)->Unit(benchmark::kMillisecon
 // One step of the online filter (Alg. 5.1: conformance check, u(t_k), (5.9) with its a-posteriori
 // check, bookkeeping) on the 3-D design of Sec. 5.5.2, in closed loop with the identified model
 // and w uniform in Ŵ_D (conformant: no updates), ũ uniform in U. The target of issue 14:
-// median <= 20 us, max <= 200 us.
+// median <= 20 us, max <= 200 us. Counters: median / p99 / max of the wall-clock time per step
+// and of the thread's CPU time per step (cpu_*: without the time the thread was preempted).
 void BM_FilterStepUnstable3d(benchmark::State& state) {
   static const std::unique_ptr<FilterModel> model = [] {
     const IdentifiedModel m = identifyModel(exampleData(3), IdentificationOptions{});
@@ -150,15 +162,31 @@ void BM_FilterStepUnstable3d(benchmark::State& state) {
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   Vector x = Vector::Zero(3);
+  std::vector<double> times, cpu_times;
+  times.reserve(static_cast<std::size_t>(state.max_iterations));
+  cpu_times.reserve(static_cast<std::size_t>(state.max_iterations));
   for (auto _ : state) {
     const Vector desired{{unit(rng), unit(rng)}};
+    const double cpu_start = threadSeconds();
+    const Stopwatch clock;
     const Vector u = filter.filter(x, desired);
+    times.push_back(clock.seconds());
+    cpu_times.push_back(threadSeconds() - cpu_start);
     Vector lambda(sm.disturbance.numGenerators());
     for (Index i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
     x = sm.A_D * x + sm.B_D * u + sm.disturbance.center() + sm.disturbance.generators() * lambda;
   }
+  const TimeStats wall = timeStats(std::move(times));
+  const TimeStats cpu = timeStats(std::move(cpu_times));
+  state.counters["median_us"] = wall.median * 1e6;
+  state.counters["p99_us"] = wall.p99 * 1e6;
+  state.counters["max_us"] = wall.max * 1e6;
+  state.counters["cpu_median_us"] = cpu.median * 1e6;
+  state.counters["cpu_p99_us"] = cpu.p99 * 1e6;
+  state.counters["cpu_max_us"] = cpu.max * 1e6;
   state.counters["interventions"] = filter.counts().interventions;
   state.counters["backup_steps"] = filter.counts().backup_steps;
+  state.counters["infeasible"] = filter.counts().infeasible;
 }
 BENCHMARK(BM_FilterStepUnstable3d)->Iterations(20000)->Unit(benchmark::kMicrosecond);
 

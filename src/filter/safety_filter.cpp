@@ -40,6 +40,7 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
           "safety filter: backoff must be in [0, 1e-3]");
   require(std::isfinite(options.conformance_tolerance) && options.conformance_tolerance >= 0.0,
           "safety filter: conformance_tolerance must be >= 0");
+  require(options.max_sign_rows_per_generator >= 0, "safety filter: max_sign_rows_per_generator must be >= 0");
   const SampledModel& m = problem.model;
   require(!m.continuous(), "safety filter: the model must be discrete-time (an identified model)");
   const Index nx = m.nx(), nu = m.nu();
@@ -59,52 +60,78 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
   AB_ = m.A_D * m.B_D;
   conformance_fitter_ = std::make_shared<const ZonotopeParameterFitter>(m.system.E * m.disturbance);
 
-  // (5.9) as a QP in v = [ū; vec Γ; γ; vec T; t] (Γ column-major), |Γ| <= T, |γ| <= t:
-  //   min 0.5 ||ū||² − ũᵀū + 0.5 ρ ||(Γ, γ, T, t)||²
+  buildFilterProgram();
+}
+
+void SafetyFilter::buildFilterProgram() {
+  // (5.9) as a QP in v = [ū; block_1; ..; block_p], block_i = [Γ_i1 .. Γ_ig, γ_i] (one generator
+  // of Z_x*(t_0) per block, so that every row of (5.9g) touches one contiguous block):
+  //   min 0.5 ||ū||² − ũᵀū + 0.5 ρ ||(Γ, γ)||²
   //   (5.9e) G_x Γ = G_P;  (5.9f) G_x γ + B̂ ū = c_x − Â²x − ÂB̂u − c_P offset;
-  //   (5.9g) T 1 + t <= 1;  (5.9b) H_U ū <= h_U.
-  const Index p = z.numGenerators(), g = design.G_P.cols();
-  const Index off_Gamma = nu, off_gamma = nu + p * g, off_T = off_gamma + p, off_t = off_T + p * g;
-  const Index nv = off_t + p;
+  //   (5.9g) Σ_j |Γ_ij| + |γ_i| <= 1;  (5.9b) H_U ū <= h_U.
+  // (5.9g) is the maximum of the 2^{g+1} signed sums s_0 Γ_i1 + .. + s_g γ_i, so it is exactly
+  // those rows (sign rows); for many columns g the block carries epigraph variables T_ij >= |Γ_ij|,
+  // t_i >= |γ_i| instead, with T_i 1 + t_i <= 1 (docs/numerics.md §11.5).
+  const SampledModel& m = problem_->model;
+  const Index nx = m.nx(), nu = m.nu();
+  const Zonotope& z = design_->safe_set.safe_set;
+  const Index p = z.numGenerators(), g = design_->G_P.cols();
+  const Index terms = g + 1;  // |Γ_i1| .. |Γ_ig|, |γ_i|
+  const Index sign_rows = terms < 31 ? (Index{1} << terms) : std::numeric_limits<Index>::max();
+  sign_rows_ = sign_rows <= options_.max_sign_rows_per_generator;
+  block_ = sign_rows_ ? terms : 2 * terms;
+  const Index nv = nu + p * block_;
   Vector diag = Vector::Constant(nv, kAuxiliaryWeight);
   diag.head(nu).setOnes();
-  qp_.hessian = diag.asDiagonal();
-  qp_.gradient = Vector::Zero(nv);
+  DenseQp matrices;
+  matrices.hessian = diag.asDiagonal();
   const Matrix& G = z.generators();
-  qp_.eq_matrix = Matrix::Zero(nx * g + nx, nv);
+  matrices.eq_matrix = Matrix::Zero(nx * g + nx, nv);
   qp_.eq_rhs = Vector::Zero(nx * g + nx);
-  for (Index j = 0; j < g; ++j) {
-    qp_.eq_matrix.block(j * nx, off_Gamma + j * p, nx, p) = G;  // (5.9e), column j
-    qp_.eq_rhs.segment(j * nx, nx) = design.G_P.col(j);
+  for (Index i = 0; i < p; ++i) {
+    const Index block = nu + i * block_;
+    for (Index j = 0; j < g; ++j) matrices.eq_matrix.block(j * nx, block + j, nx, 1) = G.col(i);  // (5.9e)
+    matrices.eq_matrix.block(nx * g, block + g, nx, 1) = G.col(i);                             // (5.9f)
   }
-  qp_.eq_matrix.block(nx * g, off_gamma, nx, p) = G;  // (5.9f)
-  qp_.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
-  const Index n_abs = p * g + p;
-  const Index nU = problem.input_constraints.numHalfspaces();
-  const Index rows = 2 * n_abs + p + nU;
-  qp_.ineq_matrix = Matrix::Zero(rows, nv);
+  for (Index j = 0; j < g; ++j) qp_.eq_rhs.segment(j * nx, nx) = design_->G_P.col(j);
+  matrices.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
+  const Index per_generator = sign_rows_ ? sign_rows : 2 * terms + 1;
+  const Index nU = problem_->input_constraints.numHalfspaces();
+  const Index rows = p * per_generator + nU;
+  matrices.ineq_matrix = Matrix::Zero(rows, nv);
   qp_.ineq_lower = Vector::Constant(rows, -kInf);
   qp_.ineq_upper = Vector::Constant(rows, kInf);
-  for (Index a = 0; a < n_abs; ++a) {  // T − Γ >= 0, T + Γ >= 0 (and t ∓ γ); Γ and γ are contiguous
-    qp_.ineq_matrix(2 * a, off_T + a) = 1.0;
-    qp_.ineq_matrix(2 * a, off_Gamma + a) = -1.0;
-    qp_.ineq_matrix(2 * a + 1, off_T + a) = 1.0;
-    qp_.ineq_matrix(2 * a + 1, off_Gamma + a) = 1.0;
-    qp_.ineq_lower[2 * a] = 0.0;
-    qp_.ineq_lower[2 * a + 1] = 0.0;
+  for (Index i = 0; i < p; ++i) {
+    const Index block = nu + i * block_;
+    const Index first_row = i * per_generator;
+    if (sign_rows_) {
+      for (Index s = 0; s < sign_rows; ++s) {  // (5.9g): Σ_c ±v_c <= 1 for every sign pattern s
+        for (Index c = 0; c < terms; ++c) matrices.ineq_matrix(first_row + s, block + c) = ((s >> c) & 1) ? -1.0 : 1.0;
+        qp_.ineq_upper[first_row + s] = 1.0 - options_.backoff;
+      }
+      continue;
+    }
+    for (Index c = 0; c < terms; ++c) {  // T − Γ >= 0, T + Γ >= 0 (and t ∓ γ)
+      const Index r = first_row + 2 * c;
+      matrices.ineq_matrix(r, block + terms + c) = 1.0;
+      matrices.ineq_matrix(r, block + c) = -1.0;
+      matrices.ineq_matrix(r + 1, block + terms + c) = 1.0;
+      matrices.ineq_matrix(r + 1, block + c) = 1.0;
+      qp_.ineq_lower[r] = 0.0;
+      qp_.ineq_lower[r + 1] = 0.0;
+    }
+    const Index r = first_row + 2 * terms;  // (5.9g): T_i 1 + t_i <= 1
+    matrices.ineq_matrix.block(r, block + terms, 1, terms).setOnes();
+    qp_.ineq_upper[r] = 1.0 - options_.backoff;
   }
-  for (Index i = 0; i < p; ++i) {  // (5.9g): Σ_j |Γ_ij| + |γ_i| <= 1
-    const Index r = 2 * n_abs + i;
-    for (Index j = 0; j < g; ++j) qp_.ineq_matrix(r, off_T + j * p + i) = 1.0;
-    qp_.ineq_matrix(r, off_t + i) = 1.0;
-    qp_.ineq_upper[r] = 1.0 - options.backoff;
-  }
-  qp_.ineq_matrix.block(2 * n_abs + p, 0, nU, nu) = problem.input_constraints.H();  // (5.9b)
+  matrices.ineq_matrix.block(p * per_generator, 0, nU, nu) = problem_->input_constraints.H();  // (5.9b)
   setInputRowsBackoff(true);
+  qp_.gradient = Vector::Zero(nv);
   qp_.lower = Vector::Constant(nv, -kInf);
   qp_.upper = Vector::Constant(nv, kInf);
-  solver_.setup(qp_.hessian);
-  qp_.hessian.resize(0, 0);  // solve() then uses the factor of setup(), without comparing H
+  // The matrices never change (only x, u, ũ enter the vectors): the solver keeps them and their
+  // factorisation after the equalities; qp_ carries the vectors only.
+  solver_.setup(matrices);
 }
 
 void SafetyFilter::setInputRowsBackoff(bool on) {
@@ -337,9 +364,9 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
   }
   if (desired_in_U && projection_first_) {
     // If ũ were feasible with ū fixed, then (ũ, Γ, γ, |Γ|, |γ|) would be feasible for the
-    // projection whenever ũ meets the backed-off U rows, at cost <= ρ p (||(Γ, γ, T, t)||² <= 2p by
-    // (5.9g)), so the projection's ||ū* − ũ||₂ <= sqrt(2 p ρ). Farther away: ũ is unsafe.
-    const double radius = std::sqrt(2.0 * static_cast<double>(z.numGenerators()) * kAuxiliaryWeight);
+    // projection whenever ũ meets the backed-off U rows, at auxiliary cost <= ρ B / 2 (B of
+    // auxiliaryNormBound), so the projection's ||ū* − ũ||₂ <= sqrt(ρ B). Farther away: ũ is unsafe.
+    const double radius = std::sqrt(auxiliaryNormBound() * kAuxiliaryWeight);
     const bool proven_unsafe = projected && insideBackedOff(desired) &&
                                (out.input - desired).norm() > 1.001 * radius + 1e-8;
     Solution unchanged;
@@ -351,6 +378,11 @@ void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Ve
   }
   projection_first_ = true;
   out.feasible = projected;
+}
+
+double SafetyFilter::auxiliaryNormBound() const {
+  const double p = static_cast<double>(design_->safe_set.safe_set.numGenerators());
+  return sign_rows_ ? p : 2.0 * p;  // Σ_c v_c² <= (Σ_c |v_c|)² <= 1 per generator, twice with T, t
 }
 
 bool SafetyFilter::insideBackedOff(const Vector& v) const {
@@ -372,8 +404,13 @@ bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Soluti
   // (5.9c-g): P(t_{k+2}) = <c_P, G_P> ⊆ Z_x*(t_0) with the QP's Γ, γ as the (2.15) witness,
   // repaired and verified rigorously (docs/numerics.md §9.6).
   const Vector c_P = c_fixed + m.B_D * u_bar;
-  const Matrix Gamma = v.segment(nu, p * g).reshaped(p, g);
-  const Vector gamma = v.segment(nu + p * g, p);
+  Matrix Gamma(p, g);
+  Vector gamma(p);
+  for (Index i = 0; i < p; ++i) {
+    const Index block = nu + i * block_;
+    Gamma.row(i) = v.segment(block, g).transpose();
+    gamma[i] = v[block + g];
+  }
   const ZonotopeContainment check = verifyContainmentWitness(Zonotope(c_P, design_->G_P), z, Gamma, gamma);
   if (!check.contained) return false;
   out.feasible = true;

@@ -41,6 +41,11 @@ struct SafetyFilterOptions {
   double backoff = 1e-9;
   /// Conformance: ŵ ∈ E Ŵ_D if its parameter vector (2.1) has ||λ||_∞ <= 1 + this. >= 0.
   double conformance_tolerance = 1e-9;
+  /// (5.9g) Σ_j |Γ_ij| + |γ_i| <= 1 of generator i is written as its 2^{g+1} sign rows (g =
+  /// columns of G_P) when 2^{g+1} <= this, else with epigraph variables T_ij >= |Γ_ij|, t_i >=
+  /// |γ_i| (2 g + 3 rows, g + 1 more variables). The same program either way; the sign rows
+  /// make a smaller QP (docs/numerics.md §11.5). >= 0 (0: always the epigraph).
+  Index max_sign_rows_per_generator = 64;
 };
 
 /// What one step() did.
@@ -123,6 +128,11 @@ class SafetyFilter {
     Vector c_P;     ///< c_P*(t_{j+2})
   };
 
+  /// The matrices of (5.9) into solver_ (fixed) and the constant vectors into qp_.
+  void buildFilterProgram();
+  /// Upper bound B of ||aux||² for every feasible point, aux the variables besides ū (p with
+  /// sign rows, 2p with the epigraph variables), by (5.9g).
+  [[nodiscard]] double auxiliaryNormBound() const;
   void solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out);
   /// (5.9) with ū = ũ fixed (the U rows without backoff), checked by acceptSolution.
   bool solveWithDesired(const Vector& desired, const Vector& c_fixed, Solution& out);
@@ -143,8 +153,10 @@ class SafetyFilter {
   SafetyFilterOptions options_;
   SafeSetControllerRuntime backup_;
   std::shared_ptr<const ZonotopeParameterFitter> conformance_fitter_;  ///< for E Ŵ_D
-  DenseQpSolver solver_;
-  DenseQp qp_;
+  DenseQpSolver solver_;  ///< with the fixed matrices of (5.9) (buildFilterProgram)
+  DenseQp qp_;            ///< the vectors of (5.9); its matrices are empty
+  bool sign_rows_ = true; ///< (5.9g) as sign rows (else epigraph variables)
+  Index block_ = 0;       ///< variables per generator i: Γ_i·, γ_i (and T_i·, t_i)
   DenseQpSolution qp_solution_;
   /// The two QPs of (5.9) (ū fixed to ũ, the projection), each warm-started with the active set
   /// of its last optimal solve (the structure of the rows never changes; answers are checked
