@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <memory>
 #include <random>
 
@@ -137,6 +139,44 @@ TEST(SafetyFilter, SafeDesiredInputPassesUnchanged) {
     x = plantA() * x + plantB() * s.input + w;
   }
   EXPECT_EQ(filter.counts().interventions, 0);
+}
+
+// (5.9g) as sign rows (the default) and with the epigraph variables T, t of |Γ|, |γ| (the
+// program of the earlier versions) are the same (5.9): on random states of Z_x*(t_0), inputs
+// u(t_k) ∈ U and desired inputs inside and outside U, both are feasible together and give the
+// same ū*(t_{k+1}) to 1e-7 (they differ only in the O(ρ) weight of the auxiliary variables).
+TEST(SafetyFilter, SignRowsAndEpigraphGiveTheSameInput) {
+  const Example& e = example();
+  const SampledModel& m = e.problem.model;
+  const Zonotope& z = e.design.safe_set.safe_set;
+  SafetyFilterOptions epigraph;
+  epigraph.max_sign_rows_per_generator = 0;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int feasible = 0, modified = 0;
+  double max_difference = 0.0;
+  for (int trial = 0; trial < 300; ++trial) {
+    Vector lambda(z.numGenerators());
+    for (Index i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
+    const Vector x = z.center() + z.generators() * lambda;
+    const Vector u{{2.5 * unit(rng)}};
+    const Vector desired{{3.5 * unit(rng)}};
+    SafetyFilter signs(e.problem, e.design), reference(e.problem, e.design, epigraph);
+    const bool a = signs.adopt(1, x, u, desired);
+    const bool b = reference.adopt(1, x, u, desired);
+    ASSERT_EQ(a, b) << "trial " << trial;
+    if (!a) continue;
+    ++feasible;
+    const Vector next = m.A_D * x + m.B_D * u;  // the input ū*(t_2) is applied at the next step
+    const Vector ua = signs.step(next, desired).input;
+    const Vector ub = reference.step(next, desired).input;
+    max_difference = std::max(max_difference, (ua - ub).cwiseAbs().maxCoeff());
+    if ((ua - desired).norm() > 1e-9) ++modified;
+  }
+  EXPECT_LE(max_difference, 1e-7);
+  EXPECT_GE(feasible, 100);
+  EXPECT_GE(modified, 50);  // the projection is exercised, not only ū = ũ
+  RecordProperty("max_difference", std::to_string(max_difference));
 }
 
 TEST(SafetyFilter, NonConformantSampleIsReported) {
