@@ -35,7 +35,8 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
     : problem_(&problem),
       design_(&design),
       options_(options),
-      backup_(problem.model, design.safe_set) {
+      backup_(problem.model, design.safe_set),
+      containment_(design.safe_set.safe_set) {
   require(std::isfinite(options.backoff) && options.backoff >= 0.0 && options.backoff <= 1e-3,
           "safety filter: backoff must be in [0, 1e-3]");
   require(std::isfinite(options.conformance_tolerance) && options.conformance_tolerance >= 0.0,
@@ -411,7 +412,7 @@ bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Soluti
     Gamma.row(i) = v.segment(block, g).transpose();
     gamma[i] = v[block + g];
   }
-  const ZonotopeContainment check = verifyContainmentWitness(Zonotope(c_P, design_->G_P), z, Gamma, gamma);
+  const ZonotopeContainment check = containment_.verify(Zonotope(c_P, design_->G_P), Gamma, gamma);
   if (!check.contained) return false;
   out.feasible = true;
   out.input = u_bar;

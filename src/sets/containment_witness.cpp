@@ -1,4 +1,5 @@
-// The rigorous check of (2.15) witnesses, verifyContainmentWitness (docs/numerics.md §9.6).
+// The rigorous check of (2.15) witnesses, verifyContainmentWitness and ContainmentWitnessChecker
+// (docs/numerics.md §9.6).
 //
 // Rounding. Every bound below is an upper bound in real arithmetic of a quantity computed in
 // floating point. Directed rounding (std::fesetround(FE_UPWARD)) is not used: GCC does not
@@ -29,7 +30,7 @@
 
 #include "safeset/core/decompositions.hpp"
 #include "safeset/core/error.hpp"
-#include "safeset/sets/containment.hpp"
+#include "safeset/sets/containment_witness.hpp"
 
 namespace safeset {
 namespace {
@@ -209,8 +210,67 @@ double maxAbsCols(const Matrix& m, Index first, Index count) {
 
 }  // namespace
 
+struct ContainmentWitnessChecker::Outer {
+  Zonotope zonotope;
+  std::vector<Index> dims;       ///< dimensions where G2 has a nonzero entry
+  std::vector<bool> zero_dim;    ///< per dimension: G2's row is zero there
+  Matrix g2_d;                   ///< G2 on dims
+  Matrix g2_scaled;              ///< g2_d with its rows scaled by 2^shift (exact)
+  std::vector<int> shift;
+  RightInverse all_rows;         ///< of g2_scaled (every outer generator absorbs the correction)
+};
+
+ContainmentWitnessChecker::ContainmentWitnessChecker(const Zonotope& outer) {
+  auto o = std::make_shared<Outer>();
+  o->zonotope = outer;
+  const Index n = outer.dim();
+  const Index m2 = outer.numGenerators();
+  const Matrix& g2 = outer.generators();
+  // Dimensions where G2 vanishes: G2 W is exactly 0 there, so (2.15) holds only if the inner
+  // set is exactly flat at c2 (the embedded W~ with zero input rows). They are dropped.
+  o->zero_dim.assign(static_cast<size_t>(n), true);
+  for (Index i = 0; i < n; ++i) {
+    if (m2 > 0 && g2.row(i).cwiseAbs().maxCoeff() > 0.0) {
+      o->dims.push_back(i);
+      o->zero_dim[static_cast<size_t>(i)] = false;
+    }
+  }
+  o->g2_d = selectRows(g2, o->dims);
+
+  // Row equilibration by powers of two, exact: G2 X = R iff D G2 X = D R. It keeps the bound
+  // from mixing the units of dimensions of very different extent (flat directions).
+  const Index nd = static_cast<Index>(o->dims.size());
+  o->shift.assign(static_cast<size_t>(nd), 0);
+  o->g2_scaled = o->g2_d;
+  for (Index i = 0; i < nd; ++i) {
+    const int e = std::clamp(std::ilogb(o->g2_d.row(i).cwiseAbs().maxCoeff()), -1000, 1000);
+    bool exact = true;
+    for (Index k = 0; k < m2 && exact; ++k) {
+      const double scaled = std::ldexp(o->g2_d(i, k), -e);
+      exact = std::ldexp(scaled, e) == o->g2_d(i, k);
+      o->g2_scaled(i, k) = scaled;
+    }
+    if (exact) {
+      o->shift[static_cast<size_t>(i)] = -e;
+    } else {
+      o->g2_scaled.row(i) = o->g2_d.row(i);
+    }
+  }
+  if (nd > 0) o->all_rows = rightInverse(o->g2_scaled);
+  outer_ = std::move(o);
+}
+
+const Zonotope& ContainmentWitnessChecker::outer() const { return outer_->zonotope; }
+
 ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonotope& outer,
                                              const Matrix& gamma_matrix, const Vector& gamma_vector) {
+  return ContainmentWitnessChecker(outer).verify(inner, gamma_matrix, gamma_vector);
+}
+
+ZonotopeContainment ContainmentWitnessChecker::verify(const Zonotope& inner, const Matrix& gamma_matrix,
+                                                      const Vector& gamma_vector) const {
+  const Outer& o = *outer_;
+  const Zonotope& outer = o.zonotope;
   require(inner.dim() == outer.dim(), "witness check (2.15): dimensions " + std::to_string(inner.dim()) +
                                           " and " + std::to_string(outer.dim()) + " differ");
   const Index n = inner.dim();
@@ -235,17 +295,11 @@ ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonoto
   out.info.status = SolveStatus::Optimal;
   out.info.solver = "witness check";
 
-  // Dimensions where G2 vanishes: G2 W is exactly 0 there, so (2.15) holds only if the inner
-  // set is exactly flat at c2 (the embedded W~ with zero input rows). They are dropped.
-  std::vector<Index> dims;
   bool flat_matches = true;
   for (Index i = 0; i < n; ++i) {
-    if (m2 > 0 && g2.row(i).cwiseAbs().maxCoeff() > 0.0) {
-      dims.push_back(i);
-    } else if ((m1 > 0 && inner.generators().row(i).cwiseAbs().maxCoeff() > 0.0) ||
-               inner.center()(i) != outer.center()(i)) {
+    if (!o.zero_dim[static_cast<size_t>(i)]) continue;
+    if ((m1 > 0 && inner.generators().row(i).cwiseAbs().maxCoeff() > 0.0) || inner.center()(i) != outer.center()(i))
       flat_matches = false;
-    }
   }
   if (!flat_matches) {
     const Residual r = exactResidual(plus, &minus, g2, w);
@@ -255,29 +309,12 @@ ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonoto
     out.center_residual = maxAbsCols(r.value, m1, 1);
     return out;  // G1 or c2 - c1 outside the range of G2: scaling stays +inf
   }
+  const std::vector<Index>& dims = o.dims;
   const Matrix plus_d = selectRows(plus, dims);
   const Matrix minus_d = selectRows(minus, dims);
-  const Matrix g2_d = selectRows(g2, dims);
-
-  // Row equilibration by powers of two, exact: G2 X = R iff D G2 X = D R. It keeps the bound
-  // from mixing the units of dimensions of very different extent (flat directions).
+  const Matrix& g2_d = o.g2_d;
   const Index nd = static_cast<Index>(dims.size());
-  std::vector<int> shift(static_cast<size_t>(nd), 0);
-  Matrix g2_scaled = g2_d;
-  for (Index i = 0; i < nd; ++i) {
-    const int e = std::clamp(std::ilogb(g2_d.row(i).cwiseAbs().maxCoeff()), -1000, 1000);
-    bool exact = true;
-    for (Index k = 0; k < m2 && exact; ++k) {
-      const double scaled = std::ldexp(g2_d(i, k), -e);
-      exact = std::ldexp(scaled, e) == g2_d(i, k);
-      g2_scaled(i, k) = scaled;
-    }
-    if (exact) {
-      shift[static_cast<size_t>(i)] = -e;
-    } else {
-      g2_scaled.row(i) = g2_d.row(i);
-    }
-  }
+  const std::vector<int>& shift = o.shift;
 
   // The outer generators that absorb the correction: those with a row sum below 1. A row at
   // exactly 1 (a matched generator of the closed-form witness) keeps its entries, so its sum
@@ -288,13 +325,11 @@ ZonotopeContainment verifyContainmentWitness(const Zonotope& inner, const Zonoto
     all_rows.push_back(k);
     if (initial_sums(k) < 1.0) free_rows.push_back(k);
   }
-  RightInverse inv;
+  RightInverse subset;
   if (nd > 0 && free_rows.size() < all_rows.size() && static_cast<Index>(free_rows.size()) >= nd)
-    inv = rightInverse(selectCols(g2_scaled, free_rows));
-  if (!inv.valid) {
-    free_rows = all_rows;
-    if (nd > 0) inv = rightInverse(g2_scaled);
-  }
+    subset = rightInverse(selectCols(o.g2_scaled, free_rows));
+  if (!subset.valid) free_rows = all_rows;
+  const RightInverse& inv = subset.valid ? subset : o.all_rows;
   if (!inv.valid) free_rows.clear();
 
   const auto scaledRows = [&](const Matrix& m) {

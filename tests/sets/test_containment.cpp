@@ -1,5 +1,6 @@
 #include "safeset/core/decompositions.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/sets/containment_witness.hpp"
 
 #include <gtest/gtest.h>
 
@@ -196,6 +197,43 @@ TEST(ContainmentWitness, RepairsAPerturbedWitness) {
     EXPECT_EQ(c.gamma_matrix.rows(), outer.numGenerators());
     EXPECT_EQ(c.gamma_matrix.cols(), inner.numGenerators());
     EXPECT_EQ(c.gamma_vector.size(), outer.numGenerators());
+  }
+}
+
+// One ContainmentWitnessChecker reused for many inner sets answers as a fresh
+// verifyContainmentWitness per set, bit for bit: perturbed witnesses (repair with all rows),
+// rows at exactly 1 (the repair on the remaining rows only), shifted centres, and an outer set
+// with a flat dimension.
+TEST(ContainmentWitness, CheckerReusedForManyInnerSetsAnswersAsFreshChecks) {
+  std::mt19937 rng(35);
+  const Zonotope outer = test::randomZonotope(rng, 4, 7);
+  Matrix flat_generators = outer.generators();
+  flat_generators.row(3).setZero();
+  const Zonotope flat_outer(outer.center(), flat_generators);
+  for (const Zonotope* o : {&outer, &flat_outer}) {
+    const ContainmentWitnessChecker checker(*o);
+    for (int trial = 0; trial < 12; ++trial) {
+      Matrix gamma0;
+      Vector gamma0_vector;
+      const Zonotope inner = innerWithWitness(rng, *o, 3, trial % 3 == 0 ? 1.0 : 0.9, gamma0, gamma0_vector);
+      const Matrix gamma = gamma0 + test::randomMatrix(rng, gamma0.rows(), gamma0.cols(), 1e-7);
+      const Vector gamma_vector = gamma0_vector + test::randomVector(rng, gamma0_vector.size(), 1e-7);
+      const Zonotope shifted(inner.center() + Vector::Constant(4, trial % 4 == 1 ? 1e-3 : 0.0), inner.generators());
+      const ZonotopeContainment reused = checker.verify(shifted, gamma, gamma_vector);
+      const ZonotopeContainment fresh = verifyContainmentWitness(shifted, *o, gamma, gamma_vector);
+      EXPECT_EQ(reused.contained, fresh.contained) << "trial " << trial;
+      EXPECT_EQ(reused.scaling, fresh.scaling);
+      EXPECT_EQ(reused.correction_bound, fresh.correction_bound);
+      EXPECT_EQ(reused.repaired, fresh.repaired);
+      EXPECT_EQ(reused.gamma_matrix, fresh.gamma_matrix);
+      EXPECT_EQ(reused.gamma_vector, fresh.gamma_vector);
+      if (trial % 4 != 1 && trial % 3 != 0) {
+        EXPECT_TRUE(reused.contained) << "trial " << trial;
+      }
+      if (o == &flat_outer && trial % 4 == 1) {
+        EXPECT_FALSE(reused.contained);  // the shifted centre leaves the flat dimension 3
+      }
+    }
   }
 }
 

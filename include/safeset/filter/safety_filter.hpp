@@ -29,6 +29,7 @@
 #include "safeset/control/safe_set_controller.hpp"
 #include "safeset/filter/filter_design.hpp"
 #include "safeset/opt/dense_qp.hpp"
+#include "safeset/sets/containment_witness.hpp"
 #include "safeset/sets/parameter_fit.hpp"
 
 namespace safeset {
@@ -153,6 +154,7 @@ class SafetyFilter {
   SafetyFilterOptions options_;
   SafeSetControllerRuntime backup_;
   std::shared_ptr<const ZonotopeParameterFitter> conformance_fitter_;  ///< for E Ŵ_D
+  ContainmentWitnessChecker containment_;  ///< (2.15) into Z_x*(t_0), for every (5.9) answer
   DenseQpSolver solver_;  ///< with the fixed matrices of (5.9) (buildFilterProgram)
   DenseQp qp_;            ///< the vectors of (5.9); its matrices are empty
   bool sign_rows_ = true; ///< (5.9g) as sign rows (else epigraph variables)
