@@ -138,12 +138,9 @@ void BM_FilterDesignUnstable3d(benchmark::State& state) {
 }
 BENCHMARK(BM_FilterDesignUnstable3d)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// One step of the online filter (Alg. 5.1: conformance check, u(t_k), (5.9) with its a-posteriori
-// check, bookkeeping) on the 3-D design of Sec. 5.5.2, in closed loop with the identified model
-// and w uniform in Ŵ_D (conformant: no updates), ũ uniform in U. The target of issue 14:
-// median <= 20 us, max <= 200 us. Counters: median / p99 / max of the wall-clock time per step
-// and of the thread's CPU time per step (cpu_*: without the time the thread was preempted).
-void BM_FilterStepUnstable3d(benchmark::State& state) {
+// The 3-D design of Sec. 5.5.2 on the model (5.6) identifies from the 100 samples (K of (5.11),
+// 70 directions on the half sphere), made once for the benchmarks below.
+const FilterModel& unstable3dModel() {
   static const std::unique_ptr<FilterModel> model = [] {
     const IdentifiedModel m = identifyModel(exampleData(3), IdentificationOptions{});
     const LinearSystem system{TimeDomain::Discrete, m.A_D, m.B_D, Matrix::Identity(3, 3), 0.1};
@@ -156,6 +153,16 @@ void BM_FilterStepUnstable3d(benchmark::State& state) {
     out->design = designSafetyFilter(out->problem, options);
     return out;
   }();
+  return *model;
+}
+
+// One step of the online filter (Alg. 5.1: conformance check, u(t_k), (5.9) with its a-posteriori
+// check, bookkeeping) on the 3-D design of Sec. 5.5.2, in closed loop with the identified model
+// and w uniform in Ŵ_D (conformant: no updates), ũ uniform in U. The target of issue 14:
+// median <= 20 us, max <= 200 us. Counters: median / p99 / max of the wall-clock time per step
+// and of the thread's CPU time per step (cpu_*: without the time the thread was preempted).
+void BM_FilterStepUnstable3d(benchmark::State& state) {
+  const FilterModel* model = &unstable3dModel();
   const SampledModel& sm = model->problem.model;
   SafetyFilter filter(model->problem, model->design);
   filter.reset(Vector::Zero(2));
@@ -189,6 +196,37 @@ void BM_FilterStepUnstable3d(benchmark::State& state) {
   state.counters["infeasible"] = filter.counts().infeasible;
 }
 BENCHMARK(BM_FilterStepUnstable3d)->Iterations(20000)->Unit(benchmark::kMicrosecond);
+
+// One online model update of Sec. 5.4.4 (updateFilterModel: the box enlarged, Alg. 3.1 re-check,
+// (3.20) at the offline k_x0 with the kept G_fixed, Z_u (3.21), G_P, every set certified) on the
+// 3-D design, the box enlarged by Arg / 1e4 in every upper bound (a typical violation moves one
+// bound by 1e-4 to 1e-3). The target of issue 14: mean <= 5 ms (the dissertation: 57 ± 4 ms).
+// Counters: the phases of the two syntheses in ms (model = building programs and reachable sets,
+// solve = inside Clp, certify = the a-posteriori certificate).
+void BM_FilterUpdateUnstable3d(benchmark::State& state) {
+  const FilterModel& model = unstable3dModel();
+  DisturbanceBox box = disturbanceBoxOf(model.problem.model.disturbance);
+  box.upper.array() += static_cast<double>(state.range(0)) * 1e-4;
+  FilterModel updated;
+  for (auto _ : state) {
+    updated = updateFilterModel(model, box, FilterDesignOptions{});
+    benchmark::DoNotOptimize(updated);
+  }
+  const SynthesisTiming& small = updated.design.recurrent.timing;
+  const SynthesisTiming& large = updated.design.safe_set.timing;
+  state.counters["alg3.1_ms"] = 1e3 * small.total_seconds;
+  state.counters["alg3.1_model_ms"] = 1e3 * small.model_seconds;
+  state.counters["alg3.1_solve_ms"] = 1e3 * small.solve_seconds;
+  state.counters["alg3.1_certify_ms"] = 1e3 * small.certify_seconds;
+  state.counters["cop3.20_ms"] = 1e3 * large.total_seconds;
+  state.counters["cop3.20_model_ms"] = 1e3 * large.model_seconds;
+  state.counters["cop3.20_solve_ms"] = 1e3 * large.solve_seconds;
+  state.counters["cop3.20_certify_ms"] = 1e3 * large.certify_seconds;
+  for (const char* key : {"program_variables", "program_rows", "program_nonzeros"})
+    state.counters[key] = updated.design.safe_set.values.at(key);
+  state.counters["lp_iterations"] = static_cast<double>(updated.design.safe_set.solver.iterations);
+}
+BENCHMARK(BM_FilterUpdateUnstable3d)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
