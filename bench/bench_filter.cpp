@@ -5,6 +5,7 @@
 // OPENBLAS_NUM_THREADS=1 (docs/numerics.md §6.4).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <ctime>
 #include <memory>
 #include <random>
@@ -160,7 +161,8 @@ const FilterModel& unstable3dModel() {
 // check, bookkeeping) on the 3-D design of Sec. 5.5.2, in closed loop with the identified model
 // and w uniform in Ŵ_D (conformant: no updates), ũ uniform in U. The target of issue 14:
 // median <= 20 us, max <= 200 us. Counters: median / p99 / max of the wall-clock time per step
-// and of the thread's CPU time per step (cpu_*: without the time the thread was preempted).
+// and of the thread's CPU time per step (cpu_*: without the time the thread was preempted), the
+// CPU time of step 0 and the CPU maximum of the steps after it.
 void BM_FilterStepUnstable3d(benchmark::State& state) {
   const FilterModel* model = &unstable3dModel();
   const SampledModel& sm = model->problem.model;
@@ -183,6 +185,9 @@ void BM_FilterStepUnstable3d(benchmark::State& state) {
     for (Index i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
     x = sm.A_D * x + sm.B_D * u + sm.disturbance.center() + sm.disturbance.generators() * lambda;
   }
+  // Step 0 also checks the hypotheses of Thm. 5.6 ({Â x(t_0) + B̂ u(t_0)} ⊕ Ŵ ⊆ Z_x*(t_0), an LP).
+  state.counters["cpu_first_us"] = cpu_times.front() * 1e6;
+  state.counters["cpu_max_after_first_us"] = *std::max_element(cpu_times.begin() + 1, cpu_times.end()) * 1e6;
   const TimeStats wall = timeStats(std::move(times));
   const TimeStats cpu = timeStats(std::move(cpu_times));
   state.counters["median_us"] = wall.median * 1e6;
