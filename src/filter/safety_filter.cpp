@@ -1,5 +1,7 @@
 #include "safeset/filter/safety_filter.hpp"
 
+#include <Eigen/Dense>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,6 +20,9 @@ namespace {
 constexpr double kAuxiliaryWeight = 1e-6;
 // Membership in U of u(t_0): H_U u <= h_U + this (1 + |h_U|).
 constexpr double kInputTolerance = 1e-9;
+// G_x* has full row rank for the null-space form of (5.9) if σ_min > this σ_max (else the
+// equality form; docs/numerics.md §11.5).
+constexpr double kMinSingularRatio = 1e-10;
 
 bool inPolytope(const HPolytope& p, const Vector& v, double tolerance) {
   const Vector lhs = p.H() * v;
@@ -65,74 +70,149 @@ SafetyFilter::SafetyFilter(const SafeSetProblem& problem, const FilterDesign& de
 }
 
 void SafetyFilter::buildFilterProgram() {
-  // (5.9) as a QP in v = [ū; block_1; ..; block_p], block_i = [Γ_i1 .. Γ_ig, γ_i] (one generator
-  // of Z_x*(t_0) per block, so that every row of (5.9g) touches one contiguous block):
+  // (5.9) as a QP. Its auxiliary terms are Γ_ij and γ_i of each generator i of Z_x*(t_0):
   //   min 0.5 ||ū||² − ũᵀū + 0.5 ρ ||(Γ, γ)||²
-  //   (5.9e) G_x Γ = G_P;  (5.9f) G_x γ + B̂ ū = c_x − Â²x − ÂB̂u − c_P offset;
+  //   (5.9e) G_x Γ = G_P;  (5.9f) G_x γ + B̂ ū = d := c_x − Â²x − ÂB̂u − c_P offset;
   //   (5.9g) Σ_j |Γ_ij| + |γ_i| <= 1;  (5.9b) H_U ū <= h_U.
-  // (5.9g) is the maximum of the 2^{g+1} signed sums s_0 Γ_i1 + .. + s_g γ_i, so it is exactly
-  // those rows (sign rows); for many columns g the block carries epigraph variables T_ij >= |Γ_ij|,
-  // t_i >= |γ_i| instead, with T_i 1 + t_i <= 1 (docs/numerics.md §11.5).
+  // Null-space form (G_x of full row rank): with G_x = U Σ Vᵀ, G⁺ = V Σ⁻¹ Uᵀ and N an orthonormal
+  // basis of null(G_x), every solution of (5.9e, f) is Γ = G⁺G_P + N Y, γ = G⁺(d − B̂ū) + N y,
+  // so the variables are [ū; Y; y] without equalities; as G⁺(·) ⊥ N, ||Γ||² = ||G⁺G_P||² + ||Y||²
+  // and ||γ||² = ||G⁺(d − B̂ū)||² + ||y||²: the same objective up to a constant. Otherwise the
+  // equality form, variables [ū; Γ_i·, γ_i per generator] with (5.9e, f) as rows.
+  // (5.9g) is the maximum of the 2^{g+1} signed sums ±Γ_i1 .. ± γ_i, so it is exactly those rows
+  // (sign rows); for many columns g epigraph variables T_ij >= |Γ_ij|, t_i >= |γ_i| with
+  // T_i 1 + t_i <= 1 instead (docs/numerics.md §11.5). Every term Γ_ij, γ_i is an affine function
+  // of the variables (term_coefficients_, term_offsets_, and in the null-space form + G⁺d for γ_i).
   const SampledModel& m = problem_->model;
   const Index nx = m.nx(), nu = m.nu();
   const Zonotope& z = design_->safe_set.safe_set;
+  const Matrix& G = z.generators();
   const Index p = z.numGenerators(), g = design_->G_P.cols();
-  const Index terms = g + 1;  // |Γ_i1| .. |Γ_ig|, |γ_i|
-  const Index sign_rows = terms < 31 ? (Index{1} << terms) : std::numeric_limits<Index>::max();
+  terms_ = g + 1;  // |Γ_i1| .. |Γ_ig|, |γ_i|
+  const Index sign_rows = terms_ < 31 ? (Index{1} << terms_) : std::numeric_limits<Index>::max();
   sign_rows_ = sign_rows <= options_.max_sign_rows_per_generator;
-  block_ = sign_rows_ ? terms : 2 * terms;
-  const Index nv = nu + p * block_;
+
+  null_space_ = false;
+  Matrix N;
+  if (p >= nx && nx > 0) {
+    const Eigen::JacobiSVD<Matrix> svd(G, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Vector& sigma = svd.singularValues();
+    if (sigma[nx - 1] > kMinSingularRatio * sigma[0]) {
+      null_space_ = true;
+      gamma_pseudo_inverse_ = svd.matrixV().leftCols(nx) * sigma.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+      N = svd.matrixV().rightCols(p - nx);
+      input_to_gamma_ = gamma_pseudo_inverse_ * m.B_D;
+    }
+  }
+  const Index r = N.cols();
+  const Index n_core = null_space_ ? terms_ * r : p * terms_;
+  const Index n_epigraph = sign_rows_ ? 0 : p * terms_;
+  const Index nv = nu + n_core + n_epigraph;
+  term_coefficients_ = Matrix::Zero(p * terms_, nv);
+  term_offsets_ = Vector::Zero(p * terms_);
+  const auto term = [&](Index i, Index c) { return i * terms_ + c; };
+  if (null_space_) {
+    const Matrix gamma_0 = gamma_pseudo_inverse_ * design_->G_P;
+    for (Index i = 0; i < p; ++i) {
+      for (Index c = 0; c < terms_; ++c) term_coefficients_.row(term(i, c)).segment(nu + c * r, r) = N.row(i);
+      for (Index j = 0; j < g; ++j) term_offsets_[term(i, j)] = gamma_0(i, j);
+      term_coefficients_.row(term(i, g)).head(nu) = -input_to_gamma_.row(i);
+    }
+  } else {
+    for (Index t = 0; t < p * terms_; ++t) term_coefficients_(t, nu + t) = 1.0;
+  }
+
+  DenseQp matrices;
   Vector diag = Vector::Constant(nv, kAuxiliaryWeight);
   diag.head(nu).setOnes();
-  DenseQp matrices;
   matrices.hessian = diag.asDiagonal();
-  const Matrix& G = z.generators();
-  matrices.eq_matrix = Matrix::Zero(nx * g + nx, nv);
-  qp_.eq_rhs = Vector::Zero(nx * g + nx);
-  for (Index i = 0; i < p; ++i) {
-    const Index block = nu + i * block_;
-    for (Index j = 0; j < g; ++j) matrices.eq_matrix.block(j * nx, block + j, nx, 1) = G.col(i);  // (5.9e)
-    matrices.eq_matrix.block(nx * g, block + g, nx, 1) = G.col(i);                             // (5.9f)
+  if (null_space_) matrices.hessian.topLeftCorner(nu, nu) += kAuxiliaryWeight * input_to_gamma_.transpose() * input_to_gamma_;
+  if (null_space_) {
+    matrices.eq_matrix = Matrix::Zero(0, nv);
+    qp_.eq_rhs = Vector::Zero(0);
+  } else {
+    matrices.eq_matrix = Matrix::Zero(nx * g + nx, nv);
+    qp_.eq_rhs = Vector::Zero(nx * g + nx);
+    for (Index i = 0; i < p; ++i) {
+      for (Index j = 0; j < g; ++j) matrices.eq_matrix.block(j * nx, nu + term(i, j), nx, 1) = G.col(i);  // (5.9e)
+      matrices.eq_matrix.block(nx * g, nu + term(i, g), nx, 1) = G.col(i);                               // (5.9f)
+    }
+    for (Index j = 0; j < g; ++j) qp_.eq_rhs.segment(j * nx, nx) = design_->G_P.col(j);
+    matrices.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
   }
-  for (Index j = 0; j < g; ++j) qp_.eq_rhs.segment(j * nx, nx) = design_->G_P.col(j);
-  matrices.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
-  const Index per_generator = sign_rows_ ? sign_rows : 2 * terms + 1;
+
+  const Index per_generator = sign_rows_ ? sign_rows : 2 * terms_ + 1;
   const Index nU = problem_->input_constraints.numHalfspaces();
   const Index rows = p * per_generator + nU;
   matrices.ineq_matrix = Matrix::Zero(rows, nv);
   qp_.ineq_lower = Vector::Constant(rows, -kInf);
   qp_.ineq_upper = Vector::Constant(rows, kInf);
+  // Per row: the weight w of γ_i's step offset e_i = (G⁺d)_i, entering the finite side as − w e_i.
+  row_offset_weight_ = Vector::Zero(rows);
+  row_generator_.assign(static_cast<std::size_t>(rows), 0);
   for (Index i = 0; i < p; ++i) {
-    const Index block = nu + i * block_;
     const Index first_row = i * per_generator;
+    for (Index q = first_row; q < first_row + per_generator; ++q) row_generator_[static_cast<std::size_t>(q)] = i;
     if (sign_rows_) {
-      for (Index s = 0; s < sign_rows; ++s) {  // (5.9g): Σ_c ±v_c <= 1 for every sign pattern s
-        for (Index c = 0; c < terms; ++c) matrices.ineq_matrix(first_row + s, block + c) = ((s >> c) & 1) ? -1.0 : 1.0;
-        qp_.ineq_upper[first_row + s] = 1.0 - options_.backoff;
+      for (Index s = 0; s < sign_rows; ++s) {  // (5.9g): Σ_c ±term_c <= 1 for every sign pattern s
+        double offset = 0.0;
+        for (Index c = 0; c < terms_; ++c) {
+          const double sign = ((s >> c) & 1) ? -1.0 : 1.0;
+          matrices.ineq_matrix.row(first_row + s) += sign * term_coefficients_.row(term(i, c));
+          offset += sign * term_offsets_[term(i, c)];
+        }
+        qp_.ineq_upper[first_row + s] = 1.0 - options_.backoff - offset;
+        row_offset_weight_[first_row + s] = ((s >> g) & 1) ? -1.0 : 1.0;
       }
       continue;
     }
-    for (Index c = 0; c < terms; ++c) {  // T − Γ >= 0, T + Γ >= 0 (and t ∓ γ)
-      const Index r = first_row + 2 * c;
-      matrices.ineq_matrix(r, block + terms + c) = 1.0;
-      matrices.ineq_matrix(r, block + c) = -1.0;
-      matrices.ineq_matrix(r + 1, block + terms + c) = 1.0;
-      matrices.ineq_matrix(r + 1, block + c) = 1.0;
-      qp_.ineq_lower[r] = 0.0;
-      qp_.ineq_lower[r + 1] = 0.0;
+    for (Index c = 0; c < terms_; ++c) {  // T − term >= 0, T + term >= 0
+      const Index row = first_row + 2 * c;
+      const Index t_var = nu + n_core + term(i, c);
+      matrices.ineq_matrix.row(row) = -term_coefficients_.row(term(i, c));
+      matrices.ineq_matrix(row, t_var) = 1.0;
+      matrices.ineq_matrix.row(row + 1) = term_coefficients_.row(term(i, c));
+      matrices.ineq_matrix(row + 1, t_var) = 1.0;
+      qp_.ineq_lower[row] = term_offsets_[term(i, c)];
+      qp_.ineq_lower[row + 1] = -term_offsets_[term(i, c)];
+      if (c == g) {
+        row_offset_weight_[row] = -1.0;
+        row_offset_weight_[row + 1] = 1.0;
+      }
     }
-    const Index r = first_row + 2 * terms;  // (5.9g): T_i 1 + t_i <= 1
-    matrices.ineq_matrix.block(r, block + terms, 1, terms).setOnes();
-    qp_.ineq_upper[r] = 1.0 - options_.backoff;
+    const Index row = first_row + 2 * terms_;  // (5.9g): T_i 1 + t_i <= 1
+    matrices.ineq_matrix.block(row, nu + n_core + term(i, 0), 1, terms_).setOnes();
+    qp_.ineq_upper[row] = 1.0 - options_.backoff;
   }
   matrices.ineq_matrix.block(p * per_generator, 0, nU, nu) = problem_->input_constraints.H();  // (5.9b)
+  base_lower_ = qp_.ineq_lower;
+  base_upper_ = qp_.ineq_upper;
   setInputRowsBackoff(true);
   qp_.gradient = Vector::Zero(nv);
   qp_.lower = Vector::Constant(nv, -kInf);
   qp_.upper = Vector::Constant(nv, kInf);
-  // The matrices never change (only x, u, ũ enter the vectors): the solver keeps them and their
-  // factorisation after the equalities; qp_ carries the vectors only.
+  // The matrices never change (only x, u, ũ enter the vectors): the solver keeps them (and in
+  // the equality form their factorisation after the equalities); qp_ carries the vectors only.
   solver_.setup(matrices);
+}
+
+void SafetyFilter::setStepData(const Vector& d, const Vector& desired) {
+  const Index nu = problem_->model.nu();
+  qp_.gradient.head(nu) = -desired;
+  if (!null_space_) {
+    qp_.eq_rhs.tail(d.size()) = d;  // (5.9f)
+    return;
+  }
+  const Vector e = gamma_pseudo_inverse_ * d;  // γ = e − G⁺B̂ ū + N y
+  qp_.gradient.head(nu) -= kAuxiliaryWeight * (input_to_gamma_.transpose() * e);
+  const Index generator_rows = static_cast<Index>(row_generator_.size()) - problem_->input_constraints.numHalfspaces();
+  for (Index q = 0; q < generator_rows; ++q) {
+    const double w = row_offset_weight_[q];
+    if (w == 0.0) continue;
+    const double shift = w * e[row_generator_[static_cast<std::size_t>(q)]];
+    if (std::isfinite(base_lower_[q])) qp_.ineq_lower[q] = base_lower_[q] - shift;
+    if (std::isfinite(base_upper_[q])) qp_.ineq_upper[q] = base_upper_[q] - shift;
+  }
 }
 
 void SafetyFilter::setInputRowsBackoff(bool on) {
@@ -343,13 +423,10 @@ bool SafetyFilter::solveWithDesired(const Vector& desired, const Vector& c_fixed
 }
 
 void SafetyFilter::solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out) {
-  const Index nx = problem_->model.nx(), nu = problem_->model.nu();
-  const Index g = design_->G_P.cols();
   const Zonotope& z = design_->safe_set.safe_set;
   // (5.9c, f): c_P = Â²x + ÂB̂u + B̂ū + centre(ÂŴ ⊕ Ŵ); the part without ū is fixed here.
   const Vector c_fixed = A2_ * x + AB_ * u + design_->c_P_offset;
-  qp_.eq_rhs.segment(nx * g, nx) = z.center() - c_fixed;
-  qp_.gradient.head(nu) = -desired;
+  setStepData(z.center() - c_fixed, desired);
   const bool desired_in_U = inPolytope(problem_->input_constraints, desired, 0.0);
 
   // Unchanged when safe: with ū = ũ first, unless the last step intervened (then ũ is likely
@@ -405,12 +482,16 @@ bool SafetyFilter::acceptSolution(const Vector& v, const Vector& c_fixed, Soluti
   // (5.9c-g): P(t_{k+2}) = <c_P, G_P> ⊆ Z_x*(t_0) with the QP's Γ, γ as the (2.15) witness,
   // repaired and verified rigorously (docs/numerics.md §9.6).
   const Vector c_P = c_fixed + m.B_D * u_bar;
+  Vector terms = term_coefficients_ * v + term_offsets_;
+  if (null_space_) {
+    const Vector e = gamma_pseudo_inverse_ * (z.center() - c_fixed);
+    for (Index i = 0; i < p; ++i) terms[i * terms_ + g] += e[i];
+  }
   Matrix Gamma(p, g);
   Vector gamma(p);
   for (Index i = 0; i < p; ++i) {
-    const Index block = nu + i * block_;
-    Gamma.row(i) = v.segment(block, g).transpose();
-    gamma[i] = v[block + g];
+    Gamma.row(i) = terms.segment(i * terms_, g).transpose();
+    gamma[i] = terms[i * terms_ + g];
   }
   const ZonotopeContainment check = containment_.verify(Zonotope(c_P, design_->G_P), Gamma, gamma);
   if (!check.contained) return false;

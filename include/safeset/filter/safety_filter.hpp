@@ -134,6 +134,9 @@ class SafetyFilter {
   /// Upper bound B of ||aux||² for every feasible point, aux the variables besides ū (p with
   /// sign rows, 2p with the epigraph variables), by (5.9g).
   [[nodiscard]] double auxiliaryNormBound() const;
+  /// The vectors of (5.9) for one step: d = c_x − c_P without B̂ū (the right-hand side of
+  /// (5.9f)) and ũ.
+  void setStepData(const Vector& d, const Vector& desired);
   void solveFilterProgram(const Vector& x, const Vector& u, const Vector& desired, Solution& out);
   /// (5.9) with ū = ũ fixed (the U rows without backoff), checked by acceptSolution.
   bool solveWithDesired(const Vector& desired, const Vector& c_fixed, Solution& out);
@@ -157,8 +160,18 @@ class SafetyFilter {
   ContainmentWitnessChecker containment_;  ///< (2.15) into Z_x*(t_0), for every (5.9) answer
   DenseQpSolver solver_;  ///< with the fixed matrices of (5.9) (buildFilterProgram)
   DenseQp qp_;            ///< the vectors of (5.9); its matrices are empty
-  bool sign_rows_ = true; ///< (5.9g) as sign rows (else epigraph variables)
-  Index block_ = 0;       ///< variables per generator i: Γ_i·, γ_i (and T_i·, t_i)
+  bool sign_rows_ = true;   ///< (5.9g) as sign rows (else epigraph variables)
+  bool null_space_ = false; ///< (5.9e, f) eliminated by G_x*⁺ and null(G_x*) (else equality rows)
+  Index terms_ = 0;         ///< terms per generator: Γ_i1 .. Γ_ig, γ_i
+  /// Term (i, c) = row i (g + 1) + c of term_coefficients_ v + term_offsets_ (+ (G⁺d)_i for γ_i
+  /// in the null-space form).
+  Matrix term_coefficients_;
+  Vector term_offsets_;
+  Matrix gamma_pseudo_inverse_;  ///< G_x*⁺ (null-space form)
+  Matrix input_to_gamma_;        ///< G_x*⁺ B̂ (null-space form)
+  Vector row_offset_weight_;     ///< weight of (G⁺d)_i in each row's bounds (null-space form)
+  std::vector<Index> row_generator_;  ///< generator i of each row
+  Vector base_lower_, base_upper_;    ///< row bounds without the step's offsets
   DenseQpSolution qp_solution_;
   /// The two QPs of (5.9) (ū fixed to ũ, the projection), each warm-started with the active set
   /// of its last optimal solve (the structure of the rows never changes; answers are checked
