@@ -7,12 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <memory>
 #include <random>
+#include <sstream>
 
 #include "safeset/core/error.hpp"
 #include "safeset/filter/identification.hpp"
+#include "safeset/opt/dense_qp.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
@@ -141,11 +142,61 @@ TEST(SafetyFilter, SafeDesiredInputPassesUnchanged) {
   EXPECT_EQ(filter.counts().interventions, 0);
 }
 
-// (5.9g) as sign rows (the default) and with the epigraph variables T, t of |Γ|, |γ| (the
-// program of the earlier versions) are the same (5.9): on random states of Z_x*(t_0), inputs
-// u(t_k) ∈ U and desired inputs inside and outside U, both are feasible together and give the
-// same ū*(t_{k+1}) to 1e-7 (they differ only in the O(ρ) weight of the auxiliary variables).
-TEST(SafetyFilter, SignRowsAndEpigraphGiveTheSameInput) {
+// The full (5.9) as the earlier versions posed it, an independent oracle: a DenseQp in
+// v = [ū; vec Γ; γ; vec T; t] with (5.9e), (5.9f) as equality rows, |Γ| <= T, |γ| <= t, (5.9g)
+// T 1 + t <= 1 − β, (5.9b) H_U ū <= h_U − β (1 + |h_U|), cost 0.5 ||ū − ũ||² + 0.5 ρ ||(Γ, γ, T, t)||².
+// Returns ū*, or an empty vector if the QP is infeasible.
+Vector fullProgramInput(const Example& e, const Vector& x, const Vector& u, const Vector& desired) {
+  constexpr double rho = 1e-6, beta = 1e-9;
+  const SampledModel& m = e.problem.model;
+  const Zonotope& z = e.design.safe_set.safe_set;
+  const Index nx = m.nx(), nu = m.nu(), p = z.numGenerators(), g = e.design.G_P.cols();
+  const Index o_Gamma = nu, o_gamma = nu + p * g, o_T = o_gamma + p, o_t = o_T + p * g, nv = o_t + p;
+  DenseQp qp;
+  Vector diag = Vector::Constant(nv, rho);
+  diag.head(nu).setOnes();
+  qp.hessian = diag.asDiagonal();
+  qp.gradient = Vector::Zero(nv);
+  qp.gradient.head(nu) = -desired;
+  qp.eq_matrix = Matrix::Zero(nx * g + nx, nv);
+  qp.eq_rhs = Vector::Zero(nx * g + nx);
+  for (Index j = 0; j < g; ++j) {
+    qp.eq_matrix.block(j * nx, o_Gamma + j * p, nx, p) = z.generators();
+    qp.eq_rhs.segment(j * nx, nx) = e.design.G_P.col(j);
+  }
+  qp.eq_matrix.block(nx * g, o_gamma, nx, p) = z.generators();
+  qp.eq_matrix.block(nx * g, 0, nx, nu) = m.B_D;
+  qp.eq_rhs.tail(nx) = z.center() - (m.A_D * m.A_D * x + m.A_D * m.B_D * u + e.design.c_P_offset);
+  const HPolytope& U = e.problem.input_constraints;
+  const Index n_abs = p * g + p, rows = 2 * n_abs + p + U.numHalfspaces();
+  qp.ineq_matrix = Matrix::Zero(rows, nv);
+  qp.ineq_lower = Vector::Constant(rows, -kInf);
+  qp.ineq_upper = Vector::Constant(rows, kInf);
+  for (Index a = 0; a < n_abs; ++a) {
+    qp.ineq_matrix(2 * a, o_T + a) = 1.0;
+    qp.ineq_matrix(2 * a, o_Gamma + a) = -1.0;
+    qp.ineq_matrix(2 * a + 1, o_T + a) = 1.0;
+    qp.ineq_matrix(2 * a + 1, o_Gamma + a) = 1.0;
+    qp.ineq_lower[2 * a] = 0.0;
+    qp.ineq_lower[2 * a + 1] = 0.0;
+  }
+  for (Index i = 0; i < p; ++i) {
+    for (Index j = 0; j < g; ++j) qp.ineq_matrix(2 * n_abs + i, o_T + j * p + i) = 1.0;
+    qp.ineq_matrix(2 * n_abs + i, o_t + i) = 1.0;
+    qp.ineq_upper[2 * n_abs + i] = 1.0 - beta;
+  }
+  qp.ineq_matrix.bottomLeftCorner(U.numHalfspaces(), nu) = U.H();
+  qp.ineq_upper.tail(U.numHalfspaces()) = U.h().array() - beta * (1.0 + U.h().array().abs());
+  const DenseQpSolution solution = solveDenseQp(qp);
+  if (solution.info.status != SolveStatus::Optimal) return Vector();
+  return solution.x.head(nu);
+}
+
+// The filter's (5.9) (null-space form, (5.9g) as sign rows; and with the epigraph variables)
+// against the full program above on random states of Z_x*(t_0), inputs u(t_k) ∈ U and desired
+// inputs inside and outside U: the same feasibility and, where ũ is modified, the same
+// ū*(t_{k+1}) to 1e-7 (where ũ passes unchanged, the oracle's projection is within its O(ρ) of ũ).
+TEST(SafetyFilter, FilterProgramGivesTheInputOfTheFullProgram) {
   const Example& e = example();
   const SampledModel& m = e.problem.model;
   const Zonotope& z = e.design.safe_set.safe_set;
@@ -154,29 +205,38 @@ TEST(SafetyFilter, SignRowsAndEpigraphGiveTheSameInput) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   int feasible = 0, modified = 0;
-  double max_difference = 0.0;
+  double max_difference = 0.0, max_epigraph_difference = 0.0;
   for (int trial = 0; trial < 300; ++trial) {
     Vector lambda(z.numGenerators());
     for (Index i = 0; i < lambda.size(); ++i) lambda[i] = unit(rng);
     const Vector x = z.center() + z.generators() * lambda;
     const Vector u{{2.5 * unit(rng)}};
     const Vector desired{{3.5 * unit(rng)}};
-    SafetyFilter signs(e.problem, e.design), reference(e.problem, e.design, epigraph);
+    SafetyFilter signs(e.problem, e.design), with_epigraph(e.problem, e.design, epigraph);
     const bool a = signs.adopt(1, x, u, desired);
-    const bool b = reference.adopt(1, x, u, desired);
-    ASSERT_EQ(a, b) << "trial " << trial;
+    ASSERT_EQ(a, with_epigraph.adopt(1, x, u, desired)) << "trial " << trial;
+    const Vector oracle = fullProgramInput(e, x, u, desired);
+    ASSERT_EQ(a, oracle.size() > 0) << "trial " << trial;
     if (!a) continue;
     ++feasible;
     const Vector next = m.A_D * x + m.B_D * u;  // the input ū*(t_2) is applied at the next step
     const Vector ua = signs.step(next, desired).input;
-    const Vector ub = reference.step(next, desired).input;
-    max_difference = std::max(max_difference, (ua - ub).cwiseAbs().maxCoeff());
-    if ((ua - desired).norm() > 1e-9) ++modified;
+    const Vector ub = with_epigraph.step(next, desired).input;
+    max_epigraph_difference = std::max(max_epigraph_difference, (ua - ub).cwiseAbs().maxCoeff());
+    if ((ua - desired).norm() > 1e-9) {
+      ++modified;
+      max_difference = std::max(max_difference, (ua - oracle).cwiseAbs().maxCoeff());
+    } else {
+      EXPECT_LE((oracle - desired).norm(), 1e-2) << "trial " << trial;
+    }
   }
   EXPECT_LE(max_difference, 1e-7);
+  EXPECT_LE(max_epigraph_difference, 1e-7);
   EXPECT_GE(feasible, 100);
   EXPECT_GE(modified, 50);  // the projection is exercised, not only ū = ũ
-  RecordProperty("max_difference", std::to_string(max_difference));
+  std::ostringstream differences;
+  differences << std::scientific << max_difference << " " << max_epigraph_difference << " (" << modified << " modified)";
+  RecordProperty("max_differences", differences.str());
 }
 
 TEST(SafetyFilter, NonConformantSampleIsReported) {
