@@ -239,6 +239,26 @@ TEST(SafetyFilter, FilterProgramGivesTheInputOfTheFullProgram) {
   RecordProperty("max_differences", differences.str());
 }
 
+// A flat Z_x*(t_0) (G_x* without full row rank) keeps (5.9e, f) as equality rows: the full
+// two-step parallelotope P cannot lie in it, so (5.9) is never accepted (sound, not a crash).
+TEST(SafetyFilter, FlatSafeSetUsesTheEqualityFormAndAcceptsNothing) {
+  const Example& e = example();
+  FilterDesign flat = e.design;
+  Matrix generators = flat.safe_set.safe_set.generators();
+  generators.row(1).setZero();
+  flat.safe_set.safe_set = Zonotope(flat.safe_set.safe_set.center(), generators);
+  ASSERT_GT(flat.G_P.cwiseAbs().maxCoeff(), 0.0);
+  SafetyFilter filter(e.problem, flat);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Vector lambda(generators.cols());
+    for (Index i = 0; i < lambda.size(); ++i) lambda[i] = 0.5 * unit(rng);
+    const Vector x = flat.safe_set.safe_set.center() + generators * lambda;
+    EXPECT_FALSE(filter.adopt(1, x, Vector{{2.5 * unit(rng)}}, Vector{{2.5 * unit(rng)}}));
+  }
+}
+
 TEST(SafetyFilter, NonConformantSampleIsReported) {
   const Example& e = example();
   SafetyFilter filter(e.problem, e.design);
