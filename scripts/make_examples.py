@@ -142,10 +142,9 @@ write(pl + "alg3.2.yaml", pl_head + "Alg. 3.2, o_x0 = 1, scaling point centre(X)
 write(pl + "cop3.15.yaml", pl_head + "(3.15) small RCI set (Fig. 3.13; the dissertation needs 26 generators).", PLATOON,
       "method: cop3.15\nscaling_point: [0, 0, 0, 0, 0, 0, 0, 0, 0]")
 write(pl + "alg3.3.yaml", pl_head + "Alg. 3.3, eps = 0.01 (Fig. 3.14).", PLATOON, "method: alg3.3\nepsilon: 0.01\n" + SMALL)
-write(pl + "cop3.22.yaml", pl_head + "(3.22) into the Alg. 3.3 set, G_fixed = generators of that set (Fig. 3.14). The dissertation\n"
-      "uses k_x0 = 30 and the geometric mean of s; here k_x0 = 10 and the sum: with k_x0 = 30 Ipopt ran for more than\n"
-      "40 min on the ~2M-nonzero program, and with k_x0 = 10 the geometric mean ended 'unbounded' (docs/tables.md).",
-      PLATOON, "method: cop3.22\nsteps: 10\ncost: sum\ngenerators: {from: terminal}\nterminal:\n  method: alg3.3\n  epsilon: 0.01\n  " + SMALL)
+write(pl + "cop3.22.yaml", pl_head + "(3.22) into the Alg. 3.3 set, G_fixed = generators of that set (Fig. 3.14), k_x0 = 30 and the\n"
+      "geometric mean of s as in the dissertation (27 s on the loaded 2-core VM, docs/tables.md).",
+      PLATOON, "method: cop3.22\nsteps: 30\ncost: geomean\ngenerators: {from: terminal}\nterminal:\n  method: alg3.3\n  epsilon: 0.01\n  " + SMALL)
 
 
 # --- chain of mass-spring-damper systems, Section 3.6.4 -----------------------------------
