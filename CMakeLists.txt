@@ -37,7 +37,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
 find_package(pugixml REQUIRED)
-find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry
+find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry (traffic), Boost.Odeint (filter)
 # CHOLMOD (SuiteSparse, Debian libsuitesparse-dev) has neither a pkg-config file nor a CMake
 # config in Debian 12: the opt layer includes <suitesparse/cholmod.h> and links the library by
 # its absolute path (so the exported static library needs nothing in safesetConfig.cmake), and
@@ -85,7 +85,7 @@ safeset_layer(control DEPS safeset_synthesis)
 # Chapter 4: observer, estimation-error sets and the offline parts of the output-feedback MPC.
 safeset_layer(mpc DEPS safeset_control)
 # Chapter 5: set-membership identification and the safety filter.
-safeset_layer(filter DEPS safeset_control)
+safeset_layer(filter DEPS safeset_control PRIVATE_DEPS Boost::headers)  # Boost.Odeint: the ODE plants
 # Chapter 6 needs only core: occupancy polygons and CommonRoad scenarios are their own world.
 safeset_layer(traffic DEPS safeset_core Boost::headers PRIVATE_DEPS pugixml::pugixml)
 # yaml-cpp and nlohmann_json are PUBLIC: formats/spec_node.hpp exposes YAML::Node and the result

@@ -8,7 +8,7 @@ PACKAGES=(
   libopenblas0-serial                  # optimised serial BLAS/LAPACK for CHOLMOD, Clp, MUMPS (numerics §5.6)
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libpugixml-dev          # traffic: polygon clipping (Boost.Geometry), CommonRoad XML
+  libboost-dev libpugixml-dev          # traffic: Boost.Geometry, CommonRoad XML; filter: Boost.Odeint
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module and its tests
   librsvg2-bin python3-pil              # rendering test of the SVG plots (rsvg-convert, pixel checks)
   python3   # CLI end-to-end tests check the JSON output with the standard library

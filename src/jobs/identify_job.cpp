@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "safeset/core/error.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
@@ -10,7 +12,7 @@ namespace safeset {
 
 namespace {
 
-constexpr const char* kRuleForms = "identity, half_circle:P, half_sphere:P or half_sphere:P:SEED";
+constexpr const char* kRuleForms = "identity, half_circle:P, half_sphere:P, half_sphere:P:SEED or pairs:M:A-B,C-D,..";
 
 long long parseCount(std::string_view text, std::string_view rule, long long max) {
   long long value = 0;
@@ -43,6 +45,25 @@ Matrix generatorsFromRule(std::string_view rule, Index nx) {
     require(count >= nx, "--generators '" + std::string(rule) + "': need at least n_x = " + std::to_string(nx) +
                              " generators");
     return halfSphereGenerators(nx, count, static_cast<std::uint64_t>(seed));
+  }
+  if (name == "pairs" && colon != std::string_view::npos) {  // pairs:M:A-B,C-D (1-based states)
+    const auto second = rest.find(':');
+    require(second != std::string_view::npos, "--generators '" + std::string(rule) + "': expected pairs:M:A-B,C-D,..");
+    const long long per_pair = parseCount(rest.substr(0, second), rule, kMaxGenerators);
+    std::vector<std::pair<Index, Index>> pairs;
+    std::string_view list = rest.substr(second + 1);
+    while (!list.empty()) {
+      const auto comma = list.find(',');
+      const std::string_view item = list.substr(0, comma);
+      const auto dash = item.find('-');
+      require(dash != std::string_view::npos, "--generators '" + std::string(rule) + "': '" + std::string(item) +
+                                                  "' is not a pair A-B of state numbers");
+      const long long a = parseCount(item.substr(0, dash), rule, nx), b = parseCount(item.substr(dash + 1), rule, nx);
+      pairs.emplace_back(static_cast<Index>(a - 1), static_cast<Index>(b - 1));
+      list = comma == std::string_view::npos ? std::string_view() : list.substr(comma + 1);
+    }
+    require(!pairs.empty(), "--generators '" + std::string(rule) + "': no pairs");
+    return coupledPairGenerators(nx, pairs, static_cast<Index>(per_pair));
   }
   throw Error(ErrorCode::InvalidInput, "--generators '" + std::string(rule) + "': unknown rule (forms: " + kRuleForms + ")");
 }

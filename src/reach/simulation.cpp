@@ -57,6 +57,20 @@ class DisturbanceSampler {
 
 }  // namespace
 
+LinearSystem heldInputSampling(const LinearSystem& system, double h) {
+  system.validate();
+  require(system.time == TimeDomain::Continuous, "held-input sampling: the system must be continuous-time");
+  require(std::isfinite(h) && h > 0.0, "held-input sampling: the interval must be positive");
+  const Index nx = system.nx(), nu = system.nu(), nw = system.nw();
+  Matrix big = Matrix::Zero(nx + nu + nw, nx + nu + nw);
+  big.topLeftCorner(nx, nx) = system.A;
+  big.block(0, nx, nx, nu) = system.B;
+  big.block(0, nx + nu, nx, nw) = system.E;
+  const Matrix e = (big * h).exp();
+  requireFinite(e, "held-input sampling: the matrix exponential overflows (system.A * dt too large)");
+  return LinearSystem{TimeDomain::Discrete, e.topLeftCorner(nx, nx), e.block(0, nx, nx, nu), e.block(0, nx + nu, nx, nw), h};
+}
+
 Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, const Vector& x0,
                     const Controller& controller, const SimulationOptions& options) {
   system.validate();
@@ -72,22 +86,16 @@ Trajectory simulate(const LinearSystem& system, const Zonotope& disturbance, con
           "simulate: options.switch_probability must lie in [0, 1]");
   require(static_cast<bool>(controller), "simulate: controller is empty");
 
-  const Index nx = system.nx(), nu = system.nu(), nw = system.nw();
+  const Index nu = system.nu();
   const bool continuous = system.time == TimeDomain::Continuous;
   const int substeps = continuous ? options.substeps : 1;
 
   Matrix step_x = system.A, step_u = system.B, step_w = system.E;
   if (continuous) {
-    const double h = system.dt / static_cast<double>(substeps);
-    Matrix big = Matrix::Zero(nx + nu + nw, nx + nu + nw);
-    big.topLeftCorner(nx, nx) = system.A;
-    big.block(0, nx, nx, nu) = system.B;
-    big.block(0, nx + nu, nx, nw) = system.E;
-    const Matrix e = (big * h).exp();
-    requireFinite(e, "simulate: sub-step matrix exponential (system.A * dt too large)");
-    step_x = e.topLeftCorner(nx, nx);
-    step_u = e.block(0, nx, nx, nu);
-    step_w = e.block(0, nx + nu, nx, nw);
+    LinearSystem sub_step = heldInputSampling(system, system.dt / static_cast<double>(substeps));
+    step_x = std::move(sub_step.A);
+    step_u = std::move(sub_step.B);
+    step_w = std::move(sub_step.E);
   }
 
   DisturbanceSampler sampler(disturbance, options);

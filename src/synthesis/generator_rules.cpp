@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "safeset/core/error.hpp"
 
@@ -39,6 +40,30 @@ Matrix halfSphereGenerators(Index n, Index count, std::uint64_t seed) {
     v /= norm;
     if (v(0) < 0.0) v = -v;  // -v spans the same generator direction
     g.col(j) = v;
+  }
+  return g;
+}
+
+Matrix coupledPairGenerators(Index n, const std::vector<std::pair<Index, Index>>& pairs, Index per_pair) {
+  require(n >= 1, "coupled-pair generators: dimension must be >= 1");
+  require(per_pair >= 2, "coupled-pair generators: per_pair must be >= 2");
+  const Matrix circle = halfCircleGenerators(per_pair);
+  std::vector<Index> off_axis;  // the axes are the unit vectors, taken once
+  for (Index i = 1; i < per_pair; ++i) {
+    if (2 * i != per_pair) off_axis.push_back(i);
+  }
+  Matrix g = Matrix::Zero(n, n + static_cast<Index>(pairs.size() * off_axis.size()));
+  g.leftCols(n).setIdentity();
+  Index col = n;
+  for (const auto& [a, b] : pairs) {
+    require(a >= 0 && a < n && b >= 0 && b < n && a != b,
+            "coupled-pair generators: the pair (" + std::to_string(a + 1) + ", " + std::to_string(b + 1) +
+                ") must be two different states in 1.." + std::to_string(n));
+    for (const Index i : off_axis) {
+      g(a, col) = circle(0, i);
+      g(b, col) = circle(1, i);
+      ++col;
+    }
   }
   return g;
 }

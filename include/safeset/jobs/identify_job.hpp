@@ -25,8 +25,9 @@ struct IdentifyJobResult {
 };
 
 /// G_fixed from a rule: "identity" (I), "half_circle:P" (n_x = 2, P unit vectors at angles
-/// π i / P), "half_sphere:P" or "half_sphere:P:SEED" (synthesis/generator_rules.hpp; seed 1).
-/// InvalidInput naming the accepted forms otherwise.
+/// π i / P), "half_sphere:P" or "half_sphere:P:SEED" (synthesis/generator_rules.hpp; seed 1),
+/// "pairs:M:A-B,C-D,.." (coupledPairGenerators: I and the off-axis directions of half_circle:M
+/// in each plane of the coupled states A, B, numbered from 1). InvalidInput naming the accepted forms otherwise.
 [[nodiscard]] Matrix generatorsFromRule(std::string_view rule, Index nx);
 
 /// Identifies the model and writes its spec text. With the zonotope method and a template

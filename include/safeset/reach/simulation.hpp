@@ -51,6 +51,13 @@ struct Trajectory {
   int substeps = 1;                   ///< sub-steps per period actually used (1 for DT)
 };
 
+/// The exact sampled plant of a CT system over one interval h with the input and the
+/// disturbance both held constant over it: x(t + h) = A_h x(t) + B_h u + E_h w from
+/// e^{[[A, B, E], [0, 0, 0], [0, 0, 0]] h} = [[A_h, B_h, E_h], [0, I, 0], [0, 0, I]]
+/// (a DT system, dt = h). InvalidInput if `system` is not continuous-time, h <= 0 or the
+/// exponential overflows.
+[[nodiscard]] LinearSystem heldInputSampling(const LinearSystem& system, double h);
+
 /// Simulates the plant from x0 under `controller`. Throws InvalidInput on inconsistent
 /// dimensions (W must have dimension E.cols()), non-finite x0 or controller output, or invalid
 /// options.
