@@ -138,4 +138,12 @@ FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDes
   return design;
 }
 
+SafeSetResult recurrentSafeSet(const SafeSetProblem& problem, const FilterDesignOptions& options) {
+  return recurrentSet(problem, options);
+}
+
+void setTwoStepParallelotopeOf(const SafeSetProblem& problem, FilterDesign& design) {
+  setTwoStepParallelotope(problem, design);
+}
+
 }  // namespace safeset

@@ -7,6 +7,7 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/core/stopwatch.hpp"
+#include "safeset/filter/scaled_update.hpp"
 
 namespace safeset {
 
@@ -81,12 +82,17 @@ void UpdatingSafetyFilter::startUpdate() {
   ++counts_.updates;
   pending_violations_ = 0;
   box_grew_during_update_ = false;
-  std::shared_ptr<const Stage> from = latest_;
-  worker_ = std::async(std::launch::async, [from, box = box_, design = options_.design, filter = options_.filter] {
+  // The box rule re-solves (3.20) from the latest model; the scaled rule scales the initial
+  // (offline) design, Fig. 5.8 (scaled_update.hpp).
+  std::shared_ptr<const Stage> from = options_.rule == UpdateRule::Scaled ? initial_ : latest_;
+  worker_ = std::async(std::launch::async, [from, box = box_, rule = options_.rule, design = options_.design,
+                                            filter = options_.filter] {
     Outcome out;
     const Stopwatch clock;
-    try {  // Sec. 5.4.4: the enlarged box, Alg. 3.1, (3.20), Z_u, G_P
-      out.stage = std::make_shared<Stage>(updateFilterModel(from->model, box, design), box, filter);
+    try {  // Sec. 5.4.4: the enlarged box, Alg. 3.1, (3.20) or the scaling, Z_u, G_P
+      out.stage = std::make_shared<Stage>(rule == UpdateRule::Scaled ? scaledFilterModel(from->model, box, design)
+                                                                     : updateFilterModel(from->model, box, design),
+                                          box, filter);
     } catch (const Error& e) {
       out.stage.reset();
       out.message = e.what();

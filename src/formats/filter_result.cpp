@@ -28,6 +28,7 @@ nlohmann::json filterResultToJson(const ProblemSpec& spec, const FilterJobResult
   j["safeset_version"] = safesetVersion();
   j["command"] = "filter";
   j["spec"] = spec.source;
+  j["plant"] = r.plant;
   j["training"] = {{"source", r.training_source}, {"samples", r.training_samples}};
   const IdentifiedModel& m = r.model;
   j["identification"] = {{"method", toString(m.method)},
@@ -51,6 +52,7 @@ nlohmann::json filterResultToJson(const ProblemSpec& spec, const FilterJobResult
   j["update_clock"] = {{"clock", r.update.clock == UpdateClock::Measured ? "measured" : "fixed"},
                        {"periods", r.update.clock == UpdateClock::Measured ? nlohmann::json(nullptr)
                                                                            : nlohmann::json(r.update.periods)}};
+  j["update_rule"] = r.update.rule == UpdateRule::Scaled ? "scaled" : "box";
   const UpdatingFilterCounts& c = r.counts;
   j["counts"] = {{"steps", c.steps},
                  {"interventions", c.interventions},

@@ -1,10 +1,15 @@
 #include "safeset/formats/filter_spec.hpp"
 
 #include <cmath>
+#include <map>
+#include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "safeset/core/error.hpp"
 #include "safeset/formats/spec_problem.hpp"
+#include "safeset/reach/simulation.hpp"
 
 namespace safeset {
 namespace {
@@ -25,7 +30,49 @@ Interval requireBox(const ProblemSpec& spec, const std::optional<HPolytope>& p, 
   return *box;
 }
 
+// Relative tolerance of the check that system: is the linearisation of filter.plant.
+constexpr double kLinearizationTolerance = 1e-9;
+
+bool closeTo(const Matrix& given, const Matrix& expected) {
+  return given.rows() == expected.rows() && given.cols() == expected.cols() &&
+         ((given - expected).array().abs() <= kLinearizationTolerance * (1.0 + expected.array().abs())).all();
+}
+
+// filter.plant: {kind: .., <parameters of the kind>.., tolerance: ..}; system: must be its
+// linearisation at (0, 0) (continuous time, same n_x, n_u).
+NonlinearPlant parseNonlinearPlant(const ProblemSpec& spec, const SpecNode& node) {
+  const std::string kind = node.at("kind").choice({"quadrotor_longitudinal_6d"});
+  const NonlinearPlant defaults(kind);
+  std::vector<std::string> names = {"kind", "tolerance"};
+  for (const auto& [name, value] : defaults.parameters()) names.push_back(name);
+  node.requireMapWithKeys(std::vector<std::string_view>(names.begin(), names.end()));
+  std::map<std::string, double> parameters;
+  for (const auto& [name, value] : defaults.parameters()) {
+    if (auto v = node.find(name)) parameters[name] = v->number();
+  }
+  double tolerance = 1e-10;
+  if (auto v = node.find("tolerance")) {
+    tolerance = v->number();
+    if (!(tolerance > 0.0 && tolerance <= 1e-3)) v->fail("must be in (0, 1e-3]");
+  }
+  NonlinearPlant plant(kind, parameters, tolerance);
+  if (spec.system.time != TimeDomain::Continuous)
+    throw Error(ErrorCode::InvalidInput,
+                sourcePrefixed(spec, "filter.plant: system must be continuous-time (the linearisation of " + kind + ")"));
+  if (!closeTo(spec.system.A, plant.linearA()) || !closeTo(spec.system.B, plant.linearB()))
+    throw Error(ErrorCode::InvalidInput,
+                sourcePrefixed(spec, "filter.plant: system.A and system.B must be the linearisation of " + kind +
+                                         " at (x, u) = (0, 0) (n_x = " + std::to_string(plant.nx()) +
+                                         ", n_u = " + std::to_string(plant.nu()) + "; docs/spec.md#filter)"));
+  return plant;
+}
+
 }  // namespace
+
+Vector FilterSpec::nextState(const Vector& x, const Vector& u, const Vector& w) const {
+  if (nonlinear_plant) return nonlinear_plant->advance(x, u, plant.E * w, plant.dt);
+  return plant.A * x + plant.B * u + plant.E * w;
+}
 
 Vector FilterSpec::desiredAt(int k) const {
   Vector u = Vector::Zero(input_box.dim());
@@ -48,15 +95,17 @@ FilterSpec parseFilterSpec(const ProblemSpec& spec) {
   if (section == spec.sections.end())
     throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "missing section 'filter' (docs/spec.md#filter)"));
   const SpecNode& node = section->second;
-  node.requireMapWithKeys({"training", "generators", "max_steps", "erase_below", "initial_state", "initial_input",
+  node.requireMapWithKeys({"plant", "training", "generators", "max_steps", "erase_below", "initial_state", "initial_input",
                            "desired", "steps", "update"});
-  if (spec.system.time != TimeDomain::Discrete)
-    throw Error(ErrorCode::InvalidInput,
-                sourcePrefixed(spec, "filter: the true plant must be discrete-time (system.time: discrete, Sec. 5.2)"));
   if (!spec.feedback.K && !spec.feedback.lqr)
     throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "filter: the spec needs a 'feedback' section (K of (3.4))"));
   FilterSpec out;
   out.plant = spec.system;
+  if (auto plant = node.find("plant")) {
+    out.nonlinear_plant = parseNonlinearPlant(spec, *plant);
+  } else if (spec.system.time == TimeDomain::Continuous) {
+    out.plant = heldInputSampling(spec.system, spec.system.dt);  // exact, u and w held
+  }
   out.disturbance = spec.disturbance;
   out.state_box = requireBox(spec, spec.state_constraints, "constraints.state");
   out.input_box = requireBox(spec, spec.input_constraints, "constraints.input");
@@ -99,7 +148,9 @@ FilterSpec parseFilterSpec(const ProblemSpec& spec) {
   }
 
   if (auto update = node.find("update")) {
-    update->requireMapWithKeys({"clock", "periods"});
+    update->requireMapWithKeys({"rule", "clock", "periods"});
+    if (auto rule = update->find("rule"))
+      out.update.rule = rule->choice({"box", "scaled"}) == "scaled" ? UpdateRule::Scaled : UpdateRule::Box;
     if (auto clock = update->find("clock"))
       out.update.clock = clock->choice({"fixed", "measured"}) == "measured" ? UpdateClock::Measured : UpdateClock::Fixed;
     if (auto periods = update->find("periods")) {

@@ -31,18 +31,15 @@ Vector uniformIn(const Zonotope& w, std::mt19937_64& rng) {
   return w.center() + w.generators() * lambda;
 }
 
-Vector nextState(const LinearSystem& plant, const Vector& x, const Vector& u, const Vector& w) {
-  return plant.A * x + plant.B * u + plant.E * w;
-}
-
-// Sec. 5.5: N samples with x uniform in X, u uniform in U, w uniform in W_D of the true plant.
+// Sec. 5.5: N samples with x uniform in X, u uniform in U, w uniform in W of the true plant
+// (for the ODE plant of Sec. 5.5.3 x(t_{k+1}) is integrated, as the dissertation's ode45).
 TransitionData trainingData(const FilterSpec& f, int samples, std::mt19937_64& rng) {
   const Index nx = f.plant.nx(), nu = f.plant.nu();
   TransitionData data{Matrix(nx, samples), Matrix(nu, samples), Matrix(nx, samples)};
   for (int k = 0; k < samples; ++k) {
     data.x.col(k) = uniformIn(f.state_box, rng);
     data.u.col(k) = uniformIn(f.input_box, rng);
-    data.x_next.col(k) = nextState(f.plant, data.x.col(k), data.u.col(k), uniformIn(f.disturbance, rng));
+    data.x_next.col(k) = f.nextState(data.x.col(k), data.u.col(k), uniformIn(f.disturbance, rng));
   }
   return data;
 }
@@ -62,6 +59,9 @@ FilterJobResult designWithStream(const ProblemSpec& spec, const FilterJobOptions
   r.steps = options.steps > 0 ? options.steps : f.steps;
   r.seed = options.seed;
   r.update = f.update;
+  r.plant = f.nonlinear_plant ? f.nonlinear_plant->kind() + " (dopri5)"
+            : spec.system.time == TimeDomain::Continuous ? "continuous-time (sampled exactly)"
+                                                         : "discrete-time";
 
   TransitionData data;
   if (options.data) {
@@ -157,7 +157,7 @@ FilterJobResult runFilterJob(const ProblemSpec& spec, const FilterJobOptions& op
       r.applied.push_back(s.input);
     }
     const bool input_violated = testRows(U, s.input).violated;
-    x = nextState(f.plant, x, s.input, uniformIn(f.disturbance, rng));
+    x = f.nextState(x, s.input, uniformIn(f.disturbance, rng));
     const bool state_violated = testRows(X, x).violated;
     r.input_violations += input_violated ? 1 : 0;
     r.state_violations += state_violated ? 1 : 0;

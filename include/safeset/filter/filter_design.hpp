@@ -61,4 +61,11 @@ struct FilterDesign {
 [[nodiscard]] FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDesign& previous,
                                                 const FilterDesignOptions& options);
 
+/// Step 1 of the design alone (Alg. 3.1 with the recurrent margin), for the updates that do not
+/// re-solve (3.20) (scaled_update.hpp). Throws what smallStateFeedback throws.
+[[nodiscard]] SafeSetResult recurrentSafeSet(const SafeSetProblem& problem, const FilterDesignOptions& options);
+
+/// Step 4 of the design alone: sets design.c_P_offset, G_P and G_P⁻¹ for the model of `problem`.
+void setTwoStepParallelotopeOf(const SafeSetProblem& problem, FilterDesign& design);
+
 }  // namespace safeset

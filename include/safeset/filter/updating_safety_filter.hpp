@@ -42,7 +42,14 @@ namespace safeset {
 
 enum class UpdateClock { Fixed, Measured };
 
+/// How an update re-designs the filter for the enlarged box: Box re-solves (3.20)
+/// (updateFilterModel); Scaled keeps the centres of the *initial* design and scales generator j
+/// of Z_x*(t_0) and column j of every G_u(t_k) by one s_j (the simplified update of the 6-D/12-D
+/// examples, Fig. 5.8; scaled_update.hpp).
+enum class UpdateRule { Box, Scaled };
+
 struct UpdateOptions {
+  UpdateRule rule = UpdateRule::Box;
   UpdateClock clock = UpdateClock::Fixed;
   /// Fixed: sampling periods from an update's start to its installation, >= 1 (1: the
   /// dissertation's 57 ms of Sec. 5.5.2 fit in one period of 0.1 s).

@@ -24,6 +24,9 @@ struct BackupPeriod {
 
 /// What `safeset filter` computed (filled by jobs/filter_job.hpp).
 struct FilterJobResult {
+  /// The true plant: "discrete-time", "continuous-time (sampled exactly)" or the kind of the
+  /// nonlinear plant, e.g. "quadrotor_longitudinal_6d (dopri5)".
+  std::string plant;
   std::string training_source;   ///< "uniform" or the --data file
   Index training_samples = 0;
   IdentifiedModel model;

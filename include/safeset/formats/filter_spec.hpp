@@ -1,9 +1,18 @@
 #pragma once
 /// The `filter:` section of a spec (the robust safety filter of Chapter 5; docs/spec.md#filter).
-/// The spec's system, disturbance, constraints and feedback describe the *true* DT plant, its
-/// W_D, X, U and K (feedback.lqr: dlqr of the identified pair, not the true one):
+/// The spec's system, disturbance, constraints and feedback describe the *true* plant, its
+/// W, X, U and K (feedback.lqr: dlqr of the identified pair, not the true one). The true plant
+/// is one of:
+///   - a DT system (system.time: discrete), x+ = A x + B u + E w, w ∈ W (= W_D);
+///   - a CT LTI system (system.time: continuous), sampled exactly with u and w held over each
+///     period (reach/simulation.hpp heldInputSampling): x+ = A_D x + B_D u + E_D w, w ∈ W;
+///   - a named nonlinear CT plant (filter.plant, filter/nonlinear_plant.hpp), ẋ = f(x, u) + E w
+///     with u and w held, integrated by dopri5; system (continuous) must then be its
+///     linearisation at (0, 0) (checked: the model the identification approximates), E and dt
+///     are taken from it.
 ///
 ///   filter:
+///     plant: {kind: quadrotor_longitudinal_6d, g: 9.81, ..., tolerance: 1e-10}  # optional
 ///     training: {samples: 600}          # N uniform samples from X, U, W_D of the true plant
 ///                                       # (X, U boxes); ignored with --data
 ///     generators: half_circle:20        # G_fixed of (3.20), jobs/identify_job.hpp's rules
@@ -14,11 +23,13 @@
 ///     desired: uniform                  # ũ(t_k) uniform in U (box), or a sum of sines
 ///     desired: {sines: [{amplitude: [2], frequency: 0.01}, ..]}   # Σ a sin(π f k), in U
 ///     steps: 200                        # default closed-loop length T (k = 0 .. T-1)
-///     update: {clock: fixed, periods: 1} | {clock: measured}      # Sec. 5.4.4's simulated clock
+///     update: {rule: box, clock: fixed, periods: 1} | {clock: measured}   # Sec. 5.4.4; rule:
+///                                       # box (re-solve (3.20), default) | scaled (Fig. 5.8)
 #include <cstdint>
 #include <vector>
 
 #include "safeset/filter/filter_design.hpp"
+#include "safeset/filter/nonlinear_plant.hpp"
 #include "safeset/filter/updating_safety_filter.hpp"
 #include "safeset/formats/spec.hpp"
 #include "safeset/sets/interval.hpp"
@@ -32,8 +43,11 @@ struct DesiredSine {
 };
 
 struct FilterSpec {
-  LinearSystem plant;            ///< the true DT plant (x+ = A x + B u + E w)
-  Zonotope disturbance;          ///< the true W_D
+  /// The true plant as DT x+ = A x + B u + E w (CT LTI: heldInputSampling; unused when
+  /// nonlinear_plant is set, except for its dimensions, dt and E (the CT E of ẋ = f + E w)).
+  LinearSystem plant;
+  std::optional<NonlinearPlant> nonlinear_plant;  ///< filter.plant
+  Zonotope disturbance;          ///< the true W (w held over each period)
   Interval state_box;            ///< X as a box (required: training data and the closed loop)
   Interval input_box;            ///< U
   int training_samples = 0;
@@ -46,10 +60,12 @@ struct FilterSpec {
   UpdateOptions update;
   /// ũ(t_k) of the sines (uniform_desired = false).
   [[nodiscard]] Vector desiredAt(int k) const;
+  /// x(t_{k+1}) of the true plant from x(t_k) = x under u(t_k) = u and w(t_k) = w.
+  [[nodiscard]] Vector nextState(const Vector& x, const Vector& u, const Vector& w) const;
 };
 
 /// Parses spec.sections["filter"] with the plant of `spec`. InvalidInput naming the field: a
-/// missing section, a continuous-time plant, X or U missing or not boxes, no feedback, unknown
+/// missing section, a filter.plant whose system is not its linearisation, X or U missing or not boxes, no feedback, unknown
 /// keys, wrong shapes, x(t_0) ∉ X, u(t_0) ∉ U, sines that leave U for some k in [0, steps],
 /// fewer than n_x + n_u + 2 samples, periods < 1.
 [[nodiscard]] FilterSpec parseFilterSpec(const ProblemSpec& spec);
