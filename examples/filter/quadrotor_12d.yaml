@@ -43,6 +43,7 @@ feedback:
 filter:
   training: {samples: 1000}
   generators: pairs:6:1-4,2-5,3-6,4-8,5-7,7-10,8-11,9-12
+  generator_scaling: state_box
   max_steps: 50
   erase_below: 0.05
   initial_state: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]

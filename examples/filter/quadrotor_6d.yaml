@@ -39,6 +39,7 @@ filter:
   plant: {kind: quadrotor_longitudinal_6d, g: 9.81, d0: 70, d1: 17, n0: 55, n1: 0.6357142857142857, tolerance: 1e-10}
   training: {samples: 100}
   generators: pairs:16:1-3,2-4,5-6
+  generator_scaling: state_box
   max_steps: 50
   erase_below: 0.05
   initial_state: [0, 0, 0, 0, 0, 0]

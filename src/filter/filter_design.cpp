@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -29,6 +30,24 @@ Vector scalingsOf(const Zonotope& safe_set, const Matrix& fixed_generators) {
   Vector s(fixed_generators.cols());
   for (Index i = 0; i < s.size(); ++i) s[i] = safe_set.generators().col(i).norm() / fixed_generators.col(i).norm();
   return s;
+}
+
+// The smallest k with rank [B, AB, .., A^{k-1} B] = n_x (n_x if there is none): for a smaller
+// k_{x,0} the zero terminal constraint (3.20c) confines Z_x*(t_0) to a subspace, the cost is 0 for
+// every such k, and the "unchanged twice" rule of Sec. 5.5 would stop the search there (the 6-D
+// example: 0 at k_{x,0} = 1, 2; docs/numerics.md §11.4).
+int controllabilityIndex(const Matrix& A, const Matrix& B) {
+  const Index n = A.rows();
+  Matrix reachable(n, 0);
+  Matrix block = B;
+  for (Index k = 1; k <= n; ++k) {
+    Matrix next(n, reachable.cols() + block.cols());
+    next << reachable, block;
+    reachable = std::move(next);
+    if (Eigen::FullPivLU<Matrix>(reachable).rank() == n) return static_cast<int>(k);
+    block = A * block;
+  }
+  return static_cast<int>(n);
 }
 
 void requireDesignOptions(const SafeSetProblem& problem, const FilterDesignOptions& options) {
@@ -94,6 +113,7 @@ FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesig
   design.recurrent = recurrentSet(problem, options);
 
   LargeSafeSetOptions large = zeroTerminalOptions(options);
+  large.steps = std::min(options.max_steps, controllabilityIndex(problem.model.A_D, problem.model.B_D));
   SafeSetResult first = largeZeroTerminal(problem, design.recurrent, large);  // (3.20)
   design.steps = first.return_step;
 

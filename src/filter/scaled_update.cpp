@@ -53,11 +53,16 @@ ScalingRows scalingRows(const SafeSetProblem& problem, const SafeSetResult& desi
     const Index r = k * (nX + nU);
     rows.a.middleRows(r, nX) = (X.H() * G_x).cwiseAbs();
     rows.a.middleRows(r + nX, nU) = (U.H() * G_u).cwiseAbs();
+    // Term by term: the fused expressions trip GCC's -Wnull-dereference inside Eigen.
+    Vector state_centre = c_x;
+    state_centre += c_d;
+    Vector input_centre = K * c_d;
+    input_centre += c_u;
+    const Vector state_rows = X.H() * state_centre, input_rows = U.H() * input_centre;
     for (Index i = 0; i < nX; ++i)
-      rows.b[r + i] = X.h()[i] - X.H().row(i).dot(c_x + c_d) - spread_x[i] - backoff * (1.0 + std::abs(X.h()[i]));
+      rows.b[r + i] = X.h()[i] - state_rows[i] - spread_x[i] - backoff * (1.0 + std::abs(X.h()[i]));
     for (Index i = 0; i < nU; ++i)
-      rows.b[r + nX + i] =
-          U.h()[i] - U.H().row(i).dot(c_u + K * c_d) - spread_u[i] - backoff * (1.0 + std::abs(U.h()[i]));
+      rows.b[r + nX + i] = U.h()[i] - input_rows[i] - spread_u[i] - backoff * (1.0 + std::abs(U.h()[i]));
     c_x = m.A_D * c_x + m.B_D * c_u;  // (3.5) for the controllable part
     G_x = m.A_D * G_x + m.B_D * G_u;
   }
@@ -82,9 +87,7 @@ Vector perGeneratorScaling(const ScalingRows& rows, const Vector& weights) {
     vars[static_cast<size_t>(j)] = sigma[j];
     lp.setCost(sigma[j], weights[j]);
   }
-  for (Index i = 0; i < rows.b.size(); ++i) {
-    if (rows.a.row(i).maxCoeff() > 0.0) (void)lp.addDenseRows(rows.a.row(i), vars, -kInf, rows.b[i]);
-  }
+  (void)lp.addDenseRows(rows.a, vars, Vector::Constant(rows.b.size(), -kInf), rows.b);
   LpOptions options;
   options.maximize = true;
   const LpSolution solution = solveLp(lp, options);

@@ -95,7 +95,7 @@ FilterSpec parseFilterSpec(const ProblemSpec& spec) {
   if (section == spec.sections.end())
     throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "missing section 'filter' (docs/spec.md#filter)"));
   const SpecNode& node = section->second;
-  node.requireMapWithKeys({"plant", "training", "generators", "max_steps", "erase_below", "initial_state", "initial_input",
+  node.requireMapWithKeys({"plant", "training", "generators", "generator_scaling", "max_steps", "erase_below", "initial_state", "initial_input",
                            "desired", "steps", "update"});
   if (!spec.feedback.K && !spec.feedback.lqr)
     throw Error(ErrorCode::InvalidInput, sourcePrefixed(spec, "filter: the spec needs a 'feedback' section (K of (3.4))"));
@@ -117,6 +117,8 @@ FilterSpec parseFilterSpec(const ProblemSpec& spec) {
     if (auto n = training->find("samples")) out.training_samples = static_cast<int>(n->integer(min_samples, 10000000));
   }
   out.generators = node.at("generators").string();
+  if (auto v = node.find("generator_scaling"))
+    out.generators_in_state_units = v->choice({"unit", "state_box"}) == "state_box";
   if (auto v = node.find("max_steps")) out.design.max_steps = static_cast<int>(v->integer(1, 10000));
   if (auto v = node.find("erase_below")) out.design.erase_below = nonNegative(*v);
   const SpecNode x0 = node.at("initial_state");

@@ -100,6 +100,8 @@ FilterJobResult designWithStream(const ProblemSpec& spec, const FilterJobOptions
   const Stopwatch design_clock;
   FilterDesignOptions design = f.design;
   design.fixed_generators = generatorsFromRule(f.generators, nx);
+  if (f.generators_in_state_units)  // 1ᵀs in units of X: a rate of ±π/2 and a roll of ±π/12 weigh alike
+    design.fixed_generators = (0.5 * (f.state_box.upper() - f.state_box.lower())).asDiagonal() * design.fixed_generators;
   design.progress = options.progress;
   r.initial.design = designSafetyFilter(problem, design);
   r.design_seconds = design_clock.seconds();

@@ -16,6 +16,7 @@
 ///     training: {samples: 600}          # N uniform samples from X, U, W_D of the true plant
 ///                                       # (X, U boxes); ignored with --data
 ///     generators: half_circle:20        # G_fixed of (3.20), jobs/identify_job.hpp's rules
+///     generator_scaling: unit           # unit | state_box (rows times the half-widths of X)
 ///     max_steps: 50                     # k_x0 search limit (Sec. 5.5)
 ///     erase_below: 0.05                 # erase G_fixed columns with s* below this
 ///     initial_state: [-0.7, 1]          # x(t_0), in X
@@ -52,6 +53,9 @@ struct FilterSpec {
   Interval input_box;            ///< U
   int training_samples = 0;
   std::string generators;        ///< the G_fixed rule
+  /// generator_scaling: state_box: row i of G_fixed is multiplied by the half-width of X in x_i,
+  /// so that the directions and the cost 1ᵀs of (3.20a) are in units of X (default unit).
+  bool generators_in_state_units = false;
   FilterDesignOptions design;    ///< max_steps, erase_below (fixed_generators set by the job)
   Vector initial_state, initial_input;
   bool uniform_desired = true;
