@@ -122,6 +122,23 @@ TEST(UpdatingSafetyFilter, UpdatesFireAndNoConstraintIsViolated) {
   EXPECT_GT(updates, 4);
 }
 
+// The scaled update (Fig. 5.8) in the same closed loop: updates fire, every scaled set is
+// certified, and no constraint is violated.
+TEST(UpdatingSafetyFilter, ScaledUpdatesFireAndNoConstraintIsViolated) {
+  UpdateOptions options = updateOptions();
+  options.rule = UpdateRule::Scaled;
+  int updates = 0;
+  for (unsigned seed = 1; seed <= 2; ++seed) {
+    const LoopRun run = closedLoop(seed, 120, options);
+    EXPECT_EQ(run.state_violations, 0) << "seed " << seed;
+    EXPECT_EQ(run.input_violations, 0) << "seed " << seed;
+    EXPECT_GT(run.counts.conformance_violations, 0);
+    updates += run.counts.updates;
+    for (const UpdateRecord& u : run.updates) EXPECT_TRUE(u.succeeded) << u.message;
+  }
+  EXPECT_GT(updates, 2);
+}
+
 // The Fixed clock makes a run independent of the machine: the same seed, the same inputs.
 TEST(UpdatingSafetyFilter, FixedClockRunsAreReproducible) {
   const LoopRun a = closedLoop(9, 60, updateOptions(UpdateClock::Fixed, 3));

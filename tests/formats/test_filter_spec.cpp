@@ -49,6 +49,44 @@ TEST(FilterSpec, ParsesTheExamples) {
   EXPECT_EQ(u.disturbance.numGenerators(), 3);
 }
 
+// Sec. 5.5.3 / 5.5.4: the nonlinear plant by name and the CT LTI plant sampled exactly, both
+// with the scaled update.
+TEST(FilterSpec, ParsesTheQuadrotorExamples) {
+  const ProblemSpec spec6 = loadSpec(test::sourceDir() + "/examples/filter/quadrotor_6d.yaml");
+  const FilterSpec q6 = parseFilterSpec(spec6);
+  ASSERT_TRUE(q6.nonlinear_plant.has_value());
+  EXPECT_EQ(q6.nonlinear_plant->kind(), "quadrotor_longitudinal_6d");
+  EXPECT_DOUBLE_EQ(q6.nonlinear_plant->parameters().at("d1"), 17.0);
+  EXPECT_EQ(q6.update.rule, UpdateRule::Scaled);
+  EXPECT_TRUE(q6.generators_in_state_units);
+  EXPECT_EQ(q6.training_samples, 100);
+  EXPECT_LE(q6.nextState(Vector::Zero(6), Vector::Zero(2), Vector::Zero(6)).cwiseAbs().maxCoeff(), 1e-14);  // hover
+  const FilterSpec q12 = parseFilterSpec(loadSpec(test::sourceDir() + "/examples/filter/quadrotor_12d.yaml"));
+  EXPECT_FALSE(q12.nonlinear_plant.has_value());
+  EXPECT_EQ(q12.plant.time, TimeDomain::Discrete);  // sampled exactly with u, w held
+  EXPECT_EQ(q12.plant.E.cols(), 3);
+  EXPECT_NEAR(q12.plant.E(3, 0), 0.1, 1e-15);  // wind on v_x for dt = 0.1 s
+  EXPECT_NEAR(q12.plant.E(0, 0), 0.005, 1e-15);
+  EXPECT_EQ(q12.training_samples, 1000);
+  // The default update rule stays box.
+  EXPECT_EQ(parseFilterSpec(parseSpec(exampleText(), "msd.yaml")).update.rule, UpdateRule::Box);
+  // filter.plant needs its linearisation in system: and knows its parameters.
+  std::string text = readTextFile(test::sourceDir() + "/examples/filter/quadrotor_6d.yaml");
+  const std::string rate = "[0, 0, 0, 0, -70, -17]";
+  std::string wrong = text;
+  wrong.replace(wrong.find(rate), rate.size(), "[0, 0, 0, 0, -60, -17]");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)parseFilterSpec(parseSpec(wrong, "q6.yaml")); }).find("linearisation"),
+            std::string::npos);
+  std::string unknown = text;
+  unknown.replace(unknown.find("n0: 55"), 6, "mass: 1");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)parseFilterSpec(parseSpec(unknown, "q6.yaml")); }).find("mass"),
+            std::string::npos);
+  std::string rule = text;
+  rule.replace(rule.find("rule: scaled"), 12, "rule: exact");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)parseFilterSpec(parseSpec(rule, "q6.yaml")); }).find("rule"),
+            std::string::npos);
+}
+
 TEST(FilterSpec, MeasuredClock) {
   const FilterSpec s = parseFilterSpec(parseSpec(edited("  steps: 201", "  steps: 201\n  update: {clock: measured}"),
                                                  "msd.yaml"));

@@ -87,7 +87,11 @@ TEST(IdentifyJob, GeneratorRules) {
   EXPECT_EQ(generatorsFromRule("half_circle:20", 2).cols(), 20);
   EXPECT_EQ(generatorsFromRule("half_sphere:70", 3).cols(), 70);
   EXPECT_EQ(generatorsFromRule("half_sphere:70:1", 3), generatorsFromRule("half_sphere:70", 3));
-  for (const char* bad : {"circle:3", "half_circle", "half_circle:0", "half_circle:x", "half_sphere:2", "half_sphere:5:-1"}) {
+  // The quadrotor rules of examples/filter: 48 (6-D) and 44 (12-D) directions.
+  EXPECT_EQ(generatorsFromRule("pairs:16:1-3,2-4,5-6", 6).cols(), 48);
+  EXPECT_EQ(generatorsFromRule("pairs:6:1-4,2-5,3-6,4-8,5-7,7-10,8-11,9-12", 12).cols(), 44);
+  for (const char* bad : {"circle:3", "half_circle", "half_circle:0", "half_circle:x", "half_sphere:2", "half_sphere:5:-1",
+                          "pairs:4", "pairs:4:1-4", "pairs:4:1-1", "pairs:1:1-2", "pairs:4:12"}) {
     EXPECT_THROW((void)generatorsFromRule(bad, 3), Error) << bad;
   }
   TransitionData data = loadTransitionCsv(examplePath("msd_2d_noisy.csv"));

@@ -13,6 +13,20 @@ namespace {
 
 LinearSystem doubleIntegrator() { return test::doubleIntegratorCT(0.1); }
 
+// The held-input sampling of the double integrator: A_h = [[1, h], [0, 1]], B_h = [h²/2; h],
+// E_h = ∫ e^{Aτ} dτ E over [0, h].
+TEST(Simulation, HeldInputSamplingIsExact) {
+  const double h = 0.1;
+  const LinearSystem s = heldInputSampling(doubleIntegrator(), h);
+  EXPECT_EQ(s.time, TimeDomain::Discrete);
+  EXPECT_DOUBLE_EQ(s.dt, h);
+  EXPECT_LE((s.A - Matrix{{1.0, h}, {0.0, 1.0}}).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LE((s.B - Matrix{{h * h / 2.0}, {h}}).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_LE((s.E - Matrix{{h, h * h / 2.0}, {0.0, h}}).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_THROW((void)heldInputSampling(s, h), Error);  // already discrete-time
+  EXPECT_THROW((void)heldInputSampling(doubleIntegrator(), 0.0), Error);
+}
+
 TEST(Simulation, ExactForConstantInputAndDisturbance) {
   // With a constant disturbance the sampled states follow the closed form of the double
   // integrator: x1+ = x1 + dt x2 + dt^2/2 (u + w2) + dt w1, x2+ = x2 + dt (u + w2).
