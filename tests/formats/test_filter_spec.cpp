@@ -100,7 +100,10 @@ TEST(FilterSpec, BadInputNamesTheField) {
   EXPECT_NE(errorOf(edited("initial_input: [-0.2]", "initial_input: [2.6]")).find("u(t_0) must lie in U"),
             std::string::npos);
   EXPECT_NE(errorOf(edited("  max_steps: 50", "  max_steps: 50\n  colour: red")).find("colour"), std::string::npos);
-  EXPECT_NE(errorOf(edited("time: discrete", "time: continuous")).find("discrete-time"), std::string::npos);
+  // A named plant is continuous-time, and system: must be its linearisation.
+  EXPECT_NE(errorOf(edited("  max_steps: 50", "  max_steps: 50\n  plant: {kind: quadrotor_longitudinal_6d}"))
+                .find("continuous-time"),
+            std::string::npos);
   EXPECT_NE(errorOf(edited("feedback: {K: [[-4.12, -5.32]]}\n", "")).find("feedback"), std::string::npos);
   EXPECT_NE(errorOf(edited("  steps: 201", "  steps: 201\n  update: {clock: measured, periods: 2}")).find("periods"),
             std::string::npos);
