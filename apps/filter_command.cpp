@@ -27,6 +27,7 @@ struct FilterArgs {
   std::string out_path;
   std::string data_path;
   std::string plot_path;
+  std::string plot_updates_path;
   int steps = 0;
   std::uint64_t seed = 1;
   Verbosity verbosity = Verbosity::Normal;
@@ -50,6 +51,8 @@ int runFilter(const FilterArgs& args) {
   const nlohmann::json j = filterResultToJson(spec, result);
   if (!args.out_path.empty()) writeJsonFile(j, args.out_path);
   if (!args.plot_path.empty()) writeSvgFile(plotFilterInputsSvg(j, &spec, PlotOptions{}, "filter result"), args.plot_path);
+  if (!args.plot_updates_path.empty())
+    writeSvgFile(plotFilterUpdatesSvg(j, &spec, PlotOptions{}, "filter result"), args.plot_updates_path);
 
   std::ostream& summary = args.out_path == "-" ? std::cerr : std::cout;
   if (args.verbosity != Verbosity::Quiet || result.totalViolations() > 0) {
@@ -84,6 +87,8 @@ Command addFilterCommand(CLI::App& app) {
   filter->add_option("--data", args->data_path,
                      "training data CSV (x1.., u1.., x1_next..) instead of uniform samples of the true plant");
   filter->add_option("--plot", args->plot_path, "also draw desired vs applied input into this SVG file (Fig. 5.3)");
+  filter->add_option("--plot-updates", args->plot_updates_path,
+                     "also draw the model updates over log time and the bounds of W_D into this SVG file (Figs. 5.5, 5.6)");
   addVerbosityFlags(*filter, args->verbosity, "");
   return {filter, [args] { return runFilter(*args); }};
 }

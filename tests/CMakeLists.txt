@@ -40,7 +40,7 @@ foreach(t ${_cli_tests})
 endforeach()
 # The 3-D example of Sec. 5.5.2 designs for about 20 s on a loaded machine.
 set_tests_properties(cli.filter_unstable_3d PROPERTIES LABELS "cli;slow")
-# The quadrotor examples of Sec. 5.5.3/5.5.4 with reduced designs (~30 s on a loaded machine).
+# The 6-D quadrotor of Sec. 5.5.3 with a reduced design (~30 s CPU, ~65 s on a loaded machine).
 set_tests_properties(cli.filter_quadrotor PROPERTIES LABELS "cli;slow")
 
 # The installed package works for a consumer project (find_package + safeset::safeset).

@@ -611,6 +611,87 @@ std::string plotFilterInputsSvg(const nlohmann::json& result, const ProblemSpec*
   return svg.render();
 }
 
+std::string plotFilterUpdatesSvg(const nlohmann::json& result, const ProblemSpec* spec, const PlotOptions& options,
+                                 const std::string& source) {
+  require(result.is_object() && stringEntry(result, "command") == "filter",
+          source + ": command: expected a filter result");
+  require(result.contains("identification") && result["identification"].contains("W_D"),
+          source + ": identification.W_D: missing");
+  require(result.contains("updates") && result["updates"].is_array(), source + ": updates: missing");
+  const auto boundsOf = [&](const nlohmann::json& box, const std::string& where) {
+    require(box.is_object() && box.contains("lower") && box.contains("upper"), source + ": " + where + ": expected {lower, upper}");
+    return std::make_pair(vectorFromJson(box["lower"], source + ": " + where + ".lower"),
+                          vectorFromJson(box["upper"], source + ": " + where + ".upper"));
+  };
+  const double dt = spec ? spec->system.dt : 1.0;
+  // Log time axis (Fig. 5.5): log10 of t = k dt; an update starts at k >= 1 (a violation is seen
+  // one step after its sample), and the identified bounds are drawn from t = dt.
+  const auto logTime = [&](double k) { return std::log10(dt * std::max(1.0, k)); };
+  const auto identified = boundsOf(result["identification"]["W_D"], "identification.W_D");
+  const Index n = identified.first.size();
+  std::vector<double> times;
+  std::vector<std::pair<Vector, Vector>> bounds{identified};
+  for (std::size_t u = 0; u < result["updates"].size(); ++u) {
+    const nlohmann::json& update = result["updates"][u];
+    require(update.contains("start_step") && update["start_step"].is_number_integer(),
+            source + ": updates[" + std::to_string(u) + "].start_step: expected an integer");
+    times.push_back(logTime(update["start_step"].get<double>()));
+    bounds.push_back(boundsOf(update["W_D"], "updates[" + std::to_string(u) + "].W_D"));
+    require(bounds.back().first.size() == n, source + ": updates[" + std::to_string(u) + "].W_D: wrong dimension");
+  }
+  const double t_end = logTime(result.contains("steps") && result["steps"].is_number() ? result["steps"].get<double>()
+                                                                                         : 1.0);
+  const int panels = static_cast<int>(n) + 1;
+  const int cols = options.columns > 0 ? options.columns : std::min(panels, 3);
+  const int rows = (panels + cols - 1) / cols;
+  SvgFigure svg(rows, cols, options.panel_width, options.panel_height * 0.6);
+  svg.setTitle(options.title.empty() ? "safety filter: model updates (Fig. 5.5) and bounds of W_D (Fig. 5.6)"
+                                     : options.title);
+  const Style count_style = Style::outlined(kTrajectory, 1.2);
+  const Style event = Style::filledOutlined(kRecurrentStroke, 1.0, kRecurrentStroke, 0.8);
+  const Style upper_style = Style::outlined(kViolating, 1.2);
+  const Style lower_style = Style::outlined(kTerminalStroke, 1.2);
+  const double t0 = logTime(1.0);
+  {
+    SvgPanel& panel = svg.panel(0, 0);
+    panel.setAspect(Aspect::Free);
+    panel.setAxisLabels("log10 t [s]", "updates");
+    std::vector<Point2> staircase{{t0, 0.0}};
+    for (std::size_t u = 0; u < times.size(); ++u) {
+      staircase.push_back({times[u], static_cast<double>(u)});
+      staircase.push_back({times[u], static_cast<double>(u + 1)});
+      panel.marker({times[u], static_cast<double>(u + 1)}, 2.0, event);
+    }
+    staircase.push_back({std::max(t_end, staircase.back().x), static_cast<double>(times.size())});
+    panel.polyline(staircase, count_style);
+  }
+  for (Index i = 0; i < n; ++i) {
+    const int p = static_cast<int>(i) + 1;
+    SvgPanel& panel = svg.panel(p / cols, p % cols);
+    panel.setAspect(Aspect::Free);
+    const std::string name = spec && spec->state_names && static_cast<std::size_t>(i) < spec->state_names->size()
+                                 ? (*spec->state_names)[static_cast<std::size_t>(i)]
+                                 : "x_" + std::to_string(i + 1);
+    panel.setAxisLabels("log10 t [s]", "W_D bounds, " + name);
+    std::vector<Point2> lower{{t0, bounds[0].first(i)}}, upper{{t0, bounds[0].second(i)}};
+    for (std::size_t u = 0; u < times.size(); ++u) {
+      lower.push_back({times[u], lower.back().y});
+      lower.push_back({times[u], bounds[u + 1].first(i)});
+      upper.push_back({times[u], upper.back().y});
+      upper.push_back({times[u], bounds[u + 1].second(i)});
+    }
+    const double last = std::max(t_end, lower.back().x);
+    lower.push_back({last, lower.back().y});
+    upper.push_back({last, upper.back().y});
+    panel.polyline(lower, lower_style);
+    panel.polyline(upper, upper_style);
+  }
+  svg.addLegendEntry("number of updates (at their start)", count_style);
+  svg.addLegendEntry("upper bound of W_D", upper_style);
+  svg.addLegendEntry("lower bound of W_D", lower_style);
+  return svg.render();
+}
+
 std::string plotMpcTimeSeriesSvg(const nlohmann::json& result, const ProblemSpec* spec, const PlotOptions& options,
                                  const std::string& source) {
   require(result.is_object() && stringEntry(result, "command") == "mpc", source + ": command: expected an mpc result");

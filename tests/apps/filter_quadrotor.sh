@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# `safeset filter` on the quadrotor examples of Sec. 5.5.3/5.5.4, with their designs reduced so
-# the test stays short (the full designs take minutes, docs/numerics.md §11.6): the 6-D nonlinear
-# plant (5.13) integrated by dopri5, with 12 instead of 48 directions (pairs:4) and k_x0 <= 30;
-# the 12-D CT LTI plant sampled exactly, with k_x0 <= 6. Checks: the plant, the scaled update
-# rule, no constraint violation of the true plant, and every failed update says why (the old
-# backup keeps running). Labelled slow (the reduced 6-D design alone is ~30 s on a loaded machine).
+# `safeset filter` on the quadrotor example of Sec. 5.5.3 with its design reduced so the test
+# stays short (the full design takes minutes, docs/numerics.md §11.6): the 6-D nonlinear
+# plant (5.13) integrated by dopri5, with 12 instead of 48 directions (pairs:4) and k_x0 <= 30.
+# Checks: the plant, the scaled update rule, no constraint violation of the true plant, every
+# failed update says why (the old backup keeps running), and the figure of --plot-updates.
+# Labelled slow (the reduced design is ~30 s CPU, 65 s on a loaded machine). The 12-D example
+# has no short run: its reduced designs are flat sets without x(t_0) (numerics §11.6).
 # Usage (CTest): bash filter_quadrotor.sh <path-to-safeset-binary> <source-dir>
 set -uo pipefail
 safeset="$1"
@@ -13,7 +14,7 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 sed -e 's/pairs:16:1-3,2-4,5-6/pairs:4:1-3,2-4,5-6/' -e 's/max_steps: 50/max_steps: 30/' \
   "$src/examples/filter/quadrotor_6d.yaml" > "$tmp/q6.yaml"
-"$safeset" filter "$tmp/q6.yaml" --steps 200 --seed 1 --out "$tmp/q6.json" -q \
+"$safeset" filter "$tmp/q6.yaml" --steps 200 --seed 1 --out "$tmp/q6.json" --plot-updates "$tmp/q6.svg" -q \
   || { echo "FAIL: filter quadrotor_6d (exit $?)"; exit 1; }
 python3 - "$tmp/q6.json" <<'PY' || exit 1
 import json, sys
@@ -27,3 +28,4 @@ for u in r["updates"]:
 print("quadrotor 6-D: %d updates (%d failed) in %d steps, %d interventions"
       % (r["counts"]["updates"], r["counts"]["failed_updates"], r["steps"], r["counts"]["interventions"]))
 PY
+grep -q 'log10 t' "$tmp/q6.svg" || { echo "FAIL: no updates figure (Figs. 5.5/5.6)"; exit 1; }

@@ -279,6 +279,23 @@ TEST(Plot, MpcResultAndItsTimeSeries) {
             ErrorCode::InvalidInput);
 }
 
+TEST(Plot, FilterResultUpdatesAndBounds) {
+  const nlohmann::json j = nlohmann::json::parse(R"({
+    "command": "filter", "steps": 1000,
+    "identification": {"W_D": {"lower": [-0.03, -0.02], "upper": [0.03, 0.02]}},
+    "updates": [{"start_step": 5, "W_D": {"lower": [-0.035, -0.02], "upper": [0.03, 0.02]}},
+                {"start_step": 300, "W_D": {"lower": [-0.035, -0.02], "upper": [0.031, 0.025]}}]})");
+  const std::string svg = plotFilterUpdatesSvg(j, nullptr, PlotOptions{}, "filter.json");
+  EXPECT_NE(svg.find("log10 t [s]"), std::string::npos);
+  EXPECT_NE(svg.find("W_D bounds, x_2"), std::string::npos);
+  EXPECT_NE(svg.find("upper bound of W_D"), std::string::npos);
+  nlohmann::json bare = j;
+  bare.erase("identification");
+  EXPECT_NE(test::invalidInputMessage([&] { (void)plotFilterUpdatesSvg(bare, nullptr, PlotOptions{}, "filter.json"); })
+                .find("filter.json: identification.W_D: missing"),
+            std::string::npos);
+}
+
 TEST(Plot, FilterResultDesiredAndAppliedInput) {
   const nlohmann::json j = nlohmann::json::parse(R"({
     "command": "filter", "design": {"k_x0": 3},

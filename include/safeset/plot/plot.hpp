@@ -96,6 +96,14 @@ struct PlotOptions {
 [[nodiscard]] std::string plotFilterInputsSvg(const nlohmann::json& result, const ProblemSpec* spec,
                                               const PlotOptions& options, const std::string& source = "result");
 
+/// The model updates of a `safeset filter` result over a log time axis (log10 of t = k dt):
+/// the number of updates at their start steps (Fig. 5.5) and, one panel per state, the lower and
+/// upper bounds of Ŵ_D from the identified box through every update (Fig. 5.6). Uses title,
+/// columns, panel_width and panel_height (× 0.6). InvalidInput "<source>: ..." for a file that
+/// is not a filter result or lacks identification.W_D / updates.
+[[nodiscard]] std::string plotFilterUpdatesSvg(const nlohmann::json& result, const ProblemSpec* spec,
+                                               const PlotOptions& options, const std::string& source = "result");
+
 /// Parses "i,j" (state numbers counted from 1, as in x_1) into a 0-based pair. InvalidInput
 /// naming `what` (e.g. "--dims") if malformed or i == j; the upper bound is checked when plotting.
 [[nodiscard]] std::pair<Index, Index> parseDimsPair(const std::string& text, const std::string& what = "--dims");
