@@ -1,5 +1,5 @@
 #pragma once
-/// Alg. 5.1 with the online model updates of Sec. 5.4.4 (box variant, model_update.hpp): a
+/// Alg. 5.1 with the online model updates of Sec. 5.4.4 (box or scaled, UpdateRule): a
 /// SafetyFilter whose model is enlarged whenever a new sample is not conformant.
 ///
 /// At step k, with the measured x(t_k) and the desired ũ(t_{k+1}):
