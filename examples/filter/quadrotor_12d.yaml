@@ -9,9 +9,9 @@
 # (x4, x8), (x5, x7), (x7, x10), (x8, x11), (x9, x12), the 4 off-axis directions of 6 on the
 # half circle (30, 60, 120, 150 degrees): 12 + 8 x 4 = 44 directions.
 #   ./build/release/safeset filter examples/filter/quadrotor_12d.yaml --steps 100000 --out out/filter_12d.json
-# Measured (seed 1, loaded 2-core machine; docs/numerics.md §11.6): with max_steps 20 the design
-# took 356 s and kept 9 of 44 directions, a flat set without x(t_0) = 0 (exit 2); the full search
-# to k_x0 = 50 was not run (the dissertation: 40 min, 20 updates of 1.01 s).
+# Measured (seed 1, shared 2-core machine; docs/numerics.md §11.6): the design (k_x0 = 50) took
+# 1768 s and kept 13 of 44 directions; its Z_x*(t_0) does not contain x(t_0) = 0, so the run
+# stops with exit 2 before the closed loop (the dissertation: 40 min, 20 updates of 1.01 s).
 name: 12-D quadrotor (Sec. 5.5.4)
 system:
   time: continuous

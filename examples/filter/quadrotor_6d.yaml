@@ -8,10 +8,10 @@
 # G_fixed (the dissertation's 6x48 of [143] is not printed): I and, in each plane of the coupled
 # pairs (x1, x3), (x2, x4), (x5, x6), the 14 off-axis directions of 16 on the half circle: 48.
 #   ./build/release/safeset filter examples/filter/quadrotor_6d.yaml --steps 100000 --out out/filter_6d.json
-# Measured (seed 1, 2000 steps, loaded 2-core machine; docs/numerics.md §11.6): design 966 s
-# (k_x0 = 48, 11 of 48 directions kept; the dissertation: 19 s), conformance did not hold: 23
-# non-conformant samples, 23 scaled updates (none failed), update time median 26 ms, max 41 ms
-# (the dissertation: 145 +- 8 ms), 516 interventions, 0 constraint violations.
+# Measured (seed 1, 1e5 steps, shared 2-core machine; docs/numerics.md §11.6): design 430 s
+# (k_x0 = 48, 11 of 48 directions kept; the dissertation: 19 s); conformance did not hold: 53
+# non-conformant samples, 53 scaled updates (none failed), update time mean 13.5 ms, max 38 ms
+# (the dissertation: 145 +- 8 ms), 25 610 interventions, 0 constraint violations.
 name: nonlinear 6-D longitudinal quadrotor (Sec. 5.5.3)
 system:
   # The linearisation of (5.13) at (x, u) = (0, 0) (checked against filter.plant): the model the
