@@ -15,6 +15,7 @@
 #include "safeset/sets/containment.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
+#include "msd_filter_model.hpp"
 #include "test_support.hpp"
 
 namespace safeset {
@@ -22,35 +23,13 @@ namespace {
 
 using test::codeOf;
 
-FilterDesignOptions designOptions() {
-  FilterDesignOptions options;
-  options.fixed_generators = halfCircleGenerators(20);
-  options.max_steps = 15;
-  return options;
-}
-
-const FilterModel& initialModel() {
-  static const std::unique_ptr<FilterModel> model = [] {
-    const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
-    const Interval U(Vector{{-2.5}}, Vector{{2.5}});
-    const LinearSystem system{TimeDomain::Discrete, Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}},
-                              Matrix::Identity(2, 2), 0.1};
-    auto out = std::make_unique<FilterModel>();
-    out->problem = SafeSetProblem{discretize(system, Interval::symmetric(Vector::Constant(2, 0.01)).toZonotope()),
-                                  X.toPolytope(), U.toPolytope(), Matrix{{-4.12, -5.32}}, Zonotope()};
-    out->design = designSafetyFilter(out->problem, designOptions());
-    return out;
-  }();
-  return *model;
-}
-
 // σ_j of generator j (0 for a zero column of the initial set).
 double scalingOf(const Matrix& updated, const Matrix& initial, Index j) {
   return initial.col(j).norm() > 0.0 ? updated.col(j).norm() / initial.col(j).norm() : 0.0;
 }
 
 void expectScaledVersionOfInitial(const FilterModel& updated, const DisturbanceBox& box) {
-  const FilterDesign& before = initialModel().design;
+  const FilterDesign& before = test::msdInitialModel().design;
   const FilterDesign& after = updated.design;
   EXPECT_TRUE(after.safe_set.certificate.holds) << after.safe_set.certificate.summary;
   EXPECT_TRUE(after.recurrent.certificate.holds);
@@ -80,24 +59,27 @@ void expectScaledVersionOfInitial(const FilterModel& updated, const DisturbanceB
 
 TEST(ScaledUpdate, ScaledSetIsCertifiedAndConformantToTheEnlargedBox) {
   const DisturbanceBox box{Vector{{-0.01, -0.012}}, Vector{{0.015, 0.01}}};
-  const FilterModel per_generator = scaledFilterModel(initialModel(), box, designOptions());
+  const FilterModel per_generator = scaledFilterModel(test::msdInitialModel(), box, test::msdDesignOptions());
   expectScaledVersionOfInitial(per_generator, box);
-  const FilterModel uniform = scaledFilterModel(initialModel(), box, designOptions(), ScaledUpdateVariant::Uniform);
+  const FilterModel uniform =
+      scaledFilterModel(test::msdInitialModel(), box, test::msdDesignOptions(), ScaledUpdateVariant::Uniform);
   expectScaledVersionOfInitial(uniform, box);
   // The LP over σ ∈ [0, 1]^p is at least as good as its feasible point σ = uniform.
   EXPECT_GE(per_generator.design.safe_set.cost, uniform.design.safe_set.cost - 1e-9);
-  EXPECT_LT(per_generator.design.safe_set.cost, initialModel().design.safe_set.cost + 1e-12);
+  EXPECT_LT(per_generator.design.safe_set.cost, test::msdInitialModel().design.safe_set.cost + 1e-12);
   // G_P grows with Ŵ (the updated (5.9d)).
-  EXPECT_GT(std::abs(per_generator.design.G_P.determinant()), std::abs(initialModel().design.G_P.determinant()));
+  EXPECT_GT(std::abs(per_generator.design.G_P.determinant()),
+            std::abs(test::msdInitialModel().design.G_P.determinant()));
 }
 
 TEST(ScaledUpdate, NoScaledSetIsAnError) {
   // The disturbance part alone leaves X: never a set that is not certified.
   const DisturbanceBox huge{Vector{{-0.5, -0.5}}, Vector{{0.5, 0.5}}};
-  const ErrorCode code = codeOf([&] { (void)scaledFilterModel(initialModel(), huge, designOptions()); });
+  const ErrorCode code =
+      codeOf([&] { (void)scaledFilterModel(test::msdInitialModel(), huge, test::msdDesignOptions()); });
   EXPECT_TRUE(code == ErrorCode::NotCertified || code == ErrorCode::Infeasible) << static_cast<int>(code);
-  EXPECT_EQ(codeOf([&] { (void)scaledFilterModel(initialModel(), DisturbanceBox{Vector::Zero(3), Vector::Zero(3)},
-                                                 designOptions()); }),
+  const DisturbanceBox wrong_size{Vector::Zero(3), Vector::Zero(3)};
+  EXPECT_EQ(codeOf([&] { (void)scaledFilterModel(test::msdInitialModel(), wrong_size, test::msdDesignOptions()); }),
             ErrorCode::InvalidInput);
 }
 

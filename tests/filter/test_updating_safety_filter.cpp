@@ -13,6 +13,7 @@
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
+#include "msd_filter_model.hpp"
 #include "test_support.hpp"
 
 namespace safeset {
@@ -20,44 +21,13 @@ namespace {
 
 using test::codeOf;
 
-constexpr double kModelW = 0.01;
 constexpr double kTrueW = 0.013;
-
-const Matrix& plantA() {
-  static const Matrix A{{1.0, 0.1}, {-0.3, 0.8}};
-  return A;
-}
-const Matrix& plantB() {
-  static const Matrix B{{0.0}, {0.1}};
-  return B;
-}
-
-FilterDesignOptions designOptions() {
-  FilterDesignOptions options;
-  options.fixed_generators = halfCircleGenerators(20);
-  options.max_steps = 15;
-  return options;
-}
-
-const FilterModel& initialModel() {
-  static const std::unique_ptr<FilterModel> model = [] {
-    const Interval X(Vector{{-1.0, -0.4}}, Vector{{1.0, 1.0}});
-    const Interval U(Vector{{-2.5}}, Vector{{2.5}});
-    const LinearSystem system{TimeDomain::Discrete, plantA(), plantB(), Matrix::Identity(2, 2), 0.1};
-    auto out = std::make_unique<FilterModel>();
-    out->problem = SafeSetProblem{discretize(system, Interval::symmetric(Vector::Constant(2, kModelW)).toZonotope()),
-                                  X.toPolytope(), U.toPolytope(), Matrix{{-4.12, -5.32}}, Zonotope()};
-    out->design = designSafetyFilter(out->problem, designOptions());
-    return out;
-  }();
-  return *model;
-}
 
 UpdateOptions updateOptions(UpdateClock clock = UpdateClock::Fixed, int periods = 1) {
   UpdateOptions options;
   options.clock = clock;
   options.periods = periods;
-  options.design = designOptions();
+  options.design = test::msdDesignOptions();
   return options;
 }
 
@@ -71,7 +41,7 @@ struct LoopRun {
 
 // Closed loop of the true plant under bang-bang desired inputs ũ = ±2.5.
 LoopRun closedLoop(unsigned seed, int steps, const UpdateOptions& options) {
-  const FilterModel& model = initialModel();
+  const FilterModel& model = test::msdInitialModel();
   const HPolytope& X = model.problem.state_constraints;
   const HPolytope& U = model.problem.input_constraints;
   std::mt19937_64 rng(seed);
@@ -85,7 +55,7 @@ LoopRun closedLoop(unsigned seed, int steps, const UpdateOptions& options) {
     const UpdatingFilterStep s = filter.step(x, desired);
     run.inputs.push_back(s.input);
     if (!U.contains(s.input, 1e-9)) ++run.input_violations;
-    x = plantA() * x + plantB() * s.input + Vector{{kTrueW * unit(rng), kTrueW * unit(rng)}};
+    x = test::msdPlantA() * x + test::msdPlantB() * s.input + Vector{{kTrueW * unit(rng), kTrueW * unit(rng)}};
     if (!X.contains(x, 1e-9)) ++run.state_violations;
   }
   run.counts = filter.counts();
@@ -104,7 +74,7 @@ TEST(UpdatingSafetyFilter, UpdatesFireAndNoConstraintIsViolated) {
     EXPECT_GT(run.counts.interventions, 0);
     EXPECT_EQ(run.counts.steps, 120);
     updates += run.counts.updates;
-    DisturbanceBox previous = disturbanceBoxOf(initialModel().problem.model.disturbance);
+    DisturbanceBox previous = disturbanceBoxOf(test::msdInitialModel().problem.model.disturbance);
     for (const UpdateRecord& u : run.updates) {
       EXPECT_TRUE(u.succeeded) << u.message;
       EXPECT_EQ(u.periods, 1);  // the Fixed clock
@@ -162,21 +132,21 @@ TEST(UpdatingSafetyFilter, MeasuredClockChargesWholePeriods) {
 // A jump far outside Ŵ_D asks for a box no safe set exists for: the update fails, the filter
 // says so and keeps the old backup running (and stays safe while the plant behaves).
 TEST(UpdatingSafetyFilter, FailedUpdateKeepsTheOldBackup) {
-  UpdatingSafetyFilter filter(initialModel(), updateOptions());
+  UpdatingSafetyFilter filter(test::msdInitialModel(), updateOptions());
   filter.reset(Vector::Zero(1));
   Vector x = Vector::Zero(2);
   UpdatingFilterStep s = filter.step(x, Vector::Zero(1));
-  x = plantA() * x + plantB() * s.input + Vector{{0.0, 0.35}};  // ŵ_2 = 0.35: X has no room
+  x = test::msdPlantA() * x + test::msdPlantB() * s.input + Vector{{0.0, 0.35}};  // ŵ_2 = 0.35: X has no room
   s = filter.step(x, Vector::Zero(1));
   EXPECT_FALSE(s.conformant);
   EXPECT_TRUE(s.update_started);
   EXPECT_TRUE(s.backup);
   for (int k = 2; k < 20; ++k) {
-    x = plantA() * x + plantB() * s.input;
+    x = test::msdPlantA() * x + test::msdPlantB() * s.input;
     s = filter.step(x, Vector::Constant(1, 2.5));
     EXPECT_TRUE(s.backup);
     EXPECT_TRUE(s.updating);
-    EXPECT_TRUE(initialModel().problem.state_constraints.contains(x, 1e-9));
+    EXPECT_TRUE(test::msdInitialModel().problem.state_constraints.contains(x, 1e-9));
   }
   ASSERT_EQ(filter.updates().size(), 1U);
   EXPECT_FALSE(filter.updates()[0].succeeded);
@@ -189,7 +159,7 @@ TEST(UpdatingSafetyFilter, FailedUpdateKeepsTheOldBackup) {
 // installed but superseded (never adopted), and the update restarts at once from its model
 // with the merged box (CH4_CH5.md §5 item 17).
 TEST(UpdatingSafetyFilter, ViolationDuringAnUpdateRestartsItWithMergedBounds) {
-  UpdatingSafetyFilter filter(initialModel(), updateOptions(UpdateClock::Fixed, 3));
+  UpdatingSafetyFilter filter(test::msdInitialModel(), updateOptions(UpdateClock::Fixed, 3));
   filter.reset(Vector::Zero(1));
   Vector x = Vector::Zero(2);
   const Vector jumps[] = {Vector{{0.0, 0.0}}, Vector{{0.012, 0.0}}, Vector{{0.0, -0.012}}};
@@ -197,7 +167,7 @@ TEST(UpdatingSafetyFilter, ViolationDuringAnUpdateRestartsItWithMergedBounds) {
   for (int k = 0; k < 12; ++k) {
     steps.push_back(filter.step(x, Vector::Zero(1)));
     const Vector w = k < 2 ? jumps[k + 1] : Vector::Zero(2);
-    x = plantA() * x + plantB() * steps.back().input + w;
+    x = test::msdPlantA() * x + test::msdPlantB() * steps.back().input + w;
   }
   EXPECT_TRUE(steps[1].update_started);
   EXPECT_FALSE(steps[2].conformant);
@@ -211,7 +181,7 @@ TEST(UpdatingSafetyFilter, ViolationDuringAnUpdateRestartsItWithMergedBounds) {
   EXPECT_EQ(filter.updates()[1].installed_step, 7);
   EXPECT_EQ(filter.updates()[1].violations, 1);
   EXPECT_DOUBLE_EQ(filter.updates()[1].box.upper[0], filter.updates()[0].box.upper[0]);
-  EXPECT_LT(filter.updates()[1].box.lower[1], -kModelW);
+  EXPECT_LT(filter.updates()[1].box.lower[1], -test::kMsdModelW);
   EXPECT_GE(filter.updates()[1].adopted_step, 7);
   for (int k = 1; k < 7; ++k) EXPECT_TRUE(steps[static_cast<size_t>(k)].updating) << "step " << k;
   EXPECT_EQ(&filter.activeModel(), &filter.latestModel());
@@ -221,11 +191,11 @@ TEST(UpdatingSafetyFilter, ViolationDuringAnUpdateRestartsItWithMergedBounds) {
 TEST(UpdatingSafetyFilter, BadInputIsInvalidInput) {
   UpdateOptions bad = updateOptions();
   bad.periods = 0;
-  EXPECT_EQ(codeOf([&] { UpdatingSafetyFilter f(initialModel(), bad); }), ErrorCode::InvalidInput);
-  FilterModel rotated = initialModel();
+  EXPECT_EQ(codeOf([&] { UpdatingSafetyFilter f(test::msdInitialModel(), bad); }), ErrorCode::InvalidInput);
+  FilterModel rotated = test::msdInitialModel();
   rotated.problem.model.disturbance = Zonotope(Vector::Zero(2), Matrix{{0.01, 0.01}, {-0.01, 0.01}});
   EXPECT_EQ(codeOf([&] { UpdatingSafetyFilter f(rotated, updateOptions()); }), ErrorCode::InvalidInput);
-  UpdatingSafetyFilter filter(initialModel(), updateOptions());
+  UpdatingSafetyFilter filter(test::msdInitialModel(), updateOptions());
   EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(2), Vector::Zero(1)); }), ErrorCode::InvalidInput);
   filter.reset(Vector::Zero(1));
   EXPECT_EQ(codeOf([&] { (void)filter.step(Vector::Zero(3), Vector::Zero(1)); }), ErrorCode::InvalidInput);
