@@ -208,15 +208,7 @@ BENCHMARK(BM_FilterStepUnstable3d)->Iterations(20000)->Unit(benchmark::kMicrosec
 // bound by 1e-4 to 1e-3). The target of issue 14: mean <= 5 ms (the dissertation: 57 ± 4 ms).
 // Counters: the phases of the two syntheses in ms (model = building programs and reachable sets,
 // solve = inside Clp, certify = the a-posteriori certificate).
-void BM_FilterUpdateUnstable3d(benchmark::State& state) {
-  const FilterModel& model = unstable3dModel();
-  DisturbanceBox box = disturbanceBoxOf(model.problem.model.disturbance);
-  box.upper.array() += static_cast<double>(state.range(0)) * 1e-4;
-  FilterModel updated;
-  for (auto _ : state) {
-    updated = updateFilterModel(model, box, FilterDesignOptions{});
-    benchmark::DoNotOptimize(updated);
-  }
+void reportUpdate(benchmark::State& state, const FilterModel& updated) {
   const SynthesisTiming& small = updated.design.recurrent.timing;
   const SynthesisTiming& large = updated.design.safe_set.timing;
   state.counters["alg3.1_ms"] = 1e3 * small.total_seconds;
@@ -231,7 +223,42 @@ void BM_FilterUpdateUnstable3d(benchmark::State& state) {
     state.counters[key] = updated.design.safe_set.values.at(key);
   state.counters["lp_iterations"] = static_cast<double>(updated.design.safe_set.solver.iterations);
 }
+
+void BM_FilterUpdateUnstable3d(benchmark::State& state) {
+  const FilterModel& model = unstable3dModel();
+  DisturbanceBox box = disturbanceBoxOf(model.problem.model.disturbance);
+  box.upper.array() += static_cast<double>(state.range(0)) * 1e-4;
+  FilterModel updated;
+  for (auto _ : state) {
+    updated = updateFilterModel(model, box, FilterDesignOptions{});
+    benchmark::DoNotOptimize(updated);
+  }
+  reportUpdate(state, updated);
+}
 BENCHMARK(BM_FilterUpdateUnstable3d)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
+
+// The same update as UpdatingSafetyFilter runs it (FilterDesignOptions::warm_start): the dual
+// simplex from the basis of the previous update. The boxes alternate between two neighbours
+// (upper bounds + Arg / 1e4 and + (Arg + 1) / 1e4), so every timed solve starts from the basis
+// of a different right-hand side.
+void BM_FilterUpdateUnstable3dWarm(benchmark::State& state) {
+  const FilterModel& model = unstable3dModel();
+  DisturbanceBox a = disturbanceBoxOf(model.problem.model.disturbance);
+  DisturbanceBox b = a;
+  a.upper.array() += static_cast<double>(state.range(0)) * 1e-4;
+  b.upper.array() += static_cast<double>(state.range(0) + 1) * 1e-4;
+  FilterDesignOptions options;
+  options.warm_start = std::make_shared<LpBasis>();
+  FilterModel updated = updateFilterModel(model, a, options);  // seeds the basis
+  bool flip = false;
+  for (auto _ : state) {
+    updated = updateFilterModel(model, flip ? a : b, options);
+    flip = !flip;
+    benchmark::DoNotOptimize(updated);
+  }
+  reportUpdate(state, updated);
+}
+BENCHMARK(BM_FilterUpdateUnstable3dWarm)->Arg(1)->Arg(10)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -150,6 +150,7 @@ FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDes
   large.auto_steps = false;
   large.steps = previous.steps;  // Sec. 5.5: the final k_x0 of the offline design
   large.fixed_generators = previous.fixed_generators;
+  large.solver.lp.basis = options.warm_start.get();
   design.safe_set = largeZeroTerminal(problem, design.recurrent, large);  // (2) (3.20), (3) Z_u (3.21)
   design.steps = previous.steps;
   design.fixed_generators = previous.fixed_generators;

@@ -44,6 +44,10 @@ UpdatingSafetyFilter::UpdatingSafetyFilter(FilterModel initial, const UpdateOpti
   require(isBox(initial.problem.model.disturbance),
           "updating safety filter: the box update of Sec. 5.4.4 needs a box W_D (identify with the box method (5.6))");
   options_.design.progress = nullptr;  // the worker must not report into the caller's sink
+  // The box rule re-solves (3.20) of one shape, one update at a time: warm-started simplex.
+  if (options_.rule == UpdateRule::Box && options_.design.warm_start == nullptr) {
+    options_.design.warm_start = std::make_shared<LpBasis>();
+  }
   DisturbanceBox box = disturbanceBoxOf(initial.problem.model.disturbance);
   initial_ = std::make_shared<Stage>(std::move(initial), std::move(box), options.filter);
   active_ = initial_;

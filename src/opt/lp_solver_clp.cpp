@@ -199,6 +199,14 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
   model.setPrimalTolerance(options.primal_tolerance);
 
   LpAlgorithm algorithm = options.algorithm;
+  LpBasis* const basis = options.basis;
+  const bool warm = basis != nullptr && basis->num_variables == n && basis->num_rows == m &&
+                    basis->status.size() == static_cast<std::size_t>(n + m);
+  if (warm) {
+    // LpOptions::basis: the dual simplex from the stored basis, without presolve.
+    model.copyinStatus(basis->status.data());
+    algorithm = LpAlgorithm::DualSimplex;
+  }
   if (algorithm == LpAlgorithm::Automatic || algorithm == LpAlgorithm::StructuredBarrier) {
     algorithm = lp.numNonzeros() > options.barrier_min_nonzeros ? LpAlgorithm::Barrier
                                                                 : LpAlgorithm::DualSimplex;
@@ -218,7 +226,7 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
                                                    : ClpSolve::useBarrierNoCross);
       break;
   }
-  solve_options.setPresolveType(options.presolve ? ClpSolve::presolveOn : ClpSolve::presolveOff);
+  solve_options.setPresolveType(options.presolve && !warm ? ClpSolve::presolveOn : ClpSolve::presolveOff);
 
   LpSolution sol;
   SolveInfo& info = sol.info;
@@ -230,7 +238,11 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
 
   const Stopwatch solve_start;
   try {
-    model.initialSolve(solve_options);
+    if (warm) {
+      model.dual(0);  // 0: keep the status arrays as the starting basis
+    } else {
+      model.initialSolve(solve_options);
+    }
   } catch (const CoinError& e) {  // Clp reports internal failures by throwing
     info.solve_seconds = solve_start.seconds();
     info.status = SolveStatus::NumericalFailure;
@@ -367,6 +379,22 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
       message += "; infeasible per clp, but no Farkas certificate passed the check";
     }
   }
+  if (warm && status != SolveStatus::Optimal) {
+    // The warm start did not end with an accepted optimum: the same program cold (its verdict
+    // or optimum stands; the basis is replaced by the cold solve's if that is optimal).
+    basis->status.clear();
+    LpSolution cold = solveLpWithClp(lp, options);
+    cold.info.message = "warm start ended " + std::string(toString(status)) + " (" + message + "); cold: " +
+                        cold.info.message;
+    cold.info.iterations += iterations;
+    return cold;
+  }
+  if (basis != nullptr && status == SolveStatus::Optimal) {
+    basis->num_variables = n;
+    basis->num_rows = m;
+    basis->status.assign(model.statusArray(), model.statusArray() + n + m);
+  }
+  if (warm) message += "; warm start from the stored basis";
   info.solve_seconds = solve_start.seconds();
   info.iterations = iterations;
   info.status = status;

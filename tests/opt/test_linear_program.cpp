@@ -299,6 +299,53 @@ LinearProgram randomLp(std::mt19937& rng, int n, int m, double density) {
   return lp;
 }
 
+// A fixed random program (box [-1, 1]^30, 20 dense rows) whose right-hand sides move by `shift`:
+// neighbours of one shape, as the safety filter's updates re-solve them.
+LinearProgram shiftedLp(double shift) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(30, -1.0, 1.0);
+  for (int j = 0; j < 30; ++j) lp.setCost(v[j], u(rng));
+  for (int i = 0; i < 20; ++i) {
+    std::vector<Term> terms;
+    for (int j = 0; j < 30; ++j) terms.push_back({v[j], u(rng)});
+    lp.addRow(terms, -kInf, 0.5 + shift * (1.0 + 0.1 * i));
+  }
+  return lp;
+}
+
+TEST(LpSolver, WarmStartFromAStoredBasis) {
+  LpBasis basis;
+  LpOptions warm;
+  warm.basis = &basis;
+  const LpSolution first = solveLp(shiftedLp(0.0), warm);
+  ASSERT_EQ(first.info.status, SolveStatus::Optimal) << first.info.message;
+  EXPECT_EQ(basis.status.size(), std::size_t{50});
+  const LinearProgram next = shiftedLp(0.02);
+  const LpSolution cold = solveLp(next);
+  const LpSolution again = solveLp(next, warm);
+  ASSERT_EQ(again.info.status, SolveStatus::Optimal) << again.info.message;
+  EXPECT_NE(again.info.message.find("warm start"), std::string::npos) << again.info.message;
+  EXPECT_NEAR(again.info.objective, cold.info.objective, 1e-9 * (1.0 + std::abs(cold.info.objective)));
+  EXPECT_LE(again.info.iterations, cold.info.iterations);
+  // A program of another shape starts cold and leaves its own basis.
+  const LpSolution other = solveLp(textbookLp(), warm);
+  ASSERT_EQ(other.info.status, SolveStatus::Optimal);
+  EXPECT_NEAR(other.info.objective, -2.8, 1e-9);
+  EXPECT_EQ(other.info.message.find("warm start"), std::string::npos);
+  EXPECT_EQ(basis.num_variables, 2);
+  // An infeasible neighbour of the same shape (rows <= -99.5 while |a_i^T x| <= 30 on the box):
+  // the warm start does not end optimal, so the program is solved cold, and the verdict carries
+  // a checked certificate.
+  (void)solveLp(shiftedLp(0.0), warm);
+  const LinearProgram infeasible = shiftedLp(-100.0);
+  const LpSolution verdict = solveLp(infeasible, warm);
+  EXPECT_EQ(verdict.info.status, SolveStatus::Infeasible) << verdict.info.message;
+  EXPECT_NE(verdict.info.message.find("warm start ended"), std::string::npos) << verdict.info.message;
+  EXPECT_TRUE(isFarkasCertificate(infeasible, verdict.farkas, 1e-9));
+}
+
 TEST(LpSolver, RandomLpsAllAlgorithmsAgree) {
   std::mt19937 rng(12345);
   for (int trial = 0; trial < 6; ++trial) {

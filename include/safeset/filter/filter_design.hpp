@@ -11,8 +11,10 @@
 ///   4. <c_P, G_P> = reduce(Â Ŵ ⊕ Ŵ, 1) (PCA), (5.9d): G_P does not depend on the step, so it
 ///      and G_P⁻¹ are computed once for (5.9)/(5.10) (Lemma 5.5).
 /// Every set is certified by the synthesis layer (certificate.hpp).
+#include <memory>
 #include <optional>
 
+#include "safeset/opt/lp_solver.hpp"
 #include "safeset/synthesis/safe_set_result.hpp"
 #include "safeset/synthesis/small_state_feedback.hpp"
 
@@ -30,6 +32,11 @@ struct FilterDesignOptions {
   /// S_Kx is not a near-point for noise-free data (docs/numerics.md §11.4).
   double recurrent_margin = 1e-6;
   ProgressSink progress;
+  /// redesignSafetyFilter: the simplex basis of the previous (3.20) re-solve, shared by the
+  /// copies of these options (LpOptions::basis). The box updates re-solve one program shape
+  /// with new constant parts of the rows, so the dual simplex restarts from the last basis;
+  /// UpdatingSafetyFilter sets one for its box rule. Null: cold solves.
+  std::shared_ptr<LpBasis> warm_start;
 };
 
 struct FilterDesign {

@@ -17,6 +17,7 @@
 /// a simplex method (primal after dual simplex, dual otherwise) and scaling off; if the answer
 /// is still not accepted the status is NumericalFailure.
 #include <limits>
+#include <vector>
 
 #include "safeset/opt/linear_program.hpp"
 #include "safeset/opt/solution.hpp"
@@ -38,6 +39,14 @@ enum class LpAlgorithm {
   /// (Optimal, or Infeasible/Unbounded with a verified certificate), Clp solves the program as
   /// Automatic would without linking rows, and info.message says so.
   StructuredBarrier,
+};
+
+/// A simplex basis: Clp's status of every column, then of every row, of a program with
+/// num_variables columns and num_rows rows. Empty until a solve stored one.
+struct LpBasis {
+  Index num_variables = 0;
+  Index num_rows = 0;
+  std::vector<unsigned char> status;
 };
 
 struct LpOptions {
@@ -80,6 +89,14 @@ struct LpOptions {
   /// generators, N = 4 (191k nonzeros: 2.9 s vs 7.2 s, where Clp's answer also needed a
   /// retry), and 1.6–4.7× faster on the (2.15) certificate LPs.
   Index structured_min_nonzeros = 50000;
+  /// Warm start for a sequence of neighbouring programs of one shape (the safety filter's
+  /// updates re-solve (3.20) with new constant parts of the rows): where Clp solves the program
+  /// and `basis` holds a basis of the same numbers of columns and rows, the dual simplex starts
+  /// from it (no presolve; a changed right-hand side keeps it dual feasible), and every optimal
+  /// Clp answer stores its final basis there. Null: cold starts. The answer is checked as
+  /// always; a warm start that does not end optimal is repeated cold. Not shared between
+  /// concurrent solves.
+  LpBasis* basis = nullptr;
 };
 
 struct LpSolution {
