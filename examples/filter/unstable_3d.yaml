@@ -27,6 +27,7 @@ filter:
   initial_input: [0, 0]
   desired: uniform
   steps: 1000
-  # Our update (Alg. 3.1 + (3.20) + certificate) takes 0.12-0.18 s on a loaded 2-core machine
-  # (the dissertation: 57 ms): charged as 2 sampling periods, deterministically.
+  # Our update (Alg. 3.1 + (3.20) + certificate) takes 5-8 ms warm-started (the first, cold
+  # one 50-140 ms; the dissertation: 57 ms): charged as 2 sampling periods, deterministically,
+  # so the runs are the same as with the cold solves (docs/numerics.md §11.6).
   update: {clock: fixed, periods: 2}
