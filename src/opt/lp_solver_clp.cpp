@@ -275,7 +275,26 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
   std::string message = "clp status " + std::to_string(model.status()) + ", secondary " +
                         std::to_string(model.secondaryStatus());
   const bool accepted_first = assess();
-  if (status == SolveStatus::Infeasible || status == SolveStatus::Unbounded) {
+  // Clp's Farkas ray (dual simplex; its sign convention is not documented, so both signs are
+  // tried) counts only if it passes isFarkasCertificate on the unscaled program.
+  auto checkedRay = [&]() -> bool {
+    const std::unique_ptr<double[]> ray(model.infeasibilityRay());
+    if (ray == nullptr) return false;
+    Vector r = Eigen::Map<const Vector>(ray.get(), m);
+    const double s = r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
+    if (!(s > 0.0) || !std::isfinite(s)) return false;
+    r /= s;
+    for (const double sign : {1.0, -1.0}) {
+      if (isFarkasCertificate(lp, sign * r, options.residual_tolerance)) {
+        sol.farkas = sign * r;
+        return true;
+      }
+    }
+    return false;
+  };
+  // A ray of the first solve that passes the check settles an infeasibility claim.
+  const bool certified = status == SolveStatus::Infeasible && checkedRay();
+  if ((status == SolveStatus::Infeasible && !certified) || status == SolveStatus::Unbounded) {
     // Clp's infeasibility/unboundedness claims on its scaled model were wrong on badly scaled
     // synthesis programs (generators near 1e-6): confirm with the other simplex method on the
     // unscaled model before reporting them.
@@ -339,28 +358,11 @@ LpSolution detail::solveLpWithClp(const LinearProgram& lp, const LpOptions& opti
     }
   }
   if (status == SolveStatus::Infeasible) {
-    // A verdict only with a checked certificate: Clp's Farkas ray (dual simplex; its sign
-    // convention is not documented, so both signs are tried) must pass isFarkasCertificate on
-    // the unscaled program. Without one the answer is a numerical failure, and the caller's
-    // fallback (the structured method, which reports Infeasible only with a checked
-    // certificate, or the other simplex method) decides.
-    auto checkedRay = [&]() -> bool {
-      const std::unique_ptr<double[]> ray(model.infeasibilityRay());
-      if (ray == nullptr) return false;
-      Vector r = Eigen::Map<const Vector>(ray.get(), m);
-      const double s = r.size() > 0 ? r.lpNorm<Eigen::Infinity>() : 0.0;
-      if (!(s > 0.0) || !std::isfinite(s)) return false;
-      r /= s;
-      for (const double sign : {1.0, -1.0}) {
-        if (isFarkasCertificate(lp, sign * r, options.residual_tolerance)) {
-          sol.farkas = sign * r;
-          return true;
-        }
-      }
-      return false;
-    };
-    bool checked = checkedRay();
-    if (!checked && algorithm != LpAlgorithm::PrimalSimplex) {
+    // A verdict only with a checked certificate. Without one the answer is a numerical failure,
+    // and the caller's fallback (the structured method, which reports Infeasible only with a
+    // checked certificate, or the other simplex method) decides.
+    bool checked = certified || checkedRay();
+    if (!checked && !certified && algorithm != LpAlgorithm::PrimalSimplex) {
       // The confirmation above ran the primal simplex (after the dual simplex or the barrier),
       // which leaves no ray: the dual simplex from where it stopped.
       try {
