@@ -43,6 +43,10 @@ find_package(Boost 1.74 REQUIRED)  # header-only: Boost.Geometry (traffic), Boos
 # its absolute path (so the exported static library needs nothing in safesetConfig.cmake), and
 # libgomp (which CHOLMOD links anyway) to keep CHOLMOD's OpenMP regions on one thread.
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# The reduced Newton method calls dsyrk/dpotrf/dtrsm of the system BLAS/LAPACK directly (the
+# libraries CHOLMOD links anyway; Debian libblas-dev, liblapack-dev), by absolute path as CHOLMOD.
+find_library(LAPACK_LIBRARY lapack REQUIRED)
+find_library(BLAS_LIBRARY blas REQUIRED)
 
 set(SAFESET_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
     -Wcast-align -Woverloaded-virtual -Wnull-dereference)
@@ -77,7 +81,8 @@ endfunction()
 
 include(GNUInstallDirs)
 safeset_layer(core)
-safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT ${CHOLMOD_LIBRARY} gomp)
+safeset_layer(opt DEPS safeset_core PRIVATE_DEPS PkgConfig::CLP PkgConfig::IPOPT ${CHOLMOD_LIBRARY} ${LAPACK_LIBRARY}
+  ${BLAS_LIBRARY} gomp)
 safeset_layer(sets DEPS safeset_opt)
 safeset_layer(reach DEPS safeset_sets)
 safeset_layer(synthesis DEPS safeset_reach)

@@ -395,7 +395,7 @@ void validate(const LinearProgram& lp, std::span<const Term> log_terms, const Lo
   require(o.large_block_rows >= 0, "InteriorPointOptions::large_block_rows must be >= 0");
   require(o.threads >= 1, "InteriorPointOptions::threads must be >= 1");
   require(o.newton == InteriorPointNewton::Automatic || o.newton == InteriorPointNewton::Blocks ||
-              o.newton == InteriorPointNewton::Supernodal,
+              o.newton == InteriorPointNewton::Supernodal || o.newton == InteriorPointNewton::Reduced,
           "InteriorPointOptions::newton is not a valid InteriorPointNewton");
   const Index n = lp.numVariables();
   require(o.initial_point.size() == 0 || o.initial_point.size() == n,
@@ -430,39 +430,186 @@ constexpr double kAnalyseSupernodalFlops = 1e8;
 constexpr double kDenseBlockSecondsPerFlop = 1.3e-10;
 constexpr double kSparseBlockSecondsPerFlop = 5.5e-10;
 constexpr double kSupernodalSecondsPerFlop = 1.0e-9;
+constexpr double kReducedSecondsPerFlop = 3.0e-11;
+// Below this estimate the other methods are fast anyway and Automatic keeps them (the random LPs
+// of the tests: one small block, where the variable-space matrices of the reduced method are
+// worse conditioned than the normal equations).
+constexpr double kReducedMinFlops = 1e7;
 
-bool supernodalPredictedFaster(const InteriorPointStructure& st) {
+double blocksPredictedSeconds(const InteriorPointStructure& st) {
   const double dense = st.block_flops - st.sparse_block_flops;
-  return kSupernodalSecondsPerFlop * st.supernodal_flops <
-         kDenseBlockSecondsPerFlop * dense + kSparseBlockSecondsPerFlop * st.sparse_block_flops;
+  return kDenseBlockSecondsPerFlop * dense + kSparseBlockSecondsPerFlop * st.sparse_block_flops;
 }
 
-std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, const std::vector<char>& linking,
-                                                       const InteriorPointOptions& o) {
+// Blocks or Supernodal by their predicted times (or the one `o` forces); `st` carries the
+// analyses made so far and is completed.
+std::unique_ptr<detail::NormalSolver> makeFactorizingSolver(const SparseMatrix& a, const std::vector<char>& linking,
+                                                            const InteriorPointOptions& o, InteriorPointStructure st,
+                                                            std::unique_ptr<detail::StructuredNormalSolver> blocks) {
   const Stopwatch clock;
-  auto blocks = std::make_unique<detail::StructuredNormalSolver>(a, linking, o);
-  InteriorPointStructure st = blocks->stats();
-  st.analysis_seconds = clock.seconds();
-  // An empty matrix (no rows or no columns left after the presolve) has nothing to factor:
-  // the block solver handles it.
+  const double earlier = st.analysis_seconds;
+  if (!blocks) {
+    blocks = std::make_unique<detail::StructuredNormalSolver>(a, linking, o);
+    const double reduced_flops = st.reduced_flops;
+    st = blocks->stats();
+    st.reduced_flops = reduced_flops;
+  }
   const bool empty = a.rows() == 0 || a.cols() == 0 || a.nonZeros() == 0;
   const bool analyse = !empty && (o.newton == InteriorPointNewton::Supernodal ||
-                                  (o.newton == InteriorPointNewton::Automatic && st.block_flops > kAnalyseSupernodalFlops));
+                                  (o.newton != InteriorPointNewton::Blocks && st.block_flops > kAnalyseSupernodalFlops));
   if (!analyse) {
+    st.analysis_seconds = earlier + clock.seconds();
     blocks->stats() = st;
     return blocks;
   }
   auto super = std::make_unique<detail::SupernodalNormalSolver>(a);
   st.supernodal_flops = super->stats().supernodal_flops;
   st.factor_nonzeros = super->stats().factor_nonzeros;
-  st.analysis_seconds += super->stats().analysis_seconds;
-  if (o.newton == InteriorPointNewton::Automatic && !supernodalPredictedFaster(st)) {
+  st.analysis_seconds = earlier + clock.seconds();
+  if (o.newton != InteriorPointNewton::Supernodal &&
+      !(kSupernodalSecondsPerFlop * st.supernodal_flops < blocksPredictedSeconds(st))) {
     blocks->stats() = st;
     return blocks;
   }
   st.newton = InteriorPointNewton::Supernodal;
   super->stats() = st;
   return super;
+}
+
+// The reduced method with a safety net: an iteration whose reduced factorisation fails (after
+// its shifts), or whose probe solve misses M y = r by more than kReducedSolveTolerance
+// relative (backward error, r = M 1; the refinement of the Newton direction contracts by
+// about that factor per solve: on (3.20) N = 10 it grows from 1e-13 to 3e-3 over the 24
+// iterations with the same convergence as Supernodal), is factored and solved by the other methods' choice
+// instead (built on first use). The probe costs one reduced solve and two products with A per
+// factorisation, about a tenth of an iteration.
+constexpr double kReducedSolveTolerance = 1e-2;
+
+class ReducedWithFallback final : public detail::NormalSolver {
+ public:
+  ReducedWithFallback(const SparseMatrix& a, const std::vector<char>& linking, const InteriorPointOptions& o,
+                      std::unique_ptr<detail::ReducedNormalSolver> reduced)
+      : a_(a), linking_(linking), o_(o), reduced_(std::move(reduced)) {
+    stats_ = reduced_->stats();
+  }
+  bool factor(const Vector& theta, double delta) override {
+    use_fallback_ = !reduced_->factor(theta, delta) || !probe(theta, delta);
+    syncStats();
+    if (!use_fallback_) return true;
+    if (!fallback_) {
+      InteriorPointOptions other = o_;
+      other.newton = InteriorPointNewton::Automatic;
+      InteriorPointStructure st;
+      st.reduced_flops = stats_.reduced_flops;
+      fallback_ = makeFactorizingSolver(a_, linking_, other, st, nullptr);
+    }
+    ++fallback_factorizations_;
+    const bool ok = fallback_->factor(theta, delta);
+    syncStats();
+    return ok;
+  }
+  void solve(Vector& rhs) override {
+    (use_fallback_ ? *fallback_ : static_cast<detail::NormalSolver&>(*reduced_)).solve(rhs);
+    syncStats();
+  }
+  void refreshColumns(std::span<const Index> cols) override {
+    reduced_->refreshColumns(cols);
+    if (fallback_) fallback_->refreshColumns(cols);
+  }
+
+ private:
+  // Backward error of a reduced solve of M y = r for r = M 1.
+  bool probe(const Vector& theta, double delta) {
+    const Index m = a_.rows();
+    if (m == 0) return true;
+    const Vector ones = Vector::Ones(m);
+    Vector u = theta.cwiseProduct(a_.transpose() * ones);
+    Vector r = a_ * u + delta * ones;
+    Vector y = r;
+    reduced_->solve(y);
+    if (!y.allFinite()) return false;
+    u = theta.cwiseProduct(a_.transpose() * y);
+    Vector res = a_ * u + delta * y - r;
+    const double scale = r.lpNorm<Eigen::Infinity>() + (a_ * u).lpNorm<Eigen::Infinity>();
+    return res.lpNorm<Eigen::Infinity>() <= kReducedSolveTolerance * scale;
+  }
+  void syncStats() {
+    const InteriorPointStructure& rs = reduced_->stats();
+    stats_.block_seconds = rs.block_seconds;
+    stats_.schur_seconds = rs.schur_seconds;
+    stats_.solve_seconds = rs.solve_seconds;
+    stats_.shifted_factorizations = rs.shifted_factorizations;
+    stats_.fallback_factorizations = fallback_factorizations_;
+    if (fallback_) {
+      const InteriorPointStructure& fs = fallback_->stats();
+      stats_.block_seconds += fs.block_seconds;
+      stats_.schur_seconds += fs.schur_seconds;
+      stats_.factor_seconds = fs.factor_seconds;
+      stats_.solve_seconds += fs.solve_seconds;
+    }
+  }
+
+  const SparseMatrix& a_;
+  std::vector<char> linking_;
+  InteriorPointOptions o_;
+  std::unique_ptr<detail::ReducedNormalSolver> reduced_;
+  std::unique_ptr<detail::NormalSolver> fallback_;
+  bool use_fallback_ = false;
+  Index fallback_factorizations_ = 0;
+};
+
+// The Newton method: Reduced when it applies and its prediction beats the block method's (and
+// is small enough not to need CHOLMOD's analysis for a comparison) or beats both; else Blocks or
+// Supernodal as before. Deterministic: a function of the pattern and the marks only.
+std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, const std::vector<char>& linking,
+                                                       const std::vector<char>& free_columns,
+                                                       const InteriorPointOptions& o) {
+  const Stopwatch clock;
+  auto blocks = std::make_unique<detail::StructuredNormalSolver>(a, linking, o);
+  InteriorPointStructure st = blocks->stats();
+  const bool empty = a.rows() == 0 || a.cols() == 0 || a.nonZeros() == 0;
+  std::unique_ptr<detail::ReducedNormalSolver> reduced;
+  if (!empty && (o.newton == InteriorPointNewton::Reduced || o.newton == InteriorPointNewton::Automatic)) {
+    reduced = std::make_unique<detail::ReducedNormalSolver>(a, linking, free_columns);
+    if (reduced->applicable()) {
+      st.reduced_flops = reduced->estimatedFlops();
+    } else {
+      reduced.reset();
+    }
+  }
+  st.analysis_seconds = clock.seconds();
+  const auto takeReduced = [&](const InteriorPointStructure& analysed) -> std::unique_ptr<detail::NormalSolver> {
+    if (!reduced || !reduced->prepare()) return nullptr;
+    InteriorPointStructure rs = reduced->stats();
+    rs.block_flops = analysed.block_flops;
+    rs.sparse_block_flops = analysed.sparse_block_flops;
+    rs.supernodal_flops = analysed.supernodal_flops;
+    rs.factor_nonzeros = analysed.factor_nonzeros;
+    rs.analysis_seconds = clock.seconds();  // every analysis made, the reduced setup included
+    reduced->stats() = rs;
+    return std::make_unique<ReducedWithFallback>(a, linking, o, std::move(reduced));
+  };
+  const double reduced_seconds = reduced ? kReducedSecondsPerFlop * st.reduced_flops : kInf;
+  const bool worth = st.reduced_flops >= kReducedMinFlops;
+  // CHOLMOD's analysis is skipped where Reduced wins clearly: it took 1 s of the 5 s of (3.20)
+  // N = 10, and Supernodal was at most 5x faster than Blocks on any program measured.
+  if (o.newton == InteriorPointNewton::Reduced ||
+      (o.newton == InteriorPointNewton::Automatic && worth &&
+       (st.block_flops <= kAnalyseSupernodalFlops ? reduced_seconds < blocksPredictedSeconds(st)
+                                                  : reduced_seconds < 0.1 * blocksPredictedSeconds(st)))) {
+    if (auto r = takeReduced(st)) return r;
+  }
+  if (o.newton == InteriorPointNewton::Reduced) reduced.reset();
+  InteriorPointOptions other = o;
+  if (other.newton == InteriorPointNewton::Reduced) other.newton = InteriorPointNewton::Automatic;
+  auto chosen = makeFactorizingSolver(a, linking, other, st, std::move(blocks));
+  const InteriorPointStructure& cs = chosen->stats();
+  if (other.newton == InteriorPointNewton::Automatic && worth && reduced &&
+      reduced_seconds < blocksPredictedSeconds(cs) &&
+      (cs.supernodal_flops == 0.0 || reduced_seconds < kSupernodalSecondsPerFlop * cs.supernodal_flops)) {
+    if (auto r = takeReduced(cs)) return r;
+  }
+  return chosen;
 }
 
 // ---- The iteration -----------------------------------------------------------------------
@@ -844,10 +991,18 @@ InteriorPointSolution Ipm::finish(SolveStatus status, std::string message) {
     std::snprintf(where, sizeof where,
                   " [%s Newton system, %lld blocks, %lld linking rows; analysis %.2f s, factorisations %.2f s, "
                   "solves %.2f s]",
-                  st.newton == InteriorPointNewton::Supernodal ? "supernodal" : "block", static_cast<long long>(st.num_blocks),
+                  st.newton == InteriorPointNewton::Supernodal ? "supernodal"
+                  : st.newton == InteriorPointNewton::Reduced  ? "reduced"
+                                                               : "block",
+                  static_cast<long long>(st.num_blocks),
                   static_cast<long long>(st.num_linking_rows), st.analysis_seconds,
                   st.block_seconds + st.schur_seconds + st.factor_seconds, st.solve_seconds);
     info.message += where;
+    if (st.newton == InteriorPointNewton::Reduced && (st.shifted_factorizations > 0 || st.fallback_factorizations > 0)) {
+      info.message.pop_back();
+      info.message += "; " + std::to_string(st.shifted_factorizations) + " shifted block factorisations, " +
+                      std::to_string(st.fallback_factorizations) + " iterations by the fallback]";
+    }
   }
   return std::move(sol_);
 }
@@ -1045,11 +1200,13 @@ InteriorPointSolution Ipm::run() {
     num_bounds_ += static_cast<Index>(hl_[k] + hu_[k]);
     if (hl_[k] == 0.0 && hu_[k] == 0.0 && md_.logw[k] == 0.0) has_free_ = true;
   }
+  std::vector<char> free_columns;
+  for (Index k = 0; k < nv; ++k) free_columns.push_back(hl_[k] == 0.0 && hu_[k] == 0.0 && md_.logw[k] == 0.0 ? 1 : 0);
   if (log_det_ != nullptr) {
     setupLogDet();
-    kkt_ = makeNormalSolver(kkt_a_, kkt_linking_, o_);
+    kkt_ = makeNormalSolver(kkt_a_, kkt_linking_, free_columns, o_);
   } else {
-    kkt_ = makeNormalSolver(md_.a, md_.linking, o_);
+    kkt_ = makeNormalSolver(md_.a, md_.linking, free_columns, o_);
   }
   for (Vector* v : {&x_, &zl_, &zu_, &tl_, &tu_, &rd_, &theta_, &f_, &dx_, &dzl_, &dzu_, &rcl_, &rcu_, &tmp_n_, &tmp2_n_, &sx_, &szl_, &szu_}) v->setZero(nv);
   for (Vector* v : {&y_, &rp_, &rhs_, &res_, &dy_, &sy_}) v->setZero(m);

@@ -82,6 +82,60 @@ class StructuredNormalSolver final : public NormalSolver {
   int threads_ = 1;
 };
 
+// The reduced method: the rows of each block with a private column (a column in no other
+// row: the slack of an inequality row) are eliminated into the block's variables, the block's
+// rows without one (equalities) by a null-space basis Z_b computed once, and the block
+// variables that only such rows couple pairwise ("leaves": the epigraph variables t of
+// |e| <= t) analytically; what remains per block is the small dense matrix
+// H_b = Z_b^T K~_b Z_b (dof_b = variables - equalities) and the linking rows' Schur complement
+// S = delta I + A_Lo Theta A_Lo^T + sum_b V_b V_b^T, V_b = A~_Lb Z_b C_b^-T (H_b = C_b C_b^T),
+// formed by BLAS-3 (dsyrk). The equalities of a block hold exactly (no delta on them).
+// docs/numerics.md §5.6 has the derivation.
+class ReducedNormalSolver final : public NormalSolver {
+ public:
+  /// Structure analysis, O(nonzeros): see applicable() and estimatedFlops(). Keeps a reference
+  /// to `a`. free_columns (one per column, nonzero: no bounds, no log term) steers the basis
+  /// of each block's null space (prepare()).
+  ReducedNormalSolver(const SparseMatrix& a, const std::vector<char>& linking, std::vector<char> free_columns);
+  ~ReducedNormalSolver() override;
+  /// False when a block has more equalities than variables (no null space to work in).
+  [[nodiscard]] bool applicable() const { return applicable_; }
+  /// Flops of one factor() (the dense kernels) plus the Schur complement's Cholesky.
+  [[nodiscard]] double estimatedFlops() const { return flops_; }
+  /// The numeric setup (QR of each block's equalities, Z_b, A_Q Z_b): false if the equalities
+  /// of a block are rank deficient (then the method does not apply). Before the first factor().
+  [[nodiscard]] bool prepare();
+
+  [[nodiscard]] bool factor(const Vector& theta, double delta) override;
+  void solve(Vector& rhs) override;
+  /// Only for columns in linking rows alone (their values are read at every factor()).
+  void refreshColumns(std::span<const Index> cols) override;
+
+ private:
+  struct Block;
+  void blockSolve(Block& b, const Vector& rhs, bool with_links);
+  [[nodiscard]] bool factorNullSpaceMatrix(Block& b);
+
+  const SparseMatrix& a_;
+  std::vector<char> free_;
+  bool applicable_ = true;
+  double flops_ = 0.0;
+  std::vector<std::unique_ptr<Block>> blocks_;
+  std::vector<Index> linking_rows_;   // internal row per linking position
+  std::vector<Index> lonely_rows_;    // rows with private columns only
+  std::vector<Index> linking_only_;   // columns in linking rows alone
+  std::vector<Index> link_pos_of_row_;  // row -> linking position (-1 otherwise)
+  // Private columns per non-linking row (CSR over rows: column, coefficient).
+  std::vector<Index> priv_ptr_;
+  std::vector<Index> priv_col_;
+  std::vector<double> priv_val_;
+  Vector lonely_d_;
+  Matrix schur_;
+  Matrix spread_;  // factor() workspace: a block's V over all linking rows
+  Vector rl_;
+  Vector yl_;
+};
+
 // CHOLMOD's supernodal LLT of the whole of A Theta A^T + delta I: CHOLMOD factors
 // F F^T + delta I from F = A Theta^1/2 directly (no explicit product), with a fill-reducing
 // ordering of A A^T computed once.

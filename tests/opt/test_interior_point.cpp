@@ -35,11 +35,12 @@ class InteriorPointNewtonTest : public ::testing::TestWithParam<InteriorPointNew
 
 INSTANTIATE_TEST_SUITE_P(Newton, InteriorPointNewtonTest,
                          ::testing::Values(InteriorPointNewton::Automatic, InteriorPointNewton::Blocks,
-                                           InteriorPointNewton::Supernodal),
+                                           InteriorPointNewton::Supernodal, InteriorPointNewton::Reduced),
                          [](const ::testing::TestParamInfo<InteriorPointNewton>& param_info) {
                            switch (param_info.param) {
                              case InteriorPointNewton::Blocks: return std::string("Blocks");
                              case InteriorPointNewton::Supernodal: return std::string("Supernodal");
+                             case InteriorPointNewton::Reduced: return std::string("Reduced");
                              default: return std::string("Automatic");
                            }
                          });

@@ -32,14 +32,21 @@ namespace safeset {
 
 /// How the normal equations of the Newton step are factored (docs/numerics.md §5.6).
 enum class InteriorPointNewton {
-  /// Blocks or Supernodal, whichever the flop estimates of the two symbolic analyses favour
-  /// (deterministic: a function of the sparsity pattern and the linking marks only).
+  /// Blocks, Supernodal or Reduced, whichever the flop estimates of the symbolic analyses
+  /// favour (deterministic: a function of the sparsity pattern and the linking marks only).
   Automatic,
   /// Per-block factorisations and a dense Schur complement on the linking rows (many small
   /// blocks touching few linking rows: the (2.15) containment LPs).
   Blocks,
   /// CHOLMOD supernodal LLT of the whole matrix A Theta A^T + delta I (AMD ordering of A A^T).
   Supernodal,
+  /// Per block: the inequality rows eliminated into the variables, the equalities by a
+  /// null-space basis, the epigraph variables of |e| <= t analytically; a dense matrix of order
+  /// (variables - equalities) per block and the Schur complement on the linking rows, by
+  /// BLAS-3 (the synthesis programs (3.15)-(3.23), whose blocks are long time chains). Needs
+  /// every block's equalities to have full row rank; otherwise Automatic does not take it and
+  /// a forced Reduced falls back to Automatic's choice among the others.
+  Reduced,
 };
 
 struct InteriorPointOptions {
@@ -110,6 +117,12 @@ struct InteriorPointStructure {
   /// The method used (Blocks or Supernodal, never Automatic).
   InteriorPointNewton newton = InteriorPointNewton::Blocks;
   double block_flops = 0.0;       ///< estimated flops of one Blocks factorisation
+  double reduced_flops = 0.0;     ///< estimated flops of one Reduced factorisation (0: not applicable)
+  /// Reduced: block factorisations that needed a diagonal shift (see interior_point_reduced.cpp).
+  Index shifted_factorizations = 0;
+  /// Reduced: iterations factored by the fallback (Blocks/Supernodal) instead, after a failed
+  /// reduced factorisation or an inaccurate reduced solve.
+  Index fallback_factorizations = 0;
   /// The part of block_flops in blocks factored by the sparse LLT (its estimate is coarser and
   /// its kernels slower per flop than the dense blocks').
   double sparse_block_flops = 0.0;
