@@ -476,14 +476,20 @@ std::unique_ptr<detail::NormalSolver> makeFactorizingSolver(const SparseMatrix& 
   return super;
 }
 
-// The reduced method with a safety net: an iteration whose reduced factorisation fails (after
-// its shifts), or whose probe solve misses M y = r by more than kReducedSolveTolerance
-// relative (backward error, r = M 1; the refinement of the Newton direction contracts by
-// about that factor per solve: on (3.20) N = 10 it grows from 1e-13 to 3e-3 over the 24
-// iterations with the same convergence as Supernodal), is factored and solved by the other methods' choice
-// instead (built on first use). The probe costs one reduced solve and two products with A per
-// factorisation, about a tenth of an iteration.
+// The reduced method with a safety net. Its solves lose accuracy as the weights spread (the
+// active rows' y comes from a residual divided by a small d_i), so every factorisation is
+// probed: r = M 1, and the backward error |M y - r| / (|r| + |A Theta A^T y|) of y after k = 0,
+// 1, .. kMaxReducedRefinements steps of iterative refinement (y += solve(r - M y), two products
+// with A each). The smallest k that reaches kReducedSolveTolerance is used for every solve of
+// that factorisation; if none does (or the factorisation fails after its shifts), that
+// iteration is factored and solved by the other methods' choice (built on first use).
+// The tolerance only catches a broken solve: on (3.20) MSD N = 10 (sum) the error of a plain
+// solve grows from 1e-13 to 3e-3 over the 24 iterations, with the same iterates as
+// Supernodal (the interior point method refines the Newton direction itself), and refinement
+// steps hardly lower it there (the rounding of M y limits the measure); on the random LPs of
+// the tests the broken solves had errors of order one.
 constexpr double kReducedSolveTolerance = 1e-2;
+constexpr int kMaxReducedRefinements = 3;
 
 class ReducedWithFallback final : public detail::NormalSolver {
  public:
@@ -493,7 +499,9 @@ class ReducedWithFallback final : public detail::NormalSolver {
     stats_ = reduced_->stats();
   }
   bool factor(const Vector& theta, double delta) override {
-    use_fallback_ = !reduced_->factor(theta, delta) || !probe(theta, delta);
+    theta_ = &theta;
+    delta_ = delta;
+    use_fallback_ = !reduced_->factor(theta, delta) || !probe();
     syncStats();
     if (!use_fallback_) return true;
     if (!fallback_) {
@@ -509,7 +517,13 @@ class ReducedWithFallback final : public detail::NormalSolver {
     return ok;
   }
   void solve(Vector& rhs) override {
-    (use_fallback_ ? *fallback_ : static_cast<detail::NormalSolver&>(*reduced_)).solve(rhs);
+    if (use_fallback_) {
+      fallback_->solve(rhs);
+    } else {
+      const Vector r = rhs;
+      reduced_->solve(rhs);
+      for (int k = 0; k < refinements_; ++k) refine(r, rhs);
+    }
     syncStats();
   }
   void refreshColumns(std::span<const Index> cols) override {
@@ -518,20 +532,39 @@ class ReducedWithFallback final : public detail::NormalSolver {
   }
 
  private:
-  // Backward error of a reduced solve of M y = r for r = M 1.
-  bool probe(const Vector& theta, double delta) {
+  // y += solve(r - M y); returns the backward error of y before the step, |r - M y| /
+  // (|r| + |A Theta A^T y|) in the max norm.
+  double refine(const Vector& r, Vector& y) {
+    work_ = theta_->cwiseProduct(a_.transpose() * y);
+    Vector my = a_ * work_;
+    const double scale = r.lpNorm<Eigen::Infinity>() + my.lpNorm<Eigen::Infinity>();
+    my += delta_ * y;
+    Vector res = r - my;
+    const double error = res.lpNorm<Eigen::Infinity>() / std::max(scale, std::numeric_limits<double>::min());
+    reduced_->solve(res);
+    y += res;
+    ++stats_.reduced_refinements;
+    return error;
+  }
+  // Chooses refinements_ for the current factorisation (false: none is accurate enough).
+  bool probe() {
     const Index m = a_.rows();
+    refinements_ = 0;
     if (m == 0) return true;
-    const Vector ones = Vector::Ones(m);
-    Vector u = theta.cwiseProduct(a_.transpose() * ones);
-    Vector r = a_ * u + delta * ones;
+    work_ = theta_->cwiseProduct(a_.transpose() * Vector::Ones(m));
+    const Vector r = a_ * work_ + delta_ * Vector::Ones(m);
     Vector y = r;
     reduced_->solve(y);
-    if (!y.allFinite()) return false;
-    u = theta.cwiseProduct(a_.transpose() * y);
-    Vector res = a_ * u + delta * y - r;
-    const double scale = r.lpNorm<Eigen::Infinity>() + (a_ * u).lpNorm<Eigen::Infinity>();
-    return res.lpNorm<Eigen::Infinity>() <= kReducedSolveTolerance * scale;
+    for (int k = 0; k <= kMaxReducedRefinements; ++k) {
+      if (!y.allFinite()) return false;
+      const double error = refine(r, y);
+      if (!(error <= 1.0)) return false;  // diverging or non-finite
+      if (error <= kReducedSolveTolerance) {
+        refinements_ = k;
+        return true;
+      }
+    }
+    return false;
   }
   void syncStats() {
     const InteriorPointStructure& rs = reduced_->stats();
@@ -554,8 +587,12 @@ class ReducedWithFallback final : public detail::NormalSolver {
   InteriorPointOptions o_;
   std::unique_ptr<detail::ReducedNormalSolver> reduced_;
   std::unique_ptr<detail::NormalSolver> fallback_;
+  const Vector* theta_ = nullptr;
+  double delta_ = 0.0;
   bool use_fallback_ = false;
+  int refinements_ = 0;
   Index fallback_factorizations_ = 0;
+  Vector work_;
 };
 
 // The Newton method: Reduced when it applies and its prediction beats the block method's (and
@@ -998,9 +1035,10 @@ InteriorPointSolution Ipm::finish(SolveStatus status, std::string message) {
                   static_cast<long long>(st.num_linking_rows), st.analysis_seconds,
                   st.block_seconds + st.schur_seconds + st.factor_seconds, st.solve_seconds);
     info.message += where;
-    if (st.newton == InteriorPointNewton::Reduced && (st.shifted_factorizations > 0 || st.fallback_factorizations > 0)) {
+    if (st.newton == InteriorPointNewton::Reduced) {
       info.message.pop_back();
-      info.message += "; " + std::to_string(st.shifted_factorizations) + " shifted block factorisations, " +
+      info.message += "; " + std::to_string(st.reduced_refinements) + " refinements, " +
+                      std::to_string(st.shifted_factorizations) + " shifted block factorisations, " +
                       std::to_string(st.fallback_factorizations) + " iterations by the fallback]";
     }
   }
