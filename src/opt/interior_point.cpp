@@ -481,13 +481,13 @@ std::unique_ptr<detail::NormalSolver> makeFactorizingSolver(const SparseMatrix& 
 // probed: r = M 1, and the backward error |M y - r| / (|r| + |A Theta A^T y|) of y after k = 0,
 // 1, .. kMaxReducedRefinements steps of iterative refinement (y += solve(r - M y), two products
 // with A each). The smallest k that reaches kReducedSolveTolerance is used for every solve of
-// that factorisation; if none does (or the factorisation fails after its shifts), that
-// iteration is factored and solved by the other methods' choice (built on first use).
-// The tolerance only catches a broken solve: on (3.20) MSD N = 10 (sum) the error of a plain
-// solve grows from 1e-13 to 3e-3 over the 24 iterations, with the same iterates as
-// Supernodal (the interior point method refines the Newton direction itself), and refinement
-// steps hardly lower it there (the rounding of M y limits the measure); on the random LPs of
-// the tests the broken solves had errors of order one.
+// that factorisation. If none does, or the factorisation fails after its shifts, that
+// iteration and every later one are factored and solved by the Blocks/Supernodal choice (built
+// on first use). Measured on (3.20) MSD N = 10 (sum): the probe error grows from 1e-13 to 1e-4
+// over the 24 iterations (CHOLMOD: 1e-15), with the iterates and objective of Supernodal; on
+// N = 20 it grows past 1e-2 at iteration 24 and stays at 0.1-0.9 after, where stationary
+// refinement and a CG preconditioned by the reduced solve both failed to converge; on the
+// random LPs of the tests the broken solves had errors of order one.
 constexpr double kReducedSolveTolerance = 1e-2;
 constexpr int kMaxReducedRefinements = 3;
 
@@ -501,7 +501,11 @@ class ReducedWithFallback final : public detail::NormalSolver {
   bool factor(const Vector& theta, double delta) override {
     theta_ = &theta;
     delta_ = delta;
-    use_fallback_ = !reduced_->factor(theta, delta) || !probe();
+    // Once a probe fails the iterates have reached weights the reduced solves cannot resolve
+    // (MSD (3.20) N = 20: from iteration 24 on the error of every later probe was 0.1-0.9), so
+    // the fallback keeps the rest of the solve.
+    use_fallback_ = sticky_ || !reduced_->factor(theta, delta) || !probe();
+    sticky_ = use_fallback_;
     syncStats();
     if (!use_fallback_) return true;
     if (!fallback_) {
@@ -590,6 +594,7 @@ class ReducedWithFallback final : public detail::NormalSolver {
   const Vector* theta_ = nullptr;
   double delta_ = 0.0;
   bool use_fallback_ = false;
+  bool sticky_ = false;
   int refinements_ = 0;
   Index fallback_factorizations_ = 0;
   Vector work_;

@@ -42,6 +42,7 @@ namespace {
 using RowSparse = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
 constexpr int kMaxShifts = 4;
+constexpr double kRowRegularization = 1e-8;
 // Rank threshold of the QR of a block's equalities (relative to the largest pivot).
 constexpr double kRankThreshold = 1e-11;
 constexpr double kShiftFraction = 1e-13;
@@ -417,8 +418,13 @@ bool ReducedNormalSolver::factorNullSpaceMatrix(Block& b) {
 
 bool ReducedNormalSolver::factor(const Vector& theta, double delta) {
   const Stopwatch block_clock;
+  // Rows folded into the variables carry at least kRowRegularization (a dual regularisation as
+  // delta, Friedlander & Orban 2012): their y is a residual divided by d_i, and d_i = 1e-10 of
+  // an active row cost ten digits of it (the probe error of (3.20) MSD N = 10 fell from 3e-3 to
+  // 1e-4 with the same iterates).
+  const double row_delta = std::max(delta, kRowRegularization);
   const auto privateDiagonal = [&](Index row) {
-    double d = delta;
+    double d = row_delta;
     for (Index k = priv_ptr_[static_cast<std::size_t>(row)]; k < priv_ptr_[static_cast<std::size_t>(row) + 1]; ++k)
       d += theta[priv_col_[static_cast<std::size_t>(k)]] * priv_val_[static_cast<std::size_t>(k)];
     return d;

@@ -123,8 +123,10 @@ struct InteriorPointStructure {
   /// Reduced: iterations factored by the fallback (Blocks/Supernodal) instead, after a failed
   /// reduced factorisation or an inaccurate reduced solve.
   Index fallback_factorizations = 0;
-  /// Reduced: refinement steps of the reduced solves (probes included).
+  /// Reduced: conjugate gradient steps on M y = r preconditioned by the reduced solves (probes
+  /// included), and solves whose CG ended above the accepted error (used nevertheless).
   Index reduced_refinements = 0;
+  Index inaccurate_solves = 0;
   /// The part of block_flops in blocks factored by the sparse LLT (its estimate is coarser and
   /// its kernels slower per flop than the dense blocks').
   double sparse_block_flops = 0.0;
