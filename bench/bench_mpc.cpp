@@ -8,6 +8,8 @@
 // those that fell back to the shifted plan (fallback_*: infeasible QPs, the (4.11) shortcut),
 // and the same statistics of the thread's CPU time per step (cpu_*_us: without the time the
 // thread was preempted, which dominates wall-clock maxima on a loaded machine).
+// BM_MpcSlowStepQuadrotor replays the slowest QP step of 20 runs (the full QP where (4.11)
+// binds), with and without the stored infeasibility certificates.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -109,6 +111,66 @@ void BM_MpcStepQuadrotor(benchmark::State& state) {
   state.counters["fallback_max_iterations"] = fallback_iterations;
 }
 BENCHMARK(BM_MpcStepQuadrotor)->Unit(benchmark::kMicrosecond)->Iterations(134 * 20);
+
+/// The slowest QP step of 20 closed-loop runs of the quadrotor (the most dual iterations: a
+/// full QP (4.13) where the contraction (4.11) binds, mostly one that ends infeasible), replayed:
+/// each iteration copies the controller as it was before that step (not timed) and runs the
+/// step. Arg: 1 with the stored infeasibility certificates, 0 without (both runs find the same
+/// step: the plan sources do not depend on them). Counters: its dual iterations, CPU and wall
+/// time of the step in microseconds, and whether a stored certificate decided it.
+void BM_MpcSlowStepQuadrotor(benchmark::State& state) {
+  const MpcDesign& d = quadrotorDesign();
+  MpcControllerOptions options = quadrotorSpec().controller;
+  options.deadline_seconds = kInf;
+  options.certificates = state.range(0) != 0;
+  const Zonotope W = d.model.W_aug.project(0, d.model.nx());
+  const Vector x0 = quadrotorSpec().initial_state;
+  // Pass 1 finds the step, pass 2 (the same random numbers) stops there.
+  long slowest = -1;
+  int most = -1;
+  for (int pass = 0; pass < 2; ++pass) {
+    MpcController controller(d, options);
+    std::mt19937 rng(1);
+    Vector x = x0;
+    long index = 0;
+    for (int run = 0; run < 20; ++run) {
+      x = x0;
+      controller.reset(x0 - randomPoint(d.errors.at(0), rng));
+      for (int k = 0; k < 134; ++k, ++index) {
+        const Vector y = d.output.C_D * x + randomPoint(d.output.V_D, rng);
+        if (pass == 1 && index == slowest) {
+          const MpcController saved = controller;
+          double cpu_min = kInf, wall_min = kInf;
+          for (auto _ : state) {
+            state.PauseTiming();
+            MpcController replay = saved;
+            state.ResumeTiming();
+            const double cpu_start = threadSeconds();
+            const Stopwatch clock;
+            benchmark::DoNotOptimize(replay.step(y));
+            wall_min = std::min(wall_min, clock.seconds());
+            cpu_min = std::min(cpu_min, threadSeconds() - cpu_start);
+            state.counters["qp_iterations"] = replay.lastStep().qp_iterations;
+            state.counters["certificate"] = replay.lastStep().certificate ? 1.0 : 0.0;
+            state.counters["infeasible"] = replay.lastStep().source == MpcPlanSource::Infeasible ? 1.0 : 0.0;
+          }
+          state.counters["min_cpu_us"] = cpu_min * 1e6;
+          state.counters["min_wall_us"] = wall_min * 1e6;
+          state.counters["run"] = run;
+          state.counters["k"] = k;
+          return;
+        }
+        const Vector u = controller.step(y);
+        if (pass == 0 && controller.lastStep().qp_iterations > most) {
+          most = controller.lastStep().qp_iterations;
+          slowest = index;
+        }
+        x = d.model.A_D * x + d.model.B_D * u + randomPoint(W, rng);
+      }
+    }
+  }
+}
+BENCHMARK(BM_MpcSlowStepQuadrotor)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond)->Iterations(50);
 
 }  // namespace
 

@@ -304,7 +304,8 @@ nlohmann::json mpcResultToJson(const ProblemSpec& spec, const MpcJobResult& r) {
                      {"deadline_s", std::isfinite(r.controller.deadline_seconds)
                                         ? nlohmann::json(r.controller.deadline_seconds)
                                         : nlohmann::json(nullptr)},
-                     {"warm_start", r.controller.warm_start}};
+                     {"warm_start", r.controller.warm_start},
+                     {"certificates", r.controller.certificates}};
   j["steps"] = r.steps;
   j["substeps"] = r.substeps;
   j["seed"] = r.seed;

@@ -135,6 +135,21 @@ struct MpcController::State {
   DenseQp reduced_matrices, reduced_qp;
   DenseQpSolver reduced_solver;
   DenseQpSolution reduced_solution;
+  /// Farkas certificates of earlier infeasible QPs (most recently used first): with the fixed
+  /// matrices each proves every later QP infeasible whose vectors give it a value above its
+  /// residual times a bound of |z| (docs/numerics.md §10.6).
+  struct StoredCertificate {
+    std::vector<QpCertificateTerm> terms;
+    double residual = 0.0;
+  };
+  static constexpr size_t kMaxCertificates = 8;
+  std::vector<StoredCertificate> certificates = std::vector<StoredCertificate>(kMaxCertificates);
+  std::vector<size_t> certificate_order;  ///< the used slots of `certificates`, most recently used first
+  int k_current = 0;            ///< start index of the QP being set up (optimize)
+  bool certificate_hit = false;  ///< the last optimize() was decided by a stored certificate
+  double cu_bound = 0.0;  ///< |c_u(t_i)| <= cu_bound for every z meeting the rows −r <= a_i <= r
+  [[nodiscard]] bool provenInfeasible(const StoredCertificate& c, double previous_sum) const;
+  void storeCertificate(const DenseQpSolution& s, bool reduced);
   bool last_reduced = true;                        ///< the last solve was the relaxation
   std::vector<QpActiveConstraint> accepted_active;  ///< the accepted answer's active set (full indices)
 
@@ -290,7 +305,64 @@ void MpcController::State::build() {
   qp.eq_rhs = Vector::Zero(nx);
   qp.lower = Vector::Constant(n_var, -kInf);
   qp.upper = Vector::Constant(n_var, kInf);
-  solver.setup(matrices);
+  // The rows as images of the predicted points a_i = M_i p (i = 1..N−1) and of τ: the
+  // tightened rows of step i are G M_i with G = [H (P_c + S); H (P_c − S); I; −I]
+  // (tightened_constraints.hpp), the epigraph rows ±e_j M_i − e_τi, (4.11) Σ τ_i. DenseQp then
+  // computes the activities as left (right z): 16k instead of 39k products on the platoon.
+  {
+    const HPolytope& X = design.terminal.problem.state_constraints;
+    const HPolytope& U = design.terminal.problem.input_constraints;
+    const Index na = nx + nu;
+    Matrix H = Matrix::Zero(X.numHalfspaces() + U.numHalfspaces(), na);
+    if (X.dim() == nx && U.dim() == nu) {
+      H.topLeftCorner(X.numHalfspaces(), nx) = X.H();
+      H.bottomRightCorner(U.numHalfspaces(), nu) = U.H();
+    }
+    const ControllableMaps& maps = design.maps;
+    Matrix G(2 * H.rows() + 2 * na, na);
+    G << H * (maps.interval_center + maps.interval_segment), H * (maps.interval_center - maps.interval_segment),
+        Matrix::Identity(na, na), -Matrix::Identity(na, na);
+    bool exact = maps.interval_center.rows() == na;
+    for (int i = 1; i < N && exact; ++i) {
+      const Matrix& M = maps.time_point[static_cast<size_t>(i)];
+      const Matrix& A = tcons.coefficients[static_cast<size_t>(i)];
+      exact = M.rows() == na && A.rows() == G.rows() && A.cols() == M.cols() &&
+              ((G * M - A).cwiseAbs() - 1e-13 * (G.cwiseAbs() * M.cwiseAbs())).maxCoeff() <= 0.0;
+    }
+    if (exact) {
+      // Images per step i: [a_i; τ_i] (na + 1 rows), so that every row of step i lies in one
+      // block of columns of left.
+      const Index width = na + 1;
+      Matrix right = Matrix::Zero(static_cast<Index>(N - 1) * width, n_var);
+      Matrix left = Matrix::Zero(n_rows, right.rows());
+      for (int i = 1; i < N; ++i) {
+        const Index block = static_cast<Index>(i - 1) * width;
+        right.block(block, cu_offset, na, n_free) = maps.time_point[static_cast<size_t>(i)].rightCols(n_free);
+        right(block + na, tauColumn(i)) = 1.0;
+      }
+      for (Index q = 0; q < n_tight; ++q) {
+        const TightenedRow& row = tightened[static_cast<size_t>(q)];
+        left.block(q, static_cast<Index>(row.step - 1) * width, 1, na) = G.row(row.upper);
+      }
+      for (int i = 1; i < N; ++i)
+        for (Index j = 0; j < nx; ++j)
+          for (int side = 0; side < 2; ++side) {
+            const Index q = epigraph_offset + ((static_cast<Index>(i) - 1) * nx + j) * 2 + side;
+            left(q, static_cast<Index>(i - 1) * width + j) = side == 0 ? 1.0 : -1.0;
+            left(q, static_cast<Index>(i - 1) * width + na) = -1.0;
+          }
+      for (int i = 1; i < N; ++i) left(contraction_row, static_cast<Index>(i - 1) * width + na) = 1.0;
+      solver.setup(matrices, left, right);
+    } else {
+      solver.setup(matrices);
+    }
+  }
+  // |K x̄ + c_u| <= r_u and |x̄| <= r_x (rows of every step i >= 1) bound |c_u(t_i)|.
+  {
+    const Vector& r = tcons.center_bound;
+    const Vector bound = r.tail(nu) + design.K.cwiseAbs() * r.head(nx);
+    cu_bound = bound.maxCoeff();
+  }
   n_reduced = n_free + ng;
   reduced_matrices.hessian = hessian.bottomRightCorner(n_reduced, n_reduced);
   reduced_matrices.eq_matrix = eq.rightCols(n_reduced);
@@ -340,6 +412,40 @@ std::vector<QpActiveConstraint> MpcController::State::shiftedWarmStart(int steps
   return out;
 }
 
+bool MpcController::State::provenInfeasible(const StoredCertificate& c, double previous_sum) const {
+  // Every z meeting the rows of the QP has ρᵀz >= V (DenseQpSolution::certificate), and
+  // |ρᵀz| <= ||ρ||_1 ||z||_∞ with ||z||_∞ <= max(cu_bound, the γ box, Σ τ_i bound): τ_i > 0 by
+  // the epigraph rows, so τ_i <= the (4.11) bound. Without a finite (4.11) bound only
+  // certificates without τ can apply: τ is bounded by nothing else, so none is used.
+  if (!std::isfinite(previous_sum)) return false;
+  double magnitude = 0.0;
+  const double value = certificateValue(qp, c.terms, &magnitude);
+  if (!(value > 0.0)) return false;
+  const Vector& box = design.terminal_constraint.gamma_bound[static_cast<size_t>(std::min(k_current, N))];
+  const double z_bound = std::max({cu_bound, box.size() > 0 ? box.maxCoeff() : 0.0,
+                                   std::abs(qp.ineq_upper(contraction_row))});
+  const double rounding = 2.0 * accumulationBound(static_cast<Index>(c.terms.size()) + 1) * magnitude;
+  return value > c.residual * z_bound * (1.0 + 1e-12) + rounding;
+}
+
+void MpcController::State::storeCertificate(const DenseQpSolution& s, bool reduced) {
+  if (!options.certificates || s.certificate.empty() || !std::isfinite(s.certificate_residual)) return;
+  // The least recently used slot (or a free one) takes it, at the front of the order.
+  size_t slot = certificate_order.size();
+  if (slot < kMaxCertificates) {
+    certificate_order.push_back(slot);
+  } else {
+    slot = certificate_order.back();
+  }
+  std::rotate(certificate_order.begin(), certificate_order.end() - 1, certificate_order.end());
+  StoredCertificate& c = certificates[slot];
+  c.terms = s.certificate;
+  c.residual = s.certificate_residual;
+  if (reduced)  // the relaxation's variables are the trailing columns; its rows the first ones
+    for (QpCertificateTerm& t : c.terms)
+      if (!t.equality_row && t.kind == QpConstraintKind::Bound) t.index += cu_offset;
+}
+
 bool MpcController::State::gammaCheck(int start, const Vector& p, const Eigen::Ref<const Vector>& gamma) const {
   const TerminalConstraint& tc = design.terminal_constraint;
   const Vector& box = tc.gamma_bound[static_cast<size_t>(start)];
@@ -372,6 +478,8 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   Vector& f = fixed_parameters;
   f << xhat_k, c0;
   iterations = 0;
+  k_current = start;
+  certificate_hit = false;
   // A deadline that has passed (before or during the solve) makes the answer unusable: it would
   // arrive after t_{k+1}, when c_u(t_1|t_k) is due (Sec. 4.4.1: aborted, treated as infeasible).
   if (Clock::now() >= deadline) return MpcPlanSource::DeadlineMissed;
@@ -426,6 +534,16 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   }
   qp.gradient.segment(cu_offset, n_free).noalias() = gradient_map * f;
 
+  // A stored Farkas certificate may prove this QP infeasible at once (most recently used
+  // first; a hit moves to the front).
+  for (size_t c = 0; c < certificate_order.size(); ++c) {
+    if (!provenInfeasible(certificates[certificate_order[c]], previous_sum)) continue;
+    std::rotate(certificate_order.begin(), certificate_order.begin() + static_cast<std::ptrdiff_t>(c),
+                certificate_order.begin() + static_cast<std::ptrdiff_t>(c) + 1);
+    certificate_hit = true;
+    return MpcPlanSource::Infeasible;
+  }
+
   DenseQpOptions qp_options = options.qp;
   qp_options.time_limit_seconds = kInf;
   qp_options.deadline = deadline;
@@ -451,7 +569,9 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
   iterations = reduced_solution.info.iterations;
   switch (reduced_solution.info.status) {
     case SolveStatus::Optimal: break;
-    case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;  // so is (4.13): it has these rows too
+    case SolveStatus::Infeasible:  // so is (4.13): it has these rows too
+      storeCertificate(reduced_solution, true);
+      return MpcPlanSource::Infeasible;
     case SolveStatus::TimeLimit:
     case SolveStatus::IterationLimit: return MpcPlanSource::DeadlineMissed;
     default: return MpcPlanSource::CheckFailed;
@@ -490,7 +610,9 @@ MpcPlanSource MpcController::State::optimize(int step_index, const Vector& xhat_
     iterations += solution.info.iterations;
     switch (solution.info.status) {
       case SolveStatus::Optimal: break;
-      case SolveStatus::Infeasible: return MpcPlanSource::Infeasible;
+      case SolveStatus::Infeasible:
+        storeCertificate(solution, false);
+        return MpcPlanSource::Infeasible;
       case SolveStatus::TimeLimit:
       case SolveStatus::IterationLimit: return MpcPlanSource::DeadlineMissed;
       default: return MpcPlanSource::CheckFailed;
@@ -642,6 +764,7 @@ Vector MpcController::step(const Vector& measurement, Clock::time_point deadline
       std::vector<double> costs;
       info.source = s.optimize(s.k, s.xhat, c0, previous_sum, deadline, plan, costs, info.qp_iterations);
       info.qp_seconds = qp_clock.seconds();
+      info.certificate = s.certificate_hit;
       if (info.source == MpcPlanSource::Optimized) {  // lines 5–6
         s.plan = std::move(plan);
         s.costs = std::move(costs);

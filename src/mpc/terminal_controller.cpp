@@ -22,13 +22,38 @@ TerminalModeController::TerminalModeController(const SampledModel& model, const 
   sequence.controller.after = AfterSequence::StateFeedback;
   sequence.controller.terminal.reset();
   sequence_ = std::make_shared<const SafeSetResult>(std::move(sequence));
+  const Zonotope& z = sequence_->safe_set;
+  const Index p = z.numGenerators();
+  if (p == 0) return;
+  DenseQp matrices;
+  matrices.hessian = Matrix::Identity(p, p);
+  matrices.eq_matrix = z.generators();
+  fit_.setup(matrices);
+  has_fit_ = true;
+  fit_qp_.gradient = Vector::Zero(p);
+  fit_qp_.eq_rhs = Vector::Zero(z.dim());
+  fit_qp_.lower = Vector::Constant(p, -(1.0 - 1e-9));
+  fit_qp_.upper = Vector::Constant(p, 1.0 - 1e-9);
 }
 
 void TerminalModeController::start(const Vector& xhat) {
   if (sequence_) {
     runtime_.emplace(*model_, *sequence_);
     try {
-      runtime_->reset(xhat);
+      bool fitted = false;
+      if (has_fit_ && xhat.size() == fit_qp_.eq_rhs.size() && xhat.allFinite()) {
+        fit_qp_.eq_rhs = xhat - sequence_->safe_set.center();
+        const DenseQpSolution fit = fit_.solve(fit_qp_);
+        if (fit.info.status == SolveStatus::Optimal) {
+          try {
+            runtime_->reset(xhat, fit.x);  // checks G λ = x̂ − c to 1e-10 and |λ|_∞ <= 1 itself
+            fitted = true;
+          } catch (const Error&) {
+            fitted = false;  // the LP below decides
+          }
+        }
+      }
+      if (!fitted) runtime_->reset(xhat);
     } catch (const Error& e) {
       throw Error(ErrorCode::NotCertified, std::string("mpc terminal controller: x^ at the switch: ") + e.what());
     }

@@ -40,6 +40,7 @@ namespace safeset {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// setup(): |H_ij - H_ji| above this times max |H| is not symmetric.
 constexpr double kSymmetryTolerance = 1e-10;
@@ -142,6 +143,13 @@ struct DenseQpSolver::Workspace {
   Vector fixed_eq_norm, fixed_ineq_norm, fixed_ineq_inverse_norm;
   std::vector<Index> fixed_row_first, fixed_row_end;  // nonzero columns [first, end) per row
   std::vector<RowBlock> fixed_blocks;
+  RowMajorMatrix fixed_ineq_rows;  // fixed_ineq by rows, for the candidates' dot products
+  // setup(matrices, left, right): A_in = left · right; the activities are left (right x), with
+  // right's rows in blocks over their nonzero columns and left in compressed rows.
+  bool row_factors = false;
+  Matrix factor_left, factor_right;
+  std::vector<RowBlock> left_blocks, right_blocks;
+  Vector factor_image;  // right x
   Matrix eq_j_hat, eq_r;
   std::vector<Entry> eq_active;
   std::vector<Index> eq_dependent;
@@ -171,11 +179,17 @@ struct DenseQpSolver::Workspace {
   Vector reflector, reflected;  // add(): v of the Householder reflection and Ĵ v
   Vector activity;  // ineq_matrix * x, valid while activity_current
   bool activity_current = false;
+  std::vector<Entry> candidates;  // violated at the last full scan (mostViolated)
   std::vector<signed char> side;  // per constraint id: kInactive, +1 / -1 (active), kExcluded
   std::vector<Index> dependent_equalities;
 
   void setup(const Eigen::Ref<const Matrix>& h);
   void setupMatrices(const Matrix& eq, const Matrix& ineq);
+  /// Nonzero column range [first, end) of every row of m and the blocks of consecutive rows
+  /// over the union of their ranges (a zero row: range [0, 0), in no block).
+  static void rowBlocks(const Matrix& m, std::vector<Index>& first_of, std::vector<Index>& end_of,
+                        std::vector<RowBlock>& blocks);
+  void setupFactors(const Matrix& left, const Matrix& right);
   void run(const DenseQp& problem, const DenseQpOptions& options, Clock::time_point deadline,
            DenseQpSolution& solution);
 
@@ -199,6 +213,18 @@ struct DenseQpSolver::Workspace {
   [[nodiscard]] Index rowEnd(Index j) const { return ranged ? fixed_row_end[static_cast<std::size_t>(j)] : n; }
   /// activity = ineq_matrix * x, by blocks of rows and their nonzero columns.
   void computeActivity() {
+    if (row_factors && ranged) {
+      for (const RowBlock& b : right_blocks) {
+        factor_image.segment(b.row, b.rows).noalias() =
+            factor_right.block(b.row, b.col, b.rows, b.cols) * x.segment(b.col, b.cols);
+      }
+      for (const RowBlock& b : left_blocks) {
+        activity.segment(b.row, b.rows).noalias() =
+            factor_left.block(b.row, b.col, b.rows, b.cols) * factor_image.segment(b.col, b.cols);
+      }
+      activity_current = true;
+      return;
+    }
     for (const RowBlock& b : *blocks) {
       activity.segment(b.row, b.rows).noalias() =
           ineq_m->block(b.row, b.col, b.rows, b.cols) * x.segment(b.col, b.cols);
@@ -324,6 +350,7 @@ struct DenseQpSolver::Workspace {
   void solveOnActiveSet() {
     x = x0;
     activity_current = false;
+    candidates.clear();
     if (q == 0) return;
     auto w = work.head(q);
     for (Index i = 0; i < q; ++i) {
@@ -350,6 +377,28 @@ struct DenseQpSolver::Workspace {
         found = true;
       }
     };
+    // 1. The constraints violated at the last full scan, re-evaluated at x (each a dot product
+    // over its row's range): the dual method may add any violated constraint, so the most
+    // violated of these is taken while there is one.
+    if (!candidates.empty()) {
+      std::size_t kept = 0;
+      for (const Entry& c : candidates) {
+        if (side[static_cast<std::size_t>(c.id)] != kInactive) continue;
+        const double b = rhs(c.id, c.sign);
+        const double distance = b - candidateDot(c.id, c.sign);
+        if (!(distance > tolerance * (1.0 + std::abs(b)))) continue;
+        candidates[kept++] = c;
+        consider(c.id, c.sign, distance, b);
+      }
+      candidates.resize(kept);
+      if (found) return true;
+    }
+    // 2. A full scan; its violated constraints are the next candidates. The answer is Optimal
+    // only after a full scan found nothing.
+    auto collect = [&](Index id, double sign, double distance, double bound) {
+      if (distance > tolerance * (1.0 + std::abs(bound))) candidates.push_back({id, sign, false});
+      consider(id, sign, distance, bound);
+    };
     computeActivity();
     for (Index j = 0; j < mi; ++j) {
       const Index id = me + j;
@@ -357,18 +406,29 @@ struct DenseQpSolver::Workspace {
       const double inverse_norm = ineq_inverse_norm[j];
       const double lo = qp->ineq_lower[j];
       const double hi = qp->ineq_upper[j];
-      if (lo > -kInf) consider(id, 1.0, (lo - activity[j]) * inverse_norm, lo * inverse_norm);
-      if (hi < kInf) consider(id, -1.0, (activity[j] - hi) * inverse_norm, hi * inverse_norm);
+      if (lo > -kInf) collect(id, 1.0, (lo - activity[j]) * inverse_norm, lo * inverse_norm);
+      if (hi < kInf) collect(id, -1.0, (activity[j] - hi) * inverse_norm, hi * inverse_norm);
     }
     if (has_lower || has_upper) {
       for (Index k = 0; k < n; ++k) {
         const Index id = me + mi + k;
         if (side[static_cast<std::size_t>(id)] != kInactive) continue;
-        if (has_lower && qp->lower[k] > -kInf) consider(id, 1.0, qp->lower[k] - x[k], qp->lower[k]);
-        if (has_upper && qp->upper[k] < kInf) consider(id, -1.0, x[k] - qp->upper[k], qp->upper[k]);
+        if (has_lower && qp->lower[k] > -kInf) collect(id, 1.0, qp->lower[k] - x[k], qp->lower[k]);
+        if (has_upper && qp->upper[k] < kInf) collect(id, -1.0, x[k] - qp->upper[k], qp->upper[k]);
       }
     }
     return found;
+  }
+
+  /// n^T x for a candidate: rows of fixed matrices from the row-major copy (contiguous).
+  [[nodiscard]] double candidateDot(Index id, double sign) const {
+    if (ranged && isIneqRow(id)) {
+      const Index j = id - me;
+      const Index first = rowFirst(j);
+      const Index width = rowEnd(j) - first;
+      return sign * fixed_ineq_rows.row(j).segment(first, width).dot(x.segment(first, width)) * ineq_inverse_norm[j];
+    }
+    return normalDot(id, sign, x);
   }
 
   [[nodiscard]] std::string describe(const Entry& e) const {
@@ -414,6 +474,30 @@ struct DenseQpSolver::Workspace {
 
   void writeSolution(SolveStatus status, const Entry* pending, double pending_multiplier,
                      DenseQpSolution& solution);
+  /// The caller's term of constraint e with internal weight lambda (of the unit normal).
+  [[nodiscard]] QpCertificateTerm certificateTerm(const Entry& e, double lambda) const {
+    QpCertificateTerm t;
+    if (isEqRow(e.id)) {
+      t.equality_row = true;
+      t.index = e.id;
+      t.weight = lambda / eq_norm[e.id];
+    } else if (isIneqRow(e.id)) {
+      t.kind = QpConstraintKind::Row;
+      t.index = e.id - me;
+      t.upper = e.sign < 0;
+      t.weight = lambda / ineq_norm[e.id - me];
+    } else {
+      t.kind = QpConstraintKind::Bound;
+      t.index = e.id - me - mi;
+      t.upper = e.sign < 0;
+      t.weight = lambda;
+    }
+    return t;
+  }
+  /// The Farkas certificate of an infeasible pending constraint p whose normal is N r for the
+  /// active normals N with r = step.head(q) <= 0 on the inequalities: n_p − N r = 0, and
+  /// b_p − r^T b > 0 since x meets the active constraints with equality and violates p.
+  void writeCertificate(const Entry& p, DenseQpSolution& solution);
 };
 
 void DenseQpSolver::Workspace::setup(const Eigen::Ref<const Matrix>& h) {
@@ -452,38 +536,33 @@ void DenseQpSolver::Workspace::setup(const Eigen::Ref<const Matrix>& h) {
   reflected.setZero(n);
 }
 
-void DenseQpSolver::Workspace::setupMatrices(const Matrix& eq, const Matrix& ineq) {
-  fixed_eq = eq;
-  fixed_ineq = ineq;
-  rowNorms(fixed_eq, fixed_eq_norm);
-  rowNorms(fixed_ineq, fixed_ineq_norm);
-  fixed_ineq_inverse_norm = fixed_ineq_norm.cwiseInverse();
-
-  // Nonzero column range of every row, and the blocks of the activity products.
-  const Index rows = fixed_ineq.rows();
-  fixed_row_first.assign(static_cast<std::size_t>(rows), n);
-  fixed_row_end.assign(static_cast<std::size_t>(rows), 0);
-  for (Index c = 0; c < n; ++c) {
+void DenseQpSolver::Workspace::rowBlocks(const Matrix& m, std::vector<Index>& first_of, std::vector<Index>& end_of,
+                                          std::vector<RowBlock>& blocks) {
+  const Index rows = m.rows();
+  const Index cols = m.cols();
+  first_of.assign(static_cast<std::size_t>(rows), cols);
+  end_of.assign(static_cast<std::size_t>(rows), 0);
+  for (Index c = 0; c < cols; ++c) {
     for (Index j = 0; j < rows; ++j) {
-      if (fixed_ineq(j, c) == 0.0) continue;
+      if (m(j, c) == 0.0) continue;
       const auto row = static_cast<std::size_t>(j);
-      fixed_row_first[row] = std::min(fixed_row_first[row], c);
-      fixed_row_end[row] = c + 1;
+      first_of[row] = std::min(first_of[row], c);
+      end_of[row] = c + 1;
     }
   }
-  fixed_blocks.clear();
+  blocks.clear();
   RowBlock block;
   double covered = 0.0;  // sum of the block's rows' own widths
   for (Index j = 0; j < rows; ++j) {
     const auto row = static_cast<std::size_t>(j);
-    if (fixed_row_end[row] == 0) {  // a zero row: in no block (its activity stays 0)
-      fixed_row_first[row] = 0;
-      if (block.rows > 0) fixed_blocks.push_back(block);
+    if (end_of[row] == 0) {  // a zero row: in no block (its activity stays 0)
+      first_of[row] = 0;
+      if (block.rows > 0) blocks.push_back(block);
       block = RowBlock{};
       continue;
     }
-    const Index first = fixed_row_first[row];
-    const Index end = fixed_row_end[row];
+    const Index first = first_of[row];
+    const Index end = end_of[row];
     if (block.rows > 0) {
       const Index union_first = std::min(block.col, first);
       const Index union_end = std::max(block.col + block.cols, end);
@@ -495,12 +574,25 @@ void DenseQpSolver::Workspace::setupMatrices(const Matrix& eq, const Matrix& ine
         covered += static_cast<double>(end - first);
         continue;
       }
-      fixed_blocks.push_back(block);
+      blocks.push_back(block);
     }
     block = RowBlock{j, 1, first, end - first};
     covered = static_cast<double>(end - first);
   }
-  if (block.rows > 0) fixed_blocks.push_back(block);
+  if (block.rows > 0) blocks.push_back(block);
+}
+
+void DenseQpSolver::Workspace::setupMatrices(const Matrix& eq, const Matrix& ineq) {
+  fixed_eq = eq;
+  fixed_ineq = ineq;
+  rowNorms(fixed_eq, fixed_eq_norm);
+  rowNorms(fixed_ineq, fixed_ineq_norm);
+  fixed_ineq_inverse_norm = fixed_ineq_norm.cwiseInverse();
+  fixed_ineq_rows = fixed_ineq;
+
+  // Nonzero column range of every row, and the blocks of the activity products.
+  rowBlocks(fixed_ineq, fixed_row_first, fixed_row_end, fixed_blocks);
+  const Index rows = fixed_ineq.rows();
 
   // The rows of eq_matrix as every solve adds them first (zero rows excluded, dependent rows
   // listed), from J.
@@ -526,6 +618,26 @@ void DenseQpSolver::Workspace::setupMatrices(const Matrix& eq, const Matrix& ine
   eq_m = nullptr;
   ineq_m = nullptr;
   fixed = true;
+}
+
+void DenseQpSolver::Workspace::setupFactors(const Matrix& left, const Matrix& right) {
+  const Index mi_rows = fixed_ineq.rows();
+  require(left.rows() == mi_rows && right.cols() == n && left.cols() == right.rows(),
+          "DenseQp: the factors of ineq_matrix must be " + std::to_string(mi_rows) + " × r and r × " +
+              std::to_string(n) + ", got " + sizeText(left.rows(), left.cols()) + " and " +
+              sizeText(right.rows(), right.cols()));
+  require(isFinite(left) && isFinite(right), "DenseQp: the factors of ineq_matrix have NaN or infinite entries");
+  const Matrix product = left * right;
+  const Matrix magnitude = left.cwiseAbs() * right.cwiseAbs();
+  require(((product - fixed_ineq).cwiseAbs() - 1e-12 * magnitude).maxCoeff() <= 0.0,
+          "DenseQp: left · right differs from ineq_matrix");
+  factor_left = left;
+  factor_right = right;
+  std::vector<Index> first_of, end_of;
+  rowBlocks(factor_right, first_of, end_of, right_blocks);
+  rowBlocks(factor_left, first_of, end_of, left_blocks);
+  factor_image.setZero(right.rows());
+  row_factors = true;
 }
 
 namespace {
@@ -651,6 +763,8 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
   dependent_equalities.clear();
   q = 0;
   solution.warm_start_kept = 0;
+  candidates.clear();
+  candidates.reserve(static_cast<std::size_t>(mi + n));  // at most one side of each is violated
 
   auto infeasible = [&](const std::string& message) {
     writeSolution(SolveStatus::Infeasible, nullptr, 0.0, solution);
@@ -681,7 +795,13 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
     if (ineq_norm[j] > 0.0) continue;
     side[static_cast<std::size_t>(me + j)] = kExcluded;
     if (problem.ineq_lower[j] > tolerance || problem.ineq_upper[j] < -tolerance) {
-      return infeasible("row " + std::to_string(j) + " is zero and excludes 0");
+      infeasible("row " + std::to_string(j) + " is zero and excludes 0");
+      QpCertificateTerm term;  // 0 >= l > 0 or 0 <= u < 0: the row alone, ρ = 0
+      term.index = j;
+      term.upper = !(problem.ineq_lower[j] > tolerance);
+      term.weight = 1.0;
+      solution.certificate.push_back(term);
+      return;
     }
   }
   activity.setZero(mi);  // rows outside every block (zero rows) keep activity 0
@@ -823,6 +943,7 @@ void DenseQpSolver::Workspace::run(const DenseQp& problem, const DenseQpOptions&
 
   writeSolution(status, have_pending && status != SolveStatus::Infeasible ? &pending : nullptr,
                 pending_multiplier, solution);
+  if (status == SolveStatus::Infeasible) writeCertificate(pending, solution);
   solution.info.iterations = iterations;
   solution.info.message = std::move(message);
 }
@@ -842,6 +963,8 @@ void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pe
   info.max_dual_residual = 0.0;
   info.relative_gap = 0.0;
   solution.active_set.clear();
+  solution.certificate.clear();
+  solution.certificate_residual = 0.0;
   if (status == SolveStatus::Infeasible) {
     info.objective = 0.0;
     solution.x.resize(0);
@@ -927,6 +1050,70 @@ void DenseQpSolver::Workspace::writeSolution(SolveStatus status, const Entry* pe
   info.relative_gap = std::abs(complementarity) / (1.0 + std::abs(info.objective));
 }
 
+void DenseQpSolver::Workspace::writeCertificate(const Entry& p, DenseQpSolution& solution) {
+  std::vector<QpCertificateTerm>& c = solution.certificate;
+  c.clear();
+  c.push_back(certificateTerm(p, 1.0));
+  for (Index i = 0; i < q; ++i) {
+    const Entry& e = active[static_cast<std::size_t>(i)];
+    const double lambda = -step[i];
+    if (lambda == 0.0) continue;
+    c.push_back(certificateTerm(e, e.equality ? lambda : std::max(lambda, 0.0)));
+  }
+  double largest = 0.0;
+  for (const QpCertificateTerm& t : c) largest = std::max(largest, std::abs(t.weight));
+  if (largest > 0.0) {
+    for (QpCertificateTerm& t : c) t.weight /= largest;
+  }
+  // ρ = Σ w σ a on the data of this solve, and Σ |w| |a| for the rounding of its evaluation
+  // (a sum of m products is within γ_m = m u / (1 − m u) of their magnitudes, Higham Lemma 3.1).
+  work.setZero(n);
+  z.setZero(n);
+  for (const QpCertificateTerm& t : c) {
+    const double w = t.upper ? -t.weight : t.weight;
+    if (t.equality_row) {
+      work += w * eq_m->row(t.index).transpose();
+      z += std::abs(w) * eq_m->row(t.index).transpose().cwiseAbs();
+    } else if (t.kind == QpConstraintKind::Row) {
+      work += w * ineq_m->row(t.index).transpose();
+      z += std::abs(w) * ineq_m->row(t.index).transpose().cwiseAbs();
+    } else {
+      work[t.index] += w;
+      z[t.index] += std::abs(w);
+    }
+  }
+  const double mu = static_cast<double>(c.size() + 1) * std::numeric_limits<double>::epsilon();
+  solution.certificate_residual = work.cwiseAbs().sum() + mu / (1.0 - mu) * z.sum();
+}
+
+double certificateValue(const DenseQp& qp, const std::vector<QpCertificateTerm>& certificate, double* magnitude) {
+  double value = 0.0;
+  double scale = 0.0;
+  for (const QpCertificateTerm& t : certificate) {
+    double b = 0.0;
+    if (t.equality_row) {
+      require(t.index >= 0 && t.index < qp.eq_rhs.size(), "certificateValue: equality row out of range");
+      b = qp.eq_rhs[t.index];
+    } else if (t.kind == QpConstraintKind::Row) {
+      require(t.index >= 0 && t.index < qp.ineq_lower.size() && t.index < qp.ineq_upper.size(),
+              "certificateValue: row out of range");
+      b = t.upper ? -qp.ineq_upper[t.index] : qp.ineq_lower[t.index];
+    } else {
+      const Vector& side = t.upper ? qp.upper : qp.lower;
+      require(t.index >= 0 && t.index < side.size(), "certificateValue: variable bound out of range");
+      b = t.upper ? -side[t.index] : side[t.index];
+    }
+    if (!std::isfinite(b)) {
+      if (magnitude != nullptr) *magnitude = kInf;
+      return -kInf;
+    }
+    value += t.weight * b;
+    scale += std::abs(t.weight * b);
+  }
+  if (magnitude != nullptr) *magnitude = scale;
+  return value;
+}
+
 DenseQpSolver::DenseQpSolver() = default;
 
 DenseQpSolver::DenseQpSolver(const Eigen::Ref<const Matrix>& hessian) { setup(hessian); }
@@ -956,6 +1143,15 @@ void DenseQpSolver::setup(const DenseQp& matrices) {
   fresh->setup(matrices.hessian);
   validateMatrices(matrices.eq_matrix, matrices.ineq_matrix, fresh->n);
   fresh->setupMatrices(matrices.eq_matrix, matrices.ineq_matrix);
+  workspace_ = std::move(fresh);
+}
+
+void DenseQpSolver::setup(const DenseQp& matrices, const Matrix& left, const Matrix& right) {
+  auto fresh = std::make_unique<Workspace>();
+  fresh->setup(matrices.hessian);
+  validateMatrices(matrices.eq_matrix, matrices.ineq_matrix, fresh->n);
+  fresh->setupMatrices(matrices.eq_matrix, matrices.ineq_matrix);
+  fresh->setupFactors(left, right);
   workspace_ = std::move(fresh);
 }
 

@@ -180,6 +180,52 @@ TEST(MpcController, RelaxationFirstThenTheFullQpWhereTheContractionBinds) {
   EXPECT_GT(full, 0);
 }
 
+TEST(MpcController, StoredCertificatesDecideAsTheSolverWould) {
+  // Two controllers in lockstep on the same measurements along closed loops of the random
+  // plant (whose infeasible QPs come in chains), with and without the stored Farkas
+  // certificates: the same plan source and
+  // input at every step; where a certificate decided, the other controller's QP was infeasible
+  // (by DenseQp and by Clp's dual simplex on its constraints).
+  const MpcDesign& d = randomDesign();
+  MpcControllerOptions without_options;
+  without_options.certificates = false;
+  MpcController with(d), without(d, without_options);
+  const Zonotope W = d.model.W_aug.project(0, d.model.nx());
+  std::mt19937 rng(5);
+  int claims = 0, infeasible = 0, clp_checked = 0;
+  for (int run = 0; run < 20; ++run) {
+    Vector x = randomStart(d, rng, 0.9);
+    const Vector estimate = x - test::randomPoint(d.errors.at(0), rng, run % 2 == 1);
+    with.reset(estimate);
+    without.reset(estimate);
+    for (int k = 0; k < 100 && !with.terminalMode(); ++k) {
+      const Vector y = d.output.C_D * x + test::randomPoint(d.output.V_D, rng, run % 2 == 1);
+      const Vector u = with.step(y);
+      const Vector v = without.step(y);
+      ASSERT_EQ(with.lastStep().source, without.lastStep().source) << "run " << run << " k " << k;
+      ASSERT_LE((u - v).cwiseAbs().maxCoeff(), 1e-9) << "run " << run << " k " << k;
+      EXPECT_FALSE(without.lastStep().certificate);
+      if (without.lastStep().source == MpcPlanSource::Infeasible) ++infeasible;
+      if (with.lastStep().certificate) {
+        ++claims;
+        EXPECT_EQ(with.lastStep().qp_iterations, 0);
+        const DenseQpSolution& s = without.lastQpSolution();
+        if (without.lastStep().qp_iterations > 0) {  // not the (4.11) floor shortcut
+          EXPECT_EQ(s.info.status, SolveStatus::Infeasible);
+          if (clp_checked < 10) {
+            EXPECT_TRUE(test::clpProvesInfeasible(without.lastQp())) << "run " << run << " k " << k;
+            ++clp_checked;
+          }
+        }
+      }
+      x = d.model.A_D * x + d.model.B_D * u + test::randomPoint(W, rng, run % 2 == 1);
+    }
+  }
+  std::cout << claims << " of " << infeasible << " infeasible QPs decided by a stored certificate (" << clp_checked
+            << " confirmed by Clp)\n";
+  EXPECT_GT(claims, 0);
+}
+
 TEST(MpcController, QpMatchesIpoptOracle) {
   const MpcDesign& d = randomDesign();
   MpcController controller(d);

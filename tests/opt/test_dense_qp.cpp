@@ -548,6 +548,153 @@ TEST(DenseQp, FixedMatricesGiveTheSameAnswers) {
   EXPECT_FALSE(fixed.hasFixedMatrices());
 }
 
+/// ρ = Σ w σ a of a certificate on the data of qp, and checks of its terms' signs.
+Vector certificateCombination(const DenseQp& qp, const std::vector<QpCertificateTerm>& certificate) {
+  Vector rho = Vector::Zero(qp.gradient.size());
+  double largest = 0.0;
+  for (const QpCertificateTerm& t : certificate) {
+    largest = std::max(largest, std::abs(t.weight));
+    const double w = t.upper ? -t.weight : t.weight;
+    if (t.equality_row) {
+      rho += w * qp.eq_matrix.row(t.index).transpose();
+      continue;
+    }
+    const bool equality = t.kind == QpConstraintKind::Row ? qp.ineq_lower[t.index] == qp.ineq_upper[t.index]
+                                                          : qp.lower[t.index] == qp.upper[t.index];
+    if (!equality) {
+      EXPECT_GE(t.weight, 0.0) << "an inequality side with a negative weight";
+    }
+    if (t.kind == QpConstraintKind::Row) {
+      rho += w * qp.ineq_matrix.row(t.index).transpose();
+    } else {
+      rho[t.index] += w;
+    }
+  }
+  EXPECT_DOUBLE_EQ(largest, 1.0);
+  return rho;
+}
+
+TEST(DenseQp, InfeasibleProgramsComeWithAFarkasCertificate) {
+  // Random programs made infeasible by a row -Σ λ_i a_i x >= ... that contradicts a nonnegative
+  // combination of other rows and bounds (by construction), with equalities: the certificate's
+  // combination vanishes to its residual bound and its value is positive far beyond it; with
+  // the matrices fixed, it proves other right-hand sides infeasible and none that are feasible.
+  int checked = 0;
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    DenseQp qp = randomQp(12 + seed, 2, 30, seed % 2 == 0, 500 + seed);
+    const DenseQpSolution feasible = solveDenseQp(qp);
+    ASSERT_EQ(feasible.info.status, SolveStatus::Optimal);
+    EXPECT_TRUE(feasible.certificate.empty());
+    // Rows 0..4 with finite upper sides: a x <= u; the new row says Σ a x >= Σ u + 1.
+    Vector combined = Vector::Zero(qp.gradient.size());
+    double bound = 1.0;
+    int used = 0;
+    for (Index j = 0; j < 30 && used < 5; ++j) {
+      if (!(qp.ineq_upper[j] < kInf)) continue;
+      combined += qp.ineq_matrix.row(j).transpose();
+      bound += qp.ineq_upper[j];
+      ++used;
+    }
+    addRow(qp, combined, bound, kInf);
+    const DenseQpSolution answer = solveDenseQp(qp);
+    ASSERT_EQ(answer.info.status, SolveStatus::Infeasible) << "seed " << seed;
+    ASSERT_FALSE(answer.certificate.empty());
+    const Vector rho = certificateCombination(qp, answer.certificate);
+    EXPECT_LE(rho.lpNorm<1>(), answer.certificate_residual * (1.0 + 1e-12) + 1e-300);
+    EXPECT_LE(answer.certificate_residual, 1e-9);
+    double magnitude = 0.0;
+    const double value = certificateValue(qp, answer.certificate, &magnitude);
+    EXPECT_GT(value, 1e-6) << "seed " << seed;
+    // The fixed matrices: a larger contradiction is proven, a removed one is not.
+    DenseQpSolver fixed;
+    fixed.setup(qp);
+    DenseQp vectors = qp;
+    vectors.hessian.resize(0, 0);
+    vectors.eq_matrix.resize(0, 0);
+    vectors.ineq_matrix.resize(0, 0);
+    const DenseQpSolution same = fixed.solve(vectors);
+    ASSERT_EQ(same.info.status, SolveStatus::Infeasible);
+    vectors.ineq_lower[30] = bound + 5.0;
+    EXPECT_GT(certificateValue(vectors, same.certificate), certificateValue(qp, same.certificate));
+    vectors.ineq_lower[30] = bound - 1.0 - 100.0 * combined.lpNorm<1>();  // now feasible: no proof
+    EXPECT_EQ(fixed.solve(vectors).info.status, SolveStatus::Optimal);
+    EXPECT_LE(certificateValue(vectors, same.certificate), same.certificate_residual * 1e3);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 12);
+  // A zero row that excludes 0: the row alone.
+  DenseQp zero = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  addRow(zero, vec({0.0, 0.0}), 1.0, 2.0);
+  const DenseQpSolution z = solveDenseQp(zero);
+  ASSERT_EQ(z.info.status, SolveStatus::Infeasible);
+  ASSERT_EQ(z.certificate.size(), 1U);
+  EXPECT_DOUBLE_EQ(certificateValue(zero, z.certificate), 1.0);
+  // Infinite sides give no proof; indices out of range are invalid.
+  DenseQp open = zero;
+  open.ineq_lower[0] = -kInf;
+  EXPECT_EQ(certificateValue(open, z.certificate), -kInf);
+  DenseQp none = weightedDistance(vec({1.0, 1.0}), vec({0.0, 0.0}));
+  EXPECT_EQ(codeOf([&] { (void)certificateValue(none, z.certificate); }), ErrorCode::InvalidInput);
+}
+
+TEST(DenseQp, RowFactorsGiveTheSameAnswers) {
+  // ineq_matrix = left · right with a sparse, block-structured left (rows on r = 18 images of
+  // x): setup(matrices, left, right) computes the activities from the factors; the answers and
+  // iteration counts are those of setup(matrices) up to rounding.
+  const Index n = 20, r = 18, mi = 90;
+  DenseQp base = randomQp(n, 3, mi, true, 41);
+  std::mt19937 rng(42);
+  std::normal_distribution<double> normal;
+  Matrix right(r, n);
+  for (Index i = 0; i < r; ++i)
+    for (Index c = 0; c < n; ++c) right(i, c) = c <= i + 2 ? normal(rng) : 0.0;  // banded images
+  Matrix left = Matrix::Zero(mi, r);
+  for (Index j = 0; j < mi; ++j) {
+    const Index block = (j / 10) * 2;
+    for (Index c = block; c < std::min(r, block + 3); ++c) left(j, c) = normal(rng);
+  }
+  base.ineq_matrix = left * right;
+  base.ineq_lower.setConstant(-kInf);
+  base.ineq_upper.setConstant(kInf);
+  const Vector feasible = solveDenseQp(base).x;  // meets the equalities and bounds
+  ASSERT_EQ(feasible.size(), n);
+  for (Index j = 0; j < mi; ++j) {
+    const double activity = base.ineq_matrix.row(j).dot(feasible);
+    base.ineq_lower[j] = j % 3 == 0 ? -kInf : activity - 0.1;
+    base.ineq_upper[j] = j % 4 == 0 ? kInf : activity + 0.05;
+  }
+  DenseQpSolver plain, factored;
+  plain.setup(base);
+  factored.setup(base, left, right);
+  EXPECT_TRUE(factored.hasFixedMatrices());
+  DenseQp vectors = base;
+  vectors.hessian.resize(0, 0);
+  vectors.eq_matrix.resize(0, 0);
+  vectors.ineq_matrix.resize(0, 0);
+  DenseQpOptions options;
+  DenseQpSolution a, b;
+  for (int k = 0; k < 8; ++k) {
+    for (Index i = 0; i < n; ++i) vectors.gradient[i] = 4.0 * normal(rng);
+    base.gradient = vectors.gradient;
+    plain.solve(vectors, options, a);
+    factored.solve(vectors, options, b);
+    ASSERT_EQ(b.info.status, SolveStatus::Optimal) << b.info.message;
+    expectKkt(base, b);
+    EXPECT_LE((a.x - b.x).lpNorm<Eigen::Infinity>(), 1e-10);
+    EXPECT_EQ(a.info.iterations, b.info.iterations);
+    EXPECT_EQ(a.active_set, b.active_set);
+    options.warm_start = b.active_set;
+  }
+  // Factors that do not multiply to ineq_matrix, or of the wrong size, are invalid.
+  Matrix off = left;
+  off(5, 1) += 1e-6;
+  EXPECT_EQ(codeOf([&] { factored.setup(base, off, right); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(codeOf([&] { factored.setup(base, left.leftCols(r - 1), right); }), ErrorCode::InvalidInput);
+  Matrix nan = right;
+  nan(0, 0) = std::nan("");
+  EXPECT_EQ(codeOf([&] { factored.setup(base, left, nan); }), ErrorCode::InvalidInput);
+}
+
 TEST(DenseQp, WarmStartFromTheOptimalActiveSetTakesNoIterations) {
   for (unsigned seed = 0; seed < 5; ++seed) {
     const DenseQp qp = randomQp(30, 3, 120, true, 200 + seed);

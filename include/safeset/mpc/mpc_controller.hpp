@@ -69,6 +69,11 @@ struct MpcControllerOptions {
   /// one step earlier, those of the now fixed step dropped) — "warm-started from the shifted
   /// plan". false: a cold start (for comparison).
   bool warm_start = true;
+  /// Keep the Farkas certificates of the last 8 infeasible QPs and test them on every step's
+  /// QP before solving it: one that proves infeasibility for the new right-hand sides (with a
+  /// bound of its residual) decides the step without a solve (docs/numerics.md §10.6). The
+  /// plan sources are the same either way; false: always solve (for comparison).
+  bool certificates = true;
   DenseQpOptions qp;  ///< tolerance and iteration limit (time limits are set per step)
 };
 
@@ -91,6 +96,9 @@ struct MpcStepInfo {
   Vector input;                  ///< u(t_k)
   Vector estimate;               ///< x̂(t_k) (the estimate the input and the QP used)
   int qp_iterations = 0;
+  /// The QP was proven infeasible by a Farkas certificate of an earlier infeasible QP (no
+  /// solve; docs/numerics.md §10.6).
+  bool certificate = false;
   double cost_sum = 0.0;         ///< Σ_{i=1}^{N−1} d_x(t_i|t_k) after this step ((4.10) / (4.12))
   double observer_seconds = 0.0; ///< the observer update x̂(t_{k+1})
   double qp_seconds = 0.0;       ///< the QP: right-hand sides, solve, a-posteriori checks

@@ -3,7 +3,10 @@
 /// an MPC design, run on the estimate x̂(t_k) from the switch step k* on.
 ///   Alg. 3.1 + 3.3 set (a set of states, no corrections):  u = K x̂                   (Sec. 4.5.2)
 ///   (3.22) set (a set of estimates, SafeSetResult::safe_set_of, Sec. 4.3.3):
-///     line 14  λ of x̂(t_k*) in Z*_x̂ by (2.1) (J = ||λ||_∞), once;
+///     line 14  λ of x̂(t_k*) in Z*_x̂, once: min ½|λ|² s.t. G λ = x̂ − c, |λ| <= 1 − 1e-9 by
+///              DenseQp (tens of µs), accepted by the runtime's own fit check (residual
+///              <= 1e-10 relative, |λ|_∞ <= 1); else (2.1) with J = ||λ||_∞ (an LP, about 1 ms).
+///              Every λ in the box is a valid start of the correction sequence;
 ///     line 16  u = K x̂(t_k) + c_u(t_j) + G_u(t_j) λ,  j = k − k* < k_x0, then u = K x̂ (the
 ///              terminal set S_safe of (3.22) is a set of states of u = K x̂, Alg. 3.1 + 3.3).
 /// Runs the (3.22) result by control/safe_set_controller.hpp with x̂ as the measurement. A value
@@ -12,6 +15,7 @@
 #include <optional>
 
 #include "safeset/control/safe_set_controller.hpp"
+#include "safeset/opt/dense_qp.hpp"
 #include "safeset/synthesis/safe_set_result.hpp"
 
 namespace safeset {
@@ -33,6 +37,9 @@ class TerminalModeController {
   std::shared_ptr<const SafeSetResult> sequence_;  ///< set of estimates, after = StateFeedback
   Matrix K_;
   std::optional<SafeSetControllerRuntime> runtime_;
+  DenseQpSolver fit_;  ///< min ½|λ|² s.t. G λ = x̂ − c, |λ| <= 1 − 1e-9 (fixed matrices; copied with the controller)
+  bool has_fit_ = false;
+  DenseQp fit_qp_;
   bool started_ = false;
 };
 

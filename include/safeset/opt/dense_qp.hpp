@@ -56,6 +56,20 @@ struct QpActiveConstraint {
   friend bool operator==(const QpActiveConstraint&, const QpActiveConstraint&) = default;
 };
 
+/// One term of an infeasibility certificate (DenseQpSolution::certificate): a constraint side
+/// with a weight w. The side is the lower one (σ = +1, bound b = ineq_lower / lower) or, with
+/// `upper`, the upper one (σ = −1, b = ineq_upper / upper); a row of eq_matrix (`equality_row`,
+/// kind ignored) has σ = +1, b = eq_rhs. w >= 0 for inequality sides; equalities (rows of
+/// eq_matrix, rows with l == u, variables with lo == hi, taken at their lower side) may have
+/// any sign.
+struct QpCertificateTerm {
+  QpConstraintKind kind = QpConstraintKind::Row;
+  Index index = 0;
+  bool upper = false;
+  bool equality_row = false;
+  double weight = 0.0;
+};
+
 struct DenseQpOptions {
   /// Primal feasibility tolerance: a row counts as satisfied if a^T x >= l - tolerance * (||a||
   /// + |l|) (and likewise at u; Euclidean norm of the row), a bound if x_i >= lo_i - tolerance
@@ -98,7 +112,23 @@ struct DenseQpSolution {
   std::vector<QpActiveConstraint> active_set;
   /// Entries of DenseQpOptions::warm_start that were used and survived the start (see there).
   Index warm_start_kept = 0;
+  /// For status Infeasible found by the dual iterations (or a zero row excluding 0; empty
+  /// otherwise): a Farkas certificate, weights scaled to max |w| = 1, such that
+  /// ρ = Σ w σ a (a the row of the term's side, e_k for a bound) is zero up to rounding
+  /// (certificate_residual = ||ρ||_1, on the data of the solve) while its value
+  /// V = Σ w σ b (certificateValue) is positive. Every x satisfying the constraints has
+  /// ρ^T x >= V, so V > certificate_residual · ||x||_∞ proves infeasibility. Only the vectors
+  /// enter V: with fixed matrices the certificate proves any program with the same matrices
+  /// infeasible whose vectors give V > certificate_residual · ||x||_∞ (the MPC reuses it).
+  std::vector<QpCertificateTerm> certificate;
+  double certificate_residual = 0.0;
 };
+
+/// V = Σ w σ b of `certificate` on the vectors of `qp` (see DenseQpSolution::certificate);
+/// `magnitude`, if given, receives Σ |w b| (the scale of the rounding of V). Terms whose side
+/// is infinite in `qp` make V = −inf (no proof). InvalidInput for an index out of range.
+[[nodiscard]] double certificateValue(const DenseQp& qp, const std::vector<QpCertificateTerm>& certificate,
+                                      double* magnitude = nullptr);
 
 /// A Goldfarb–Idnani solver for one Hessian, with preallocated storage. Holds mutable
 /// workspace: one instance per thread (separate instances may run in parallel). Copyable.
@@ -126,6 +156,14 @@ class DenseQpSolver {
   /// it; the answers are those of the full program up to rounding). InvalidInput as setup()
   /// and for matrices with a wrong number of columns or NaN / infinite entries.
   void setup(const DenseQp& matrices);
+  /// setup(matrices) with a factorisation ineq_matrix = left · right (left mi × r, right r × n,
+  /// e.g. constraints on r linear images of x such as the predicted states of an MPC): the
+  /// activities A_in x of every iteration are then computed as left (right x) over the nonzeros
+  /// of left and the nonzero column ranges of right's rows, which is cheaper when left is
+  /// sparse and r small. Everything else uses ineq_matrix. InvalidInput as setup(matrices), for
+  /// wrong dimensions, non-finite entries, or a product that differs from ineq_matrix by more
+  /// than 1e-12 (|left| |right|) entrywise.
+  void setup(const DenseQp& matrices, const Matrix& left, const Matrix& right);
   /// Whether setup(const DenseQp&) fixed the matrices (setup(hessian) drops them).
   [[nodiscard]] bool hasFixedMatrices() const;
   /// Number of variables of the Hessian set up; 0 before setup().
