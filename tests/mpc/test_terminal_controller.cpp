@@ -1,5 +1,6 @@
 // Mode 2 of Alg. 4.1 (lines 14–16) for both terminal sets: u = K x̂ for the Alg. 3.3 set; for the
-// (3.22) set of estimates λ of x̂(t_k*) once, the correction sequence on x̂, then u = K x̂; and the
+// (3.22) set of estimates λ of x̂(t_k*) once (the minimum-norm fit), the correction sequence on
+// x̂, then u = K x̂; and the
 // true DT plant from x = x̂ + e with e drawn in E at every step stays in X × U.
 #include "safeset/mpc/terminal_controller.hpp"
 
@@ -79,6 +80,30 @@ TEST(TerminalModeController, SetOfEstimatesRunsTheCorrectionsOnTheEstimate) {
   EXPECT_TRUE(centre.input(large.safe_set.center())
                   .isApprox(large.controller.K * large.safe_set.center() + large.controller.correction[0].center(),
                             1e-9));
+}
+
+TEST(TerminalModeController, LineFourteenTakesTheMinimumNormParameters) {
+  // x̂ = c + G λ0 with |λ0| <= 0.3: the fit of start() is the minimum-norm λ = G⁺ (x̂ − c)
+  // (inside the box), so the first input is K x̂ + c_u(t_0) + G_u(t_0) G⁺ (x̂ − c).
+  const Case& c = largeCase();
+  const SafeSetResult& large = *c.terminal.large;
+  const Zonotope& z = large.safe_set;
+  const Matrix pseudo = z.generators().completeOrthogonalDecomposition().pseudoInverse();
+  std::mt19937 rng(9);
+  for (int run = 0; run < 10; ++run) {
+    const Vector lambda0 = 0.3 * test::randomPoint(Zonotope(Vector::Zero(z.numGenerators()),
+                                                              Matrix::Identity(z.numGenerators(), z.numGenerators())),
+                                                     rng, false);
+    const Vector xhat = z.center() + z.generators() * lambda0;
+    const Vector lambda = pseudo * (xhat - z.center());
+    ASSERT_LE(lambda.lpNorm<Eigen::Infinity>(), 1.0);
+    TerminalModeController mode2(c.plant.model, large);
+    mode2.start(xhat);
+    const Zonotope& first = large.controller.correction[0];
+    const Vector expected = large.controller.K * xhat + first.center() + first.generators() * lambda;
+    EXPECT_LE((mode2.input(xhat) - expected).lpNorm<Eigen::Infinity>(), 1e-8 * (1.0 + expected.lpNorm<Eigen::Infinity>()))
+        << "run " << run;
+  }
 }
 
 TEST(TerminalModeController, EstimateOutsideTheSetAndBadInput) {
