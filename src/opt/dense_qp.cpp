@@ -365,8 +365,9 @@ struct DenseQpSolver::Workspace {
     rq.solveInPlace(uq);
   }
 
-  /// The most violated inactive inequality beyond the tolerance (by its distance, the normals
-  /// being unit vectors); false if there is none.
+  /// A violated inactive inequality beyond the tolerance: the most violated (by its distance,
+  /// the normals being unit vectors) of the candidates — those violated at the last full scan —
+  /// that still are, else of a full scan; false if the full scan finds none.
   bool mostViolated(double tolerance, Entry& violated) {
     double worst = 0.0;
     bool found = false;
