@@ -222,6 +222,8 @@ void reportUpdate(benchmark::State& state, const FilterModel& updated) {
   for (const char* key : {"program_variables", "program_rows", "program_nonzeros"})
     state.counters[key] = updated.design.safe_set.values.at(key);
   state.counters["lp_iterations"] = static_cast<double>(updated.design.safe_set.solver.iterations);
+  const auto reused = updated.design.safe_set.values.find("program_reused");
+  if (reused != updated.design.safe_set.values.end()) state.counters["program_reused"] = reused->second;
 }
 
 void BM_FilterUpdateUnstable3d(benchmark::State& state) {
@@ -248,7 +250,7 @@ void BM_FilterUpdateUnstable3dWarm(benchmark::State& state) {
   a.upper.array() += static_cast<double>(state.range(0)) * 1e-4;
   b.upper.array() += static_cast<double>(state.range(0) + 1) * 1e-4;
   FilterDesignOptions options;
-  options.warm_start = std::make_shared<LpBasis>();
+  options.warm_start = std::make_shared<ZeroTerminalProgramCache>();
   FilterModel updated = updateFilterModel(model, a, options);  // seeds the basis
   bool flip = false;
   for (auto _ : state) {

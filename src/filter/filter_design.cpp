@@ -126,12 +126,16 @@ FilterDesign designSafetyFilter(const SafeSetProblem& problem, const FilterDesig
                              std::to_string(options.erase_below));
   design.erased_generators = s.size() - static_cast<Index>(kept.size());
   design.fixed_generators = options.fixed_generators(Eigen::all, kept);
-  if (design.erased_generators == 0) {
+  if (design.erased_generators == 0 && options.warm_start == nullptr) {
     design.safe_set = std::move(first);
   } else {
+    // With warm_start the final program is solved (again, if nothing was erased) at the fixed
+    // k_x0 into the cache: it is the program of the online updates, so the first update
+    // re-poses it and starts warm.
     large.auto_steps = false;
     large.steps = design.steps;
     large.fixed_generators = design.fixed_generators;
+    large.program_cache = options.warm_start.get();
     design.safe_set = largeZeroTerminal(problem, design.recurrent, large);
   }
   setTwoStepParallelotope(problem, design);
@@ -150,7 +154,7 @@ FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDes
   large.auto_steps = false;
   large.steps = previous.steps;  // Sec. 5.5: the final k_x0 of the offline design
   large.fixed_generators = previous.fixed_generators;
-  large.solver.lp.basis = options.warm_start.get();
+  large.program_cache = options.warm_start.get();
   design.safe_set = largeZeroTerminal(problem, design.recurrent, large);  // (2) (3.20), (3) Z_u (3.21)
   design.steps = previous.steps;
   design.fixed_generators = previous.fixed_generators;

@@ -7,6 +7,8 @@
 
 #include "safeset/core/error.hpp"
 #include "safeset/opt/lp_solver.hpp"
+#include "safeset/reach/affine_reach.hpp"
+#include "safeset/reach/reachable_set.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/synthesis/certificate.hpp"
 
@@ -20,51 +22,38 @@ struct ScalingRows {
 };
 
 // Rows of X × U at k = 0..L-1 (DT: time points, Sec. 5.4.1) for the controller (3.4) of `design`
-// from Z_x*(t_0), split by Theorem 3.6: the controllable part (centre c~_k, generators G~_k,
-// column j proportional to σ_j) from x_{k+1} = Â x_k + B̂ u_k, u_k = K x_k + Z_u(t_k), and the
-// disturbance part D_{k+1} = (Â + B̂K) D_k ⊕ Ŵ_D, D_0 = {0}, whose support δ enters the bound.
+// from Z_x*(t_0), split by Theorem 3.6 into the controllable part (centre c~_k, generators G~_k,
+// column j proportional to σ_j) and the disturbance part D_k, whose support δ enters the bound.
+// Both are the synthesis/reach layers' sets: the controllable part is controllerReach (the
+// certificate's propagation of the controller) for W = {0}, the disturbance part
+// disturbanceReach, and δ the exact tightening tightenByDisturbance (Prop. 4.5).
 ScalingRows scalingRows(const SafeSetProblem& problem, const SafeSetResult& design, double backoff) {
   const SampledModel& m = problem.model;
-  const Matrix& K = problem.K;
+  require(!m.continuous(), "scaled update: the model must be discrete-time (an identified model)");
   const HPolytope& X = problem.state_constraints;
   const HPolytope& U = problem.input_constraints;
-  const Index nX = X.numHalfspaces(), nU = U.numHalfspaces();
-  const std::vector<Zonotope>& correction = design.controller.correction;
-  const Index L = static_cast<Index>(correction.size());
-  const Index p = design.safe_set.numGenerators();
-  const Zonotope W = m.system.E * m.disturbance;
-  const Matrix closed_loop = m.A_D + m.B_D * K;
+  const Index nx = m.nx(), nu = m.nu(), nX = X.numHalfspaces(), nU = U.numHalfspaces();
+  const int L = static_cast<int>(design.controller.correction.size());
+  SafeSetProblem undisturbed = problem;
+  undisturbed.model = discretize(m.system, Zonotope::origin(m.system.nw()));
+  const ReachSequence controllable = controllerReach(undisturbed, design, L);
+  const ReachSequence disturbance = disturbanceReach(m, problem.K, L);
 
-  ScalingRows rows{Matrix(L * (nX + nU), p), Vector(L * (nX + nU))};
-  Vector c_x = design.safe_set.center();
-  Matrix G_x = design.safe_set.generators();
-  Vector c_d = Vector::Zero(m.nx());       // centre of D_k
-  Matrix power = Matrix::Identity(m.nx(), m.nx());  // (Â + B̂K)^{k-1}
-  Vector spread_x = Vector::Zero(nX), spread_u = Vector::Zero(nU);  // Σ |H Φ^m G_W| 1
-  for (Index k = 0; k < L; ++k) {
-    if (k > 0) {  // D_k = Φ D_{k-1} ⊕ W: add the term Φ^{k-1} W
-      spread_x += (X.H() * power * W.generators()).cwiseAbs().rowwise().sum();
-      spread_u += (U.H() * K * power * W.generators()).cwiseAbs().rowwise().sum();
-      c_d = closed_loop * c_d + W.center();
-      power = closed_loop * power;
-    }
-    const Vector c_u = K * c_x + correction[static_cast<size_t>(k)].center();
-    const Matrix G_u = K * G_x + correction[static_cast<size_t>(k)].generators();
+  ScalingRows rows{Matrix(L * (nX + nU), design.safe_set.numGenerators()), Vector(L * (nX + nU))};
+  for (int k = 0; k < L; ++k) {
+    const size_t kk = static_cast<size_t>(k);
+    const Zonotope& z = controllable.time_point[kk];  // [x; u], generator j ∝ σ_j
+    const Zonotope& d = disturbance.time_point[kk];
+    const HPolytope state_rows = tightenByDisturbance(X, d.project(0, nx));
+    const HPolytope input_rows = tightenByDisturbance(U, d.project(nx, nu));
     const Index r = k * (nX + nU);
-    rows.a.middleRows(r, nX) = (X.H() * G_x).cwiseAbs();
-    rows.a.middleRows(r + nX, nU) = (U.H() * G_u).cwiseAbs();
-    // Term by term: the fused expressions trip GCC's -Wnull-dereference inside Eigen.
-    Vector state_centre = c_x;
-    state_centre += c_d;
-    Vector input_centre = K * c_d;
-    input_centre += c_u;
-    const Vector state_rows = X.H() * state_centre, input_rows = U.H() * input_centre;
+    rows.a.middleRows(r, nX) = (X.H() * z.generators().topRows(nx)).cwiseAbs();
+    rows.a.middleRows(r + nX, nU) = (U.H() * z.generators().bottomRows(nu)).cwiseAbs();
+    const Vector state_centre = X.H() * z.center().head(nx), input_centre = U.H() * z.center().tail(nu);
     for (Index i = 0; i < nX; ++i)
-      rows.b[r + i] = X.h()[i] - state_rows[i] - spread_x[i] - backoff * (1.0 + std::abs(X.h()[i]));
+      rows.b[r + i] = state_rows.h()[i] - state_centre[i] - backoff * (1.0 + std::abs(X.h()[i]));
     for (Index i = 0; i < nU; ++i)
-      rows.b[r + nX + i] = U.h()[i] - input_rows[i] - spread_u[i] - backoff * (1.0 + std::abs(U.h()[i]));
-    c_x = m.A_D * c_x + m.B_D * c_u;  // (3.5) for the controllable part
-    G_x = m.A_D * G_x + m.B_D * G_u;
+      rows.b[r + nX + i] = input_rows.h()[i] - input_centre[i] - backoff * (1.0 + std::abs(U.h()[i]));
   }
   return rows;
 }

@@ -46,7 +46,7 @@ UpdatingSafetyFilter::UpdatingSafetyFilter(FilterModel initial, const UpdateOpti
   options_.design.progress = nullptr;  // the worker must not report into the caller's sink
   // The box rule re-solves (3.20) of one shape, one update at a time: warm-started simplex.
   if (options_.rule == UpdateRule::Box && options_.design.warm_start == nullptr) {
-    options_.design.warm_start = std::make_shared<LpBasis>();
+    options_.design.warm_start = std::make_shared<ZeroTerminalProgramCache>();
   }
   DisturbanceBox box = disturbanceBoxOf(initial.problem.model.disturbance);
   initial_ = std::make_shared<Stage>(std::move(initial), std::move(box), options.filter);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <memory>
 #include <random>
 #include <string>
 
@@ -103,6 +104,8 @@ FilterJobResult designWithStream(const ProblemSpec& spec, const FilterJobOptions
   if (f.generators_in_state_units)  // 1ᵀs in units of X: a rate of ±π/2 and a roll of ±π/12 weigh alike
     design.fixed_generators = (0.5 * (f.state_box.upper() - f.state_box.lower())).asDiagonal() * design.fixed_generators;
   design.progress = options.progress;
+  // The box updates re-solve the design's final (3.20) for other boxes: keep it (filter_design.hpp).
+  if (r.update.rule == UpdateRule::Box) design.warm_start = std::make_shared<ZeroTerminalProgramCache>();
   r.initial.design = designSafetyFilter(problem, design);
   r.design_seconds = design_clock.seconds();
   if (options.progress)

@@ -13,12 +13,29 @@ namespace {
 // Eigen's sparse matrices (and Clp) index with int; refuse programs that would overflow it.
 constexpr Index kMaxIndex = std::numeric_limits<int>::max();
 
-void requireBounds(double lower, double upper, const std::string& what) {
+// The checks below run for every row and variable of programs with 10^4..10^6 of them: their
+// messages are built only when a check fails (building them eagerly was a fifth of the
+// modelling time of the safety filter's (3.20) update, docs/numerics.md §11.6).
+void requireBounds(double lower, double upper, const char* where, Index index = -1) {
+  if (!std::isnan(lower) && !std::isnan(upper) && lower <= upper && lower < kInf && upper > -kInf) return;
+  const std::string what = index < 0 ? std::string(where) : std::string(where) + std::to_string(index) + ")";
   require(!std::isnan(lower) && !std::isnan(upper), what + ": bound is NaN");
   require(lower <= upper, what + ": lower bound " + std::to_string(lower) + " > upper bound " +
                               std::to_string(upper));
   require(lower < kInf, what + ": lower bound is +inf");
   require(upper > -kInf, what + ": upper bound is -inf");
+}
+
+void requireVariable(Index variable, Index count, const char* where) {
+  if (variable >= 0 && variable < count) return;
+  throw Error(ErrorCode::InvalidInput, std::string(where) + ": variable index " + std::to_string(variable) +
+                                           " out of range [0, " + std::to_string(count) + ")");
+}
+
+void requireFiniteCoefficient(double coefficient, const char* where, Index variable) {
+  if (std::isfinite(coefficient)) return;
+  throw Error(ErrorCode::InvalidInput,
+              std::string(where) + ": coefficient of variable " + std::to_string(variable) + " is not finite");
 }
 
 }  // namespace
@@ -43,37 +60,45 @@ Index LinearProgram::addVariable(double lower, double upper, double cost) {
 }
 
 void LinearProgram::setCost(Index variable, double cost) {
-  require(variable >= 0 && variable < numVariables(),
-          "LinearProgram::setCost: variable index " + std::to_string(variable) + " out of range");
+  if (variable < 0 || variable >= numVariables())
+    throw Error(ErrorCode::InvalidInput,
+                "LinearProgram::setCost: variable index " + std::to_string(variable) + " out of range");
   require(std::isfinite(cost), "LinearProgram::setCost: cost is not finite");
   cost_[static_cast<std::size_t>(variable)] = cost;
 }
 
 void LinearProgram::addCost(Index variable, double cost) {
-  require(variable >= 0 && variable < numVariables(),
-          "LinearProgram::addCost: variable index " + std::to_string(variable) + " out of range");
+  if (variable < 0 || variable >= numVariables())
+    throw Error(ErrorCode::InvalidInput,
+                "LinearProgram::addCost: variable index " + std::to_string(variable) + " out of range");
   require(std::isfinite(cost), "LinearProgram::addCost: cost is not finite");
   cost_[static_cast<std::size_t>(variable)] += cost;
 }
 
 void LinearProgram::setBounds(Index variable, double lower, double upper) {
-  require(variable >= 0 && variable < numVariables(),
-          "LinearProgram::setBounds: variable index " + std::to_string(variable) + " out of range");
-  requireBounds(lower, upper, "LinearProgram::setBounds(" + std::to_string(variable) + ")");
+  if (variable < 0 || variable >= numVariables())
+    throw Error(ErrorCode::InvalidInput,
+                "LinearProgram::setBounds: variable index " + std::to_string(variable) + " out of range");
+  requireBounds(lower, upper, "LinearProgram::setBounds(", variable);
   col_lower_[static_cast<std::size_t>(variable)] = lower;
   col_upper_[static_cast<std::size_t>(variable)] = upper;
 }
 
+void LinearProgram::setRowBounds(Index row, double lower, double upper) {
+  if (row < 0 || row >= numRows())
+    throw Error(ErrorCode::InvalidInput, "LinearProgram::setRowBounds: row index " + std::to_string(row) + " out of range");
+  requireBounds(lower, upper, "LinearProgram::setRowBounds(", row);
+  row_lower_[static_cast<std::size_t>(row)] = lower;
+  row_upper_[static_cast<std::size_t>(row)] = upper;
+}
+
 Index LinearProgram::addRow(std::span<const Term> terms, double lower, double upper) {
   require(numRows() < kMaxIndex, "LinearProgram::addRow: too many rows");
-  requireBounds(lower, upper, "LinearProgram::addRow(row " + std::to_string(numRows()) + ")");
+  requireBounds(lower, upper, "LinearProgram::addRow(row ", numRows());
   // Validate every term before touching the program, so a throw leaves it unchanged.
   for (const Term& t : terms) {
-    require(t.variable >= 0 && t.variable < numVariables(),
-            "LinearProgram::addRow: variable index " + std::to_string(t.variable) +
-                " out of range [0, " + std::to_string(numVariables()) + ")");
-    require(std::isfinite(t.coefficient), "LinearProgram::addRow: coefficient of variable " +
-                                              std::to_string(t.variable) + " is not finite");
+    requireVariable(t.variable, numVariables(), "LinearProgram::addRow");
+    requireFiniteCoefficient(t.coefficient, "LinearProgram::addRow", t.variable);
   }
   const Index row = numRows();
   for (const Term& t : terms) {
@@ -98,13 +123,9 @@ Index LinearProgram::addDenseRows(const Eigen::Ref<const Matrix>& m, std::span<c
   require(!std::isnan(drop_tol) && drop_tol >= 0.0,
           "LinearProgram::addDenseRows: drop_tol must be >= 0");
   require(numRows() + m.rows() <= kMaxIndex, "LinearProgram::addDenseRows: too many rows");
-  for (const Index v : vars) {
-    require(v >= 0 && v < numVariables(), "LinearProgram::addDenseRows: variable index " +
-                                              std::to_string(v) + " out of range [0, " +
-                                              std::to_string(numVariables()) + ")");
-  }
+  for (const Index v : vars) requireVariable(v, numVariables(), "LinearProgram::addDenseRows");
   for (Index i = 0; i < m.rows(); ++i) {
-    requireBounds(lower[i], upper[i], "LinearProgram::addDenseRows(row " + std::to_string(i) + ")");
+    requireBounds(lower[i], upper[i], "LinearProgram::addDenseRows(row ", i);
   }
   const Index first = numRows();
   for (Index i = 0; i < m.rows(); ++i) {
@@ -122,10 +143,11 @@ Index LinearProgram::addDenseRows(const Eigen::Ref<const Matrix>& m, std::span<c
 }
 
 void LinearProgram::addToRow(Index row, Index variable, double coefficient) {
-  require(row >= 0 && row < numRows(),
-          "LinearProgram::addToRow: row index " + std::to_string(row) + " out of range");
-  require(variable >= 0 && variable < numVariables(),
-          "LinearProgram::addToRow: variable index " + std::to_string(variable) + " out of range");
+  if (row < 0 || row >= numRows())
+    throw Error(ErrorCode::InvalidInput, "LinearProgram::addToRow: row index " + std::to_string(row) + " out of range");
+  if (variable < 0 || variable >= numVariables())
+    throw Error(ErrorCode::InvalidInput,
+                "LinearProgram::addToRow: variable index " + std::to_string(variable) + " out of range");
   require(std::isfinite(coefficient), "LinearProgram::addToRow: coefficient is not finite");
   if (coefficient != 0.0) {
     triplets_.emplace_back(static_cast<int>(row), static_cast<int>(variable), coefficient);
@@ -133,9 +155,10 @@ void LinearProgram::addToRow(Index row, Index variable, double coefficient) {
 }
 
 void LinearProgram::markLinking(Index first, Index count) {
-  require(count >= 0 && first >= 0 && first + count <= numRows(),
-          "LinearProgram::markLinking: rows [" + std::to_string(first) + ", " + std::to_string(first + count) +
-              ") out of range [0, " + std::to_string(numRows()) + ")");
+  if (count < 0 || first < 0 || first + count > numRows())
+    throw Error(ErrorCode::InvalidInput, "LinearProgram::markLinking: rows [" + std::to_string(first) + ", " +
+                                             std::to_string(first + count) + ") out of range [0, " +
+                                             std::to_string(numRows()) + ")");
   if (linking_.size() < static_cast<std::size_t>(first + count)) linking_.resize(static_cast<std::size_t>(first + count), false);
   for (Index r = first; r < first + count; ++r) {
     if (!linking_[static_cast<std::size_t>(r)]) ++linking_count_;
@@ -146,11 +169,10 @@ void LinearProgram::markLinking(Index first, Index count) {
 Index LinearProgram::addAbsEpigraph(std::span<const Term> terms, double offset) {
   require(std::isfinite(offset), "LinearProgram::addAbsEpigraph: offset is not finite");
   for (const Term& t : terms) {
-    require(t.variable >= 0 && t.variable < numVariables(),
-            "LinearProgram::addAbsEpigraph: variable index " + std::to_string(t.variable) +
-                " out of range");
-    require(std::isfinite(t.coefficient),
-            "LinearProgram::addAbsEpigraph: coefficient is not finite");
+    if (t.variable < 0 || t.variable >= numVariables())
+      throw Error(ErrorCode::InvalidInput,
+                  "LinearProgram::addAbsEpigraph: variable index " + std::to_string(t.variable) + " out of range");
+    require(std::isfinite(t.coefficient), "LinearProgram::addAbsEpigraph: coefficient is not finite");
   }
   const Index t = addVariable(0.0, kInf);
   // t - sum >= offset  and  t + sum >= -offset, i.e. t >= e and t >= -e.

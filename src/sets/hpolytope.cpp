@@ -1,5 +1,6 @@
 #include "safeset/sets/hpolytope.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -128,8 +129,54 @@ bool HPolytope::hasBoundedRecessionCone() const {
   throwSolverFailure("polytope boundedness", sol.info);
 }
 
+namespace {
+
+/// The box of a polytope whose every face is a multiple of a unit vector (a box, with possibly
+/// redundant faces): per axis the tightest faces, no LP. Returns false when some face is not
+/// axis-aligned (then the LPs of Section 2.2.2 decide). A bound h_i / a that is not exact is
+/// moved outward by one ulp, so the box always encloses the polytope.
+bool axisAlignedBox(const Matrix& H, const Vector& h, Vector& lower, Vector& upper) {
+  const Index n = H.cols();
+  lower = Vector::Constant(n, -kInf);
+  upper = Vector::Constant(n, kInf);
+  for (Index i = 0; i < H.rows(); ++i) {
+    Index axis = -1;
+    for (Index j = 0; j < n; ++j) {
+      if (H(i, j) == 0.0) continue;
+      if (axis >= 0) return false;
+      axis = j;
+    }
+    if (axis < 0) {
+      if (!(h[i] >= 0.0)) throw Error(ErrorCode::InvalidInput, "polytope box enclosure: the polytope is empty");
+      continue;  // 0 <= h_i: no restriction
+    }
+    const double a = H(i, axis);
+    double bound = h[i] / a;
+    if (bound * a != h[i]) bound = std::nextafter(bound, a > 0.0 ? kInf : -kInf);
+    if (a > 0.0) {
+      upper[axis] = std::min(upper[axis], bound);
+    } else {
+      lower[axis] = std::max(lower[axis], bound);
+    }
+  }
+  for (Index j = 0; j < n; ++j) {
+    if (lower[j] > upper[j]) throw Error(ErrorCode::InvalidInput, "polytope box enclosure: the polytope is empty");
+    if (!std::isfinite(lower[j]) || !std::isfinite(upper[j]))
+      throw Error(ErrorCode::InvalidInput, "polytope box enclosure: the polytope is unbounded");
+  }
+  return true;
+}
+
+}  // namespace
+
 Interval HPolytope::boxEnclosure() const {
   const Index n = dim();
+  // Boxes (X and U of most specs): closed form. Alg. 3.1 and its certificate ask for box(X) at
+  // every online model update of the safety filter (docs/numerics.md §11.6).
+  {
+    Vector lower, upper;
+    if (axisAlignedBox(H_, h_, lower, upper)) return Interval(lower, upper);
+  }
   VariableBlock s;
   LinearProgram lp = polytopeLp(H_, h_, &s);
   Vector lower(n), upper(n);

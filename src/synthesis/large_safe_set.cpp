@@ -73,13 +73,22 @@ void validate(const SafeSetProblem& problem, const LargeSafeSetOptions& options,
             id + ": the terminal safe set must be an n_x-dimensional zonotope with generators");
 }
 
-/// One program (3.20), (3.22) or (3.23) for k_x0 = steps, built and solved.
-struct Solved {
-  std::unique_ptr<LinearProgram> lp;  // ReachProgram keeps a pointer: heap, never moved
+/// One program (3.20), (3.22) or (3.23) for k_x0 = steps, built (not solved).
+struct Built {
+  std::shared_ptr<LinearProgram> lp;  // ReachProgram keeps a pointer: heap, never moved
   std::optional<ReachProgram> program;
+  Index m_cost = 0;                   // columns of G_fixed (in the cost)
+  Index q = 0;                        // unit_generators appended at scale 1
+  double log_geomean_factor = 0.0;
+};
+
+/// The program solved, with its answer.
+struct Solved {
+  Built built;
   VolumeCostSolution solution;
   double model_seconds = 0.0;
   bool feasible_only = false;  // accept_feasible: a checked feasible point, optimality not proven
+  bool reused = false;         // the program of the ZeroTerminalProgramCache, re-posed for W
 
   [[nodiscard]] bool usable() const { return solution.info.optimal() || feasible_only; }
 };
@@ -87,31 +96,31 @@ struct Solved {
 /// accept_feasible: a non-optimal answer whose point satisfies every row and bound of the
 /// program to the LP residual tolerance (recomputed on the unscaled data) is kept, with the cost
 /// of that point (sum and geometric mean only; the others need their own solver variables).
-void acceptFeasiblePoint(Solved& s, const LargeSafeSetOptions& options, double log_geomean_factor) {
+void acceptFeasiblePoint(Solved& s, const LargeSafeSetOptions& options) {
   const SolveInfo& info = s.solution.info;
   if (!options.accept_feasible || options.auto_steps || info.optimal() || info.status == SolveStatus::Infeasible ||
       info.status == SolveStatus::Unbounded)
     return;
   if (options.cost != VolumeCost::Sum && options.cost != VolumeCost::GeometricMean) return;
-  const Index n = s.lp->numVariables();
+  const LinearProgram& lp = *s.built.lp;
+  const Index n = lp.numVariables();
   if (s.solution.x.size() < n || !s.solution.x.allFinite()) return;
   const Vector x = s.solution.x.head(n);
-  if (!(maxPrimalResidual(*s.lp, x) <= options.solver.lp.residual_tolerance)) return;
-  const Vector scaling = s.program->initialScaling().valueIn(x).col(0).head(options.fixed_generators.cols());
+  if (!(maxPrimalResidual(lp, x) <= options.solver.lp.residual_tolerance)) return;
+  const Vector scaling = s.built.program->initialScaling().valueIn(x).col(0).head(options.fixed_generators.cols());
   if (options.cost == VolumeCost::Sum) {
     s.solution.cost = scaling.sum();
   } else {
     if (!(scaling.minCoeff() > 0.0)) return;
-    s.solution.cost = std::exp(scaling.array().log().mean() - log_geomean_factor);
+    s.solution.cost = std::exp(scaling.array().log().mean() - s.built.log_geomean_factor);
   }
   s.feasible_only = true;
 }
 
-Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
-                    int steps, double backoff) {
-  Solved s;
-  const Stopwatch start;
-  s.lp = std::make_unique<LinearProgram>();
+Built buildProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
+                   int steps, double backoff) {
+  Built b;
+  b.lp = std::make_shared<LinearProgram>();
   InitialSetParameterization init;
   init.kind = InitialSetParameterization::Kind::GeneratorScaled;
   init.fixed_generators = options.fixed_generators;  // (3.20b), (3.22b), (3.23b)
@@ -121,21 +130,20 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   // reduction of a set with zero generators leaves columns of 3e-10 next to 0.1 (Table 3.7,
   // N = 2), whose optimal s_j ~ 1e9 the structured method could not reach (its dual residual
   // stalled) and Ipopt reached in 188 iterations (6.3 s). The set G diag(s) is the same.
-  double log_geomean_factor = 0.0;
   if (options.cost != VolumeCost::Sum) {
     for (Index j = 0; j < init.fixed_generators.cols(); ++j) {
       int exponent = 0;
       (void)std::frexp(init.fixed_generators.col(j).cwiseAbs().maxCoeff(), &exponent);
       init.fixed_generators.col(j) *= std::ldexp(1.0, -exponent);
-      log_geomean_factor += static_cast<double>(exponent) * std::log(2.0);
+      b.log_geomean_factor += static_cast<double>(exponent) * std::log(2.0);
     }
-    log_geomean_factor /= static_cast<double>(init.fixed_generators.cols());
+    b.log_geomean_factor /= static_cast<double>(init.fixed_generators.cols());
   }
   // Sec. 4.3.3 point 2: the columns of −E at scale 1, appended after G_fixed (not normalised).
-  const Index m_cost = init.fixed_generators.cols();
-  const Index q = options.unit_generators.cols();
-  if (q > 0) {
-    Matrix all(init.fixed_generators.rows(), m_cost + q);
+  b.m_cost = init.fixed_generators.cols();
+  b.q = options.unit_generators.cols();
+  if (b.q > 0) {
+    Matrix all(init.fixed_generators.rows(), b.m_cost + b.q);
     all << init.fixed_generators, options.unit_generators;
     init.fixed_generators = std::move(all);
   }
@@ -149,10 +157,10 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
   reach.disturbance_order = options.disturbance_order;
   reach.sampling_times_only = options.sampling_times_only;
   reach.estimation_error = problem.estimation_error;  // output feedback: Z_x(t_0) of x̂, (4.6a)
-  s.program.emplace(*s.lp, problem.model, init, reach);
-  ReachProgram& program = *s.program;
-  for (Index j = m_cost; j < m_cost + q; ++j)
-    s.lp->setBounds(program.initialScaling()(j, 0), 1.0, 1.0);
+  b.program.emplace(*b.lp, problem.model, init, reach);
+  ReachProgram& program = *b.program;
+  for (Index j = b.m_cost; j < b.m_cost + b.q; ++j)
+    b.lp->setBounds(program.initialScaling()(j, 0), 1.0, 1.0);
   // (3.20d,e), (3.22d,e), (3.23d,e)
   program.constrainIntervals(problem.state_constraints, problem.input_constraints, backoff);
   switch (method.terminal) {
@@ -160,19 +168,98 @@ Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& op
     case Terminal::IntoSet: program.addTerminalInZonotope(*method.terminal_set, backoff); break;  // (3.22c)
     case Terminal::SelfReturn: program.addTerminalInInitialSet(backoff); break;             // (3.23c)
   }
+  return b;
+}
+
+bool sameMatrix(const Matrix& a, const Matrix& b) { return a.rows() == b.rows() && a.cols() == b.cols() && a == b; }
+bool sameVector(const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; }
+bool samePolytope(const HPolytope& a, const HPolytope& b) { return sameMatrix(a.H(), b.H()) && sameVector(a.h(), b.h()); }
+bool sameZonotope(const Zonotope& a, const Zonotope& b) {
+  return sameVector(a.center(), b.center()) && sameMatrix(a.generators(), b.generators());
+}
+
+}  // namespace
+
+struct ZeroTerminalProgramCache::Impl {
+  std::optional<Built> built;
+  // What the kept program was built for (the model up to W: ReachProgram::setDisturbance checks it).
+  SafeSetProblem problem;
+  LargeSafeSetOptions options;  // program_cache, progress and certify are not part of the key
+  int steps = 0;
+  double backoff = 0.0;
+  LpBasis basis;
+  Index reuses = 0;
+  Index builds = 0;
+
+  [[nodiscard]] bool matches(const SafeSetProblem& p, const LargeSafeSetOptions& o, int k, double b) const {
+    if (!built || k != steps || b != backoff) return false;
+    const SampledModel& m = p.model;
+    const SampledModel& kept = problem.model;
+    const bool model = m.continuous() == kept.continuous() && sameMatrix(m.exp_A_aug, kept.exp_A_aug) &&
+                       m.W_aug.dim() == kept.W_aug.dim() &&
+                       (!m.continuous() || (sameMatrix(m.F.center(), kept.F.center()) &&
+                                            sameMatrix(m.F.radius(), kept.F.radius())));
+    return model && sameMatrix(p.K, problem.K) && samePolytope(p.state_constraints, problem.state_constraints) &&
+           samePolytope(p.input_constraints, problem.input_constraints) &&
+           sameZonotope(p.estimation_error, problem.estimation_error) && o.controller == options.controller &&
+           o.cost == options.cost && sameMatrix(o.fixed_generators, options.fixed_generators) &&
+           sameMatrix(o.unit_generators, options.unit_generators) && o.min_scaling == options.min_scaling &&
+           o.disturbance_order == options.disturbance_order &&
+           o.max_disturbance_generators == options.max_disturbance_generators &&
+           o.sampling_times_only == options.sampling_times_only;
+  }
+};
+
+ZeroTerminalProgramCache::ZeroTerminalProgramCache() : impl_(std::make_unique<Impl>()) {}
+ZeroTerminalProgramCache::~ZeroTerminalProgramCache() = default;
+bool ZeroTerminalProgramCache::holdsProgram() const { return impl_->built.has_value(); }
+Index ZeroTerminalProgramCache::reuses() const { return impl_->reuses; }
+Index ZeroTerminalProgramCache::builds() const { return impl_->builds; }
+void ZeroTerminalProgramCache::clear() { *impl_ = Impl{}; }
+
+namespace {
+
+/// One program for k_x0 = steps, built (or, with `cache`, re-posed for problem's W if the cache
+/// holds one for this problem up to W; otherwise built and kept there) and solved.
+Solved solveProgram(const SafeSetProblem& problem, const LargeSafeSetOptions& options, const Method& method,
+                    int steps, double backoff, ZeroTerminalProgramCache::Impl* cache = nullptr) {
+  Solved s;
+  const Stopwatch start;
+  VolumeCostOptions solver = options.solver;
+  if (cache != nullptr && cache->matches(problem, options, steps, backoff)) {
+    s.built = *cache->built;
+    s.built.program->setDisturbance(problem.model);  // only the right-hand sides of (3.20d,e)
+    s.reused = true;
+    ++cache->reuses;
+  } else {
+    s.built = buildProgram(problem, options, method, steps, backoff);
+    if (cache != nullptr) {
+      cache->built = s.built;
+      cache->problem = problem;
+      cache->options = options;
+      cache->options.program_cache = nullptr;
+      cache->options.progress = nullptr;
+      cache->steps = steps;
+      cache->backoff = backoff;
+      cache->basis = LpBasis{};
+      ++cache->builds;
+    }
+  }
+  if (cache != nullptr) solver.lp.basis = &cache->basis;
   const double build_seconds = start.seconds();
   const Stopwatch solve_start;
+  const ReachProgram& program = *s.built.program;
   // The cost sees the scaled columns only (for log det / box: the smaller set <c, G diag(s)>).
   ScaledZonotopeVariables cost_set = program.initialSetAsOuter();
-  if (q > 0) {
-    cost_set.generators = Matrix(cost_set.generators.leftCols(m_cost));
-    cost_set.scaling = cost_set.scaling.middleRows(0, m_cost);
+  if (s.built.q > 0) {
+    cost_set.generators = Matrix(cost_set.generators.leftCols(s.built.m_cost));
+    cost_set.scaling = cost_set.scaling.middleRows(0, s.built.m_cost);
   }
-  s.solution = solveWithVolumeCost(*s.lp, options.cost, cost_set, options.solver);
+  s.solution = solveWithVolumeCost(*s.built.lp, options.cost, cost_set, solver);
   // The geometric mean of the caller's s: the column g_j 2^-e_j carries s'_j = 2^e_j s_j.
   if (options.cost == VolumeCost::GeometricMean && s.solution.info.optimal())
-    s.solution.cost *= std::exp(-log_geomean_factor);
-  acceptFeasiblePoint(s, options, log_geomean_factor);
+    s.solution.cost *= std::exp(-s.built.log_geomean_factor);
+  acceptFeasiblePoint(s, options);
   // Everything outside the back-end (the cost's rows, copying, assembling) counts as modelling.
   s.model_seconds = build_seconds + std::max(0.0, solve_start.seconds() - s.solution.info.solve_seconds);
   return s;
@@ -215,9 +302,14 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
   std::optional<double> previous_cost;
   bool converged = false;
   const int last = options.auto_steps ? options.max_steps : options.steps;
+  // ZeroTerminalProgramCache: (3.20) at a fixed k_x0 only.
+  ZeroTerminalProgramCache::Impl* const cache =
+      options.program_cache != nullptr && method.terminal == Terminal::Zero && !options.auto_steps
+          ? &options.program_cache->impl()
+          : nullptr;
   for (int k = options.steps; k <= last; ++k) {
     const Stopwatch step_start;
-    Solved solved = solveProgram(problem, options, method, k, options.tolerances.constraint_backoff);
+    Solved solved = solveProgram(problem, options, method, k, options.tolerances.constraint_backoff, cache);
     const SolveInfo& info = solved.solution.info;
     result.timing.model_seconds += solved.model_seconds;
     result.timing.solve_seconds += info.solve_seconds;
@@ -255,7 +347,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
 
   // The program's answer: set, controller and its diagnostics.
   const auto adopt = [&](const Solved& solved) {
-    const ReachProgram& program = *solved.program;
+    const ReachProgram& program = *solved.built.program;
     const Vector& x = solved.solution.x;
     result.safe_set = program.initialSetAt(x);
     result.safe_set_of = problem.estimation_error.dim() > 0 ? InitialSetOf::Estimates : InitialSetOf::States;
@@ -266,6 +358,7 @@ SafeSetResult run(const SafeSetProblem& problem, const LargeSafeSetOptions& opti
     result.values["program_variables"] = static_cast<double>(solved.solution.info.num_variables);
     result.values["program_rows"] = static_cast<double>(solved.solution.info.num_constraints);
     result.values["program_nonzeros"] = static_cast<double>(solved.solution.info.num_nonzeros);
+    if (cache != nullptr) result.values["program_reused"] = solved.reused ? 1.0 : 0.0;
     switch (method.terminal) {
       case Terminal::Zero: result.controller.after = AfterSequence::StateFeedback; break;  // (3.21)
       case Terminal::IntoSet:

@@ -43,6 +43,30 @@ struct ReachProgram::Impl {
   std::vector<std::optional<VariableMatrix>> abs_sums;        // time-interval epigraphs, k < N
   std::vector<Zonotope> const_points, const_intervals;
   Zonotope disturbance;  // W~ as used, augmented
+  DisturbanceReachOptions reach_options;  // StateFeedback: of the constant parts
+  /// The rows whose right-hand sides hold a constant part (constrainIntervals,
+  /// constrainInputPoints), for setDisturbance: face rows first.. of `polytope` tightened by the
+  /// constant part of step k (time interval or point), backed off, minus the affine zonotope's
+  /// constant terms (its centre offset and constant generators, as addContainmentRows).
+  struct TightenedRows {
+    Index first = 0;
+    HPolytope polytope;
+    int step = 0;
+    bool interval = false;
+    double backoff = 0.0;
+    Vector center_offset;
+    Matrix constant_generators;
+  };
+  std::vector<TightenedRows> tightened;
+  /// A row whose matrix holds the constant part (the (2.15) rows of addTerminalInZonotope /
+  /// addTerminalInInitialSet carry its generators as columns): setDisturbance refuses.
+  bool constant_part_in_matrix = false;
+
+  void addTightenedRows(const AffineZonotope& z, const HPolytope& polytope, int k, bool interval, double backoff) {
+    const Zonotope& constant = interval ? const_intervals[static_cast<size_t>(k)] : const_points[static_cast<size_t>(k)];
+    const Index first = addContainmentRows(*lp, z, backedOff(tightenByDisturbance(polytope, constant), backoff));
+    tightened.push_back({first, polytope, k, interval, backoff, z.center_offset, z.constant_generators});
+  }
 
   [[nodiscard]] bool intervalsAsPoints() const { return options.sampling_times_only || !model.continuous(); }
 
@@ -147,6 +171,7 @@ ReachProgram::ReachProgram(LinearProgram& lp, const SampledModel& model, const I
       reach_options.estimation_error = options.estimation_error.withoutZeroGenerators();
       reach_options.initial_set_of = InitialSetOf::Estimates;
     }
+    p.reach_options = reach_options;
     ReachSequence seq = disturbanceReach(model, options.K, N, reach_options);
     p.const_points = std::move(seq.time_point);
     p.const_intervals = std::move(seq.time_interval);
@@ -283,9 +308,7 @@ void ReachProgram::constrainIntervals(const HPolytope& X, const HPolytope& U, do
   const HPolytope XU(std::move(H), std::move(h));
   for (int k = 0; k < steps(); ++k) {
     const bool point = p.intervalsAsPoints();
-    const AffineZonotope z = point ? timePoint(k) : timeInterval(k);
-    const Zonotope& constant = point ? constantPoint(k) : constantInterval(k);
-    addContainmentRows(*p.lp, z, backedOff(tightenByDisturbance(XU, constant), backoff));
+    p.addTightenedRows(point ? timePoint(k) : timeInterval(k), XU, k, !point, backoff);
   }
 }
 
@@ -298,8 +321,7 @@ void ReachProgram::constrainInputPoints(const HPolytope& U, int first, int last,
   Matrix H = Matrix::Zero(U.numHalfspaces(), p.n);
   H.rightCols(p.nu) = U.H();
   const HPolytope lifted(std::move(H), U.h());  // <H_U Π_u, h_U>
-  for (int k = first; k <= last; ++k)
-    addContainmentRows(*p.lp, timePoint(k), backedOff(tightenByDisturbance(lifted, constantPoint(k)), backoff));
+  for (int k = first; k <= last; ++k) p.addTightenedRows(timePoint(k), lifted, k, false, backoff);
 }
 
 void ReachProgram::addZeroTerminal() {
@@ -320,6 +342,7 @@ void ReachProgram::addTerminalInZonotope(const Zonotope& terminal_set, double ba
   ScaledZonotopeVariables outer;
   outer.center_offset = terminal_set.center();
   outer.generators = terminal_set.generators();
+  p.constant_part_in_matrix = true;
   (void)addZonotopeContainmentRows(*p.lp, p.terminalStateSet(), outer, backoff);  // (3.22c)
 }
 
@@ -327,7 +350,41 @@ void ReachProgram::addTerminalInInitialSet(double backoff) {
   Impl& p = *impl_;
   requireBackoff(backoff, "ReachProgram::addTerminalInInitialSet");
   require(p.m >= 1, "ReachProgram::addTerminalInInitialSet: Z_x(t_0) needs generators");
+  p.constant_part_in_matrix = true;
   (void)addZonotopeContainmentRows(*p.lp, p.terminalStateSet(), p.initialOuter(), backoff);  // (3.16d), (3.23c)
+}
+
+void ReachProgram::setDisturbance(const SampledModel& model) {
+  Impl& p = *impl_;
+  const char* what = "ReachProgram::setDisturbance";
+  require(p.options.controller == ControllerKind::StateFeedback,
+          std::string(what) + ": disturbance feedback carries W~ in the matrix of the program");
+  require(!p.constant_part_in_matrix,
+          std::string(what) + ": the (2.15) terminal rows carry the constant part in the matrix of the program");
+  const SampledModel& old = p.model;
+  const bool same_dynamics =
+      model.nx() == old.nx() && model.nu() == old.nu() && model.continuous() == old.continuous() &&
+      model.exp_A_aug.rows() == old.exp_A_aug.rows() && model.exp_A_aug.cols() == old.exp_A_aug.cols() &&
+      model.exp_A_aug == old.exp_A_aug && model.W_aug.dim() == old.W_aug.dim() &&
+      (!model.continuous() || (model.F.center() == old.F.center() && model.F.radius() == old.F.radius()));
+  require(same_dynamics, std::string(what) + ": the model differs from the program's in more than its disturbance set");
+  // The constant parts for the new W~ (Theorem 3.6), then the right-hand sides of the rows that
+  // hold them, computed as a fresh construction computes them (same operations, same values).
+  ReachSequence seq = disturbanceReach(model, p.options.K, p.options.steps, p.reach_options);
+  p.model = model;
+  p.const_points = std::move(seq.time_point);
+  p.const_intervals = std::move(seq.time_interval);
+  p.disturbance = model.W_aug;
+  for (const Impl::TightenedRows& rows : p.tightened) {
+    const size_t k = static_cast<size_t>(rows.step);
+    const Zonotope& constant = rows.interval ? p.const_intervals[k] : p.const_points[k];
+    const HPolytope tightened = backedOff(tightenByDisturbance(rows.polytope, constant), rows.backoff);
+    const Matrix& H = tightened.H();
+    const Vector& h = tightened.h();
+    const Vector constant_part = (H * rows.constant_generators).cwiseAbs().rowwise().sum();
+    for (Index i = 0; i < H.rows(); ++i)
+      p.lp->setRowBounds(rows.first + i, -kInf, h(i) - H.row(i).dot(rows.center_offset) - constant_part(i));
+  }
 }
 
 Zonotope ReachProgram::initialSetAt(const Eigen::Ref<const Vector>& x) const {

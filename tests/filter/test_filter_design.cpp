@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <random>
 
+#include "filter/msd_filter_model.hpp"
 #include "safeset/core/error.hpp"
 #include "safeset/filter/identification.hpp"
+#include "safeset/filter/model_update.hpp"
 #include "safeset/reach/sampled_model.hpp"
 #include "safeset/sets/interval.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
@@ -100,6 +103,38 @@ TEST(FilterDesign, UnstableThreeDimensionalSystem) {
   const Vector radius = problem.model.disturbance.intervalHull().radius();
   const Vector p_radius = design.G_P.cwiseAbs().rowwise().sum();
   EXPECT_TRUE((p_radius.array() >= radius.array()).all());
+}
+
+TEST(FilterDesign, RedesignFromTheKeptProgramMatchesAFreshRedesign) {
+  // The online box updates (Sec. 5.4.4) with FilterDesignOptions::warm_start: the (3.20) program
+  // of the previous update re-posed for the new box and warm-started. Same sets as a fresh,
+  // cold re-design, to 1e-9, on random boxes (each certified).
+  const FilterModel& initial = test::msdInitialModel();
+  const FilterDesignOptions fresh_options = test::msdDesignOptions();
+  FilterDesignOptions kept_options = fresh_options;
+  kept_options.warm_start = std::make_shared<ZeroTerminalProgramCache>();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> grow(0.0, 0.004);
+  for (int update = 0; update < 6; ++update) {
+    DisturbanceBox box = disturbanceBoxOf(initial.problem.model.disturbance);
+    for (Index i = 0; i < box.lower.size(); ++i) {
+      box.lower[i] -= grow(rng);
+      box.upper[i] += grow(rng);
+    }
+    const FilterModel fresh = updateFilterModel(initial, box, fresh_options);
+    const FilterModel kept = updateFilterModel(initial, box, kept_options);
+    const SafeSetResult& a = kept.design.safe_set;
+    const SafeSetResult& b = fresh.design.safe_set;
+    ASSERT_TRUE(a.certificate.holds) << a.certificate.summary;
+    EXPECT_EQ(a.values.at("program_reused"), update == 0 ? 0.0 : 1.0);
+    EXPECT_NEAR(a.cost, b.cost, 1e-9);
+    EXPECT_LT((a.safe_set.center() - b.safe_set.center()).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((a.safe_set.generators() - b.safe_set.generators()).cwiseAbs().maxCoeff(), 1e-9);
+    ASSERT_EQ(a.controller.correction.size(), b.controller.correction.size());
+    EXPECT_EQ(kept.design.steps, initial.design.steps);
+  }
+  EXPECT_EQ(kept_options.warm_start->builds(), 1);
+  EXPECT_EQ(kept_options.warm_start->reuses(), 5);
 }
 
 TEST(FilterDesign, RejectsContinuousModelsAndMissingGain) {

@@ -163,6 +163,66 @@ TEST(LargeSafeSet, ZeroTerminalAutoStepsConverges) {
   monteCarlo(plant, problem, r, 4, 20);
 }
 
+TEST(LargeSafeSet, ZeroTerminalProgramCacheMatchesFreshPrograms) {
+  // The safety filter's updates (Sec. 5.4.4): the same (3.20) for other disturbance sets. The
+  // kept program, re-posed for W, gives what a freshly built program warm-started from the same
+  // basis gives (the programs are the same, test_reach_program.cpp), and the optimal cost of a
+  // fresh cold solve (this plant's optimum is not unique: the vertices may differ).
+  const test::PlantWithSets plant = discreteDoubleIntegrator();
+  LargeSafeSetOptions o = baseOptions(4);
+  ZeroTerminalProgramCache cache;
+  LargeSafeSetOptions cached = o;
+  cached.program_cache = &cache;
+  LpBasis basis;
+  LargeSafeSetOptions warm = o;
+  warm.solver.lp.basis = &basis;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> radius(0.05, 0.11), shift(-0.01, 0.01);
+  for (int trial = 0; trial < 5; ++trial) {
+    test::PlantWithSets p = plant;
+    p.disturbance = Zonotope(Vector::Constant(1, shift(rng)), Matrix::Constant(1, 1, radius(rng)));
+    const SafeSetProblem problem = test::safeSetProblem(p);
+    const SafeSetResult recurrent = smallStateFeedback(problem);
+    const SafeSetResult cold = largeZeroTerminal(problem, recurrent, o);
+    const SafeSetResult fresh = largeZeroTerminal(problem, recurrent, warm);
+    const SafeSetResult kept = largeZeroTerminal(problem, recurrent, cached);
+    ASSERT_TRUE(kept.certificate.holds) << kept.certificate.summary;
+    EXPECT_NEAR(kept.cost, cold.cost, 1e-9 * (1.0 + std::abs(cold.cost)));
+    EXPECT_NEAR(kept.cost, fresh.cost, 1e-9 * (1.0 + std::abs(fresh.cost)));
+    EXPECT_LT((kept.safe_set.center() - fresh.safe_set.center()).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((kept.safe_set.generators() - fresh.safe_set.generators()).cwiseAbs().maxCoeff(), 1e-9);
+    for (size_t k = 0; k < kept.controller.correction.size(); ++k)
+      EXPECT_LT((kept.controller.correction[k].generators() - fresh.controller.correction[k].generators())
+                    .cwiseAbs()
+                    .maxCoeff(),
+                1e-9);
+    EXPECT_EQ(kept.values.at("program_reused"), trial == 0 ? 0.0 : 1.0);
+    EXPECT_EQ(fresh.values.count("program_reused"), 0u);
+  }
+  EXPECT_TRUE(cache.holdsProgram());
+  EXPECT_EQ(cache.builds(), 1);
+  EXPECT_EQ(cache.reuses(), 4);
+  // Another k_x0 or other constraints: a new program, kept instead.
+  const SafeSetProblem problem = test::safeSetProblem(plant);
+  const SafeSetResult recurrent = smallStateFeedback(problem);
+  cached.steps = 5;
+  EXPECT_TRUE(largeZeroTerminal(problem, recurrent, cached).certificate.holds);
+  EXPECT_EQ(cache.builds(), 2);
+  SafeSetProblem narrower = problem;
+  narrower.input_constraints = Interval::symmetric(Vector::Constant(1, 0.9)).toPolytope();
+  const SafeSetResult r = largeZeroTerminal(narrower, smallStateFeedback(narrower), cached);
+  EXPECT_TRUE(r.certificate.holds);
+  EXPECT_EQ(r.values.at("program_reused"), 0.0);
+  EXPECT_EQ(cache.builds(), 3);
+  EXPECT_EQ(cache.reuses(), 4);
+  // auto_steps and the other methods ignore the cache.
+  cached.auto_steps = true;
+  (void)largeZeroTerminal(problem, recurrent, cached);
+  EXPECT_EQ(cache.builds() + cache.reuses(), 7);
+  cache.clear();
+  EXPECT_FALSE(cache.holdsProgram());
+}
+
 TEST(LargeSafeSet, SamplingTimesOnlyGivesALargerSet) {
   const DoubleIntegrator& d = doubleIntegrator();
   LargeSafeSetOptions o = baseOptions(6);

@@ -7,6 +7,7 @@
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/reach/reachable_set.hpp"
 #include "safeset/sets/containment.hpp"
+#include "safeset/sets/interval.hpp"
 #include "safeset/sets/reduce.hpp"
 #include "safeset/synthesis/generator_rules.hpp"
 #include "synthesis/msd_chain.hpp"
@@ -392,6 +393,91 @@ TEST(ReachProgram, ZeroTerminalAndSelfReturnSolve) {
       const Zonotope back = state + dist.time_point.back().project(0, 2);
       EXPECT_TRUE(containedIn(back, s0).contained);
     }
+  }
+}
+
+/// Every number of two programs (bounds, costs, matrix) is the same, bit for bit.
+void expectSameProgram(const LinearProgram& a, const LinearProgram& b) {
+  ASSERT_EQ(a.numVariables(), b.numVariables());
+  ASSERT_EQ(a.numRows(), b.numRows());
+  EXPECT_EQ(a.colLower(), b.colLower());
+  EXPECT_EQ(a.colUpper(), b.colUpper());
+  EXPECT_EQ(a.cost(), b.cost());
+  EXPECT_EQ(a.rowLower(), b.rowLower());
+  EXPECT_EQ(a.rowUpper(), b.rowUpper());
+  const SparseMatrix ma = a.constraintMatrix(), mb = b.constraintMatrix();
+  EXPECT_EQ(ma.nonZeros(), mb.nonZeros());
+  EXPECT_EQ(Matrix(ma), Matrix(mb));
+}
+
+TEST(ReachProgram, SetDisturbanceGivesTheProgramOfAFreshConstruction) {
+  // The CT double integrator (time intervals) and a DT model (time points, the filter's case).
+  const test::PlantWithSets ct = test::doubleIntegratorPlant();
+  test::PlantWithSets dt = ct;
+  dt.system = LinearSystem{TimeDomain::Discrete, Matrix{{1.0, 0.1}, {-0.3, 0.8}}, Matrix{{0.0}, {0.1}},
+                           Matrix::Identity(2, 2), 0.1};
+  std::mt19937 rng(5);
+  for (const test::PlantWithSets* plant : {&ct, static_cast<const test::PlantWithSets*>(&dt)}) {
+    const SafeSetProblem problem = test::safeSetProblem(*plant);
+    InitialSetParameterization init;
+    init.fixed_generators = halfCircleGenerators(6);
+    ReachProgramOptions opt;
+    opt.steps = 5;
+    opt.K = problem.K;
+    LinearProgram kept;
+    ReachProgram program(kept, problem.model, init, opt);
+    program.constrainIntervals(problem.state_constraints, problem.input_constraints, 1e-6);
+    program.constrainInputPoints(problem.input_constraints, 1, 3, 1e-6);
+    program.addZeroTerminal();
+    for (int trial = 0; trial < 3; ++trial) {
+      const Vector lower = uniformVector(rng, 2, -0.15, -0.05), upper = uniformVector(rng, 2, 0.0, 0.12);
+      const Zonotope w(0.5 * (lower + upper), (0.5 * (upper - lower)).asDiagonal().toDenseMatrix());
+      const SampledModel model = discretize(plant->system, w);
+      program.setDisturbance(model);
+      LinearProgram fresh;
+      ReachProgram built(fresh, model, init, opt);
+      built.constrainIntervals(problem.state_constraints, problem.input_constraints, 1e-6);
+      built.constrainInputPoints(problem.input_constraints, 1, 3, 1e-6);
+      built.addZeroTerminal();
+      expectSameProgram(kept, fresh);
+      EXPECT_EQ(program.disturbanceSet().generators(), model.W_aug.generators());
+      for (int k = 0; k < opt.steps; ++k) {
+        EXPECT_EQ(program.constantPoint(k).generators(), built.constantPoint(k).generators());
+        EXPECT_EQ(program.constantInterval(k).generators(), built.constantInterval(k).generators());
+      }
+    }
+  }
+}
+
+TEST(ReachProgram, SetDisturbanceRefusesWhatItCannotRepose) {
+  const Case c = doubleIntegratorCase();
+  const test::PlantWithSets plant = test::doubleIntegratorPlant();
+  const SampledModel larger = discretize(plant.system, Interval::symmetric(Vector::Constant(2, 0.2)).toZonotope());
+  InitialSetParameterization init;
+  init.fixed_generators = c.g_fixed;
+  ReachProgramOptions opt;
+  opt.steps = 2;
+  opt.K = c.problem.K;
+  {  // (3.22c): the terminal rows hold the constant part's generators in the matrix
+    LinearProgram lp;
+    ReachProgram program(lp, c.problem.model, init, opt);
+    program.addTerminalInZonotope(Zonotope(Vector::Zero(2), Matrix::Identity(2, 2)), 1e-6);
+    EXPECT_EQ(test::codeOf([&] { program.setDisturbance(larger); }), ErrorCode::InvalidInput);
+  }
+  {  // another plant
+    LinearProgram lp;
+    ReachProgram program(lp, c.problem.model, init, opt);
+    test::PlantWithSets other = plant;
+    other.system.A(0, 1) = 2.0;
+    EXPECT_EQ(test::codeOf([&] { program.setDisturbance(discretize(other.system, plant.disturbance)); }),
+              ErrorCode::InvalidInput);
+  }
+  {  // disturbance feedback carries W~ in the variables
+    LinearProgram lp;
+    ReachProgramOptions df = opt;
+    df.controller = ControllerKind::DisturbanceFeedback;
+    ReachProgram program(lp, c.problem.model, init, df);
+    EXPECT_EQ(test::codeOf([&] { program.setDisturbance(larger); }), ErrorCode::InvalidInput);
   }
 }
 

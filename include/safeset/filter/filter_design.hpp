@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "safeset/opt/lp_solver.hpp"
+#include "safeset/synthesis/large_safe_set.hpp"
 #include "safeset/synthesis/safe_set_result.hpp"
 #include "safeset/synthesis/small_state_feedback.hpp"
 
@@ -32,11 +33,14 @@ struct FilterDesignOptions {
   /// S_Kx is not a near-point for noise-free data (docs/numerics.md §11.4).
   double recurrent_margin = 1e-6;
   ProgressSink progress;
-  /// redesignSafetyFilter: the simplex basis of the previous (3.20) re-solve, shared by the
-  /// copies of these options (LpOptions::basis). The box updates re-solve one program shape
-  /// with new constant parts of the rows, so the dual simplex restarts from the last basis;
-  /// UpdatingSafetyFilter sets one for its box rule. Null: cold solves.
-  std::shared_ptr<LpBasis> warm_start;
+  /// redesignSafetyFilter: the (3.20) program of the previous re-design with its simplex basis,
+  /// shared by the copies of these options (ZeroTerminalProgramCache). The box updates re-solve
+  /// one program with new constant parts of the rows: the kept program is re-posed for the new
+  /// Ŵ_D (only the right-hand sides of (3.20d,e) change) and the dual simplex restarts from the
+  /// last basis. UpdatingSafetyFilter sets one for its box rule. designSafetyFilter with one
+  /// solves its final (3.20) at the fixed k_{x,0} into it (once more if nothing was erased), so
+  /// that the first update is warm too. Null: every re-design builds (3.20) and solves it cold.
+  std::shared_ptr<ZeroTerminalProgramCache> warm_start;
 };
 
 struct FilterDesign {
@@ -61,9 +65,9 @@ struct FilterDesign {
 /// enlarged Ŵ_D (same Â_D, B̂_D, X, U, K): Alg. 3.1 again (S_Kx must still exist), (3.20) at the
 /// k_{x,0} of `previous` with its G_fixed (after erasing; no search, no further erasing, as
 /// Sec. 5.5 keeps the final k_{x,0} for all updates), its Z_u (3.21), G_P and G_P⁻¹ of the new
-/// ÂŴ ⊕ Ŵ. options.fixed_generators, max_steps and erase_below are not used. Not
-/// warm-started: (3.20) is one Clp LP built from scratch (synthesis/large_safe_set.hpp has no
-/// warm start). Throws what designSafetyFilter throws (NotCertified or Infeasible when no safe
+/// ÂŴ ⊕ Ŵ. options.fixed_generators, max_steps and erase_below are not used. With
+/// options.warm_start the (3.20) program of the previous re-design is re-posed for the new Ŵ_D
+/// and warm-started (ZeroTerminalProgramCache), otherwise built and solved cold. Throws what designSafetyFilter throws (NotCertified or Infeasible when no safe
 /// set exists for the enlarged Ŵ_D).
 [[nodiscard]] FilterDesign redesignSafetyFilter(const SafeSetProblem& problem, const FilterDesign& previous,
                                                 const FilterDesignOptions& options);

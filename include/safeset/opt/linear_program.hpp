@@ -59,6 +59,8 @@ class LinearProgram {
   Index addDenseRows(const Eigen::Ref<const Matrix>& m, std::span<const Index> vars,
                      const Eigen::Ref<const Vector>& lower, const Eigen::Ref<const Vector>& upper,
                      double drop_tol = 0.0);
+  /// Replaces the bounds of an existing row (a program re-solved with new right-hand sides).
+  void setRowBounds(Index row, double lower, double upper);
   /// Appends one term to an existing row (for building rows incrementally).
   void addToRow(Index row, Index variable, double coefficient);
 

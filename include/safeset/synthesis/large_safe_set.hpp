@@ -7,6 +7,8 @@
 /// Cost: VolumeCost (Subsection 3.5.4). `auto_steps` increments k_{x,0} from `steps` until two
 /// consecutive optimal costs differ by less than cost_tolerance (Theorem 3.13 makes the (3.20)
 /// cost nondecreasing; for (3.22) the absolute difference is used, docs/numerics.md §4.7).
+#include <memory>
+
 #include "safeset/core/progress.hpp"
 #include "safeset/opt/lp_solver.hpp"
 #include "safeset/synthesis/certificate.hpp"
@@ -14,6 +16,38 @@
 #include "safeset/synthesis/volume_cost.hpp"
 
 namespace safeset {
+
+/// A (3.20) program kept between calls of largeZeroTerminal whose problems differ only in the
+/// disturbance set W (the safety filter's online model updates, Sec. 5.4.4), with the simplex
+/// basis of its last optimal Clp solve. W enters (3.20) only through the constant parts of
+/// Theorem 3.6, i.e. the right-hand sides of the (3.20d,e) rows (ReachProgram::setDisturbance),
+/// so a call that finds a program built for the same model up to W, X, U, K and options
+/// re-poses it for the new W (no modelling) and Clp's dual simplex restarts from the kept
+/// basis (LpOptions::basis: the basis stays dual feasible). Anything else builds the program
+/// anew and keeps that one. The answer is checked and certified as always; the program a call
+/// solves is the one a fresh build would solve (same rows, same numbers; tested). Not for
+/// concurrent calls.
+class ZeroTerminalProgramCache {
+ public:
+  ZeroTerminalProgramCache();
+  ~ZeroTerminalProgramCache();
+  ZeroTerminalProgramCache(const ZeroTerminalProgramCache&) = delete;
+  ZeroTerminalProgramCache& operator=(const ZeroTerminalProgramCache&) = delete;
+
+  /// Whether a program is kept.
+  [[nodiscard]] bool holdsProgram() const;
+  /// Calls that re-posed the kept program / that built one (statistics).
+  [[nodiscard]] Index reuses() const;
+  [[nodiscard]] Index builds() const;
+  /// Drops the program and the basis.
+  void clear();
+
+  struct Impl;  ///< large_safe_set.cpp
+  [[nodiscard]] Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 struct LargeSafeSetOptions {
   ControllerKind controller = ControllerKind::StateFeedback;  ///< cop3.20: StateFeedback only
@@ -43,6 +77,10 @@ struct LargeSafeSetOptions {
   /// that of the point). Off: such programs throw SolverFailure.
   bool accept_feasible = false;
   VolumeCostOptions solver;
+  /// cop3.20 with fixed steps (auto_steps off): keep the program for the next call
+  /// (ZeroTerminalProgramCache); its basis then replaces solver.lp.basis. Ignored by the other
+  /// methods and by auto_steps. Null: build every program.
+  ZeroTerminalProgramCache* program_cache = nullptr;
   SynthesisTolerances tolerances;
   CertifyOptions certify;
   ProgressSink progress;

@@ -106,6 +106,18 @@ class ReachProgram {
   /// (3.16d), (3.23c): Π_x R~(t_N) ⊆ Z_x(t_0) (GeneratorScaled), by (2.15) rows.
   void addTerminalInInitialSet(double backoff);
 
+  /// StateFeedback: re-poses the program for `model`, the program's model with another
+  /// disturbance set W~ (the online model updates of Sec. 5.4.4). W~ enters the program only
+  /// through the constant parts (Theorem 3.6), i.e. the right-hand sides of the rows of
+  /// constrainIntervals and constrainInputPoints: those are recomputed for the new constant
+  /// parts as a fresh construction computes them, so the program is then the one
+  /// ReachProgram(lp, model, ...) with the same calls would build (same rows, same numbers);
+  /// the matrix, the bounds and every other row are unchanged. InvalidInput for disturbance
+  /// feedback, after addTerminalInZonotope / addTerminalInInitialSet (their (2.15) rows hold the
+  /// constant part's generators in the matrix), or if `model` differs from the program's in
+  /// anything but W~ (e^{Ã dt}, F, dimensions).
+  void setDisturbance(const SampledModel& model);
+
   /// Values at a primal point x of the program: Z_x(t_0), and the controller with the
   /// correction sequence Z_u(t_0..t_{N-1}) (kind and K set; `after` left to the caller).
   /// DisturbanceFeedback corrections have n_u × (m + k g_w) generators.
