@@ -89,6 +89,20 @@ TEST(LinearProgram, LinkingRowsAreMarkedAndCounted) {
   EXPECT_EQ(codeOf([&] { lp.markLinking(3, 2); }), ErrorCode::InvalidInput);
 }
 
+TEST(LinearProgram, SetRowBoundsReplacesTheBoundsOfARow) {
+  LinearProgram lp;
+  const VariableBlock v = lp.addVariables(2, 0.0, kInf);
+  lp.addRow({{v[0], 1.0}, {v[1], 1.0}}, -kInf, 1.0);
+  lp.addRow({{v[0], 1.0}}, 0.0, 2.0);
+  lp.setRowBounds(0, 0.5, 3.0);
+  EXPECT_EQ(lp.rowLower(), (std::vector<double>{0.5, 0.0}));
+  EXPECT_EQ(lp.rowUpper(), (std::vector<double>{3.0, 2.0}));
+  EXPECT_EQ(lp.numNonzeros(), 3);
+  EXPECT_EQ(test::codeOf([&] { lp.setRowBounds(2, 0.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { lp.setRowBounds(1, 2.0, 1.0); }), ErrorCode::InvalidInput);
+  EXPECT_EQ(test::codeOf([&] { lp.setRowBounds(1, kInf, kInf); }), ErrorCode::InvalidInput);
+}
+
 TEST(LinearProgram, RejectsInvalidInput) {
   LinearProgram lp;
   const Index x = lp.addVariable();

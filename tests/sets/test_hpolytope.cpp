@@ -86,6 +86,31 @@ TEST(HPolytope, BoxEnclosureOfRotatedSquare) {
   EXPECT_LT((hull.upper() - Vector::Ones(2)).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+TEST(HPolytope, BoxEnclosureOfAxisAlignedFacesIsTheLpAnswer) {
+  // Faces that are multiples of unit vectors, some redundant: the closed form. The same polytope
+  // with one redundant oblique face goes through the LPs of Section 2.2.2.
+  Matrix H(5, 2);
+  H << 2, 0, 0, -3, 1, 0, 0, 1, -1, 0;
+  const Vector h{{2.0, 3.0, 5.0, 4.0, 0.5}};
+  const Interval closed = HPolytope(H, h).boxEnclosure();
+  EXPECT_EQ(closed.lower(), (Vector{{-0.5, -1.0}}));
+  EXPECT_EQ(closed.upper(), (Vector{{1.0, 4.0}}));
+  Matrix Ho(6, 2);
+  Ho << H, Matrix{{1.0, 1.0}};
+  Vector ho(6);
+  ho << h, 100.0;
+  const Interval lp = HPolytope(Ho, ho).boxEnclosure();
+  EXPECT_LT((lp.lower() - closed.lower()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((lp.upper() - closed.upper()).cwiseAbs().maxCoeff(), 1e-9);
+  // An inexact bound h / a is rounded outward: the box encloses the polytope.
+  const Interval third = HPolytope(Matrix{{3.0}, {-7.0}}, Vector{{1.0, 1.0}}).boxEnclosure();
+  EXPECT_GE(3.0 * third.upper()[0], 1.0);
+  EXPECT_GE(-7.0 * third.lower()[0], 1.0);
+  // A zero face with h < 0: empty.
+  EXPECT_EQ(codeOf([&] { (void)HPolytope(Matrix{{1.0}, {0.0}}, Vector{{1.0, -1.0}}).boxEnclosure(); }),
+            ErrorCode::InvalidInput);
+}
+
 TEST(HPolytope, ChebyshevBall) {
   Vector lo(2), hi(2);
   lo << 0, 0;
