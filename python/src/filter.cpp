@@ -162,6 +162,7 @@ u = filter(x, desired_next) once per sampling time (desired_next is the desired 
                                  d["installed_step"] = u.installed_step;
                                  d["adopted_step"] = u.adopted_step;
                                  d["seconds"] = u.seconds;
+                                 d["cpu_seconds"] = u.cpu_seconds;
                                  d["succeeded"] = u.succeeded;
                                  d["message"] = u.message;
                                  d["W_D"] = boxDict(u.box);

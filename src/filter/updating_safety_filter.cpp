@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <utility>
 
@@ -10,6 +11,17 @@
 #include "safeset/filter/scaled_update.hpp"
 
 namespace safeset {
+
+namespace {
+
+/// CPU time of the calling thread, seconds.
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
 
 namespace {
 
@@ -93,6 +105,7 @@ void UpdatingSafetyFilter::startUpdate() {
                                             filter = options_.filter] {
     Outcome out;
     const Stopwatch clock;
+    const double cpu_start = threadCpuSeconds();
     try {  // Sec. 5.4.4: the enlarged box, Alg. 3.1, (3.20) or the scaling, Z_u, G_P
       out.stage = std::make_shared<Stage>(rule == UpdateRule::Scaled ? scaledFilterModel(from->model, box, design)
                                                                      : updateFilterModel(from->model, box, design),
@@ -102,6 +115,7 @@ void UpdatingSafetyFilter::startUpdate() {
       out.message = e.what();
     }
     out.seconds = clock.seconds();
+    out.cpu_seconds = threadCpuSeconds() - cpu_start;
     return out;
   });
 }
@@ -121,6 +135,7 @@ void UpdatingSafetyFilter::installUpdate(UpdatingFilterStep& result) {
   record.installed_step = k_;
   record.periods = k_ - record.start_step;
   record.seconds = out.seconds;
+  record.cpu_seconds = out.cpu_seconds;
   const double dt = latest_->model.problem.model.system.dt;
   if (out.seconds > record.periods * dt) ++counts_.late_updates;
   result.update_installed = true;

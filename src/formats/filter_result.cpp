@@ -72,6 +72,7 @@ nlohmann::json filterResultToJson(const ProblemSpec& spec, const FilterJobResult
                        {"adopted_step", u.adopted_step >= 0 ? nlohmann::json(u.adopted_step) : nlohmann::json(nullptr)},
                        {"periods", u.periods},
                        {"seconds", u.seconds},
+                       {"cpu_seconds", u.cpu_seconds},
                        {"succeeded", u.succeeded},
                        {"message", u.message},
                        {"violations", u.violations},

@@ -80,6 +80,8 @@ TEST(UpdatingSafetyFilter, UpdatesFireAndNoConstraintIsViolated) {
       EXPECT_EQ(u.periods, 1);  // the Fixed clock
       EXPECT_EQ(u.installed_step, u.start_step + 1);
       EXPECT_GT(u.seconds, 0.0);
+      EXPECT_GT(u.cpu_seconds, 0.0);
+      EXPECT_LE(u.cpu_seconds, u.seconds + 1e-3);  // the worker's CPU time, within the wall clock
       EXPECT_GE(u.violations, 1);
       // The bounds only grow, never beyond the true disturbance.
       EXPECT_TRUE((u.box.lower.array() <= previous.lower.array()).all());

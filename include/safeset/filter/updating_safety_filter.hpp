@@ -66,6 +66,9 @@ struct UpdateRecord {
   int installed_step = -1;   ///< s + n of the simulated clock (-1: still running at the end)
   int periods = 0;           ///< n
   double seconds = 0.0;      ///< measured wall clock of the re-design on the worker
+  /// CPU time of the worker thread for the re-design (without the time it was preempted; on a
+  /// loaded machine the wall clock `seconds` is larger)
+  double cpu_seconds = 0.0;
   bool succeeded = false;
   std::string message;       ///< why it failed ("" on success)
   DisturbanceBox box;        ///< the requested Ŵ_D bounds
@@ -141,6 +144,7 @@ class UpdatingSafetyFilter {
     std::shared_ptr<Stage> stage;  ///< null on failure
     std::string message;
     double seconds = 0.0;
+    double cpu_seconds = 0.0;
   };
 
   void startUpdate();
