@@ -103,7 +103,8 @@ class ReducedNormalSolver final : public NormalSolver {
   /// Flops of one factor() (the dense kernels) plus the Schur complement's Cholesky.
   [[nodiscard]] double estimatedFlops() const { return flops_; }
   /// The numeric setup (QR of each block's equalities, Z_b, A_Q Z_b): false if the equalities
-  /// of a block are rank deficient (then the method does not apply). Before the first factor().
+  /// of a block are rank deficient (then the method does not apply). Before the first factor();
+  /// repeated calls return the first answer.
   [[nodiscard]] bool prepare();
 
   [[nodiscard]] bool factor(const Vector& theta, double delta) override;
@@ -115,10 +116,12 @@ class ReducedNormalSolver final : public NormalSolver {
   struct Block;
   void blockSolve(Block& b, const Vector& rhs, bool with_links);
   [[nodiscard]] bool factorNullSpaceMatrix(Block& b);
+  [[nodiscard]] bool prepareBlocks();
 
   const SparseMatrix& a_;
   std::vector<char> free_;
   bool applicable_ = true;
+  int prepared_ = 0;  // prepare(): 0 not yet, 1 done, -1 failed
   double flops_ = 0.0;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<Index> linking_rows_;   // internal row per linking position

@@ -316,6 +316,12 @@ ReducedNormalSolver::ReducedNormalSolver(const SparseMatrix& a, const std::vecto
 }
 
 bool ReducedNormalSolver::prepare() {
+  if (prepared_ != 0) return prepared_ > 0;  // once: a failed setup has consumed the blocks' A_E
+  prepared_ = prepareBlocks() ? 1 : -1;
+  return prepared_ > 0;
+}
+
+bool ReducedNormalSolver::prepareBlocks() {
   const Stopwatch clock;
   for (auto& bp : blocks_) {
     Block& b = *bp;

@@ -141,6 +141,7 @@ TEST(ReducedNormalSolver, RankDeficientEqualitiesAreNotPrepared) {
   p.a = ad.sparseView();
   detail::ReducedNormalSolver solver(p.a, p.linking, p.free_columns);
   EXPECT_FALSE(solver.prepare());
+  EXPECT_FALSE(solver.prepare());  // the same answer again (the Automatic choice asks twice)
 }
 
 // A (3.20)-like program: per generator column a chain of free state variables g_k (equality
