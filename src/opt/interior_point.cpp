@@ -435,6 +435,11 @@ constexpr double kReducedSecondsPerFlop = 3.0e-11;
 // of the tests: one small block, where the variable-space matrices of the reduced method are
 // worse conditioned than the normal equations).
 constexpr double kReducedMinFlops = 1e7;
+// Above this estimate the accuracy of the reduced solves gave out before the optimum: (3.20) MSD
+// N = 20 (3e10 flops) ran 24 of its iterations reduced, then every probe failed and the switch to
+// Supernodal took longer than Supernodal alone; N = 10 (2e9) stays reduced to the end. Until the
+// solves keep their accuracy (docs/numerics.md §5.6), larger programs keep Blocks/Supernodal.
+constexpr double kReducedMaxFlops = 1e10;
 
 double blocksPredictedSeconds(const InteriorPointStructure& st) {
   const double dense = st.block_flops - st.sparse_block_flops;
@@ -632,7 +637,7 @@ std::unique_ptr<detail::NormalSolver> makeNormalSolver(const SparseMatrix& a, co
     return std::make_unique<ReducedWithFallback>(a, linking, o, std::move(reduced));
   };
   const double reduced_seconds = reduced ? kReducedSecondsPerFlop * st.reduced_flops : kInf;
-  const bool worth = st.reduced_flops >= kReducedMinFlops;
+  const bool worth = st.reduced_flops >= kReducedMinFlops && st.reduced_flops <= kReducedMaxFlops;
   // CHOLMOD's analysis is skipped where Reduced wins clearly: it took 1 s of the 5 s of (3.20)
   // N = 10, and Supernodal was at most 5x faster than Blocks on any program measured.
   if (o.newton == InteriorPointNewton::Reduced ||
