@@ -129,6 +129,23 @@ std::optional<ParameterFit> fitByFacets(const Matrix& A, const Vector& b, const 
   return fit;
 }
 
+// The bounded (2.1) LP by Clp's dual simplex, then, if that answer fails its optimality checks
+// (a degenerate vertex whose duals miss the gap: the MSD chain N = 7 (3.15) set, 28 generators,
+// in a 200-run simulation), by the primal simplex and the barrier: each answer is checked the
+// same way, and the first optimal or infeasible one decides.
+LpSolution solveFitLp(const LinearProgram& lp) {
+  LpSolution solution = solveLp(lp);
+  for (const LpAlgorithm algorithm : {LpAlgorithm::PrimalSimplex, LpAlgorithm::Barrier}) {
+    if (solution.info.optimal() || solution.info.status == SolveStatus::Infeasible) break;
+    LpOptions options;
+    options.algorithm = algorithm;
+    LpSolution again = solveLp(lp, options);
+    again.info.message = solution.info.message + "; then " + again.info.message;
+    solution = std::move(again);
+  }
+  return solution;
+}
+
 ParameterFit fitByLp(const Matrix& G, const Vector& d) {
   const Index m = G.cols();
   // minimise t  s.t.  G λ = d,  -t <= λ_i <= t   (2.1) with J = ||λ||_∞, λ unbounded.
@@ -207,7 +224,7 @@ ParameterFit ZonotopeParameterFitter::fit(const Vector& point) const {
   // platoon generators), or undecided: the LP with |λ| <= 1 as column bounds, which the simplex
   // meets exactly, and the membership slack decides; its λ describes the nearest point c + G λ.
   const LpSolution near =
-      solveLp(parameterProgram(G, d, ParameterCost::InfNorm, 1.0, membershipSlack(point, z_.center())));
+      solveFitLp(parameterProgram(G, d, ParameterCost::InfNorm, 1.0, membershipSlack(point, z_.center())));
   if (near.info.optimal()) {
     fit.found = true;
     fit.lambda = near.x.head(G.cols()).cwiseMax(-1.0).cwiseMin(1.0);
