@@ -485,8 +485,11 @@ std::unique_ptr<detail::NormalSolver> makeFactorizingSolver(const SparseMatrix& 
 // active rows' y comes from a residual divided by a small d_i), so every factorisation is
 // probed: r = M 1, and the backward error |M y - r| / (|r| + |A Theta A^T y|) of y after k = 0,
 // 1, .. kMaxReducedRefinements steps of iterative refinement (y += solve(r - M y), two products
-// with A each). The smallest k that reaches kReducedSolveTolerance is used for every solve of
-// that factorisation. If none does, or the factorisation fails after its shifts, that
+// with A each) must reach kReducedSolveTolerance for some k: then the refinement of the Newton
+// direction that the interior point method makes itself converges, and the solves are used as
+// they are (refining every solve here as well took 36 instead of 29 iterations on the (3.20)
+// log det program of MSD N = 10, 17.2 s instead of 13.9 s). If none does, or the factorisation
+// fails after its shifts, that
 // iteration and every later one are factored and solved by the Blocks/Supernodal choice (built
 // on first use). Measured on (3.20) MSD N = 10 (sum): the probe error grows from 1e-13 to 1e-4
 // over the 24 iterations (CHOLMOD: 1e-15), with the iterates and objective of Supernodal; on
@@ -529,9 +532,7 @@ class ReducedWithFallback final : public detail::NormalSolver {
     if (use_fallback_) {
       fallback_->solve(rhs);
     } else {
-      const Vector r = rhs;
       reduced_->solve(rhs);
-      for (int k = 0; k < refinements_; ++k) refine(r, rhs);
     }
     syncStats();
   }
@@ -555,10 +556,9 @@ class ReducedWithFallback final : public detail::NormalSolver {
     ++stats_.reduced_refinements;
     return error;
   }
-  // Chooses refinements_ for the current factorisation (false: none is accurate enough).
+  // Whether refinement with the current factorisation reaches the tolerance on r = M 1.
   bool probe() {
     const Index m = a_.rows();
-    refinements_ = 0;
     if (m == 0) return true;
     work_ = theta_->cwiseProduct(a_.transpose() * Vector::Ones(m));
     const Vector r = a_ * work_ + delta_ * Vector::Ones(m);
@@ -568,10 +568,7 @@ class ReducedWithFallback final : public detail::NormalSolver {
       if (!y.allFinite()) return false;
       const double error = refine(r, y);
       if (!(error <= 1.0)) return false;  // diverging or non-finite
-      if (error <= kReducedSolveTolerance) {
-        refinements_ = k;
-        return true;
-      }
+      if (error <= kReducedSolveTolerance) return true;
     }
     return false;
   }
@@ -600,7 +597,6 @@ class ReducedWithFallback final : public detail::NormalSolver {
   double delta_ = 0.0;
   bool use_fallback_ = false;
   bool sticky_ = false;
-  int refinements_ = 0;
   Index fallback_factorizations_ = 0;
   Vector work_;
 };
