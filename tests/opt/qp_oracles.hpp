@@ -12,64 +12,9 @@
 
 namespace safeset::test {
 
-/// The optimal objective by Clp's QP (primal simplex on the quadratic objective); NaN if Clp
-/// does not report optimality.
-/// Whether Clp's dual simplex proves the constraints of `qp` infeasible (the LP with zero cost).
-inline bool clpProvesInfeasible(const DenseQp& qp);
-
-inline double clpObjective(const DenseQp& qp) {
-  const int n = static_cast<int>(qp.gradient.size());
-  const int me = static_cast<int>(qp.eq_matrix.rows());
-  const int mi = static_cast<int>(qp.ineq_matrix.rows());
-  auto clpInf = [](double v) { return std::isinf(v) ? (v > 0 ? COIN_DBL_MAX : -COIN_DBL_MAX) : v; };
-  std::vector<CoinBigIndex> start(static_cast<std::size_t>(n + 1), 0);
-  std::vector<int> rows;
-  std::vector<double> values;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < me; ++i) {
-      rows.push_back(i);
-      values.push_back(qp.eq_matrix(i, j));
-    }
-    for (int i = 0; i < mi; ++i) {
-      rows.push_back(me + i);
-      values.push_back(qp.ineq_matrix(i, j));
-    }
-    start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(rows.size());
-  }
-  std::vector<double> row_lower, row_upper, col_lower, col_upper;
-  for (int i = 0; i < me; ++i) {
-    row_lower.push_back(qp.eq_rhs[i]);
-    row_upper.push_back(qp.eq_rhs[i]);
-  }
-  for (int i = 0; i < mi; ++i) {
-    row_lower.push_back(clpInf(qp.ineq_lower[i]));
-    row_upper.push_back(clpInf(qp.ineq_upper[i]));
-  }
-  for (int k = 0; k < n; ++k) {
-    col_lower.push_back(qp.lower.size() > 0 ? clpInf(qp.lower[k]) : -COIN_DBL_MAX);
-    col_upper.push_back(qp.upper.size() > 0 ? clpInf(qp.upper[k]) : COIN_DBL_MAX);
-  }
-  ClpSimplex model;
-  model.setLogLevel(0);
-  model.loadProblem(n, me + mi, start.data(), rows.data(), values.data(), col_lower.data(),
-                    col_upper.data(), qp.gradient.data(), row_lower.data(), row_upper.data());
-  // The lower triangle of H, column by column.
-  std::vector<CoinBigIndex> q_start(static_cast<std::size_t>(n + 1), 0);
-  std::vector<int> q_rows;
-  std::vector<double> q_values;
-  for (int j = 0; j < n; ++j) {
-    for (int i = j; i < n; ++i) {
-      q_rows.push_back(i);
-      q_values.push_back(qp.hessian(i, j));
-    }
-    q_start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(q_rows.size());
-  }
-  model.loadQuadraticObjective(n, q_start.data(), q_rows.data(), q_values.data());
-  model.primal();
-  return model.isProvenOptimal() ? model.objectiveValue() : std::nan("");
-}
-
-inline bool clpProvesInfeasible(const DenseQp& qp) {
+/// Loads the rows, bounds and linear cost of `qp` into `model` (Clp's infinities; the
+/// nonzeros of the dense matrices column by column). `cost` empty: the QP's gradient.
+inline void loadClpRows(const DenseQp& qp, ClpSimplex& model, const std::vector<double>& cost = {}) {
   const int n = static_cast<int>(qp.gradient.size());
   const int me = static_cast<int>(qp.eq_matrix.rows());
   const int mi = static_cast<int>(qp.ineq_matrix.rows());
@@ -90,7 +35,7 @@ inline bool clpProvesInfeasible(const DenseQp& qp) {
     }
     start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(rows.size());
   }
-  std::vector<double> row_lower, row_upper, col_lower, col_upper, cost(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> row_lower, row_upper, col_lower, col_upper;
   for (int i = 0; i < me; ++i) {
     row_lower.push_back(qp.eq_rhs[i]);
     row_upper.push_back(qp.eq_rhs[i]);
@@ -103,10 +48,37 @@ inline bool clpProvesInfeasible(const DenseQp& qp) {
     col_lower.push_back(qp.lower.size() > 0 ? clpInf(qp.lower[k]) : -COIN_DBL_MAX);
     col_upper.push_back(qp.upper.size() > 0 ? clpInf(qp.upper[k]) : COIN_DBL_MAX);
   }
-  ClpSimplex model;
   model.setLogLevel(0);
   model.loadProblem(n, me + mi, start.data(), rows.data(), values.data(), col_lower.data(), col_upper.data(),
-                    cost.data(), row_lower.data(), row_upper.data());
+                    cost.empty() ? qp.gradient.data() : cost.data(), row_lower.data(), row_upper.data());
+}
+
+/// The optimal objective by Clp's QP (primal simplex on the quadratic objective); NaN if Clp
+/// does not report optimality.
+inline double clpObjective(const DenseQp& qp) {
+  const int n = static_cast<int>(qp.gradient.size());
+  ClpSimplex model;
+  loadClpRows(qp, model);
+  // The lower triangle of H, column by column.
+  std::vector<CoinBigIndex> q_start(static_cast<std::size_t>(n + 1), 0);
+  std::vector<int> q_rows;
+  std::vector<double> q_values;
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      q_rows.push_back(i);
+      q_values.push_back(qp.hessian(i, j));
+    }
+    q_start[static_cast<std::size_t>(j + 1)] = static_cast<CoinBigIndex>(q_rows.size());
+  }
+  model.loadQuadraticObjective(n, q_start.data(), q_rows.data(), q_values.data());
+  model.primal();
+  return model.isProvenOptimal() ? model.objectiveValue() : std::nan("");
+}
+
+/// Whether Clp's dual simplex proves the constraints of `qp` infeasible (the LP with zero cost).
+inline bool clpProvesInfeasible(const DenseQp& qp) {
+  ClpSimplex model;
+  loadClpRows(qp, model, std::vector<double>(static_cast<std::size_t>(qp.gradient.size()), 0.0));
   model.dual();
   return model.isProvenPrimalInfeasible();
 }
