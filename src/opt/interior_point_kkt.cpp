@@ -16,29 +16,6 @@ namespace safeset::detail {
 
 namespace {
 
-// Union-find with path halving; the components are the blocks.
-struct DisjointSets {
-  std::vector<Index> parent;
-  explicit DisjointSets(Index n) : parent(static_cast<std::size_t>(n)) {
-    std::iota(parent.begin(), parent.end(), Index{0});
-  }
-  Index find(Index v) {
-    while (parent[static_cast<std::size_t>(v)] != v) {
-      auto& p = parent[static_cast<std::size_t>(v)];
-      p = parent[static_cast<std::size_t>(p)];
-      v = p;
-    }
-    return v;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) std::swap(a, b);
-    parent[static_cast<std::size_t>(a)] = b;  // the smaller index is the root: deterministic
-  }
-};
-
 // Entry of a block variable in a linking row (local variable, local linking position).
 struct LinkEntry {
   Index var;

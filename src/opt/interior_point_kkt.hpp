@@ -14,6 +14,7 @@
 // columns of the linking rows block b touches (the containment row sums touch all, the
 // synthesis chains few).
 #include <memory>
+#include <numeric>
 #include <span>
 #include <vector>
 
@@ -23,6 +24,29 @@
 #include "safeset/opt/interior_point.hpp"
 
 namespace safeset::detail {
+
+// Union-find with path halving; the components are the blocks (of both structured solvers).
+struct DisjointSets {
+  std::vector<Index> parent;
+  explicit DisjointSets(Index n) : parent(static_cast<std::size_t>(n)) {
+    std::iota(parent.begin(), parent.end(), Index{0});
+  }
+  Index find(Index v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {
+      auto& p = parent[static_cast<std::size_t>(v)];
+      p = parent[static_cast<std::size_t>(p)];
+      v = p;
+    }
+    return v;
+  }
+  void unite(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (a < b) std::swap(a, b);
+    parent[static_cast<std::size_t>(a)] = b;  // the smaller index is the root: deterministic
+  }
+};
 
 // M = A Theta A^T + delta I factored and solved, by one of the two methods.
 class NormalSolver {

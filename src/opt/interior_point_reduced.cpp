@@ -47,15 +47,6 @@ constexpr double kRowRegularization = 1e-8;
 constexpr double kRankThreshold = 1e-11;
 constexpr double kShiftFraction = 1e-13;
 
-Index findRoot(std::vector<Index>& parent, Index v) {
-  while (parent[static_cast<std::size_t>(v)] != v) {
-    auto& p = parent[static_cast<std::size_t>(v)];
-    p = parent[static_cast<std::size_t>(p)];
-    v = p;
-  }
-  return v;
-}
-
 }  // namespace
 
 struct ReducedNormalSolver::Block {
@@ -132,8 +123,7 @@ ReducedNormalSolver::ReducedNormalSolver(const SparseMatrix& a, const std::vecto
   const SparseMatrix at = a.transpose();  // column i = row i of A
   link_pos_of_row_.assign(sz(m), -1);
   priv_ptr_.assign(sz(m) + 1, 0);
-  std::vector<Index> parent(sz(n));
-  std::iota(parent.begin(), parent.end(), Index{0});
+  DisjointSets sets(n);
   std::vector<char> is_q(sz(m), 0), in_eq(sz(n), 0);
   for (Index i = 0; i < m; ++i) {
     if (linking[sz(i)] != 0) {
@@ -152,7 +142,7 @@ ReducedNormalSolver::ReducedNormalSolver(const SparseMatrix& a, const std::vecto
       } else if (first < 0) {
         first = j;
       } else {
-        parent[sz(findRoot(parent, j))] = findRoot(parent, first);
+        sets.unite(j, first);
       }
     }
     priv_ptr_[sz(i) + 1] = static_cast<Index>(priv_col_.size());
@@ -196,7 +186,7 @@ ReducedNormalSolver::ReducedNormalSolver(const SparseMatrix& a, const std::vecto
       lonely_rows_.push_back(i);
       continue;
     }
-    const auto root = sz(findRoot(parent, var));
+    const auto root = sz(sets.find(var));
     if (block_of_root[root] < 0) {
       block_of_root[root] = static_cast<Index>(blocks_.size());
       blocks_.push_back(std::make_unique<Block>());
@@ -206,7 +196,7 @@ ReducedNormalSolver::ReducedNormalSolver(const SparseMatrix& a, const std::vecto
   std::vector<Index> local(sz(n), -1);
   for (Index j = 0; j < n; ++j) {
     if (kind[sz(j)] != 3) continue;
-    Block& b = *blocks_[sz(block_of_root[sz(findRoot(parent, j))])];
+    Block& b = *blocks_[sz(block_of_root[sz(sets.find(j))])];
     std::vector<Index>& list = leaf[sz(j)] != 0 ? b.leaves : b.core;
     local[sz(j)] = static_cast<Index>(list.size());
     list.push_back(j);
